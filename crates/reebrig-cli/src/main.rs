@@ -1,0 +1,75 @@
+//! The `reebrig` command: a thin layer over the `reebrig` library.
+//!
+//! Exit codes: 0 success; 1 internal error (a bug: please report it);
+//! 2 bad command line; 3 bad input (a file that cannot be read or used);
+//! 4 output could not be written.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+mod cmd;
+
+/// Rig 3-D characters automatically: a skeleton inside the shape from the
+/// Reeb graph of a harmonic function, skin weights, glTF/BVH/JSON export.
+///
+/// Exit codes: 0 success, 1 internal error (a bug), 2 bad command line,
+/// 3 bad input file, 4 output not written.
+#[derive(Parser)]
+#[command(name = "reebrig", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Counts and topology of a mesh, as read and after conditioning.
+    Info(cmd::info::Args),
+}
+
+/// An error with the exit code it maps to.
+#[derive(Debug)]
+pub struct Failure {
+    /// Exit code (see the crate doc).
+    pub code: u8,
+    /// What went wrong, with context.
+    pub error: anyhow::Error,
+}
+
+impl Failure {
+    /// Bad input: exit code 3.
+    pub fn input(error: impl Into<anyhow::Error>) -> Self {
+        Failure {
+            code: 3,
+            error: error.into(),
+        }
+    }
+    /// Output not written: exit code 4.
+    pub fn output(error: impl Into<anyhow::Error>) -> Self {
+        Failure {
+            code: 4,
+            error: error.into(),
+        }
+    }
+    /// Internal error: exit code 1.
+    pub fn internal(error: impl Into<anyhow::Error>) -> Self {
+        Failure {
+            code: 1,
+            error: error.into(),
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info(args) => cmd::info::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {:#}", f.error);
+            ExitCode::from(f.code)
+        }
+    }
+}

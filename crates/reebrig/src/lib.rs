@@ -1,0 +1,29 @@
+//! # reebrig: automatic rigging from harmonic Reeb graphs
+//!
+//! reebrig turns a triangle mesh of a character into an animation rig: a
+//! skeleton placed inside the shape, skin weights, and files that animation
+//! tools open. It follows the harmonic-skeleton method (a harmonic function
+//! with its extrema at the tips of the limbs, its Reeb graph as the topology
+//! of the skeleton) and goes beyond it on real, dirty assets.
+//!
+//! ## The pipeline, one module per stage
+//! Each stage uses only the ones before it:
+//!
+//! | module | computes |
+//! |---|---|
+//! | [`io`] | a [`mesh::RawMesh`] (triangle soup) from OBJ, OFF, PLY, STL, glTF/GLB |
+//! | [`mesh`] | conditioning (weld, clean, orient), topology report, the validated [`mesh::ManifoldMesh`] |
+//! | [`field`] | scalar functions on the vertices and their total order ([`field::ScalarField`]) |
+//! | [`reeb`] | the augmented Reeb graph of a field |
+//! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
+//!
+//! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
+//! the vertex count; indices that cross module boundaries are the newtypes of
+//! [`mesh`] ([`mesh::VertexId`], [`mesh::FaceId`]).
+#![warn(missing_docs)]
+
+pub mod field;
+pub mod io;
+pub mod mesh;
+pub mod reeb;
+pub mod shapes;

@@ -1,0 +1,1 @@
+//! The augmented Reeb graph of a scalar field on a manifold mesh.

@@ -15,6 +15,7 @@
 //! | [`mesh`] | conditioning (weld, clean, orient), topology report, the validated [`mesh::ManifoldMesh`] |
 //! | [`field`] | scalar functions on the vertices and their total order ([`field::ScalarField`]) |
 //! | [`reeb`] | the augmented Reeb graph of a field |
+//! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -27,3 +28,4 @@ pub mod io;
 pub mod mesh;
 pub mod reeb;
 pub mod shapes;
+pub mod simplify;

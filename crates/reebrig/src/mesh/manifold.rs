@@ -253,18 +253,15 @@ impl ManifoldMesh {
         // Start half-edge per vertex: the outgoing boundary half-edge if any.
         let mut vertex_he = vec![NONE; nv];
         let mut boundary = vec![false; nv];
-        let mut boundary_out = vec![0u8; nv];
-        for h in 0..nh {
+        for (h, &t) in twin.iter().enumerate() {
             let v = from(h) as usize;
-            if twin[h] == NONE {
+            if t == NONE {
                 boundary[v] = true;
-                boundary_out[v] = boundary_out[v].saturating_add(1);
                 vertex_he[v] = h as u32;
             } else if vertex_he[v] == NONE {
                 vertex_he[v] = h as u32;
             }
         }
-        drop(boundary_out);
 
         let mut mesh = ManifoldMesh {
             positions,
@@ -280,9 +277,9 @@ impl ManifoldMesh {
         };
 
         // One fan per vertex: the ring walk must visit every incident face.
-        for v in 0..nv {
+        for (v, &total) in face_count.iter().enumerate() {
             let visited = mesh.faces_around(VertexId(v as u32)).count();
-            let total = face_count[v] as usize;
+            let total = total as usize;
             if visited != total {
                 // Count fans for the message: at least 2.
                 let fans = mesh.count_fans(v as u32, total);
@@ -594,7 +591,7 @@ fn next(h: u32) -> u32 {
 }
 #[inline]
 fn prev(h: u32) -> u32 {
-    if h % 3 == 0 { h + 2 } else { h - 1 }
+    if h.is_multiple_of(3) { h + 2 } else { h - 1 }
 }
 
 /// Iterator over the outgoing half-edges of a vertex, counter-clockwise.

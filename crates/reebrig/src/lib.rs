@@ -16,6 +16,7 @@
 //! | [`field`] | scalar functions on the vertices and their total order ([`field::ScalarField`]) |
 //! | [`reeb`] | the augmented Reeb graph of a field |
 //! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
+//! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -23,6 +24,7 @@
 //! [`mesh`] ([`mesh::VertexId`], [`mesh::FaceId`]).
 #![warn(missing_docs)]
 
+pub mod embed;
 pub mod field;
 pub mod io;
 pub mod mesh;

@@ -1,0 +1,5 @@
+//! Embedding of the simplified contour graph in R^3 (seed chapter 4):
+//! symmetry of the graph ([`symmetry`]), then joint placement through the
+//! contour query, axis merging and subdivision.
+
+pub mod symmetry;

@@ -1,0 +1,355 @@
+//! Symmetry of a contour graph (seed 4.2, Algorithm 2), decided exactly with
+//! canonical forms of rooted trees (Aho, Hopcroft and Ullman).
+//!
+//! From the source node (a leaf, normally the head), the graph is walked as
+//! a tree rooted there. At each node of the axis, the subtrees hanging from
+//! it (other than the one the axis came from) are sorted into classes of
+//! equal subtrees; when exactly one class has a single member, that subtree
+//! continues the axis (it has no twin, so the symmetry maps it onto
+//! itself); otherwise the axis stops. Classes of two are left/right twins,
+//! classes of `k > 2` a rotational symmetry (the octopus's arms).
+//!
+//! "Equal" is exact on the shape of the tree: two rooted trees are
+//! isomorphic when their AHU canonical labels agree. On top of the shape,
+//! the normalized weights of corresponding arcs must agree within
+//! [`SymmetryOptions::weight_tolerance`], so that a leg is not the twin of a
+//! tail of the same shape.
+//!
+//! Graphs with loops (genus > 0) are walked through a breadth-first spanning
+//! tree from the root; the arcs left out do not take part.
+//!
+//! Cost: O(N log N) for N nodes (labels are interned in a map).
+
+use std::collections::BTreeMap;
+
+/// Options of [`detect_symmetry`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SymmetryOptions {
+    /// Largest difference between the normalized weights of corresponding
+    /// arcs of two subtrees that are still twins. Default: 0.05.
+    pub weight_tolerance: f64,
+}
+
+impl Default for SymmetryOptions {
+    fn default() -> Self {
+        SymmetryOptions {
+            weight_tolerance: 0.05,
+        }
+    }
+}
+
+/// A class of equal subtrees hanging from one node.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SymmetryClass {
+    /// The node they hang from.
+    pub node: usize,
+    /// The first arc of each subtree, in arc order.
+    pub arcs: Vec<usize>,
+}
+
+/// The symmetry found by [`detect_symmetry`].
+#[derive(Clone, Debug, PartialEq, Default, serde::Serialize)]
+pub struct Symmetry {
+    /// Nodes on the axis, from the root.
+    pub axis_nodes: Vec<usize>,
+    /// Arcs on the axis, from the root.
+    pub axis_arcs: Vec<usize>,
+    /// Classes of two equal subtrees hanging from axis nodes.
+    pub mirror: Vec<SymmetryClass>,
+    /// Classes of more than two equal subtrees (rotational symmetry).
+    pub rotational: Vec<SymmetryClass>,
+    /// Pairs of twin nodes (smaller index first) matched through the
+    /// canonical isomorphism of the two subtrees of each mirror class.
+    pub twin_nodes: Vec<(usize, usize)>,
+    /// Pairs of twin arcs, as for the nodes.
+    pub twin_arcs: Vec<(usize, usize)>,
+}
+
+struct Tree {
+    /// Per node: (child, arc) pairs, in arc order.
+    children: Vec<Vec<(usize, usize)>>,
+    /// Canonical shape label per node.
+    label: Vec<u32>,
+    /// Normalized weight per arc.
+    weight: Vec<f64>,
+}
+
+impl Tree {
+    /// Children sorted canonically: by shape label, then by weight signature.
+    fn canonical_children(&self, n: usize) -> Vec<(usize, usize)> {
+        let mut c = self.children[n].clone();
+        c.sort_by(|x, y| {
+            self.label[x.0]
+                .cmp(&self.label[y.0])
+                .then_with(|| self.total(x.0, x.1).total_cmp(&self.total(y.0, y.1)))
+                .then(x.1.cmp(&y.1))
+        });
+        c
+    }
+
+    fn total(&self, n: usize, arc: usize) -> f64 {
+        self.weight[arc]
+            + self.children[n]
+                .iter()
+                .map(|&(c, a)| self.total(c, a))
+                .sum::<f64>()
+    }
+
+    /// Weights of the subtree through `arc` into `n`, in canonical order.
+    fn signature(&self, n: usize, arc: usize, out: &mut Vec<f64>) {
+        out.push(self.weight[arc]);
+        for (c, a) in self.canonical_children(n) {
+            self.signature(c, a, out);
+        }
+    }
+
+    /// Pairs corresponding nodes and arcs of two isomorphic subtrees.
+    fn match_subtrees(
+        &self,
+        (n1, a1): (usize, usize),
+        (n2, a2): (usize, usize),
+        nodes: &mut Vec<(usize, usize)>,
+        arcs: &mut Vec<(usize, usize)>,
+    ) {
+        nodes.push((n1.min(n2), n1.max(n2)));
+        arcs.push((a1.min(a2), a1.max(a2)));
+        let c1 = self.canonical_children(n1);
+        let c2 = self.canonical_children(n2);
+        for (x, y) in c1.into_iter().zip(c2) {
+            self.match_subtrees(x, y, nodes, arcs);
+        }
+    }
+
+    fn equal(&self, x: (usize, usize), y: (usize, usize), tol: f64) -> bool {
+        if self.label[x.0] != self.label[y.0] {
+            return false;
+        }
+        let (mut sx, mut sy) = (Vec::new(), Vec::new());
+        self.signature(x.0, x.1, &mut sx);
+        self.signature(y.0, y.1, &mut sy);
+        sx.len() == sy.len() && sx.iter().zip(&sy).all(|(a, b)| (a - b).abs() <= tol)
+    }
+}
+
+/// Detects the symmetry axis from `root` of a graph given by its node count,
+/// its arcs (as node pairs, any direction) and their normalized weights.
+///
+/// `root` is normally the source node (a leaf). Returns an empty axis when
+/// `root` is out of range.
+///
+/// ```
+/// use reebrig::embed::symmetry::{detect_symmetry, SymmetryOptions};
+/// // head 0 - neck saddle 1 - pelvis saddle 2 - tail 3; arms 4, 5 at 1; legs 6, 7 at 2.
+/// let arcs = [(0, 1), (1, 2), (2, 3), (1, 4), (1, 5), (2, 6), (2, 7)];
+/// let w = [0.2, 0.4, 0.3, 0.35, 0.35, 0.4, 0.4];
+/// let s = detect_symmetry(8, &arcs, &w, 0, &SymmetryOptions::default());
+/// assert_eq!(s.axis_nodes, vec![0, 1, 2, 3]);
+/// assert_eq!(s.twin_nodes, vec![(4, 5), (6, 7)]);
+/// ```
+pub fn detect_symmetry(
+    nodes: usize,
+    arcs: &[(usize, usize)],
+    weights: &[f64],
+    root: usize,
+    opts: &SymmetryOptions,
+) -> Symmetry {
+    if root >= nodes {
+        return Symmetry::default();
+    }
+    // Breadth-first spanning tree from the root.
+    let mut adj = vec![Vec::new(); nodes];
+    for (i, &(a, b)) in arcs.iter().enumerate() {
+        adj[a].push((b, i));
+        adj[b].push((a, i));
+    }
+    let mut children = vec![Vec::new(); nodes];
+    let mut seen = vec![false; nodes];
+    let mut order = vec![root];
+    seen[root] = true;
+    let mut head = 0;
+    while head < order.len() {
+        let n = order[head];
+        head += 1;
+        for &(m, a) in &adj[n] {
+            if !seen[m] {
+                seen[m] = true;
+                children[n].push((m, a));
+                order.push(m);
+            }
+        }
+    }
+    // AHU labels, bottom-up.
+    let mut label = vec![0u32; nodes];
+    let mut intern: BTreeMap<Vec<u32>, u32> = BTreeMap::new();
+    for &n in order.iter().rev() {
+        let mut key: Vec<u32> = children[n].iter().map(|&(c, _)| label[c]).collect();
+        key.sort_unstable();
+        let next = intern.len() as u32;
+        label[n] = *intern.entry(key).or_insert(next);
+    }
+    let tree = Tree {
+        children,
+        label,
+        weight: weights.to_vec(),
+    };
+
+    let mut sym = Symmetry {
+        axis_nodes: vec![root],
+        ..Symmetry::default()
+    };
+    let mut cur = root;
+    // The root is a leaf: its single child starts the axis. A root with
+    // several children is itself a branching node of the axis.
+    loop {
+        let kids = tree.canonical_children(cur);
+        let mut classes: Vec<Vec<(usize, usize)>> = Vec::new();
+        for k in kids {
+            match classes
+                .iter_mut()
+                .find(|c| tree.equal(c[0], k, opts.weight_tolerance))
+            {
+                Some(c) => c.push(k),
+                None => classes.push(vec![k]),
+            }
+        }
+        for c in classes.iter().filter(|c| c.len() >= 2) {
+            let mut arcs: Vec<usize> = c.iter().map(|x| x.1).collect();
+            arcs.sort_unstable();
+            let class = SymmetryClass { node: cur, arcs };
+            if c.len() == 2 {
+                tree.match_subtrees(c[0], c[1], &mut sym.twin_nodes, &mut sym.twin_arcs);
+                sym.mirror.push(class);
+            } else {
+                sym.rotational.push(class);
+            }
+        }
+        let singles: Vec<&Vec<(usize, usize)>> = classes.iter().filter(|c| c.len() == 1).collect();
+        if singles.len() != 1 {
+            break;
+        }
+        let (next, arc) = singles[0][0];
+        sym.axis_arcs.push(arc);
+        sym.axis_nodes.push(next);
+        cur = next;
+    }
+    sym.twin_nodes.sort_unstable();
+    sym.twin_arcs.sort_unstable();
+    sym
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A quadruped graph: head 0, shoulders 1, pelvis 2, tail 3, front legs
+    /// 4 and 5, hind legs 6 and 7.
+    fn quadruped() -> (Vec<(usize, usize)>, Vec<f64>) {
+        (
+            vec![(0, 1), (1, 2), (2, 3), (1, 4), (1, 5), (2, 6), (2, 7)],
+            vec![0.2, 0.4, 0.3, 0.35, 0.36, 0.4, 0.41],
+        )
+    }
+
+    #[test]
+    fn quadruped_axis_and_twins() {
+        let (arcs, w) = quadruped();
+        let s = detect_symmetry(8, &arcs, &w, 0, &SymmetryOptions::default());
+        assert_eq!(s.axis_nodes, vec![0, 1, 2, 3]);
+        assert_eq!(s.axis_arcs, vec![0, 1, 2]);
+        assert_eq!(s.twin_nodes, vec![(4, 5), (6, 7)]);
+        assert_eq!(s.mirror.len(), 2);
+        assert!(s.rotational.is_empty());
+    }
+
+    #[test]
+    fn relabelling_nodes_and_arcs_gives_the_same_symmetry() {
+        let (arcs, w) = quadruped();
+        // Permute node ids and arc order.
+        let perm = [5, 2, 7, 0, 1, 3, 6, 4];
+        let mut pa: Vec<(usize, (usize, usize), f64)> = arcs
+            .iter()
+            .zip(&w)
+            .enumerate()
+            .map(|(i, (&(a, b), &x))| (i, (perm[b], perm[a]), x))
+            .collect();
+        pa.reverse();
+        let arcs2: Vec<(usize, usize)> = pa.iter().map(|x| x.1).collect();
+        let w2: Vec<f64> = pa.iter().map(|x| x.2).collect();
+        let s = detect_symmetry(8, &arcs2, &w2, perm[0], &SymmetryOptions::default());
+        let axis: Vec<usize> = [0, 1, 2, 3].iter().map(|&n| perm[n]).collect();
+        assert_eq!(s.axis_nodes, axis);
+        let mut twins: Vec<(usize, usize)> = [(4, 5), (6, 7)]
+            .iter()
+            .map(|&(a, b)| (perm[a].min(perm[b]), perm[a].max(perm[b])))
+            .collect();
+        twins.sort_unstable();
+        assert_eq!(s.twin_nodes, twins);
+    }
+
+    #[test]
+    fn weights_break_false_twins() {
+        // A tail as light as a leg of the same shape is not its twin when the
+        // weights differ beyond the tolerance: here a pelvis with a leg and
+        // a much longer tail; the axis continues into neither (two singles).
+        let arcs = vec![(0, 1), (1, 2), (1, 3)];
+        let w = vec![0.3, 0.2, 0.6];
+        let s = detect_symmetry(4, &arcs, &w, 0, &SymmetryOptions::default());
+        assert!(s.twin_nodes.is_empty());
+        assert_eq!(s.axis_nodes, vec![0, 1]);
+        // With a huge tolerance they become twins.
+        let s = detect_symmetry(
+            4,
+            &arcs,
+            &w,
+            0,
+            &SymmetryOptions {
+                weight_tolerance: 1.0,
+            },
+        );
+        assert_eq!(s.twin_nodes, vec![(2, 3)]);
+    }
+
+    #[test]
+    fn octopus_is_rotational() {
+        // Head 0 -> body saddle 1 with 8 equal arms.
+        let mut arcs = vec![(0, 1)];
+        let mut w = vec![0.3];
+        for k in 0..8 {
+            arcs.push((1, 2 + k));
+            w.push(0.5 + 0.001 * k as f64);
+        }
+        let s = detect_symmetry(10, &arcs, &w, 0, &SymmetryOptions::default());
+        assert_eq!(s.rotational.len(), 1);
+        assert_eq!(s.rotational[0].arcs.len(), 8);
+        assert_eq!(s.axis_nodes, vec![0, 1]);
+    }
+
+    #[test]
+    fn shape_matters_not_only_depth_and_degree() {
+        // Two subtrees with the same depth and root degree but different
+        // shapes: the seed's heuristic would call them equal; AHU does not.
+        // Root 0 - 1; from 1: subtree A = 2 -> {4 -> {6, 7}, 5}, subtree B =
+        // 3 -> {8 -> {10, 11}, 9 -> {12, 13}}.
+        let arcs = vec![
+            (0, 1),
+            (1, 2),
+            (1, 3),
+            (2, 4),
+            (2, 5),
+            (4, 6),
+            (4, 7),
+            (3, 8),
+            (3, 9),
+            (8, 10),
+            (8, 11),
+            (9, 12),
+            (9, 13),
+        ];
+        let w = vec![0.1; arcs.len()];
+        let s = detect_symmetry(14, &arcs, &w, 0, &SymmetryOptions::default());
+        assert!(s.mirror.iter().all(|c| c.node != 1));
+        assert!(!s.twin_nodes.contains(&(2, 3)));
+        // Two different subtrees: two singles, the axis stops at node 1.
+        assert_eq!(s.axis_nodes, vec![0, 1]);
+    }
+}

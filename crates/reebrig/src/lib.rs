@@ -17,6 +17,7 @@
 //! | [`reeb`] | the augmented Reeb graph of a field |
 //! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
 //! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
+//! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -31,3 +32,4 @@ pub mod mesh;
 pub mod reeb;
 pub mod shapes;
 pub mod simplify;
+pub mod skeleton;

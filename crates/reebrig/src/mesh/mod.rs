@@ -15,8 +15,10 @@
 //! as [`VertexId`] and [`FaceId`].
 
 mod manifold;
+mod winding;
 
-pub use manifold::{Component, ManifoldMesh, TopologyError};
+pub use manifold::{Component, HalfEdge, ManifoldMesh, Outgoing, TopologyError};
+pub use winding::{winding_number, winding_numbers};
 
 /// Index of a vertex: position in [`RawMesh::positions`] or
 /// [`ManifoldMesh::positions`].

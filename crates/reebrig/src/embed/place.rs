@@ -1,0 +1,724 @@
+//! Joint placement (seed 4.1, 4.2, 4.3): from a simplified contour graph and
+//! a contour-centroid query to a [`Skeleton`].
+//!
+//! The geometry enters through one query, the centroid of the contour of an
+//! original arc at a level ([`EmbedInput::centroid`]), so this stage can be
+//! tested on synthetic graphs and reused with any contour source.
+//!
+//! ## Method
+//! - Extremum (seed 4.1): the centroid of its arc's contour at
+//!   `f(v) +- sigma * |f(v) - f(u)|`, into the arc.
+//! - Saddle: a joint `N_i` on each incident arc at `f(v) +- epsilon * weight`,
+//!   the saddle at the isobarycentre of the `N_i`.
+//! - Axis merging (seed 4.2): for a saddle on the symmetry axis, the saddle
+//!   and the `N_i` of the axis arcs merge into the axis `N_i` whose contour
+//!   has the lower value (into the only one at the end of the axis).
+//! - Subdivision (seed 4.3): extra joints at evenly spaced levels along an
+//!   arc, each at its contour centroid: by a weight threshold gamma, to a
+//!   target number of joints, on named arcs, or automatically (bisect until
+//!   every bone lies inside the mesh). Twin arcs get the same number.
+//! - The tree: breadth-first from the root joint (default: the joint of the
+//!   symmetry axis nearest the centre of mass), which also breaks the loops
+//!   of genus > 0 graphs (the arc that closes a loop loses its last bone).
+//!   Joints of other mesh components are left out and counted.
+//!
+//! | option | default | effect |
+//! |---|---|---|
+//! | `sigma` | 0.05 | extremum joints further inside their limb when raised |
+//! | `epsilon` | 0.02 | saddle neighbours further from the saddle when raised |
+//! | `subdivide` | none | more joints along the limbs |
+//! | `merge_axis` | true | fewer, more meaningful joints on the axis |
+
+use super::symmetry::{Symmetry, SymmetryOptions, detect_symmetry};
+use crate::mesh::vec3;
+use crate::simplify::{Graph, Simplified};
+use crate::skeleton::{Joint, JointId, JointOrigin, Side, Skeleton, SkeletonError};
+
+/// How to add joints along the arcs.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum Subdivide {
+    /// No extra joint.
+    #[default]
+    None,
+    /// Split every arc into pieces of normalized weight at most gamma.
+    Gamma(f64),
+    /// Add joints to the heaviest arcs until the skeleton has this many.
+    Joints(usize),
+    /// Split these simplified arcs in two (user choice).
+    Arcs(Vec<usize>),
+    /// Bisect each bone until it lies inside the mesh (needs
+    /// [`EmbedInput::inside`]), at most 3 times per arc.
+    Auto,
+}
+
+/// How to choose the root joint.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum RootChoice {
+    /// The joint on the symmetry axis nearest the centre of mass (any joint
+    /// when there is no axis).
+    #[default]
+    Auto,
+    /// The joint nearest this point.
+    Near([f64; 3]),
+}
+
+/// Options of [`embed_skeleton`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct EmbedOptions {
+    /// Extremum offset into its arc, as a fraction of the arc's value span.
+    /// Default: 0.05.
+    pub sigma: f64,
+    /// Saddle-neighbour offset, as a fraction of the arc's value span.
+    /// Default: 0.02.
+    pub epsilon: f64,
+    /// Symmetry detection. Default: [`SymmetryOptions::default`].
+    pub symmetry: SymmetryOptions,
+    /// Merge the axis nodes as seed 4.2 does. Default: true.
+    pub merge_axis: bool,
+    /// Extra joints. Default: [`Subdivide::None`].
+    pub subdivide: Subdivide,
+    /// Root joint. Default: [`RootChoice::Auto`].
+    pub root: RootChoice,
+}
+
+impl Default for EmbedOptions {
+    fn default() -> Self {
+        EmbedOptions {
+            sigma: 0.05,
+            epsilon: 0.02,
+            symmetry: SymmetryOptions::default(),
+            merge_axis: true,
+            subdivide: Subdivide::None,
+            root: RootChoice::Auto,
+        }
+    }
+}
+
+/// What [`embed_skeleton`] needs.
+pub struct EmbedInput<'a> {
+    /// The original contour graph.
+    pub graph: &'a Graph,
+    /// Its simplification.
+    pub simplified: &'a Simplified,
+    /// The original node of the source (where the symmetry walk starts).
+    pub source: usize,
+    /// Centroid of the contour of an original arc at a level (strictly
+    /// inside the arc's value range); `None` when there is none.
+    pub centroid: &'a dyn Fn(usize, f64) -> Option<[f64; 3]>,
+    /// Position of the vertex of an original node.
+    pub node_position: &'a dyn Fn(usize) -> [f64; 3],
+    /// Inside test for automatic subdivision (winding number > 0.5).
+    pub inside: Option<&'a dyn Fn([f64; 3]) -> bool>,
+    /// Centre of mass of the shape (for the default root).
+    pub center_of_mass: [f64; 3],
+}
+
+/// Why the embedding failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EmbedError {
+    /// The simplified graph has no node.
+    #[error("the graph is empty: nothing to embed")]
+    Empty,
+    /// The source node did not survive simplification.
+    #[error("the source node {0} is not in the simplified graph; lower alpha")]
+    SourceRemoved(usize),
+    /// The joints do not form a valid skeleton (a bug).
+    #[error("internal error while building the skeleton: {0}; this is a bug, please report it")]
+    Internal(#[from] SkeletonError),
+}
+
+/// The embedded skeleton.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Embedded {
+    /// The skeleton.
+    pub skeleton: Skeleton,
+    /// The symmetry of the simplified graph (simplified node and arc ids).
+    pub symmetry: Symmetry,
+    /// Per joint, the simplified node it stands for, if any.
+    pub joint_node: Vec<Option<usize>>,
+    /// Per joint, the simplified arc it lies on, if any.
+    pub joint_arc: Vec<Option<usize>>,
+    /// Joints left out because they belong to another component.
+    pub dropped_joints: usize,
+}
+
+#[derive(Clone, Debug)]
+struct Pj {
+    pos: [f64; 3],
+    origin: JointOrigin,
+    node: Option<usize>,
+    arc: Option<usize>,
+    alive: bool,
+}
+
+/// Levels of a simplified arc: the value span of its chain.
+fn span(g: &Graph, s: &Simplified, arc: usize) -> (f64, f64) {
+    let c = &s.arcs[arc].chain;
+    let lo = g.values()[g.arcs()[c[0]].0];
+    let hi = g.values()[g.arcs()[*c.last().expect("non-empty chain")].1];
+    (lo, hi)
+}
+
+/// The original arc of a chain whose range holds `level`, or the closest.
+fn chain_arc(g: &Graph, chain: &[usize], level: f64) -> usize {
+    for &o in chain {
+        let (a, b) = g.arcs()[o];
+        if g.values()[a] <= level && level <= g.values()[b] {
+            return o;
+        }
+    }
+    chain[0]
+}
+
+/// Builds the skeleton from a simplified graph.
+///
+/// # Errors
+/// [`EmbedError`] when the graph is empty or the source was simplified away.
+pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Embedded, EmbedError> {
+    let g = input.graph;
+    let s = input.simplified;
+    if s.nodes.is_empty() {
+        return Err(EmbedError::Empty);
+    }
+    let source = s
+        .node_of
+        .get(input.source)
+        .copied()
+        .flatten()
+        .ok_or(EmbedError::SourceRemoved(input.source))?;
+    let degrees = s.degrees();
+    let weights: Vec<f64> = s.arcs.iter().map(|a| a.weight).collect();
+    let pairs: Vec<(usize, usize)> = s.arcs.iter().map(|a| (a.from, a.to)).collect();
+    let symmetry = detect_symmetry(s.nodes.len(), &pairs, &weights, source, &opts.symmetry);
+
+    let at = |arc: usize, level: f64, fallback: [f64; 3]| -> [f64; 3] {
+        let o = chain_arc(g, &s.arcs[arc].chain, level);
+        (input.centroid)(o, level).unwrap_or(fallback)
+    };
+
+    // Joints of the nodes (saddles placed later).
+    let mut joints: Vec<Pj> = s
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(n, node)| Pj {
+            pos: (input.node_position)(node.members[0]),
+            origin: JointOrigin::Node { node: n },
+            node: Some(n),
+            arc: None,
+            alive: true,
+        })
+        .collect();
+    // Extrema.
+    for (n, &d) in degrees.iter().enumerate() {
+        if d != 1 {
+            continue;
+        }
+        let (arc, a) = s
+            .arcs
+            .iter()
+            .enumerate()
+            .find(|(_, a)| a.from == n || a.to == n)
+            .expect("degree 1");
+        let (lo, hi) = span(g, s, arc);
+        let level = if a.from == n {
+            lo + opts.sigma * (hi - lo)
+        } else {
+            hi - opts.sigma * (hi - lo)
+        };
+        joints[n].pos = at(arc, level, joints[n].pos);
+    }
+    // Saddle neighbours N_i: per arc, (joint at its lower end, joint at its upper end).
+    let mut end_joint: Vec<[Option<usize>; 2]> = vec![[None, None]; s.arcs.len()];
+    let mut end_level: Vec<[f64; 2]> = vec![[0.0, 0.0]; s.arcs.len()];
+    for (arc, a) in s.arcs.iter().enumerate() {
+        let (lo, hi) = span(g, s, arc);
+        end_level[arc] = [lo, hi];
+        for (side, n) in [(0, a.from), (1, a.to)] {
+            let lvl = if side == 0 {
+                lo + if degrees[n] == 1 {
+                    opts.sigma
+                } else {
+                    opts.epsilon
+                } * (hi - lo)
+            } else {
+                hi - if degrees[n] == 1 {
+                    opts.sigma
+                } else {
+                    opts.epsilon
+                } * (hi - lo)
+            };
+            end_level[arc][side] = lvl;
+            if degrees[n] >= 2 {
+                let fallback = joints[n].pos;
+                let pos = at(arc, lvl, fallback);
+                joints.push(Pj {
+                    pos,
+                    origin: JointOrigin::ArcLevel { arc, level: lvl },
+                    node: None,
+                    arc: Some(arc),
+                    alive: true,
+                });
+                end_joint[arc][side] = Some(joints.len() - 1);
+            }
+        }
+    }
+    // Saddles at the isobarycentre of their N_i.
+    for (n, &d) in degrees.iter().enumerate() {
+        if d < 2 {
+            continue;
+        }
+        let mut sum = [0.0; 3];
+        let mut k = 0.0;
+        for (arc, a) in s.arcs.iter().enumerate() {
+            for (side, m) in [(0, a.from), (1, a.to)] {
+                if m == n
+                    && let Some(j) = end_joint[arc][side]
+                {
+                    sum = vec3::add(sum, joints[j].pos);
+                    k += 1.0;
+                }
+            }
+        }
+        if k > 0.0 {
+            joints[n].pos = vec3::scale(sum, 1.0 / k);
+        }
+    }
+
+    // Axis merging (seed 4.2).
+    let mut redirect: Vec<usize> = (0..joints.len()).collect();
+    if opts.merge_axis {
+        for (i, &n) in symmetry.axis_nodes.iter().enumerate() {
+            if degrees[n] < 2 {
+                continue;
+            }
+            let mut axis_n: Vec<usize> = Vec::new();
+            for &arc in [i.checked_sub(1), Some(i)]
+                .iter()
+                .flatten()
+                .filter_map(|&k| symmetry.axis_arcs.get(k))
+            {
+                let a = &s.arcs[arc];
+                let side = if a.from == n { 0 } else { 1 };
+                if let Some(j) = end_joint[arc][side] {
+                    axis_n.push(j);
+                }
+            }
+            let target = axis_n.iter().copied().min_by(|&x, &y| {
+                level_of(&joints[x])
+                    .total_cmp(&level_of(&joints[y]))
+                    .then(x.cmp(&y))
+            });
+            if let Some(t) = target {
+                for j in axis_n.iter().copied().chain(std::iter::once(n)) {
+                    if j != t {
+                        redirect[j] = t;
+                        joints[j].alive = false;
+                    }
+                }
+                // The merged joint stands for the saddle node.
+                joints[t].node = Some(n);
+                joints[t].origin = JointOrigin::Node { node: n };
+            }
+        }
+    }
+    // Subdivision counts per arc.
+    let mut extra = vec![0usize; s.arcs.len()];
+    match &opts.subdivide {
+        Subdivide::None => {}
+        Subdivide::Gamma(gamma) if *gamma > 0.0 => {
+            for (arc, a) in s.arcs.iter().enumerate() {
+                extra[arc] = ((a.weight / gamma).ceil() as usize)
+                    .saturating_sub(1)
+                    .min(64);
+            }
+        }
+        Subdivide::Gamma(_) => {}
+        Subdivide::Joints(target) => {
+            let mut total = joints.iter().filter(|j| j.alive).count();
+            while total < *target {
+                let best = (0..s.arcs.len()).max_by(|&x, &y| {
+                    let wx = s.arcs[x].weight / (extra[x] + 1) as f64;
+                    let wy = s.arcs[y].weight / (extra[y] + 1) as f64;
+                    wx.total_cmp(&wy).then(y.cmp(&x))
+                });
+                let Some(b) = best else { break };
+                extra[b] += 1;
+                total += 1;
+            }
+        }
+        Subdivide::Arcs(list) => {
+            for &a in list {
+                if a < extra.len() {
+                    extra[a] += 1;
+                }
+            }
+        }
+        Subdivide::Auto => {
+            if let Some(inside) = input.inside {
+                for (arc, e) in extra.iter_mut().enumerate() {
+                    for k in [0usize, 1, 3, 7] {
+                        *e = k;
+                        let pts = chain_points(&joints, s, arc, k, &end_joint, &end_level, &at);
+                        let ok = pts.windows(2).all(|w| {
+                            [0.25, 0.5, 0.75]
+                                .iter()
+                                .all(|&t| inside(vec3::lerp(w[0], w[1], t)))
+                        });
+                        if ok {
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    for &(a1, a2) in &symmetry.twin_arcs {
+        let m = extra[a1].max(extra[a2]);
+        extra[a1] = m;
+        extra[a2] = m;
+    }
+
+    // Chains of joints along each arc, and the edges between joints.
+    let mut edges: Vec<(usize, usize)> = Vec::new();
+    let mut arc_chain: Vec<Vec<usize>> = Vec::with_capacity(s.arcs.len());
+    for (arc, a) in s.arcs.iter().enumerate() {
+        let mut chain = vec![a.from];
+        if let Some(j) = end_joint[arc][0] {
+            chain.push(j);
+        }
+        let [l0, l1] = end_level[arc];
+        let k = extra[arc];
+        for i in 1..=k {
+            let level = l0 + (l1 - l0) * i as f64 / (k + 1) as f64;
+            let prev = joints[*chain.last().expect("non-empty")].pos;
+            let pos = at(arc, level, prev);
+            joints.push(Pj {
+                pos,
+                origin: JointOrigin::ArcLevel { arc, level },
+                node: None,
+                arc: Some(arc),
+                alive: true,
+            });
+            chain.push(joints.len() - 1);
+        }
+        if let Some(j) = end_joint[arc][1] {
+            chain.push(j);
+        }
+        chain.push(a.to);
+        for w in chain.windows(2) {
+            edges.push((w[0], w[1]));
+        }
+        arc_chain.push(chain);
+    }
+
+    redirect.extend(redirect.len()..joints.len());
+    let resolve = |mut j: usize| {
+        while redirect[j] != j {
+            j = redirect[j];
+        }
+        j
+    };
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); joints.len()];
+    for &(x, y) in &edges {
+        let (x, y) = (resolve(x), resolve(y));
+        if x != y && !adj[x].contains(&y) {
+            adj[x].push(y);
+            adj[y].push(x);
+        }
+    }
+    for a in &mut adj {
+        a.sort_unstable();
+    }
+
+    // Root.
+    let on_axis = |j: &Pj| -> bool {
+        j.node.is_some_and(|n| symmetry.axis_nodes.contains(&n))
+            || j.arc.is_some_and(|a| symmetry.axis_arcs.contains(&a))
+    };
+    let target = match opts.root {
+        RootChoice::Auto => input.center_of_mass,
+        RootChoice::Near(p) => p,
+    };
+    let candidates: Vec<usize> = (0..joints.len())
+        .filter(|&j| {
+            joints[j].alive && (matches!(opts.root, RootChoice::Near(_)) || on_axis(&joints[j]))
+        })
+        .collect();
+    let pool: Vec<usize> = if candidates.is_empty() {
+        (0..joints.len()).filter(|&j| joints[j].alive).collect()
+    } else {
+        candidates
+    };
+    let root = pool
+        .iter()
+        .copied()
+        .min_by(|&x, &y| {
+            vec3::dist(joints[x].pos, target)
+                .total_cmp(&vec3::dist(joints[y].pos, target))
+                .then(x.cmp(&y))
+        })
+        .ok_or(EmbedError::Empty)?;
+
+    // Breadth-first tree.
+    let mut order = vec![root];
+    let mut parent = vec![usize::MAX; joints.len()];
+    let mut seen = vec![false; joints.len()];
+    seen[root] = true;
+    let mut head = 0;
+    while head < order.len() {
+        let x = order[head];
+        head += 1;
+        for &y in &adj[x] {
+            if !seen[y] {
+                seen[y] = true;
+                parent[y] = x;
+                order.push(y);
+            }
+        }
+    }
+    let alive = joints.iter().filter(|j| j.alive).count();
+    let dropped_joints = alive - order.len();
+    let mut new_id = vec![usize::MAX; joints.len()];
+    for (i, &j) in order.iter().enumerate() {
+        new_id[j] = i;
+    }
+    // Names by role, numbered in tree order.
+    let mut counts = [0usize; 3];
+    let mut out = Vec::with_capacity(order.len());
+    for &j in &order {
+        let pj = &joints[j];
+        let role = match pj.node {
+            Some(n) if degrees[n] == 1 => 0,
+            Some(_) => 1,
+            None => 2,
+        };
+        let name = format!("{}_{}", ["tip", "fork", "joint"][role], counts[role]);
+        counts[role] += 1;
+        out.push(Joint {
+            name,
+            position: pj.pos,
+            parent: (parent[j] != usize::MAX).then(|| JointId(new_id[parent[j]] as u32)),
+            origin: pj.origin.clone(),
+            twin: None,
+            side: Side::Center,
+        });
+    }
+    // Twins: joints of twin nodes, and joints at the same rank along twin arcs.
+    let mut twin_pairs: Vec<(usize, usize)> = Vec::new();
+    for &(n1, n2) in &symmetry.twin_nodes {
+        twin_pairs.push((resolve(n1), resolve(n2)));
+    }
+    for &(a1, a2) in &symmetry.twin_arcs {
+        let c1: Vec<usize> = arc_chain[a1].iter().map(|&j| resolve(j)).collect();
+        let mut c2: Vec<usize> = arc_chain[a2].iter().map(|&j| resolve(j)).collect();
+        let (x1, x2) = (s.arcs[a1].from, s.arcs[a2].from);
+        let same = x1 == x2 || symmetry.twin_nodes.contains(&(x1.min(x2), x1.max(x2)));
+        if !same {
+            c2.reverse();
+        }
+        if c1.len() == c2.len() {
+            for (&j1, &j2) in c1.iter().zip(&c2) {
+                if j1 != j2 {
+                    twin_pairs.push((j1, j2));
+                }
+            }
+        }
+    }
+    for (j1, j2) in twin_pairs {
+        let (i1, i2) = (new_id[j1], new_id[j2]);
+        if i1 != usize::MAX && i2 != usize::MAX && i1 != i2 {
+            out[i1].twin = Some(JointId(i2 as u32));
+            out[i2].twin = Some(JointId(i1 as u32));
+        }
+    }
+    let joint_node = order.iter().map(|&j| joints[j].node).collect();
+    let joint_arc = order.iter().map(|&j| joints[j].arc).collect();
+    Ok(Embedded {
+        skeleton: Skeleton::new(out)?,
+        symmetry,
+        joint_node,
+        joint_arc,
+        dropped_joints,
+    })
+}
+
+fn level_of(j: &Pj) -> f64 {
+    match j.origin {
+        JointOrigin::ArcLevel { level, .. } => level,
+        _ => f64::INFINITY,
+    }
+}
+
+/// Points of an arc's joint chain with `k` extra joints (for the inside test).
+fn chain_points(
+    joints: &[Pj],
+    s: &Simplified,
+    arc: usize,
+    k: usize,
+    end_joint: &[[Option<usize>; 2]],
+    end_level: &[[f64; 2]],
+    at: &dyn Fn(usize, f64, [f64; 3]) -> [f64; 3],
+) -> Vec<[f64; 3]> {
+    let a = &s.arcs[arc];
+    let mut pts = vec![joints[a.from].pos];
+    if let Some(j) = end_joint[arc][0] {
+        pts.push(joints[j].pos);
+    }
+    let [l0, l1] = end_level[arc];
+    for i in 1..=k {
+        let level = l0 + (l1 - l0) * i as f64 / (k + 1) as f64;
+        let prev = *pts.last().expect("non-empty");
+        pts.push(at(arc, level, prev));
+    }
+    if let Some(j) = end_joint[arc][1] {
+        pts.push(joints[j].pos);
+    }
+    pts.push(joints[a.to].pos);
+    pts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simplify::{SimplifyOptions, simplify};
+
+    /// A synthetic "star" creature in the plane: head at the origin (value
+    /// 0), a body saddle at (1, 0, 0) (value 1) where two legs split towards
+    /// (2, +-1, 0) (value 2). Contours are points on the straight segments.
+    struct Star {
+        graph: Graph,
+        ends: Vec<([f64; 3], [f64; 3])>,
+        pos: Vec<[f64; 3]>,
+    }
+
+    fn star() -> Star {
+        let pos = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [2.0, -1.0, 0.0],
+        ];
+        let graph = Graph::new(vec![0.0, 1.0, 2.0, 2.0], vec![(0, 1), (1, 2), (1, 3)]).unwrap();
+        let ends = graph
+            .arcs()
+            .iter()
+            .map(|&(a, b)| (pos[a], pos[b]))
+            .collect();
+        Star { graph, ends, pos }
+    }
+
+    fn run(st: &Star, opts: &EmbedOptions) -> Embedded {
+        let s = simplify(
+            &st.graph,
+            &SimplifyOptions {
+                alpha: Some(0.0),
+                beta: 0.0,
+            },
+        );
+        let centroid = |arc: usize, level: f64| {
+            let (a, b) = st.ends[arc];
+            let (va, vb) = st.graph.arcs()[arc];
+            let (fa, fb) = (st.graph.values()[va], st.graph.values()[vb]);
+            Some(vec3::lerp(a, b, (level - fa) / (fb - fa)))
+        };
+        let node_position = |n: usize| st.pos[n];
+        let input = EmbedInput {
+            graph: &st.graph,
+            simplified: &s,
+            source: 0,
+            centroid: &centroid,
+            node_position: &node_position,
+            inside: None,
+            center_of_mass: [1.0, 0.0, 0.0],
+        };
+        embed_skeleton(&input, opts).unwrap()
+    }
+
+    #[test]
+    fn star_joints_sit_on_the_segments_and_legs_are_twins() {
+        let st = star();
+        let e = run(&st, &EmbedOptions::default());
+        let sk = &e.skeleton;
+        // Tips: head at 5 % of the first arc, legs at 95 % of theirs.
+        let tips: Vec<[f64; 3]> = sk
+            .joints()
+            .iter()
+            .filter(|j| j.name.starts_with("tip"))
+            .map(|j| j.position)
+            .collect();
+        assert_eq!(tips.len(), 3);
+        assert!(tips.iter().any(|p| vec3::dist(*p, [0.05, 0.0, 0.0]) < 1e-9));
+        assert!(
+            tips.iter()
+                .any(|p| vec3::dist(*p, [1.95, 0.95, 0.0]) < 1e-9)
+        );
+        // Symmetry: the two legs are twins, the axis is head -> saddle.
+        assert_eq!(e.symmetry.twin_nodes.len(), 1);
+        let twins: Vec<_> = sk.joints().iter().filter(|j| j.twin.is_some()).collect();
+        assert!(twins.len() >= 2);
+        for (i, j) in sk.joints().iter().enumerate() {
+            if let Some(t) = j.twin {
+                assert_eq!(sk.joint(t).twin, Some(JointId(i as u32)));
+                // Mirror images across y = 0.
+                let p = sk.joint(t).position;
+                assert!((p[0] - j.position[0]).abs() < 1e-9 && (p[1] + j.position[1]).abs() < 1e-9);
+            }
+        }
+        // Axis merging: the saddle merged into an axis neighbour: 3 tips +
+        // 1 fork (merged) + 2 leg roots = 6 joints.
+        assert_eq!(sk.len(), 6);
+        assert_eq!(e.dropped_joints, 0);
+    }
+
+    #[test]
+    fn subdivision_adds_joints_and_keeps_twins_equal() {
+        let st = star();
+        let base = run(&st, &EmbedOptions::default()).skeleton.len();
+        let g = run(
+            &st,
+            &EmbedOptions {
+                subdivide: Subdivide::Gamma(0.2),
+                ..EmbedOptions::default()
+            },
+        );
+        assert!(g.skeleton.len() > base);
+        let n = run(
+            &st,
+            &EmbedOptions {
+                subdivide: Subdivide::Joints(12),
+                ..EmbedOptions::default()
+            },
+        );
+        // Twin arcs get equal counts, so the target may be passed by one.
+        assert!(
+            (12..=13).contains(&n.skeleton.len()),
+            "{}",
+            n.skeleton.len()
+        );
+        // Every joint lies on one of the three segments.
+        for j in n.skeleton.joints() {
+            let p = j.position;
+            let on_axis = p[1].abs() < 1e-9 && (0.0..=1.0 + 1e-9).contains(&p[0]);
+            let on_leg = (p[0] >= 1.0 - 1e-9) && ((p[1].abs() - (p[0] - 1.0)).abs() < 1e-9);
+            assert!(on_axis || on_leg, "{p:?}");
+        }
+    }
+
+    #[test]
+    fn root_is_on_the_axis_near_the_centre() {
+        let st = star();
+        let e = run(&st, &EmbedOptions::default());
+        let root = &e.skeleton.joints()[0];
+        assert!(root.parent.is_none());
+        assert!(root.position[1].abs() < 1e-9);
+        let e = run(
+            &st,
+            &EmbedOptions {
+                root: RootChoice::Near([2.0, 1.0, 0.0]),
+                ..EmbedOptions::default()
+            },
+        );
+        assert!(vec3::dist(e.skeleton.joints()[0].position, [1.95, 0.95, 0.0]) < 1e-9);
+    }
+}

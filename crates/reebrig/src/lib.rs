@@ -18,6 +18,7 @@
 //! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
 //! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
 //! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
+//! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -33,3 +34,4 @@ pub mod reeb;
 pub mod shapes;
 pub mod simplify;
 pub mod skeleton;
+pub mod skin;

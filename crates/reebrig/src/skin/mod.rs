@@ -1,0 +1,3 @@
+//! Skin weights: which joints move each vertex, and how much.
+
+pub mod sweep;

@@ -19,6 +19,7 @@
 //! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
 //! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
 //! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints |
+//! | [`picture`] | SVG pictures: the skeleton over the silhouette in three views |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -30,6 +31,7 @@ pub mod embed;
 pub mod field;
 pub mod io;
 pub mod mesh;
+pub mod picture;
 pub mod reeb;
 pub mod shapes;
 pub mod simplify;

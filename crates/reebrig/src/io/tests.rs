@@ -421,3 +421,788 @@ fn atomic_write_leaves_nothing_on_error() {
     assert!(matches!(e, WriteError::Invalid { .. }));
     assert!(!p.exists());
 }
+
+// ---------- PLY ----------
+
+/// PLY scalar type names and how to encode a value of each.
+const PLY_TYPES: [&str; 16] = [
+    "char", "uchar", "short", "ushort", "int", "uint", "float", "double", "int8", "uint8", "int16",
+    "uint16", "int32", "uint32", "float32", "float64",
+];
+
+fn encode(ty: &str, v: f64, big: bool, out: &mut Vec<u8>) {
+    macro_rules! put {
+        ($t:ty) => {{
+            let x = v as $t;
+            out.extend_from_slice(&if big {
+                x.to_be_bytes()
+            } else {
+                x.to_le_bytes()
+            });
+        }};
+    }
+    match ty {
+        "char" | "int8" => put!(i8),
+        "uchar" | "uint8" => put!(u8),
+        "short" | "int16" => put!(i16),
+        "ushort" | "uint16" => put!(u16),
+        "int" | "int32" => put!(i32),
+        "uint" | "uint32" => put!(u32),
+        "float" | "float32" => put!(f32),
+        "double" | "float64" => put!(f64),
+        _ => panic!("{ty}"),
+    }
+}
+
+/// A PLY of `p` and polygons `f` with the given types; an extra `edge`
+/// element and extra vertex/face properties test skipping.
+pub(crate) fn ply_bytes(
+    format: &str,
+    p: &[[f64; 3]],
+    f: &[Vec<u32>],
+    coord_ty: &str,
+    count_ty: &str,
+    index_ty: &str,
+) -> Vec<u8> {
+    let mut h = format!(
+        "ply\r\nformat {format} 1.0\ncomment test\nelement edge 1\nproperty int a\nproperty list uchar float b\n\
+         element vertex {}\nproperty uchar red\nproperty {coord_ty} x\nproperty {coord_ty} y\nproperty {coord_ty} z\n\
+         property list uchar int junk\nelement face {}\nproperty float q\nproperty list {count_ty} {index_ty} vertex_indices\n\
+         end_header\n",
+        p.len(),
+        f.len()
+    );
+    let mut out = Vec::new();
+    if format == "ascii" {
+        h += "7 2 0.5 1.5\n";
+        for q in p {
+            h += &format!("9 {} {} {} 1 5\n", q[0], q[1], q[2]);
+        }
+        for t in f {
+            h += &format!("0.25 {}", t.len());
+            for i in t {
+                h += &format!(" {i}");
+            }
+            h += "\n";
+        }
+        return h.into_bytes();
+    }
+    let big = format == "binary_big_endian";
+    out.extend_from_slice(h.as_bytes());
+    encode("int", 7.0, big, &mut out);
+    out.push(2);
+    encode("float", 0.5, big, &mut out);
+    encode("float", 1.5, big, &mut out);
+    for q in p {
+        out.push(9);
+        for &c in q {
+            encode(coord_ty, c, big, &mut out);
+        }
+        out.push(1);
+        encode("int", 5.0, big, &mut out);
+    }
+    for t in f {
+        encode("float", 0.25, big, &mut out);
+        encode(count_ty, t.len() as f64, big, &mut out);
+        for &i in t {
+            encode(index_ty, f64::from(i), big, &mut out);
+        }
+    }
+    out
+}
+
+fn small_polys() -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
+    let p = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [2.0, 3.0, 4.0],
+    ];
+    let f = vec![vec![0, 1, 2, 3], vec![1, 4, 2]];
+    (p, f)
+}
+
+#[test]
+fn ply_every_encoding_and_type() {
+    let (p, f) = small_polys();
+    for format in ["ascii", "binary_little_endian", "binary_big_endian"] {
+        for ct in PLY_TYPES {
+            for (count_ty, index_ty) in [
+                ("uchar", "int"),
+                ("uint8", "uint32"),
+                ("int", "ushort"),
+                ("ushort", "char"),
+                ("uint", "uint"),
+            ] {
+                let b = ply_bytes(format, &p, &f, ct, count_ty, index_ty);
+                let m = read_mesh_bytes(&b, "t.ply".as_ref(), None)
+                    .unwrap_or_else(|e| panic!("{format} {ct} {count_ty} {index_ty}: {e}"));
+                assert_eq!(m.positions, p, "{format} {ct}");
+                assert_eq!(m.faces, vec![[0, 1, 2], [0, 2, 3], [1, 4, 2]]);
+                assert_eq!(m.non_triangle_faces, 1);
+            }
+        }
+    }
+}
+
+#[test]
+fn ply_writer_round_trips_with_scalar_and_colours() {
+    let (p, f) = sphere();
+    let s: Vec<f64> = p.iter().map(|q| q[0] * 0.1 + q[2]).collect();
+    let c: Vec<[u8; 3]> = (0..p.len()).map(|i| [i as u8, 2, 3]).collect();
+    let dir = TempDir::new("plyw");
+    for enc in [PlyEncoding::Ascii, PlyEncoding::BinaryLittleEndian] {
+        let path = dir.0.join("s.ply");
+        write_ply(&path, &p, &f, Some(&s), Some(&c), enc).unwrap();
+        let m = read_mesh(&path).unwrap();
+        assert_eq!(m.positions, p, "{enc:?}");
+        assert_eq!(m.faces, f);
+        let again = {
+            let mut v = Vec::new();
+            write_ply_to(&mut v, &p, &f, Some(&s), Some(&c), enc).unwrap();
+            v
+        };
+        assert_eq!(std::fs::read(&path).unwrap(), again, "deterministic bytes");
+    }
+}
+
+#[test]
+fn ply_errors() {
+    let (p, f) = small_polys();
+    let name: &Path = "e.ply".as_ref();
+    let rd = |b: &[u8]| read_mesh_bytes(b, name, None).unwrap_err();
+    // Unknown property type, named with its header line.
+    let e = rd(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n1\n");
+    assert!(
+        matches!(
+            e,
+            ReadError::Unsupported {
+                place: Place { line: Some(4), .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(msg(&e).contains("float128"));
+    // Header announcing 10^12 vertices.
+    let e = rd(b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0");
+    assert!(
+        matches!(
+            e,
+            ReadError::TooLarge {
+                claimed: 1_000_000_000_000,
+                place: Place { line: Some(3), .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = rd(b"ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n");
+    assert!(matches!(e, ReadError::TooLarge { .. }), "{e:?}");
+    // Truncated binary, in the faces: byte offset and face index.
+    let full = ply_bytes("binary_little_endian", &p, &f, "float", "uchar", "int");
+    let e = rd(&full[..full.len() - 3]);
+    assert!(
+        matches!(
+            e,
+            ReadError::Truncated {
+                place: Place {
+                    byte: Some(_),
+                    element: Some(Element::Face(1)),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // Truncated binary in the vertices.
+    let hdr_end = full.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+    let e = rd(&full[..hdr_end + 20]);
+    assert!(
+        matches!(e, ReadError::Truncated { .. } | ReadError::TooLarge { .. }),
+        "{e:?}"
+    );
+    assert!(msg(&e).contains("truncated"));
+    // Truncated ascii.
+    let full = ply_bytes("ascii", &p, &f, "float", "uchar", "int");
+    let e = rd(&full[..full.len() - 4]);
+    assert!(
+        matches!(
+            e,
+            ReadError::Truncated {
+                place: Place {
+                    line: Some(_),
+                    element: Some(Element::Face(1)),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // Index out of range.
+    let bad = ply_bytes(
+        "binary_big_endian",
+        &p,
+        &[vec![0, 1, 5]],
+        "double",
+        "uchar",
+        "int",
+    );
+    let e = rd(&bad);
+    assert!(
+        matches!(
+            e,
+            ReadError::IndexOutOfRange {
+                index: 5,
+                vertices: 5,
+                place: Place {
+                    element: Some(Element::Face(0)),
+                    byte: Some(_),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let bad = ply_bytes("ascii", &p, &[vec![0, 1, 5]], "double", "uchar", "int");
+    assert!(matches!(
+        rd(&bad),
+        ReadError::IndexOutOfRange {
+            place: Place { line: Some(_), .. },
+            ..
+        }
+    ));
+    // Face with 2 corners.
+    let bad = ply_bytes(
+        "binary_little_endian",
+        &p,
+        &[vec![0, 1]],
+        "float",
+        "uchar",
+        "int",
+    );
+    assert!(matches!(
+        rd(&bad),
+        ReadError::TooFewCorners { corners: 2, .. }
+    ));
+    // NaN and infinite coordinates.
+    let mut q = p.clone();
+    q[3][1] = f64::NAN;
+    let e = rd(&ply_bytes(
+        "binary_little_endian",
+        &q,
+        &f,
+        "float",
+        "uchar",
+        "int",
+    ));
+    assert!(
+        matches!(
+            e,
+            ReadError::NonFinite {
+                place: Place {
+                    element: Some(Element::Vertex(3)),
+                    byte: Some(_),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    q[3][1] = f64::INFINITY;
+    let e = rd(&ply_bytes("ascii", &q, &f, "double", "uchar", "int"));
+    assert!(
+        matches!(
+            e,
+            ReadError::NonFinite {
+                place: Place {
+                    element: Some(Element::Vertex(3)),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // Header problems.
+    assert!(matches!(
+        rd(b"ply\nformat ascii 1.0\nelement vertex 0\n"),
+        ReadError::Truncated { .. }
+    ));
+    assert!(matches!(rd(b"ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"), ReadError::Syntax { .. }));
+    assert!(matches!(
+        rd(b"ply\nformat binary_middle_endian 1.0\nend_header\n"),
+        ReadError::Unsupported {
+            place: Place { line: Some(2), .. },
+            ..
+        }
+    ));
+}
+
+// ---------- STL ----------
+
+fn stl_binary(p: &[[f64; 3]], f: &[[u32; 3]], header: &[u8]) -> Vec<u8> {
+    let mut b = vec![0u8; 80];
+    b[..header.len()].copy_from_slice(header);
+    b.extend_from_slice(&(f.len() as u32).to_le_bytes());
+    for t in f {
+        b.extend_from_slice(&[0u8; 12]);
+        for &i in t {
+            for c in p[i as usize] {
+                b.extend_from_slice(&(c as f32).to_le_bytes());
+            }
+        }
+        b.extend_from_slice(&[0, 0]);
+    }
+    b
+}
+
+fn stl_ascii(p: &[[f64; 3]], f: &[[u32; 3]]) -> String {
+    let mut s = String::from("solid test\n");
+    for t in f {
+        s += "  facet normal 0 0 1\n    outer loop\n";
+        for &i in t {
+            let q = p[i as usize];
+            s += &format!("      vertex {} {} {}\n", q[0], q[1], q[2]);
+        }
+        s += "    endloop\n  endfacet\n";
+    }
+    s += "endsolid test\n";
+    s
+}
+
+#[test]
+fn stl_binary_and_ascii_give_the_soup() {
+    let (p, f) = sphere();
+    for header in [&b"binary"[..], &b"solid but binary"[..]] {
+        let b = stl_binary(&p, &f, header);
+        assert_eq!(detect_format(&b, "x".as_ref()), Some(Format::Stl));
+        let m = read_mesh_bytes(&b, "s.stl".as_ref(), None).unwrap();
+        assert_eq!(m.positions.len(), 3 * f.len());
+        for (t, tri) in f.iter().enumerate() {
+            assert_eq!(
+                m.faces[t],
+                [3 * t as u32, 3 * t as u32 + 1, 3 * t as u32 + 2]
+            );
+            for k in 0..3 {
+                let want = p[tri[k] as usize].map(|c| c as f32 as f64);
+                assert_eq!(m.positions[3 * t + k], want);
+            }
+        }
+    }
+    let s = stl_ascii(&p, &f);
+    let m = read_mesh_bytes(s.as_bytes(), "a.stl".as_ref(), None).unwrap();
+    assert_eq!(m.positions.len(), 3 * f.len());
+    assert_eq!(m.positions[3 * 5 + 1], p[f[5][1] as usize]);
+    assert_eq!(m.faces.len(), f.len());
+}
+
+#[test]
+fn stl_errors() {
+    let (p, f) = sphere();
+    let rd = |b: &[u8]| read_mesh_bytes(b, "e.stl".as_ref(), None).unwrap_err();
+    let b = stl_binary(&p, &f, b"bin");
+    let e = rd(&b[..b.len() - 10]);
+    assert!(
+        matches!(
+            e,
+            ReadError::Truncated {
+                place: Place {
+                    byte: Some(_),
+                    element: Some(Element::Face(_)),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = rd(&b[..50]);
+    assert!(matches!(e, ReadError::Truncated { .. }), "{e:?}");
+    let mut big = b[..84 + 50].to_vec();
+    big[80..84].copy_from_slice(&u32::MAX.to_le_bytes());
+    assert!(matches!(rd(&big), ReadError::TooLarge { .. }));
+    let mut nan = b.clone();
+    nan[84 + 50 * 3 + 12 + 4..84 + 50 * 3 + 12 + 8].copy_from_slice(&f32::NAN.to_le_bytes());
+    let e = rd(&nan);
+    assert!(
+        matches!(
+            e,
+            ReadError::NonFinite {
+                place: Place {
+                    element: Some(Element::Vertex(9)),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let s = stl_ascii(&p, &f);
+    let cut = s.find("endloop").unwrap();
+    let e = rd(&s.as_bytes()[..cut]);
+    assert!(
+        matches!(
+            e,
+            ReadError::Truncated {
+                place: Place { line: Some(_), .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = rd(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid x\n");
+    assert!(
+        matches!(
+            e,
+            ReadError::TooFewCorners {
+                corners: 2,
+                place: Place { line: Some(7), .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = rd(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 inf 0\n");
+    assert!(
+        matches!(
+            e,
+            ReadError::NonFinite {
+                place: Place { line: Some(5), .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = rd(b"solid x\nfacet normal 0 0 1\nbanana\n");
+    assert!(
+        matches!(
+            e,
+            ReadError::Syntax {
+                place: Place { line: Some(3), .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+// ---------- glTF / GLB ----------
+
+fn b64(data: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::new();
+    for c in data.chunks(3) {
+        let n = (u32::from(c[0]) << 16)
+            | (u32::from(*c.get(1).unwrap_or(&0)) << 8)
+            | u32::from(*c.get(2).unwrap_or(&0));
+        for k in 0..4 {
+            if k <= c.len() {
+                s.push(A[((n >> (18 - 6 * k)) & 63) as usize] as char);
+            } else {
+                s.push('=');
+            }
+        }
+    }
+    s
+}
+
+/// The quad's buffer: 4 float positions then 6 u16 indices.
+fn quad_buffer(indices: [u16; 6]) -> Vec<u8> {
+    let mut b = Vec::new();
+    for p in [
+        [0.0f32, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ] {
+        for c in p {
+            b.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    for i in indices {
+        b.extend_from_slice(&i.to_le_bytes());
+    }
+    b
+}
+
+fn quad_json(buffer: &str, count: usize) -> String {
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0,3]}}],
+"nodes":[{{"translation":[10,0,0],"children":[1,2]}},{{"mesh":0}},{{"scale":[-1,1,1],"mesh":1}},
+ {{"mesh":2,"matrix":[1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,5,1]}},{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}},
+ {{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}},{{"attributes":{{"POSITION":0}},"mode":1}}]}},
+ {{"primitives":[{{"attributes":{{"POSITION":0}},"mode":5}}]}}],
+"buffers":[{{"byteLength":60{buffer}}}],
+"bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":48}},{{"buffer":0,"byteOffset":48,"byteLength":12}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":{count},"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+ {{"bufferView":1,"componentType":5123,"count":6,"type":"SCALAR"}}]}}"#
+    )
+}
+
+fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
+    let mut j = json.as_bytes().to_vec();
+    while !j.len().is_multiple_of(4) {
+        j.push(b' ');
+    }
+    let mut b = bin.to_vec();
+    while !b.len().is_multiple_of(4) {
+        b.push(0);
+    }
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&((12 + 8 + j.len() + 8 + b.len()) as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&j);
+    out.extend_from_slice(&(b.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&b);
+    out
+}
+
+fn expect_quad_scene(m: &RawMesh) {
+    let want_p: Vec<[f64; 3]> = vec![
+        [10.0, 0.0, 0.0],
+        [11.0, 0.0, 0.0],
+        [11.0, 1.0, 0.0],
+        [10.0, 1.0, 0.0],
+        [10.0, 0.0, 0.0],
+        [9.0, 0.0, 0.0],
+        [9.0, 1.0, 0.0],
+        [10.0, 1.0, 0.0],
+        [0.0, 0.0, 5.0],
+        [1.0, 0.0, 5.0],
+        [1.0, 1.0, 5.0],
+        [0.0, 1.0, 5.0],
+    ];
+    assert_eq!(m.positions, want_p);
+    // Mirrored node: winding reversed; strip: alternating winding.
+    assert_eq!(
+        m.faces,
+        vec![
+            [0, 1, 2],
+            [0, 2, 3],
+            [4, 6, 5],
+            [4, 7, 6],
+            [8, 9, 10],
+            [10, 9, 11]
+        ]
+    );
+}
+
+#[test]
+fn glb_gltf_data_uri_and_external_buffer() {
+    let buf = quad_buffer([0, 1, 2, 0, 2, 3]);
+    let g = glb(&quad_json("", 4), &buf);
+    assert_eq!(detect_format(&g, "x".as_ref()), Some(Format::Glb));
+    expect_quad_scene(&read_mesh_bytes(&g, "q.glb".as_ref(), None).unwrap());
+
+    let uri = format!(
+        r#","uri":"data:application/octet-stream;base64,{}""#,
+        b64(&buf)
+    );
+    let j = quad_json(&uri, 4);
+    expect_quad_scene(&read_mesh_bytes(j.as_bytes(), "q.gltf".as_ref(), None).unwrap());
+
+    let dir = TempDir::new("gltf");
+    dir.file("quad data.bin", &buf);
+    let p = dir.file(
+        "q.gltf",
+        quad_json(r#","uri":"quad%20data.bin""#, 4).as_bytes(),
+    );
+    expect_quad_scene(&read_mesh(&p).unwrap());
+    std::fs::remove_file(dir.0.join("quad data.bin")).unwrap();
+    let e = read_mesh(&p).unwrap_err();
+    assert!(
+        matches!(&e, ReadError::Io { path, .. } if path.ends_with("quad data.bin")),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn gltf_errors() {
+    let buf = quad_buffer([0, 1, 2, 0, 2, 3]);
+    let rd = |b: &[u8]| read_mesh_bytes(b, "e.glb".as_ref(), None).unwrap_err();
+    // Accessor larger than its view.
+    let e = rd(&glb(&quad_json("", 400), &buf));
+    assert!(
+        matches!(
+            e,
+            ReadError::Syntax {
+                place: Place {
+                    element: Some(Element::Accessor(0)),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // Index out of range.
+    let e = rd(&glb(&quad_json("", 4), &quad_buffer([0, 1, 2, 0, 2, 7])));
+    assert!(
+        matches!(
+            e,
+            ReadError::IndexOutOfRange {
+                index: 7,
+                vertices: 4,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // Buffer shorter than declared.
+    let e = rd(&glb(&quad_json("", 4), &buf[..40]));
+    assert!(
+        matches!(
+            e,
+            ReadError::Truncated {
+                place: Place {
+                    element: Some(Element::Buffer(0)),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // Truncated GLB container, malformed JSON.
+    let g = glb(&quad_json("", 4), &buf);
+    let _ = rd(&g[..g.len() / 2]);
+    let e = read_mesh_bytes(
+        b"{\"asset\":{\"version\":\"2.0\"},\n\"nodes\":[{]}",
+        "e.gltf".as_ref(),
+        None,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ReadError::Syntax {
+                place: Place { line: Some(2), .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = read_mesh_bytes(
+        b"{\"asset\":{\"version\":\"2.0\"},\n\"nodes\":[",
+        "e.gltf".as_ref(),
+        None,
+    )
+    .unwrap_err();
+    assert!(matches!(e, ReadError::Truncated { .. }), "{e:?}");
+    // NaN position.
+    let mut nan = buf.clone();
+    nan[16..20].copy_from_slice(&f32::NAN.to_le_bytes());
+    let e = rd(&glb(&quad_json("", 4), &nan));
+    assert!(matches!(e, ReadError::NonFinite { .. }), "{e:?}");
+}
+
+// ---------- no panic on any input ----------
+
+fn seeds() -> Vec<Vec<u8>> {
+    let (p, f) = small_polys();
+    let tris: Vec<[u32; 3]> = vec![[0, 1, 2], [0, 2, 3], [1, 4, 2]];
+    let buf = quad_buffer([0, 1, 2, 0, 2, 3]);
+    vec![
+        obj_bytes(&p, &tris),
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 -1/1\nf -3//1 -2//1 -1//1 1//1\n".to_vec(),
+        off_text(&p, &tris).into_bytes(),
+        ply_bytes("ascii", &p, &f, "float", "uchar", "int"),
+        ply_bytes("binary_little_endian", &p, &f, "double", "ushort", "uint"),
+        ply_bytes("binary_big_endian", &p, &f, "short", "uchar", "int"),
+        stl_binary(&p, &tris, b"x"),
+        stl_ascii(&p, &tris).into_bytes(),
+        glb(&quad_json("", 4), &buf),
+        quad_json(
+            &format!(
+                r#","uri":"data:application/octet-stream;base64,{}""#,
+                b64(&buf)
+            ),
+            4,
+        )
+        .into_bytes(),
+    ]
+}
+
+const FORMATS: [Option<Format>; 7] = [
+    None,
+    Some(Format::Obj),
+    Some(Format::Off),
+    Some(Format::Ply),
+    Some(Format::Stl),
+    Some(Format::Gltf),
+    Some(Format::Glb),
+];
+
+/// Reads with every format; the only requirement is to return.
+fn read_all_ways(bytes: &[u8]) {
+    for f in FORMATS {
+        let r = read_mesh_bytes(bytes, "fuzz.bin".as_ref(), f);
+        if let Ok(m) = r {
+            let n = m.positions.len() as u32;
+            assert!(
+                m.faces.iter().flatten().all(|&i| i < n),
+                "an index out of range got through"
+            );
+            assert!(m.positions.iter().flatten().all(|c| c.is_finite()));
+        }
+    }
+}
+
+#[test]
+fn every_seed_reads() {
+    for (k, s) in seeds().iter().enumerate() {
+        let m =
+            read_mesh_bytes(s, "seed".as_ref(), None).unwrap_or_else(|e| panic!("seed {k}: {e}"));
+        assert!(!m.faces.is_empty(), "seed {k}");
+    }
+}
+
+mod no_panic {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+        #[test]
+        fn random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
+            read_all_ways(&bytes);
+        }
+
+        #[test]
+        fn mutated_valid_files(
+            seed in 0usize..10,
+            edits in proptest::collection::vec((any::<proptest::sample::Index>(), any::<u8>(), 0u8..4), 1..8),
+            cut in any::<proptest::sample::Index>(),
+            do_cut in any::<bool>(),
+        ) {
+            let mut b = seeds().swap_remove(seed);
+            for (at, byte, op) in edits {
+                if b.is_empty() { break; }
+                let i = at.index(b.len());
+                match op {
+                    0 => b[i] = byte,
+                    1 => b.insert(i, byte),
+                    2 => { b.remove(i); }
+                    _ => b[i] = b"0123456789-. \n/e"[usize::from(byte) % 16],
+                }
+            }
+            if do_cut && !b.is_empty() {
+                let n = cut.index(b.len());
+                b.truncate(n);
+            }
+            read_all_ways(&b);
+        }
+    }
+}

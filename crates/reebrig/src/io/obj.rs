@@ -15,7 +15,8 @@
 //! defined further down (tolerated, checked at the end). Line
 //! continuation with `\` is not read.
 //!
-//! Errors: a `v` line with fewer than 3 numbers or a non-number, NaN or
+//! Errors: a file without any `v` line, a line keyword with binary bytes
+//! (a binary file taken for OBJ), a `v` line with fewer than 3 numbers or a non-number, NaN or
 //! infinite coordinates, index 0, an index beyond the vertices (negative
 //! ones: beyond the start), a face with fewer than 3 corners: each names
 //! the line and the vertex or face number (0-based).
@@ -130,8 +131,21 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
                 }
                 face_no += 1;
             }
-            _ => {}
+            _ => {
+                if let Some(&bad) = kw.iter().find(|b| !b.is_ascii_graphic()) {
+                    return Err(ctx.syntax(
+                        Place::line(lines.line),
+                        format!("byte 0x{bad:02x} in a line keyword: binary data, not OBJ text"),
+                    ));
+                }
+            }
         }
+    }
+    if positions.is_empty() {
+        return Err(ctx.syntax(
+            Place::default(),
+            "no vertex (`v` line) in the file: it is not an OBJ mesh",
+        ));
     }
     let nv = positions.len() as u64;
     if let Some(&(line, face, idx, _)) = forward.iter().find(|f| f.3 >= nv) {

@@ -1206,3 +1206,24 @@ mod no_panic {
         }
     }
 }
+
+#[test]
+fn binary_garbage_is_an_error_for_every_extension() {
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    let garbage: Vec<u8> = (0..1000)
+        .map(|_| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 56) as u8
+        })
+        .collect();
+    let dir = TempDir::new("garbage");
+    for ext in ["obj", "off", "ply", "stl", "gltf", "glb", "bin"] {
+        let p = dir.file(&format!("g.{ext}"), &garbage);
+        let e = read_mesh(&p).unwrap_err();
+        assert!(msg(&e).contains(&format!("g.{ext}")), "{ext}: {e}");
+    }
+    let e = read_str("hello world\n", "t.obj").unwrap_err();
+    assert!(matches!(e, ReadError::Syntax { .. }), "{e:?}");
+}

@@ -14,8 +14,12 @@
 //! mesh must fit in about 200 bytes per vertex) and cross module boundaries
 //! as [`VertexId`] and [`FaceId`].
 
+mod analyze;
+mod condition;
 mod manifold;
 
+pub use analyze::{ComponentReport, TopologyReport, analyze};
+pub use condition::{ConditionError, ConditionOptions, ConditionReport, Conditioned, condition};
 pub use manifold::{Component, ManifoldMesh, TopologyError};
 
 /// Index of a vertex: position in [`RawMesh::positions`] or

@@ -1,0 +1,618 @@
+//! Conditioning: from a raw triangle soup ([`RawMesh`]) to a validated
+//! [`ManifoldMesh`], every step counted in a [`ConditionReport`] and
+//! switchable in [`ConditionOptions`].
+//!
+//! Place in the pipeline: after [`crate::io`], before every stage that needs
+//! adjacency (fields, Reeb graph). Seed section 1.1 assumes a closed manifold
+//! mesh; real assets are not, so this module makes one.
+//!
+//! # Steps, in order
+//! 1. **Weld identical positions** (`weld_exact`): every vertex is replaced
+//!    by the vertex of smallest index at exactly its position.
+//! 2. **Weld within a tolerance** (`weld_tolerance`, relative to the
+//!    bounding-box diagonal): vertices are visited in index order; each one
+//!    joins the earliest kept vertex within the distance (found through a
+//!    uniform grid hash of cell size = distance, 27 cells), or is kept.
+//!    Greedy and deterministic; no chains (a kept vertex never moves).
+//! 3. **Drop degenerate faces** (`drop_degenerate`): a repeated index after
+//!    welding, or an area `<= min_area * diagonal^2` (exactly zero by default).
+//! 4. **Drop duplicate faces** (`drop_duplicate`): same vertex set as an
+//!    earlier face, whatever the orientation; the earliest is kept.
+//! 5. **Glue** faces across edges: an edge with 2 faces glues them. An edge
+//!    with more than 2 faces (non-manifold edge) glues its *first two* faces
+//!    (in face order) and **detaches** the others: they keep the edge as a
+//!    boundary of their own (step 7 gives them their own vertex copies).
+//!    First-two, not an angular choice: it keeps conditioning idempotent.
+//! 6. **Orient** (`orient`): breadth-first search over glued faces, flipping
+//!    faces to agree with their neighbour. Where the search meets a glued edge
+//!    that contradicts (a non-orientable, Möbius-like piece) the edge is
+//!    **cut** (unglued). Then each piece is turned as a whole: a closed piece
+//!    outward (positive signed volume, `outward`), an open one to the
+//!    orientation that flips the fewest input faces.
+//! 7. **Split non-manifold vertices** (`split_non_manifold`): every vertex
+//!    gets one copy per fan of glued faces around it (a bow tie gives two
+//!    vertices at the same position). When two faces that are not glued still
+//!    share both copies of an edge (a cut in the middle of a surface), one more
+//!    edge of the later face at the edge's smaller vertex is cut, until no such
+//!    pair remains (`extra_cuts`).
+//! 8. **Drop unreferenced vertices** (`drop_unreferenced`), then build the
+//!    [`ManifoldMesh`].
+//!
+//! With every step on, step 8 cannot fail on a soup with finite positions
+//! and indices in range and at least one good face. A step switched off may
+//! leave a problem that [`ManifoldMesh::new`] then names
+//! ([`ConditionError::Topology`]).
+//!
+//! Conventions: output vertices are ordered by their original (welded)
+//! vertex, then by the smallest face of their fan; faces keep their input
+//! order. [`Conditioned::original_vertex`] and [`Conditioned::original_face`]
+//! map back to the [`RawMesh`] index space. Same input, same output, bit for
+//! bit. Welding again a mesh with split vertices merges the copies, and
+//! conditioning splits them again the same way: conditioning is idempotent
+//! (with exact welding).
+//!
+//! # Knobs
+//! | field | raise it when | lower it / turn off when |
+//! |---|---|---|
+//! | `weld_tolerance` | a scan or CAD export has cracks of near-equal vertices | parts that merely touch must stay apart |
+//! | `min_area` | slivers make the cotangent Laplacian blow up | thin features vanish |
+//! | `orient`, `outward` | (always on) | the file's orientation must be kept |
+//!
+//! Cost: O(F log F) time, about 100 bytes per face.
+//!
+//! ```
+//! use reebrig::mesh::{RawMesh, condition, ConditionOptions};
+//! // A square whose two triangles do not share vertex indices, one flipped.
+//! let raw = RawMesh {
+//!     positions: vec![[0., 0., 0.], [1., 0., 0.], [1., 1., 0.],
+//!                     [0., 0., 0.], [1., 1., 0.], [0., 1., 0.]],
+//!     faces: vec![[0, 1, 2], [3, 5, 4]],
+//!     non_triangle_faces: 0,
+//! };
+//! let c = condition(&raw, &ConditionOptions::default()).unwrap();
+//! assert_eq!(c.mesh.num_vertices(), 4);
+//! assert_eq!(c.report.welded_exact, 2);
+//! assert_eq!(c.report.faces_flipped, 1);
+//! assert_eq!(c.mesh.boundary_loops().len(), 1);
+//! ```
+
+use super::analyze::{EdgeGroups, UnionFind, double_area, first_with_same_position};
+use super::{ManifoldMesh, RawMesh, TopologyError, bounding_box, vec3};
+use serde::Serialize;
+use std::collections::{HashMap, VecDeque};
+
+const NONE: u32 = u32::MAX;
+
+/// Which conditioning steps run, and their tolerances.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConditionOptions {
+    /// Weld vertices at exactly the same position.
+    /// Default: true.
+    pub weld_exact: bool,
+    /// Also weld vertices closer than this fraction of the bounding-box
+    /// diagonal (e.g. `1e-6`). Default: None (off).
+    pub weld_tolerance: Option<f64>,
+    /// Drop faces with a repeated index (after welding) or a tiny area.
+    /// Default: true.
+    pub drop_degenerate: bool,
+    /// Faces of area `<= min_area * diagonal^2` are degenerate.
+    /// Default: 0.0 (only exactly zero area).
+    pub min_area: f64,
+    /// Drop faces with the same vertex set as an earlier face.
+    /// Default: true.
+    pub drop_duplicate: bool,
+    /// Drop vertices used by no face. Default: true.
+    pub drop_unreferenced: bool,
+    /// Orient each component consistently (cutting non-orientable ones).
+    /// Default: true.
+    pub orient: bool,
+    /// Turn each closed piece so that its signed volume is positive (normals
+    /// outward). Default: true.
+    pub outward: bool,
+    /// Detach extra faces at non-manifold edges and split non-manifold
+    /// vertices into one copy per fan. Default: true.
+    pub split_non_manifold: bool,
+}
+
+impl Default for ConditionOptions {
+    fn default() -> Self {
+        ConditionOptions {
+            weld_exact: true,
+            weld_tolerance: None,
+            drop_degenerate: true,
+            min_area: 0.0,
+            drop_duplicate: true,
+            drop_unreferenced: true,
+            orient: true,
+            outward: true,
+            split_non_manifold: true,
+        }
+    }
+}
+
+/// What each conditioning step did (counts are of the step's own input).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ConditionReport {
+    /// Vertices in the input.
+    pub vertices_in: usize,
+    /// Faces in the input.
+    pub faces_in: usize,
+    /// Vertices merged into an earlier vertex at exactly the same position.
+    pub welded_exact: usize,
+    /// Vertices merged by the tolerance weld (on top of `welded_exact`).
+    pub welded_tolerance: usize,
+    /// The absolute weld distance used (0 when the tolerance weld is off).
+    pub weld_distance: f64,
+    /// Faces dropped for a repeated index (after welding).
+    pub repeated_index_faces_removed: usize,
+    /// Faces dropped for a (near) zero area.
+    pub zero_area_faces_removed: usize,
+    /// Faces dropped as duplicates of an earlier face.
+    pub duplicate_faces_removed: usize,
+    /// Vertices dropped because no face uses them (welded vertices not
+    /// counted).
+    pub unreferenced_vertices_removed: usize,
+    /// Edges with more than two faces (after the steps above).
+    pub non_manifold_edges: usize,
+    /// Faces detached from a non-manifold edge (all but two per edge).
+    pub faces_detached: usize,
+    /// Faces whose orientation was reversed.
+    pub faces_flipped: usize,
+    /// Closed pieces turned outward as a whole (signed volume was negative).
+    pub pieces_turned_outward: usize,
+    /// Pieces (glued faces) that were not orientable.
+    pub non_orientable_pieces: usize,
+    /// Edges cut because the orientation contradicted itself around them.
+    pub orientation_cuts: usize,
+    /// Edges cut so that faces that are not glued share no edge.
+    pub extra_cuts: usize,
+    /// Vertices added by splitting non-manifold vertices into fans.
+    pub vertices_split: usize,
+    /// Vertices in the result.
+    pub vertices_out: usize,
+    /// Faces in the result.
+    pub faces_out: usize,
+}
+
+/// The result of [`condition`].
+#[derive(Clone, Debug)]
+pub struct Conditioned {
+    /// The validated mesh.
+    pub mesh: ManifoldMesh,
+    /// For each vertex of `mesh` (#V), its vertex in the [`RawMesh`] (the
+    /// welded representative: the smallest index of its group).
+    pub original_vertex: Vec<u32>,
+    /// For each face of `mesh` (#F), its face in the [`RawMesh`].
+    pub original_face: Vec<u32>,
+    /// What each step did.
+    pub report: ConditionReport,
+}
+
+/// Why a soup could not be conditioned.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConditionError {
+    /// A vertex position is NaN or infinite. Fix: repair or re-export the file.
+    #[error("vertex {vertex} has a non-finite coordinate; fix or re-export the mesh")]
+    NonFinitePosition {
+        /// The vertex at fault.
+        vertex: u32,
+    },
+    /// A face refers to a vertex that does not exist.
+    #[error("face {face} refers to vertex {vertex}, but the mesh has only {vertices} vertices")]
+    IndexOutOfRange {
+        /// The face at fault.
+        face: u32,
+        /// The index it holds.
+        vertex: u32,
+        /// The number of vertices.
+        vertices: usize,
+    },
+    /// No face is left (the input had none, or all were degenerate or
+    /// duplicates).
+    #[error(
+        "no usable face left ({faces_in} faces read, all empty, degenerate or duplicate); check the file"
+    )]
+    NoFaces {
+        /// Faces in the input.
+        faces_in: usize,
+    },
+    /// A weld tolerance that is negative or not finite.
+    #[error("weld tolerance {0} must be a finite number >= 0")]
+    BadTolerance(f64),
+    /// The result is still not a manifold: a step was switched off (or, with
+    /// every step on, a bug: please report it).
+    #[error("the conditioned mesh is not manifold: {0}")]
+    Topology(#[from] TopologyError),
+}
+
+/// Conditions a raw soup into a [`ManifoldMesh`] (see the module doc for the
+/// steps).
+///
+/// # Errors
+/// [`ConditionError`]: non-finite positions, indices out of range, no face
+/// left, a bad tolerance, or a problem left by a step switched off.
+pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, ConditionError> {
+    let nv = raw.positions.len();
+    let p = &raw.positions;
+    let mut report = ConditionReport {
+        vertices_in: nv,
+        faces_in: raw.faces.len(),
+        ..Default::default()
+    };
+    if let Some(v) = p.iter().position(|q| !q.iter().all(|c| c.is_finite())) {
+        return Err(ConditionError::NonFinitePosition { vertex: v as u32 });
+    }
+    for (f, t) in raw.faces.iter().enumerate() {
+        if let Some(&v) = t.iter().find(|&&v| v as usize >= nv) {
+            return Err(ConditionError::IndexOutOfRange {
+                face: f as u32,
+                vertex: v,
+                vertices: nv,
+            });
+        }
+    }
+    if nv >= NONE as usize || 3 * raw.faces.len() >= NONE as usize {
+        return Err(TopologyError::TooLarge(nv.max(3 * raw.faces.len())).into());
+    }
+    let diag = bounding_box(p).map_or(0.0, |(lo, hi)| vec3::dist(lo, hi));
+
+    // 1-2. Welding.
+    let exact: Vec<u32> = if opts.weld_exact {
+        first_with_same_position(p)
+    } else {
+        (0..nv as u32).collect()
+    };
+    report.welded_exact = exact
+        .iter()
+        .enumerate()
+        .filter(|&(v, &r)| r as usize != v)
+        .count();
+    let rep = match opts.weld_tolerance {
+        Some(t) if !(t.is_finite() && t >= 0.0) => return Err(ConditionError::BadTolerance(t)),
+        Some(t) if t * diag > 0.0 => {
+            report.weld_distance = t * diag;
+            let rep = weld_grid(p, &exact, t * diag);
+            report.welded_tolerance = rep.iter().zip(&exact).filter(|(r, e)| r != e).count();
+            rep
+        }
+        _ => exact,
+    };
+
+    // 3-4. Faces.
+    let mut faces: Vec<[u32; 3]> = Vec::with_capacity(raw.faces.len());
+    let mut src: Vec<u32> = Vec::with_capacity(raw.faces.len());
+    let min2 = 2.0 * opts.min_area * diag * diag;
+    for (f, t) in raw.faces.iter().enumerate() {
+        let t = t.map(|v| rep[v as usize]);
+        if opts.drop_degenerate {
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                report.repeated_index_faces_removed += 1;
+                continue;
+            }
+            if double_area(p, &t) <= min2 {
+                report.zero_area_faces_removed += 1;
+                continue;
+            }
+        }
+        faces.push(t);
+        src.push(f as u32);
+    }
+    if opts.drop_duplicate {
+        let mut order: Vec<u32> = (0..faces.len() as u32).collect();
+        let key = |f: u32| {
+            let mut k = faces[f as usize];
+            k.sort_unstable();
+            k
+        };
+        order.sort_by_key(|&f| (key(f), f));
+        let mut keep = vec![true; faces.len()];
+        for w in order.windows(2) {
+            if key(w[0]) == key(w[1]) {
+                keep[w[1] as usize] = false;
+            }
+        }
+        report.duplicate_faces_removed = keep.iter().filter(|&&k| !k).count();
+        let mut i = 0;
+        faces.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+        let mut i = 0;
+        src.retain(|_| {
+            i += 1;
+            keep[i - 1]
+        });
+    }
+    let nf = faces.len();
+    if nf == 0 {
+        return Err(ConditionError::NoFaces {
+            faces_in: raw.faces.len(),
+        });
+    }
+
+    // 5. Glue.
+    let mut glue = vec![NONE; 3 * nf];
+    for g in EdgeGroups::new(&faces).iter() {
+        if g.len() > 2 {
+            report.non_manifold_edges += 1;
+            report.faces_detached += g.len() - 2;
+            if !opts.split_non_manifold {
+                continue;
+            }
+        }
+        if g.len() >= 2 {
+            glue[g[0].1 as usize] = g[1].1;
+            glue[g[1].1 as usize] = g[0].1;
+        }
+    }
+
+    // 6. Orient.
+    let mut flip = vec![false; nf];
+    if opts.orient {
+        orient(p, &faces, &mut glue, &mut flip, opts.outward, &mut report);
+    }
+
+    // 7. Split into fans (corner classes), with extra cuts.
+    let (corner_start, corner_list) = corners_by_vertex(&faces, nv);
+    let mut new_id = vec![NONE; 3 * nf];
+    let mut original_vertex: Vec<u32> = Vec::new();
+    for _round in 0..=3 * nf {
+        let mut uf = UnionFind::new(3 * nf);
+        if opts.split_non_manifold {
+            for (h, &t) in glue.iter().enumerate() {
+                if t == NONE || (t as usize) < h {
+                    continue;
+                }
+                let (f, g) = (h / 3, t as usize / 3);
+                let k = h % 3;
+                for c in [k, (k + 1) % 3] {
+                    let v = faces[f][c];
+                    let cg = faces[g].iter().position(|&w| w == v).unwrap_or(0);
+                    uf.union((3 * f + c) as u32, (3 * g + cg) as u32);
+                }
+            }
+        } else {
+            // One class per vertex: join every corner to the vertex's first.
+            for v in 0..nv {
+                let cs = &corner_list[corner_start[v] as usize..corner_start[v + 1] as usize];
+                for &c in cs.iter().skip(1) {
+                    uf.union(cs[0], c);
+                }
+            }
+        }
+        new_id.fill(NONE);
+        original_vertex.clear();
+        let mut root_id = vec![NONE; 3 * nf];
+        for v in 0..nv {
+            for &c in &corner_list[corner_start[v] as usize..corner_start[v + 1] as usize] {
+                let r = uf.find(c) as usize;
+                if root_id[r] == NONE {
+                    root_id[r] = original_vertex.len() as u32;
+                    original_vertex.push(v as u32);
+                }
+                new_id[c as usize] = root_id[r];
+            }
+        }
+        if !opts.split_non_manifold {
+            break;
+        }
+        let split: Vec<[u32; 3]> = (0..nf)
+            .map(|f| [new_id[3 * f], new_id[3 * f + 1], new_id[3 * f + 2]])
+            .collect();
+        let mut cut = 0;
+        for g in EdgeGroups::new(&split).iter() {
+            if g.len() == 1 || (g.len() == 2 && glue[g[0].1 as usize] == g[1].1) {
+                continue;
+            }
+            // Faces of the group to detach: all but a glued pair (or the first).
+            let pair = g
+                .iter()
+                .find(|e| g.iter().any(|o| glue[e.1 as usize] == o.1))
+                .map(|e| (e.1, glue[e.1 as usize]));
+            for (i, e) in g.iter().enumerate() {
+                let h = e.1;
+                let keep = match pair {
+                    Some((a, b)) => h == a || h == b,
+                    None => i == 0,
+                };
+                if keep {
+                    continue;
+                }
+                let (f, k) = (h as usize / 3, h as usize % 3);
+                let (a, b) = (faces[f][k], faces[f][(k + 1) % 3]);
+                // The face's other side at the smaller end of the edge.
+                let other = if a < b {
+                    3 * f + (k + 2) % 3
+                } else {
+                    3 * f + (k + 1) % 3
+                };
+                let t = glue[other];
+                if t != NONE {
+                    glue[other] = NONE;
+                    glue[t as usize] = NONE;
+                    cut += 1;
+                }
+            }
+        }
+        report.extra_cuts += cut;
+        if cut == 0 {
+            break;
+        }
+    }
+
+    // 8. Assemble.
+    let mut out_faces: Vec<[u32; 3]> = Vec::with_capacity(nf);
+    for f in 0..nf {
+        let t = [new_id[3 * f], new_id[3 * f + 1], new_id[3 * f + 2]];
+        out_faces.push(if flip[f] { [t[0], t[2], t[1]] } else { t });
+    }
+    let mut used_orig = vec![false; nv];
+    for &v in &original_vertex {
+        used_orig[v as usize] = true;
+    }
+    let distinct_used = used_orig.iter().filter(|&&u| u).count();
+    report.vertices_split = original_vertex.len() - distinct_used;
+    let unreferenced: Vec<u32> = (0..nv as u32)
+        .filter(|&v| rep[v as usize] == v && !used_orig[v as usize])
+        .collect();
+    report.unreferenced_vertices_removed = unreferenced.len();
+    if !opts.drop_unreferenced {
+        report.unreferenced_vertices_removed = 0;
+        original_vertex.extend(&unreferenced);
+    }
+    let positions: Vec<[f64; 3]> = original_vertex.iter().map(|&v| p[v as usize]).collect();
+    report.vertices_out = positions.len();
+    report.faces_out = nf;
+    let mesh = ManifoldMesh::new(positions, out_faces)?;
+    Ok(Conditioned {
+        mesh,
+        original_vertex,
+        original_face: src,
+        report,
+    })
+}
+
+/// Greedy grid weld: each vertex (in index order) that `exact` keeps joins
+/// the earliest kept vertex within `dist`, or is kept itself.
+fn weld_grid(p: &[[f64; 3]], exact: &[u32], dist: f64) -> Vec<u32> {
+    let cell = |q: &[f64; 3]| q.map(|c| (c / dist).floor() as i64);
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut rep = vec![0u32; p.len()];
+    for v in 0..p.len() {
+        if exact[v] as usize != v {
+            rep[v] = rep[exact[v] as usize];
+            continue;
+        }
+        let c = cell(&p[v]);
+        let mut best = NONE;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let key = [
+                        c[0].saturating_add(dx),
+                        c[1].saturating_add(dy),
+                        c[2].saturating_add(dz),
+                    ];
+                    if let Some(list) = grid.get(&key) {
+                        for &u in list {
+                            if u < best && vec3::dist(p[u as usize], p[v]) <= dist {
+                                best = u;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if best == NONE {
+            rep[v] = v as u32;
+            grid.entry(c).or_default().push(v as u32);
+        } else {
+            rep[v] = best;
+        }
+    }
+    rep
+}
+
+/// Corners (3 f + k) grouped by vertex: CSR `(start #V+1, list #3F)`, each
+/// vertex's corners in increasing order.
+fn corners_by_vertex(faces: &[[u32; 3]], nv: usize) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; nv + 1];
+    for t in faces {
+        for &v in t {
+            start[v as usize + 1] += 1;
+        }
+    }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut list = vec![0u32; 3 * faces.len()];
+    for (f, t) in faces.iter().enumerate() {
+        for (k, &v) in t.iter().enumerate() {
+            list[fill[v as usize] as usize] = (3 * f + k) as u32;
+            fill[v as usize] += 1;
+        }
+    }
+    (start, list)
+}
+
+/// Step 6: BFS orientation over glued faces, cutting contradictions, then
+/// turning each piece (outward when closed, fewest flips when open).
+fn orient(
+    p: &[[f64; 3]],
+    faces: &[[u32; 3]],
+    glue: &mut [u32],
+    flip: &mut [bool],
+    outward: bool,
+    report: &mut ConditionReport,
+) {
+    let nf = faces.len();
+    let from = |h: u32| faces[h as usize / 3][h as usize % 3];
+    let centre = bounding_box(p).map_or([0.0; 3], |(lo, hi)| vec3::lerp(lo, hi, 0.5));
+    let mut seen = vec![false; nf];
+    let mut queue = VecDeque::new();
+    let mut piece = Vec::new();
+    for s in 0..nf {
+        if seen[s] {
+            continue;
+        }
+        seen[s] = true;
+        flip[s] = false;
+        queue.push_back(s as u32);
+        piece.clear();
+        let mut contradictions = 0;
+        while let Some(f) = queue.pop_front() {
+            piece.push(f);
+            for k in 0..3 {
+                let h = 3 * f + k;
+                let t = glue[h as usize];
+                if t == NONE {
+                    continue;
+                }
+                let g = (t / 3) as usize;
+                let want = flip[f as usize] ^ (from(h) == from(t));
+                if !seen[g] {
+                    seen[g] = true;
+                    flip[g] = want;
+                    queue.push_back(g as u32);
+                } else if flip[g] != want {
+                    glue[h as usize] = NONE;
+                    glue[t as usize] = NONE;
+                    contradictions += 1;
+                }
+            }
+        }
+        report.orientation_cuts += contradictions;
+        if contradictions > 0 {
+            report.non_orientable_pieces += 1;
+        }
+        let closed = piece
+            .iter()
+            .all(|&f| (0..3).all(|k| glue[(3 * f + k) as usize] != NONE));
+        let mut turn = None;
+        if closed && outward {
+            let mut vol = 0.0;
+            for &f in &piece {
+                let t = faces[f as usize];
+                let [a, b, c] = t.map(|v| vec3::sub(p[v as usize], centre));
+                let d = vec3::dot(a, vec3::cross(b, c));
+                vol += if flip[f as usize] { -d } else { d };
+            }
+            if vol != 0.0 {
+                turn = Some(vol < 0.0);
+            }
+        }
+        let flips = piece.iter().filter(|&&f| flip[f as usize]).count();
+        let turn = turn.unwrap_or(2 * flips > piece.len());
+        if turn {
+            for &f in &piece {
+                flip[f as usize] = !flip[f as usize];
+            }
+        }
+        let flipped = piece.iter().filter(|&&f| flip[f as usize]).count();
+        if closed && outward && 2 * flipped > piece.len() {
+            report.pieces_turned_outward += 1;
+        }
+        report.faces_flipped += flipped;
+    }
+}

@@ -1,33 +1,309 @@
-//! `reebrig info MESH [--json]`.
+//! `reebrig info [MESH] [--json]`: counts and topology of a mesh as read
+//! and after conditioning, what conditioning did, and what to do about the
+//! problems found.
+//!
+//! JSON (one object): the keys of [`reebrig::mesh::TopologyReport`] for the
+//! mesh as read at top level (`vertices`, `faces`, `components`,
+//! `boundary_loops`, `boundary_edges`, `non_manifold_edges`,
+//! `non_manifold_vertices`, `duplicate_positions`, `degenerate_faces`,
+//! `closed`, `euler_characteristic`, `genus` (number or null), ...), the same
+//! keys under `conditioned` (null, with `conditioning_error`, when
+//! conditioning fails), plus `file`, `format` and `conditioning` (the
+//! [`reebrig::mesh::ConditionReport`]).
 
 use crate::Failure;
-use std::path::PathBuf;
+use reebrig::mesh::{
+    ConditionOptions, ConditionReport, ManifoldMesh, RawMesh, TopologyReport, analyze, condition,
+};
+use std::path::{Path, PathBuf};
 
 /// Arguments of `reebrig info`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The mesh file (OBJ, OFF, PLY, STL, glTF, GLB). Without it: the
-    /// built-in demo creature.
+    /// The mesh file (OBJ, OFF, PLY, STL, glTF, GLB; the format is detected
+    /// from the content). Without it: the built-in demo shape.
     pub mesh: Option<PathBuf>,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Also weld vertices closer than this fraction of the bounding-box
+    /// diagonal (e.g. 1e-6) when conditioning. Default: exact positions only.
+    #[arg(long, value_name = "FRACTION")]
+    pub weld_tolerance: Option<f64>,
+    /// Drop faces smaller than this fraction of the squared diagonal.
+    /// Default: 0 (exactly zero area only).
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.0)]
+    pub min_area: f64,
+}
+
+/// The built-in demo shape, used when no MESH is given.
+// The lead switches this to `reebrig::shapes::demo().mesh` when the shapes
+// branch lands.
+pub fn demo_mesh() -> ManifoldMesh {
+    reebrig::shapes::icosphere(1.0, 2)
 }
 
 /// Runs `reebrig info`.
 pub fn run(args: Args) -> Result<(), Failure> {
-    let m = match &args.mesh {
-        Some(p) => reebrig::io::read_mesh(p).map_err(Failure::input)?,
+    let (raw, file, format) = match &args.mesh {
+        Some(p) => {
+            let raw = reebrig::io::read_mesh(p).map_err(Failure::input)?;
+            (raw, p.display().to_string(), format_of(p))
+        }
         None => {
-            let s = reebrig::shapes::icosphere(1.0, 2);
-            let (p, f) = s.into_parts();
-            reebrig::mesh::RawMesh {
-                positions: p,
-                faces: f,
+            let (positions, faces) = demo_mesh().into_parts();
+            let raw = RawMesh {
+                positions,
+                faces,
                 non_triangle_faces: 0,
-            }
+            };
+            (raw, "(built-in demo)".to_string(), "built-in".to_string())
         }
     };
-    println!("vertices {} faces {}", m.positions.len(), m.faces.len());
-    Ok(())
+    let opts = ConditionOptions {
+        weld_tolerance: args.weld_tolerance,
+        min_area: args.min_area,
+        ..Default::default()
+    };
+    let read = analyze(&raw);
+    let (conditioned, report, error) = match condition(&raw, &opts) {
+        Ok(c) => {
+            let (positions, faces) = c.mesh.into_parts();
+            let back = analyze(&RawMesh {
+                positions,
+                faces,
+                non_triangle_faces: 0,
+            });
+            (Some(back), Some(c.report), None)
+        }
+        Err(e) => (None, None, Some(e.to_string())),
+    };
+    let out = if args.json {
+        json(
+            &file,
+            &format,
+            &read,
+            conditioned.as_ref(),
+            report.as_ref(),
+            error.as_deref(),
+        )
+        .map_err(Failure::internal)?
+    } else {
+        text(
+            &file,
+            &format,
+            &read,
+            conditioned.as_ref(),
+            report.as_ref(),
+            error.as_deref(),
+        )
+    };
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(out.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(Failure::output)
+}
+
+/// The format name from the file's extension.
+// Once the readers land: `reebrig::io::detect_format` on the content.
+fn format_of(path: &Path) -> String {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_uppercase())
+        .unwrap_or_else(|| "unknown".to_string())
+}
+
+fn json(
+    file: &str,
+    format: &str,
+    read: &TopologyReport,
+    conditioned: Option<&TopologyReport>,
+    report: Option<&ConditionReport>,
+    error: Option<&str>,
+) -> Result<String, serde_json::Error> {
+    let mut top = serde_json::Map::new();
+    top.insert("file".into(), file.into());
+    top.insert("format".into(), format.into());
+    if let serde_json::Value::Object(m) = serde_json::to_value(read)? {
+        top.extend(m);
+    }
+    top.insert("conditioned".into(), serde_json::to_value(conditioned)?);
+    top.insert("conditioning".into(), serde_json::to_value(report)?);
+    if let Some(e) = error {
+        top.insert("conditioning_error".into(), e.into());
+    }
+    let mut s = serde_json::to_string_pretty(&serde_json::Value::Object(top))?;
+    s.push('\n');
+    Ok(s)
+}
+
+fn text(
+    file: &str,
+    format: &str,
+    read: &TopologyReport,
+    cond: Option<&TopologyReport>,
+    report: Option<&ConditionReport>,
+    error: Option<&str>,
+) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(s, "{file} ({format})");
+    let _ = writeln!(s, "{:<24}{:>12}{:>14}", "", "as read", "conditioned");
+    type Row = (&'static str, fn(&TopologyReport) -> String);
+    let rows: [Row; 15] = [
+        ("vertices", |r| r.vertices.to_string()),
+        ("faces", |r| r.faces.to_string()),
+        ("components", |r| r.components.to_string()),
+        ("boundary loops", |r| r.boundary_loops.to_string()),
+        ("boundary edges", |r| r.boundary_edges.to_string()),
+        ("non-manifold edges", |r| r.non_manifold_edges.to_string()),
+        ("non-manifold vertices", |r| {
+            r.non_manifold_vertices.to_string()
+        }),
+        ("inconsistent edges", |r| r.inconsistent_edges.to_string()),
+        ("non-orientable comps", |r| {
+            r.non_orientable_components.to_string()
+        }),
+        ("duplicate positions", |r| r.duplicate_positions.to_string()),
+        ("degenerate faces", |r| r.degenerate_faces.to_string()),
+        ("unreferenced vertices", |r| {
+            r.unreferenced_vertices.to_string()
+        }),
+        ("closed", |r| {
+            if r.closed { "yes" } else { "no" }.to_string()
+        }),
+        ("Euler characteristic", |r| {
+            r.euler_characteristic.to_string()
+        }),
+        ("genus", |r| r.genus.map_or("-".into(), |g| g.to_string())),
+    ];
+    for (name, f) in rows {
+        let c = cond.map_or("-".to_string(), f);
+        let _ = writeln!(s, "{name:<24}{:>12}{c:>14}", f(read));
+    }
+    if !read.genus_undefined.is_empty() {
+        let _ = writeln!(
+            s,
+            "\ngenus as read: undefined ({})",
+            read.genus_undefined.join(", ")
+        );
+    }
+    if let Some(c) = cond
+        && !c.genus_undefined.is_empty()
+    {
+        let open: Vec<String> = c
+            .per_component
+            .iter()
+            .map(|k| k.genus.map_or("-".into(), |g| g.to_string()))
+            .collect();
+        let shown = if open.len() > 12 {
+            format!("{}, ...", open[..12].join(", "))
+        } else {
+            open.join(", ")
+        };
+        let _ = writeln!(
+            s,
+            "genus conditioned: undefined ({}); per component (with boundary): {shown}",
+            c.genus_undefined.join(", ")
+        );
+    }
+    if let Some(e) = error {
+        let _ = writeln!(s, "\nconditioning failed: {e}");
+    }
+    if let Some(r) = report {
+        let _ = writeln!(s, "\nconditioning:");
+        let lines = steps(r);
+        if lines.is_empty() {
+            let _ = writeln!(s, "  nothing to do: the mesh was already a clean manifold");
+        }
+        for l in lines {
+            let _ = writeln!(s, "  {l}");
+        }
+    }
+    let tips = advice(read, cond);
+    if !tips.is_empty() {
+        let _ = writeln!(s, "\nwhat to do:");
+        for l in tips {
+            let _ = writeln!(s, "  {l}");
+        }
+    }
+    s
+}
+
+/// One line per conditioning step that changed something.
+fn steps(r: &ConditionReport) -> Vec<String> {
+    let mut v = Vec::new();
+    let mut line = |n: usize, what: &str| {
+        if n > 0 {
+            v.push(format!("{what}: {n}"));
+        }
+    };
+    line(r.welded_exact, "vertices welded (identical positions)");
+    line(r.welded_tolerance, "vertices welded (within tolerance)");
+    line(
+        r.repeated_index_faces_removed,
+        "faces dropped (repeated vertex)",
+    );
+    line(r.zero_area_faces_removed, "faces dropped (zero area)");
+    line(r.duplicate_faces_removed, "faces dropped (duplicates)");
+    line(
+        r.unreferenced_vertices_removed,
+        "vertices dropped (used by no face)",
+    );
+    line(
+        r.non_manifold_edges,
+        "non-manifold edges (extra faces detached)",
+    );
+    line(r.faces_detached, "faces detached from non-manifold edges");
+    line(r.faces_flipped, "faces flipped to a consistent orientation");
+    line(r.pieces_turned_outward, "closed pieces turned outward");
+    line(
+        r.non_orientable_pieces,
+        "non-orientable pieces (cut to orient them)",
+    );
+    line(r.orientation_cuts, "edges cut to orient");
+    line(r.extra_cuts, "edges cut to separate detached faces");
+    line(
+        r.vertices_split,
+        "vertices added by splitting non-manifold vertices",
+    );
+    v
+}
+
+/// Advice on the problems found.
+fn advice(read: &TopologyReport, cond: Option<&TopologyReport>) -> Vec<String> {
+    let mut v = Vec::new();
+    let Some(c) = cond else {
+        v.push("the mesh could not be conditioned: re-export it as a triangle mesh".into());
+        return v;
+    };
+    if read.components > 1 && c.components < read.components {
+        v.push(format!(
+            "{} pieces as read joined into {} by welding shared positions",
+            read.components, c.components
+        ));
+    }
+    if c.components > 1 {
+        v.push(format!(
+            "{} separate components: if they are one body that merely touches, try --weld-tolerance 1e-5",
+            c.components
+        ));
+    }
+    if c.boundary_loops > 0 {
+        v.push(format!(
+            "open surface ({} boundary loops): holes change the skeleton; close them in a modeller if unintended",
+            c.boundary_loops
+        ));
+    }
+    if read.non_manifold_edges + read.non_manifold_vertices > 0 {
+        v.push(
+            "non-manifold parts were cut apart (faces detached, vertices split): check the result in a viewer"
+                .into(),
+        );
+    }
+    if read.non_orientable_components > 0 {
+        v.push("a non-orientable (Möbius-like) piece was cut to orient it".into());
+    }
+    v
 }

@@ -14,9 +14,13 @@
 //! mesh must fit in about 200 bytes per vertex) and cross module boundaries
 //! as [`VertexId`] and [`FaceId`].
 
+mod analyze;
+mod condition;
 mod manifold;
 mod winding;
 
+pub use analyze::{ComponentReport, TopologyReport, analyze};
+pub use condition::{ConditionError, ConditionOptions, ConditionReport, Conditioned, condition};
 pub use manifold::{Component, HalfEdge, ManifoldMesh, Outgoing, TopologyError};
 pub use winding::{winding_number, winding_numbers};
 

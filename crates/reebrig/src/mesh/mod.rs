@@ -17,6 +17,8 @@
 mod manifold;
 
 pub use manifold::{Component, ManifoldMesh, TopologyError};
+/// Half-edge ids (`3 * face + corner`), for algorithms that walk faces.
+pub use manifold::{HalfEdge, Outgoing};
 
 /// Index of a vertex: position in [`RawMesh::positions`] or
 /// [`ManifoldMesh::positions`].

@@ -1,1 +1,382 @@
-//! The augmented Reeb graph of a scalar field on a manifold mesh.
+//! The augmented Reeb graph of a scalar field on a manifold mesh (seed 2.1,
+//! 2.2; DESIGN "Reeb graph").
+//!
+//! **What.** From a [`ManifoldMesh`] and a [`ScalarField`] on its vertices,
+//! [`reeb_graph`] computes the Reeb graph of the piecewise-linear
+//! interpolant: nodes are the critical vertices (minima, maxima, saddles
+//! with their multiplicity, [`crate::field::critical`]), arcs are the
+//! families of contours (connected components of level sets) between them.
+//! It is exact for any genus and with boundaries, and holds one graph per
+//! connected component of the mesh. The *augmentation* says, for every
+//! vertex, the node it is or the arc it lies on ([`ReebGraph::vertex_arc`]),
+//! and each arc lists its vertices sorted by the total order. The contour
+//! query ([`contour()`]) is built on it.
+//!
+//! **Place in the pipeline.** `mesh -> field -> reeb -> simplify -> embed`.
+//!
+//! **Method.** A sweep over the vertices in increasing total order (value,
+//! then vertex id) that keeps the level set at the current level as a
+//! dynamic graph: its nodes are the *crossing edges* (mesh edges with one
+//! end below and one above the level), and each triangle that crosses the
+//! level joins its two crossing edges. A mesh edge `(a, b)` (rank `a` <
+//! rank `b`) is alive while the level is between the ranks of `a` and `b`;
+//! the junction a triangle `(a, b, c)` (sorted) makes is `ab-ac` while the
+//! level is between `a` and `b`, then `ac-bc` until `c`. Every element's
+//! deletion time is known when it is inserted, so connectivity is
+//! *offline dynamic connectivity* (Parsa 2012, "A deterministic O(m log m)
+//! time algorithm for the Reeb graph"): a link-cut tree keeps a maximum
+//! spanning forest keyed by deletion time. With that key a tree edge that
+//! is deleted never has a replacement, so trees are exactly the contours;
+//! each insertion or deletion is O(log n) amortized, hence O(n log n) in the
+//! worst case whatever the genus. The arc id of a contour is stored at the
+//! root of its tree (roots of trees untouched by a vertex do not move). At
+//! vertex `v` the contours through its lower edges are its down-arcs, those
+//! through its upper edges, after the update, its up-arcs; a regular vertex
+//! continues its arc.
+//!
+//! Why not the contour-splicing sweep of Cole-McLaughlin et al. 2003 (the
+//! seed's reference)? It has the same bound but needs the contours as
+//! oriented cyclic sequences in balanced trees and case analysis for
+//! boundaries (open contours) and for multiple saddles; the dynamic
+//! connectivity formulation needs no geometry and no orientation at all,
+//! and boundaries are free (a contour ending on the boundary is just a path
+//! in the dynamic graph). The test-only module `reference` is the slow
+//! brute-force check (level-set components by union-find per interval
+//! between consecutive critical values).
+//!
+//! **Conventions.** Ranks are [`ScalarField::rank`]: the order is total, so
+//! every level strictly between two consecutive ranks is regular and every
+//! vertex has a distinct level. Node ids ([`NodeId`]) index
+//! [`ReebGraph::nodes`], which is sorted by the total order of the node
+//! vertices. Arc ids ([`ArcId`]) index [`ReebGraph::arcs`] in creation
+//! order: by the rank of their lower node, then by the order their first
+//! upper edge appears around that node. `component` is the index into
+//! [`ManifoldMesh::components`].
+//!
+//! **Checks.** Every graph is checked ([`ReebGraph::check`]): Banchoff's
+//! sum of indices equals V - E + F per component; the number of independent
+//! loops equals the genus on every closed component, and lies between 0 and
+//! the first Betti number `2g + b - 1` on a component with `b > 0` boundary
+//! loops. A failure is [`ReebError::Internal`] ("this is a bug"), never a
+//! wrong graph handed on.
+//!
+//! **Errors.** [`ReebError::FieldLength`] when the field does not have one
+//! value per vertex.
+//!
+//! ```
+//! use reebrig::{field::ScalarField, reeb::reeb_graph, shapes::torus};
+//! let m = torus(1.0, 0.3, 24, 12);
+//! // Height along x: a torus standing on its rim has 1 min, 2 saddles, 1 max.
+//! let f = ScalarField::new(m.positions().iter().map(|p| p[0] + 0.01 * p[2]).collect()).unwrap();
+//! let g = reeb_graph(&m, &f).unwrap();
+//! assert_eq!(g.nodes.len(), 4);
+//! assert_eq!(g.loops(), 1);
+//! ```
+//!
+//! **Costs.** O(n log n) time; about 250 bytes per vertex of working memory
+//! besides the mesh and the field (see the benchmark `reeb`).
+
+pub mod contour;
+mod lct;
+#[cfg(test)]
+pub(crate) mod reference;
+mod sweep;
+#[cfg(test)]
+mod tests;
+mod unfold;
+
+pub use contour::{Contour, ContourError, contour};
+
+use crate::field::ScalarField;
+use crate::field::critical::{self, Critical};
+use crate::mesh::{ManifoldMesh, VertexId};
+
+/// Index of a node in [`ReebGraph::nodes`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+pub struct NodeId(pub u32);
+
+/// Index of an arc in [`ReebGraph::arcs`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+pub struct ArcId(pub u32);
+
+impl NodeId {
+    /// The index as a `usize`.
+    #[inline]
+    pub fn idx(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl ArcId {
+    /// The index as a `usize`.
+    #[inline]
+    pub fn idx(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// What a node is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NodeKind {
+    /// A contour is born (no lower neighbour).
+    Minimum,
+    /// A contour dies (no upper neighbour).
+    Maximum,
+    /// Contours merge, split or change (several runs of lower and upper
+    /// neighbours; on the boundary, anything but one run of each).
+    Saddle,
+}
+
+/// A node: a critical vertex.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Node {
+    /// The critical vertex.
+    pub vertex: VertexId,
+    /// Its kind.
+    pub kind: NodeKind,
+    /// Saddle multiplicity ([`Critical::multiplicity`]); 0 for extrema.
+    pub multiplicity: u32,
+    /// The field value at the vertex.
+    pub value: f64,
+    /// The mesh component (index into [`ManifoldMesh::components`]).
+    pub component: u32,
+}
+
+/// An arc: the contours between two nodes.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Arc {
+    /// The lower node.
+    pub from: NodeId,
+    /// The upper node (higher in the total order than `from`).
+    pub to: NodeId,
+    /// The regular vertices the arc's contours sweep, increasing in the total
+    /// order. May be empty (two critical points next to each other).
+    pub vertices: Vec<VertexId>,
+    /// A mesh edge `[from vertex, upper neighbour]` of the lower node's star
+    /// whose contour, just above the lower node, is this arc's: where the
+    /// contour query starts when no vertex of the arc is below the level.
+    pub seed: [VertexId; 2],
+}
+
+/// Where a vertex lies in the graph.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+pub enum Place {
+    /// The vertex is this node (a critical vertex).
+    Node(NodeId),
+    /// The vertex is a regular vertex of this arc.
+    Arc(ArcId),
+}
+
+/// The augmented Reeb graph of a field on a mesh, all components together.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ReebGraph {
+    /// The nodes, increasing in the total order of their vertices.
+    pub nodes: Vec<Node>,
+    /// The arcs, each from its lower to its upper node.
+    pub arcs: Vec<Arc>,
+    /// Per vertex (#V): the node it is, or the arc it lies on.
+    pub vertex_arc: Vec<Place>,
+    /// Number of connected components (of the mesh, and of the graph).
+    pub components: usize,
+}
+
+/// Why a Reeb graph could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReebError {
+    /// The field does not have one value per vertex. Fix: compute the field
+    /// on this mesh.
+    #[error("the field has {got} values but the mesh has {expected} vertices")]
+    FieldLength {
+        /// Vertices of the mesh.
+        expected: usize,
+        /// Values of the field.
+        got: usize,
+    },
+    /// A consistency check failed: the graph would be wrong.
+    #[error("internal error in the Reeb graph: {message}; this is a bug, please report it")]
+    Internal {
+        /// What was inconsistent.
+        message: String,
+    },
+}
+
+impl ReebError {
+    pub(crate) fn internal(message: impl Into<String>) -> Self {
+        ReebError::Internal {
+            message: message.into(),
+        }
+    }
+}
+
+/// Working memory of one sweep.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SweepStats {
+    /// Bytes held by the sweep's own arrays at their peak (the dynamic
+    /// forest, labels, classification, output), besides mesh and field.
+    pub working_bytes: usize,
+}
+
+/// The augmented Reeb graph of `f` on `mesh`, checked.
+///
+/// # Errors
+/// [`ReebError::FieldLength`] when `f` has not one value per vertex;
+/// [`ReebError::Internal`] when a consistency check fails (a bug).
+pub fn reeb_graph(mesh: &ManifoldMesh, f: &ScalarField) -> Result<ReebGraph, ReebError> {
+    reeb_graph_with_stats(mesh, f).map(|(g, _)| g)
+}
+
+/// Like [`reeb_graph`], also returning the sweep's memory use.
+///
+/// # Errors
+/// As [`reeb_graph`].
+pub fn reeb_graph_with_stats(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+) -> Result<(ReebGraph, SweepStats), ReebError> {
+    if f.len() != mesh.num_vertices() {
+        return Err(ReebError::FieldLength {
+            expected: mesh.num_vertices(),
+            got: f.len(),
+        });
+    }
+    let crit = critical::classify_all(mesh, f);
+    match unfold::unfold(mesh, f, &crit) {
+        None => {
+            let (g, stats) = sweep::sweep(mesh, f, &crit, None, f)?;
+            g.check(mesh, &crit)?;
+            Ok((g, stats))
+        }
+        Some(u) => {
+            let u = u.map_err(|e| ReebError::internal(format!("unfolding saddles: {e}")))?;
+            let crit_u = critical::classify_all(&u.mesh, &u.order);
+            let (g, mut stats) = sweep::sweep(&u.mesh, &u.order, &crit_u, Some(&u.origin), f)?;
+            g.check(&u.mesh, &crit_u)?;
+            stats.working_bytes += u.mesh.num_faces() * 40 + u.mesh.num_vertices() * 60;
+            Ok((g, stats))
+        }
+    }
+}
+
+impl ReebGraph {
+    /// The node with this id.
+    pub fn node(&self, n: NodeId) -> &Node {
+        &self.nodes[n.idx()]
+    }
+    /// The arc with this id.
+    pub fn arc(&self, a: ArcId) -> &Arc {
+        &self.arcs[a.idx()]
+    }
+    /// Where vertex `v` lies.
+    pub fn place(&self, v: VertexId) -> Place {
+        self.vertex_arc[v.idx()]
+    }
+
+    /// Per node: `[down-degree, up-degree]` (arcs ending at it from below,
+    /// arcs leaving it upwards). #nodes.
+    pub fn degrees(&self) -> Vec<[u32; 2]> {
+        let mut d = vec![[0u32; 2]; self.nodes.len()];
+        for a in &self.arcs {
+            d[a.to.idx()][0] += 1;
+            d[a.from.idx()][1] += 1;
+        }
+        d
+    }
+
+    /// Number of arcs incident to node `n` (loops counted twice; there are
+    /// none: arcs always rise).
+    pub fn degree(&self, n: NodeId) -> u32 {
+        self.arcs
+            .iter()
+            .map(|a| u32::from(a.from == n) + u32::from(a.to == n))
+            .sum()
+    }
+
+    /// Independent cycles of the graph: arcs - nodes + connected components.
+    pub fn loops(&self) -> i64 {
+        self.arcs.len() as i64 - self.nodes.len() as i64 + self.graph_components() as i64
+    }
+
+    /// Per mesh component: arcs - nodes + 1 of its graph (its loops).
+    /// #components.
+    pub fn component_loops(&self) -> Vec<i64> {
+        let mut l = vec![1i64; self.components];
+        for n in &self.nodes {
+            l[n.component as usize] -= 1;
+        }
+        for a in &self.arcs {
+            l[self.nodes[a.from.idx()].component as usize] += 1;
+        }
+        l
+    }
+
+    /// Connected components of the graph itself, by union-find over arcs.
+    pub fn graph_components(&self) -> usize {
+        let mut parent: Vec<u32> = (0..self.nodes.len() as u32).collect();
+        fn find(p: &mut [u32], mut x: u32) -> u32 {
+            while p[x as usize] != x {
+                p[x as usize] = p[p[x as usize] as usize];
+                x = p[x as usize];
+            }
+            x
+        }
+        let mut count = self.nodes.len();
+        for a in &self.arcs {
+            let (x, y) = (find(&mut parent, a.from.0), find(&mut parent, a.to.0));
+            if x != y {
+                parent[x as usize] = y;
+                count -= 1;
+            }
+        }
+        count
+    }
+
+    /// The cheap checks run on every graph (module doc, "Checks"), with the
+    /// classification `critical` of every vertex (#V).
+    ///
+    /// # Errors
+    /// [`ReebError::Internal`] naming the check and component that failed.
+    pub fn check(&self, mesh: &ManifoldMesh, critical: &[Critical]) -> Result<(), ReebError> {
+        let comps = mesh.components();
+        if self.components != comps.len() || self.graph_components() != comps.len() {
+            return Err(ReebError::internal(format!(
+                "the graph has {} components but the mesh has {}",
+                self.graph_components(),
+                comps.len()
+            )));
+        }
+        let mut euler = vec![0i64; comps.len()];
+        for (v, c) in critical.iter().enumerate() {
+            euler[mesh.component_of(VertexId(v as u32))] += c.index();
+        }
+        let loops = self.component_loops();
+        for (i, c) in comps.iter().enumerate() {
+            if euler[i] != c.euler_characteristic {
+                return Err(ReebError::internal(format!(
+                    "component {i}: Banchoff's sum of indices is {} but V - E + F is {}",
+                    euler[i], c.euler_characteristic
+                )));
+            }
+            let ok = if c.is_closed() {
+                loops[i] == c.genus
+            } else {
+                loops[i] >= 0 && loops[i] < 2 * c.genus + c.boundary_loops as i64
+            };
+            if !ok {
+                return Err(ReebError::internal(format!(
+                    "component {i}: the graph has {} loops for genus {} with {} boundary loops",
+                    loops[i], c.genus, c.boundary_loops
+                )));
+            }
+        }
+        for a in &self.arcs {
+            let (lo, hi) = (self.node(a.from).vertex, self.node(a.to).vertex);
+            if !(a.from < a.to && self.node(a.from).component == self.node(a.to).component) {
+                return Err(ReebError::internal(format!(
+                    "arc from {lo} to {hi} does not rise within one component"
+                )));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,78 @@
+//! Benchmark of the Reeb graph sweep (sorting included): icospheres
+//! (`icosphere(1, s)`, s = 5..9: 10k to 2.6M vertices) and tori, under a
+//! height field and a random field. Reports vertices per second (criterion
+//! throughput) and, once per mesh, the sweep's working memory per vertex.
+//!
+//! Run: `nice cargo bench -p reebrig --bench reeb`; `REEB_BENCH_MAX=N`
+//! skips meshes above N vertices (default 3000000).
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use reebrig::field::ScalarField;
+use reebrig::mesh::ManifoldMesh;
+use reebrig::reeb::{reeb_graph, reeb_graph_with_stats};
+use reebrig::shapes::{icosphere, torus};
+use std::hint::black_box;
+
+fn fields(m: &ManifoldMesh) -> Vec<(&'static str, Vec<f64>)> {
+    let height = m
+        .positions()
+        .iter()
+        .map(|p| p[2] + 0.1 * p[0] + 0.01 * p[1])
+        .collect();
+    let mut s = 0x9E3779B97F4A7C15u64;
+    let random = (0..m.num_vertices())
+        .map(|_| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64
+        })
+        .collect();
+    vec![("height", height), ("random", random)]
+}
+
+fn bench(c: &mut Criterion) {
+    let max: usize = std::env::var("REEB_BENCH_MAX")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3_000_000);
+    let mut meshes: Vec<(String, ManifoldMesh)> = Vec::new();
+    for s in 5..=9u32 {
+        if 10 * 4usize.pow(s) + 2 <= max {
+            meshes.push((format!("icosphere{s}"), icosphere(1.0, s)));
+        }
+    }
+    for n in [200u32, 800, 2000] {
+        if (n * n / 4) as usize <= max {
+            meshes.push((format!("torus{n}x{}", n / 4), torus(1.0, 0.3, n, n / 4)));
+        }
+    }
+    let mut group = c.benchmark_group("reeb_sweep");
+    group.sample_size(10);
+    group.warm_up_time(std::time::Duration::from_millis(500));
+    group.measurement_time(std::time::Duration::from_secs(3));
+    for (name, m) in &meshes {
+        let n = m.num_vertices();
+        for (fname, values) in fields(m) {
+            let f = ScalarField::new(values.clone()).unwrap();
+            let (g, stats) = reeb_graph_with_stats(m, &f).unwrap();
+            eprintln!(
+                "{name} {fname}: {n} vertices, {} nodes, {} arcs, {:.0} bytes/vertex working memory",
+                g.nodes.len(),
+                g.arcs.len(),
+                stats.working_bytes as f64 / n as f64
+            );
+            group.throughput(Throughput::Elements(n as u64));
+            group.bench_with_input(BenchmarkId::new(*name, fname), &values, |b, v| {
+                b.iter(|| {
+                    let f = ScalarField::new(v.clone()).unwrap();
+                    black_box(reeb_graph(m, &f).unwrap())
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -5,7 +5,12 @@
 //! total order "value, then vertex id" (simulation of simplicity, DESIGN
 //! "Conventions"), so that every stage is deterministic.
 
+mod cholesky;
 pub mod critical;
+pub mod distance;
+pub mod features;
+pub mod harmonic;
+pub mod laplacian;
 
 use crate::mesh::VertexId;
 
@@ -26,6 +31,74 @@ pub enum FieldError {
         /// Values given.
         got: usize,
     },
+    /// A feature point (or constrained vertex) is not a vertex of the mesh.
+    /// Fix: give ids below the vertex count.
+    #[error("feature point #{index} is vertex {vertex}, but the mesh has only {vertices} vertices")]
+    FeatureOutOfRange {
+        /// Position of the feature in the list given.
+        index: usize,
+        /// The id given.
+        vertex: u64,
+        /// Vertices of the mesh.
+        vertices: usize,
+    },
+    /// A 3-D feature point is farther from the surface than the tolerance.
+    /// Fix: give a point on the surface, or raise the snapping tolerance.
+    #[error(
+        "feature point #{index} {point:?} is {distance} from the surface (tolerance {tolerance})"
+    )]
+    PointFarFromSurface {
+        /// Position of the point in the list given.
+        index: usize,
+        /// The point.
+        point: [f64; 3],
+        /// Its distance to the nearest surface point.
+        distance: f64,
+        /// The tolerance (absolute).
+        tolerance: f64,
+    },
+    /// Two feature points fall on the same vertex. Fix: drop one of them.
+    #[error("feature points #{first} and #{second} are both vertex {vertex}")]
+    DuplicateFeature {
+        /// The vertex.
+        vertex: u32,
+        /// Position of the first one in the list.
+        first: usize,
+        /// Position of the second one.
+        second: usize,
+    },
+    /// A connected component has no constrained vertex, so its harmonic
+    /// values are undetermined. Fix: add a feature point on it (the
+    /// automatic features put a source on every component).
+    #[error(
+        "component {component} (first vertex {first_vertex}, {vertices} vertices) has no feature point; add one on it"
+    )]
+    UnconstrainedComponent {
+        /// Index of the component in [`crate::mesh::ManifoldMesh::components`].
+        component: usize,
+        /// Its smallest vertex id.
+        first_vertex: u32,
+        /// Its vertex count.
+        vertices: usize,
+    },
+    /// The linear system is singular: a vertex is attached to the rest by
+    /// zero weights only (all its faces have zero area) or the matrix is not
+    /// positive definite. Fix: condition the mesh (drops degenerate faces),
+    /// or use the robust Laplacian.
+    #[error("the Laplacian system is singular at vertex {vertex}: {reason}")]
+    SingularSystem {
+        /// The vertex at fault.
+        vertex: u32,
+        /// What was found.
+        reason: String,
+    },
+    /// A constraint value is NaN or infinite, or the number of values does
+    /// not match the constrained vertices.
+    #[error("bad constraint values: {0}")]
+    BadConstraintValues(String),
+    /// A failure that is a bug in reebrig (please report it).
+    #[error("internal error (a bug, please report it): {0}")]
+    Internal(String),
 }
 
 /// One value per vertex with the total order (value, then vertex id).
@@ -147,5 +220,107 @@ mod tests {
             FieldError::NonFinite { vertex: 1 }
         );
         assert!(ScalarField::for_vertices(vec![0.0], 2).is_err());
+    }
+}
+
+/// Shapes and helpers shared by the field tests.
+#[cfg(test)]
+pub(crate) mod testutil {
+    use crate::mesh::{ManifoldMesh, vec3};
+
+    /// Deterministic xorshift in [0, 1).
+    pub struct Rng(pub u64);
+    impl Rng {
+        pub fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Spike directions and lengths of [`spiky`]: asymmetric on purpose (no
+    /// ties in distances).
+    pub const SPIKES: [([f64; 3], f64); 5] = [
+        ([1.0, 0.1, 0.05], 1.6),
+        ([-0.9, 0.3, 0.1], 1.2),
+        ([0.1, 1.0, -0.2], 0.9),
+        ([0.2, -0.3, 1.0], 1.4),
+        ([-0.1, -0.6, -1.0], 1.0),
+    ];
+
+    /// A sphere with five spikes of different lengths (a crude creature):
+    /// the tips are the feature points one expects.
+    pub fn spiky(subdivisions: u32) -> ManifoldMesh {
+        let s = crate::shapes::icosphere(1.0, subdivisions);
+        let (p, f) = s.into_parts();
+        let p = p
+            .into_iter()
+            .map(|q| {
+                let mut r = 1.0;
+                for (d, len) in SPIKES {
+                    let d = vec3::scale(d, 1.0 / vec3::norm(d));
+                    let c = vec3::dot(q, d).clamp(-1.0, 1.0);
+                    let ang = c.acos();
+                    r += len * (-(ang / 0.25).powi(2)).exp();
+                }
+                vec3::scale(q, r)
+            })
+            .collect();
+        ManifoldMesh::new(p, f).unwrap()
+    }
+
+    /// Moves every vertex randomly by up to `amount` times the mean edge
+    /// length (makes obtuse triangles and negative cotangent weights).
+    pub fn jitter(m: &ManifoldMesh, amount: f64, seed: u64) -> ManifoldMesh {
+        let h: f64 = m
+            .edges()
+            .iter()
+            .map(|&[a, b]| vec3::dist(m.positions()[a as usize], m.positions()[b as usize]))
+            .sum::<f64>()
+            / m.num_edges() as f64;
+        let mut rng = Rng(seed);
+        let p = m
+            .positions()
+            .iter()
+            .map(|q| {
+                let d = [rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5];
+                vec3::add(*q, vec3::scale(d, 2.0 * amount * h))
+            })
+            .collect();
+        ManifoldMesh::new(p, m.faces().to_vec()).unwrap()
+    }
+
+    /// Rotation (about an oblique axis), uniform scale and translation.
+    #[allow(dead_code)]
+    pub fn transform(m: &ManifoldMesh, scale: f64) -> ManifoldMesh {
+        let (a, b, c) = (0.7f64, -0.4f64, 1.1f64);
+        let rx = |p: [f64; 3]| {
+            [
+                p[0],
+                a.cos() * p[1] - a.sin() * p[2],
+                a.sin() * p[1] + a.cos() * p[2],
+            ]
+        };
+        let ry = |p: [f64; 3]| {
+            [
+                b.cos() * p[0] + b.sin() * p[2],
+                p[1],
+                -b.sin() * p[0] + b.cos() * p[2],
+            ]
+        };
+        let rz = |p: [f64; 3]| {
+            [
+                c.cos() * p[0] - c.sin() * p[1],
+                c.sin() * p[0] + c.cos() * p[1],
+                p[2],
+            ]
+        };
+        let p = m
+            .positions()
+            .iter()
+            .map(|q| vec3::add(vec3::scale(rz(ry(rx(*q))), scale), [3.0, -2.0, 0.5]))
+            .collect();
+        ManifoldMesh::new(p, m.faces().to_vec()).unwrap()
     }
 }

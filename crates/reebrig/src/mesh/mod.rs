@@ -16,7 +16,7 @@
 
 mod manifold;
 
-pub use manifold::{Component, ManifoldMesh, TopologyError};
+pub use manifold::{Component, HalfEdge, ManifoldMesh, TopologyError};
 
 /// Index of a vertex: position in [`RawMesh::positions`] or
 /// [`ManifoldMesh::positions`].

@@ -519,3 +519,140 @@ pub fn height(mesh: &ManifoldMesh, axis: HeightAxis) -> Result<Vec<f64>, FieldEr
         .map(|p| vec3::dot(vec3::sub(*p, c), u))
         .collect())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::testutil::{jitter, transform};
+    use crate::shapes::{icosphere, torus};
+
+    /// Brute force: Bellman-Ford relaxation over all edges until stable.
+    fn bellman_ford(m: &ManifoldMesh, sources: &[VertexId]) -> Vec<f64> {
+        let mut d = vec![f64::INFINITY; m.num_vertices()];
+        for s in sources {
+            d[s.idx()] = 0.0;
+        }
+        loop {
+            let mut changed = false;
+            for &[a, b] in m.edges() {
+                let l = vec3::dist(m.positions()[a as usize], m.positions()[b as usize]);
+                for (x, y) in [(a, b), (b, a)] {
+                    if d[x as usize] + l < d[y as usize] {
+                        d[y as usize] = d[x as usize] + l;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                return d;
+            }
+        }
+    }
+
+    #[test]
+    fn dijkstra_matches_bellman_ford() {
+        let m = jitter(&torus(1.0, 0.4, 30, 12), 0.3, 5);
+        let g = EdgeGraph::new(&m);
+        for sources in [
+            vec![VertexId(0)],
+            vec![VertexId(7), VertexId(200), VertexId(301)],
+        ] {
+            let a = g.dijkstra(&sources).unwrap();
+            let b = bellman_ford(&m, &sources);
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() <= 1e-12 * y.max(1.0), "{x} vs {y}");
+            }
+        }
+        assert!(matches!(
+            g.dijkstra(&[VertexId(100_000)]),
+            Err(FieldError::FeatureOutOfRange { .. })
+        ));
+    }
+
+    #[test]
+    fn within_visits_exactly_the_ball() {
+        let m = icosphere(1.0, 3);
+        let g = EdgeGraph::new(&m);
+        let d = g.dijkstra(&[VertexId(5)]).unwrap();
+        let mut seen = Vec::new();
+        g.within(5, 0.4, |v, dv| {
+            assert!((dv - d[v as usize]).abs() < 1e-12);
+            seen.push(v);
+            true
+        });
+        seen.sort_unstable();
+        let expect: Vec<u32> = (0..m.num_vertices() as u32)
+            .filter(|v| d[*v as usize] <= 0.4)
+            .collect();
+        assert_eq!(seen, expect);
+    }
+
+    #[test]
+    fn heat_geodesic_is_close_to_great_circle_distance() {
+        let m = icosphere(1.0, 4);
+        let s = VertexId(0);
+        let ps = m.position(s);
+        let d = heat_geodesic(&m, &[s], &HeatOptions::default()).unwrap();
+        let mut worst: f64 = 0.0;
+        let mut mean = 0.0;
+        for (v, p) in m.positions().iter().enumerate() {
+            let exact = vec3::dot(*p, ps).clamp(-1.0, 1.0).acos();
+            if exact > 0.3 {
+                let rel = (d[v] - exact).abs() / exact;
+                worst = worst.max(rel);
+                mean += rel / m.num_vertices() as f64;
+            }
+        }
+        assert!(worst < 0.05 && mean < 0.02, "worst {worst}, mean {mean}");
+        // Dijkstra overestimates (zig-zag paths): the heat method does better.
+        let dj = EdgeGraph::new(&m).dijkstra(&[s]).unwrap();
+        let far = (0..m.num_vertices())
+            .max_by(|a, b| dj[*a].total_cmp(&dj[*b]))
+            .unwrap();
+        assert!(dj[far] > std::f64::consts::PI * 1.01);
+        assert!((d[far] - std::f64::consts::PI).abs() < 0.05 * std::f64::consts::PI);
+    }
+
+    #[test]
+    fn heat_solver_reuses_its_factors_for_other_sources() {
+        let m = icosphere(1.0, 3);
+        let h = HeatSolver::new(&m, &HeatOptions::default()).unwrap();
+        let a = h.distance(&[VertexId(3)]).unwrap();
+        let b = h.distance(&[VertexId(3), VertexId(100)]).unwrap();
+        assert_eq!(a[3], 0.0);
+        // The distance to the nearer of two sources, up to the method's error.
+        let c = h.distance(&[VertexId(100)]).unwrap();
+        assert!(b[100] < 0.02);
+        for v in 0..b.len() {
+            assert!(
+                (b[v] - a[v].min(c[v])).abs() < 0.15,
+                "{v}: {} vs {} {}",
+                b[v],
+                a[v],
+                c[v]
+            );
+        }
+    }
+
+    #[test]
+    fn principal_height_is_invariant_under_rigid_motion() {
+        // An egg: stretched along x, heavier on one side (third moment).
+        let (p, f) = icosphere(1.0, 3).into_parts();
+        let p = p
+            .into_iter()
+            .map(|q| [3.0 * q[0] + 0.5 * q[0] * q[0], q[1], 0.8 * q[2]])
+            .collect();
+        let m = ManifoldMesh::new(p, f).unwrap();
+        let (u, _) = principal_axis(&m);
+        assert!(u[0].abs() > 0.99, "{u:?}");
+        let h = height(&m, HeightAxis::Principal).unwrap();
+        let t = transform(&m, 1.0);
+        let ht = height(&t, HeightAxis::Principal).unwrap();
+        for (a, b) in h.iter().zip(&ht) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+        let hz = height(&m, HeightAxis::Direction([0.0, 0.0, 2.0])).unwrap();
+        assert_eq!(hz[7], m.positions()[7][2]);
+        assert!(height(&m, HeightAxis::Direction([0.0; 3])).is_err());
+    }
+}

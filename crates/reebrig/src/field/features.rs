@@ -10,12 +10,15 @@
 //! its own tips.
 //! - Source ([`default_source`]): the vertex farthest (Dijkstra) from the
 //!   vertex nearest (Euclidean) to the component's centroid (seed 2.3.2).
-//! - [`FeatureMethod::LocalMaxima`]: the vertices that are local maxima of
-//!   the Dijkstra distance from the source (under the total order value then
-//!   id) and, moreover, the largest value within geodesic distance `r` of
-//!   themselves (`r = cluster_radius * diagonal`). This is the clustering of
-//!   seed 2.3.3 (one point per cluster, the farthest from the source): two
-//!   accepted tips are always more than `r` apart.
+//! - [`FeatureMethod::LocalMaxima`]: the local maxima of the Dijkstra
+//!   distance `d` from the source (under the total order value then id)
+//!   whose persistence is at least `min_persistence * diagonal` (0-dim
+//!   persistence of the superlevel sets of `d` by union-find: a maximum on
+//!   a bump of the body dies quickly, the tip of a limb survives for the
+//!   limb's length), then clustered as seed 2.3.3 asks: by decreasing `d`,
+//!   a tip is kept only if no kept tip lies within geodesic distance
+//!   `r = cluster_radius * diagonal` (one point per cluster, the farthest
+//!   from the source).
 //! - [`FeatureMethod::Diameter`]: with `a` the default source and `b` the
 //!   vertex farthest from `a` (the ends of the shape's diameter), the tips
 //!   of the distance from `a` that have a tip of the distance from `b`
@@ -48,7 +51,7 @@
 //! | knob | raise it when | lower it when |
 //! |---|---|---|
 //! | [`FeatureOptions::cluster_radius`] (0.05) | bumps and noise become tips | short limbs (ears, fingers) are missed |
-//! | [`FeatureOptions::method`] | | |
+//! | [`FeatureOptions::min_persistence`] (0.05) | bumps of the body become tips | short limbs are missed |
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > t)` is the NaN-safe test
 
 use super::FieldError;
@@ -72,6 +75,10 @@ pub struct FeatureOptions {
     pub method: FeatureMethod,
     /// Clustering radius, relative to the bounding-box diagonal. Default: 0.05.
     pub cluster_radius: f64,
+    /// Smallest persistence of a kept maximum (how far the distance must
+    /// fall from it before a higher maximum is reached), relative to the
+    /// diagonal. Default: 0.05.
+    pub min_persistence: f64,
 }
 
 impl Default for FeatureOptions {
@@ -79,6 +86,7 @@ impl Default for FeatureOptions {
         FeatureOptions {
             method: FeatureMethod::LocalMaxima,
             cluster_radius: 0.05,
+            min_persistence: 0.05,
         }
     }
 }
@@ -202,24 +210,109 @@ fn default_source_of(mesh: &ManifoldMesh, graph: &EdgeGraph, vs: &[u32]) -> Vert
     VertexId(farthest(&d, vs))
 }
 
-/// Tips of `d` on `vs`: link-local maxima that are also the largest within
-/// geodesic distance `r` (module doc), by decreasing `d`.
-fn tips_of(graph: &EdgeGraph, d: &[f64], vs: &[u32], r: f64) -> Vec<u32> {
-    let above = |a: u32, b: u32| {
+/// Tips of `d` on `vs` (module doc): maxima of persistence at least
+/// `min_pers`, then greedy clustering by decreasing `d` (a tip is dropped
+/// when an accepted one lies within geodesic distance `r`).
+fn tips_of(graph: &EdgeGraph, d: &[f64], vs: &[u32], r: f64, min_pers: f64) -> Vec<u32> {
+    let pers = max_persistence(graph, d, vs);
+    let mut cand: Vec<u32> = pers
+        .iter()
+        .filter(|(_, p)| *p >= min_pers)
+        .map(|(v, _)| *v)
+        .collect();
+    cand.sort_unstable_by(|a, b| d[*b as usize].total_cmp(&d[*a as usize]).then(a.cmp(b)));
+    let mut accepted: Vec<u32> = Vec::new();
+    let mut is_tip = std::collections::HashSet::new();
+    for m in cand {
+        if graph.within(m, r, |w, _| !is_tip.contains(&w)) {
+            is_tip.insert(m);
+            accepted.push(m);
+        }
+    }
+    accepted
+}
+
+/// Persistence of every local maximum of `d` on `vs` (superlevel-set
+/// components by union-find, vertices by decreasing value then id; the
+/// highest maximum of a component has infinite persistence). Returns
+/// (maximum, persistence) pairs.
+pub(crate) fn max_persistence(graph: &EdgeGraph, d: &[f64], vs: &[u32]) -> Vec<(u32, f64)> {
+    let mut order: Vec<u32> = vs
+        .iter()
+        .copied()
+        .filter(|v| d[*v as usize].is_finite())
+        .collect();
+    let key = |v: u32| (d[v as usize], v);
+    order.sort_unstable_by(|a, b| {
+        let (ka, kb) = (key(*a), key(*b));
+        kb.0.total_cmp(&ka.0).then(kb.1.cmp(&ka.1))
+    });
+    let mut parent: std::collections::HashMap<u32, u32> =
+        std::collections::HashMap::with_capacity(order.len());
+    // Per root: the maximum of its component.
+    let mut top: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+    fn find(parent: &mut std::collections::HashMap<u32, u32>, mut v: u32) -> u32 {
+        let mut root = v;
+        while parent[&root] != root {
+            root = parent[&root];
+        }
+        while parent[&v] != root {
+            let next = parent[&v];
+            parent.insert(v, root);
+            v = next;
+        }
+        root
+    }
+    let higher = |a: u32, b: u32| {
         d[a as usize]
             .total_cmp(&d[b as usize])
             .then(a.cmp(&b))
             .is_gt()
     };
-    let mut cand: Vec<u32> = vs
-        .iter()
-        .copied()
-        .filter(|&v| d[v as usize].is_finite() && graph.neighbours(v).all(|(w, _)| above(v, w)))
-        .collect();
-    cand.sort_unstable_by(|a, b| d[*b as usize].total_cmp(&d[*a as usize]).then(a.cmp(b)));
-    cand.into_iter()
-        .filter(|&m| graph.within(m, r, |w, _| !above(w, m)))
-        .collect()
+    let mut out = Vec::new();
+    for &v in &order {
+        parent.insert(v, v);
+        let mut roots: Vec<u32> = Vec::new();
+        for (w, _) in graph.neighbours(v) {
+            if parent.contains_key(&w) && w != v {
+                let r = find(&mut parent, w);
+                if !roots.contains(&r) {
+                    roots.push(r);
+                }
+            }
+        }
+        if roots.is_empty() {
+            top.insert(v, v);
+            continue;
+        }
+        // The component with the highest maximum survives.
+        let best = *roots
+            .iter()
+            .max_by(|a, b| {
+                if higher(top[*a], top[*b]) {
+                    std::cmp::Ordering::Greater
+                } else {
+                    std::cmp::Ordering::Less
+                }
+            })
+            .expect("non-empty");
+        for &r in &roots {
+            if r != best {
+                let m = top[&r];
+                out.push((m, d[m as usize] - d[v as usize]));
+                parent.insert(r, best);
+            }
+        }
+        parent.insert(v, best);
+    }
+    // Survivors: one per connected piece.
+    let mut roots: Vec<u32> = order.iter().map(|v| find(&mut parent, *v)).collect();
+    roots.sort_unstable();
+    roots.dedup();
+    for r in roots {
+        out.push((top[&r], f64::INFINITY));
+    }
+    out
 }
 
 /// Automatic feature points on every component (module doc). `source`:
@@ -246,6 +339,7 @@ pub fn auto_features(
     }
     let graph = EdgeGraph::new(mesh);
     let r = opts.cluster_radius.max(0.0) * mesh.diagonal();
+    let p = opts.min_persistence.max(0.0) * mesh.diagonal();
     let mut sources = Vec::new();
     let mut tips = Vec::new();
     for (c, vs) in component_vertices(mesh).iter().enumerate() {
@@ -254,15 +348,15 @@ pub fn auto_features(
             FeatureMethod::LocalMaxima => {
                 let s = user.unwrap_or_else(|| default_source_of(mesh, &graph, vs));
                 let d = graph.dijkstra(&[s])?;
-                (s, tips_of(&graph, &d, vs, r))
+                (s, tips_of(&graph, &d, vs, r, p))
             }
             FeatureMethod::Diameter => {
                 let a = default_source_of(mesh, &graph, vs);
                 let da = graph.dijkstra(&[a])?;
                 let b = farthest(&da, vs);
                 let db = graph.dijkstra(&[VertexId(b)])?;
-                let ta = tips_of(&graph, &da, vs, r);
-                let tb = tips_of(&graph, &db, vs, r);
+                let ta = tips_of(&graph, &da, vs, r, p);
+                let tb = tips_of(&graph, &db, vs, r, p);
                 let mut near_b = vec![false; n];
                 for &m in &tb {
                     graph.within(m, r, |w, _| {
@@ -444,4 +538,142 @@ pub fn snap_points(
         out.push(VertexId(v));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+    use crate::field::testutil::{SPIKES, spiky, transform};
+    use crate::shapes::icosphere;
+
+    /// Index of the spike whose direction is nearest to `p`'s.
+    fn spike_of(p: [f64; 3]) -> Option<usize> {
+        let pn = vec3::scale(p, 1.0 / vec3::norm(p));
+        SPIKES.iter().position(|(d, _)| {
+            let dn = vec3::scale(*d, 1.0 / vec3::norm(*d));
+            vec3::dot(pn, dn) > 0.97
+        })
+    }
+
+    #[test]
+    fn automatic_features_are_the_spike_tips() {
+        let m = spiky(4);
+        for method in [FeatureMethod::LocalMaxima, FeatureMethod::Diameter] {
+            let f = auto_features(
+                &m,
+                None,
+                &FeatureOptions {
+                    method,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let mut hit: Vec<usize> = f
+                .all()
+                .iter()
+                .map(|v| {
+                    spike_of(m.position(*v))
+                        .unwrap_or_else(|| panic!("{method:?}: {v} is on no spike"))
+                })
+                .collect();
+            hit.sort_unstable();
+            assert_eq!(
+                hit,
+                vec![0, 1, 2, 3, 4],
+                "{method:?}: one feature per spike"
+            );
+        }
+        // A user source on the body is kept, and the five tips still found.
+        let body = (0..m.num_vertices() as u32)
+            .map(VertexId)
+            .find(|v| spike_of(m.position(*v)).is_none())
+            .unwrap();
+        let f = auto_features(&m, Some(body), &FeatureOptions::default()).unwrap();
+        assert_eq!(f.sources, vec![body]);
+        let mut hit: Vec<usize> = f
+            .tips
+            .iter()
+            .filter_map(|v| spike_of(m.position(*v)))
+            .collect();
+        hit.sort_unstable();
+        assert_eq!(hit, vec![0, 1, 2, 3, 4]);
+    }
+
+    #[test]
+    fn features_and_field_survive_rotation_and_scaling() {
+        let m = spiky(3);
+        let opts = FeatureOptions::default();
+        let f = auto_features(&m, None, &opts).unwrap();
+        let cons = f.constraints(&m, BoundaryValues::Distance).unwrap();
+        let u = harmonic_field(&m, &cons, &HarmonicOptions::default()).unwrap();
+        let s = 2.5;
+        let t = transform(&m, s);
+        let ft = auto_features(&t, None, &opts).unwrap();
+        assert_eq!(f, ft);
+        let ct = ft.constraints(&t, BoundaryValues::Distance).unwrap();
+        let ut = harmonic_field(&t, &ct, &HarmonicOptions::default()).unwrap();
+        for (a, b) in u.values().iter().zip(ut.values()) {
+            assert!((a * s - b).abs() < 1e-9 * s, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn boundary_values_follow_the_seed() {
+        let m = spiky(3);
+        let f = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+        let d = EdgeGraph::new(&m).dijkstra(&f.sources).unwrap();
+        for (v, x) in f.constraints(&m, BoundaryValues::Distance).unwrap() {
+            assert_eq!(x, d[v.idx()]);
+        }
+        let ones = f.constraints(&m, BoundaryValues::Ones).unwrap();
+        assert_eq!(ones[0], (f.sources[0], 0.0));
+        assert!(ones[1..].iter().all(|c| c.1 == 1.0));
+    }
+
+    #[test]
+    fn user_features_and_snapping() {
+        let m = icosphere(1.0, 3);
+        let p = m.position(VertexId(17));
+        let near = vec3::scale(p, 1.001);
+        assert_eq!(snap_points(&m, &[near], 0.01).unwrap(), vec![VertexId(17)]);
+        let err = snap_points(&m, &[[0.0, 0.0, 3.0]], 0.01).unwrap_err();
+        assert!(matches!(
+            err,
+            FieldError::PointFarFromSurface { index: 0, .. }
+        ));
+        let f = user_features(&m, &[VertexId(4), VertexId(9), VertexId(2)], None).unwrap();
+        assert_eq!(f.sources, vec![VertexId(4)]);
+        assert_eq!(f.tips, vec![VertexId(2), VertexId(9)]);
+        let f = user_features(&m, &[VertexId(4), VertexId(9)], Some(VertexId(30))).unwrap();
+        assert_eq!(f.sources, vec![VertexId(30)]);
+        assert_eq!(f.tips, vec![VertexId(4), VertexId(9)]);
+        assert!(matches!(
+            user_features(&m, &[VertexId(4), VertexId(4)], None),
+            Err(FieldError::DuplicateFeature {
+                vertex: 4,
+                first: 0,
+                second: 1
+            })
+        ));
+        assert!(matches!(
+            user_features(&m, &[VertexId(4), VertexId(9999)], None),
+            Err(FieldError::FeatureOutOfRange { index: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn every_component_gets_a_source() {
+        let (mut p, mut f) = spiky(2).into_parts();
+        let (p2, f2) = icosphere(0.5, 2).into_parts();
+        let off = p.len() as u32;
+        p.extend(p2.iter().map(|q| [q[0] + 9.0, q[1], q[2]]));
+        f.extend(f2.iter().map(|t| t.map(|i| i + off)));
+        let m = ManifoldMesh::new(p, f).unwrap();
+        let fs = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+        assert_eq!(fs.sources.len(), 2);
+        assert_eq!(m.component_of(fs.sources[1]), 1);
+        let cons = fs.constraints(&m, BoundaryValues::Distance).unwrap();
+        assert!(harmonic_field(&m, &cons, &HarmonicOptions::default()).is_ok());
+    }
 }

@@ -242,11 +242,11 @@ pub(crate) mod testutil {
     /// Spike directions and lengths of [`spiky`]: asymmetric on purpose (no
     /// ties in distances).
     pub const SPIKES: [([f64; 3], f64); 5] = [
-        ([1.0, 0.1, 0.05], 1.6),
-        ([-0.9, 0.3, 0.1], 1.2),
-        ([0.1, 1.0, -0.2], 0.9),
-        ([0.2, -0.3, 1.0], 1.4),
-        ([-0.1, -0.6, -1.0], 1.0),
+        ([1.0, 0.1, 0.05], 3.2),
+        ([-0.9, 0.3, 0.1], 2.4),
+        ([0.1, 1.0, -0.2], 1.8),
+        ([0.2, -0.3, 1.0], 2.8),
+        ([-0.1, -0.6, -1.0], 2.0),
     ];
 
     /// A sphere with five spikes of different lengths (a crude creature):
@@ -262,7 +262,7 @@ pub(crate) mod testutil {
                     let d = vec3::scale(d, 1.0 / vec3::norm(d));
                     let c = vec3::dot(q, d).clamp(-1.0, 1.0);
                     let ang = c.acos();
-                    r += len * (-(ang / 0.25).powi(2)).exp();
+                    r += len * (-(ang / 0.2).powi(2)).exp();
                 }
                 vec3::scale(q, r)
             })

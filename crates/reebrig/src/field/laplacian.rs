@@ -52,8 +52,8 @@
 //! let l = Laplacian::new(&m, LaplacianKind::Cotan);
 //! let lx = l.apply(&m, &vec![1.0; m.num_vertices()]);
 //! assert!(lx.iter().all(|y| y.abs() < 1e-12));
-//! let area: f64 = l.mass.iter().sum();
-//! assert!((area - 4.0 * std::f64::consts::PI).abs() < 0.1);
+//! let area: f64 = l.mass.iter().sum(); // inscribed polyhedron: a bit below 4 pi
+//! assert!(area < 4.0 * std::f64::consts::PI && area > 0.97 * 4.0 * std::f64::consts::PI);
 //! ```
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > t)` is the NaN-safe test
 

@@ -14,11 +14,13 @@
 //! mesh must fit in about 200 bytes per vertex) and cross module boundaries
 //! as [`VertexId`] and [`FaceId`].
 
+mod analyze;
+mod condition;
 mod manifold;
 
-pub use manifold::{Component, ManifoldMesh, TopologyError};
-/// Half-edge ids (`3 * face + corner`), for algorithms that walk faces.
-pub use manifold::{HalfEdge, Outgoing};
+pub use analyze::{ComponentReport, TopologyReport, analyze};
+pub use condition::{ConditionError, ConditionOptions, ConditionReport, Conditioned, condition};
+pub use manifold::{Component, HalfEdge, ManifoldMesh, TopologyError};
 
 /// Index of a vertex: position in [`RawMesh::positions`] or
 /// [`ManifoldMesh::positions`].

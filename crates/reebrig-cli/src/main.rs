@@ -25,6 +25,8 @@ struct Cli {
 enum Command {
     /// Counts and topology of a mesh, as read and after conditioning.
     Info(cmd::info::Args),
+    /// The skeleton of a mesh: JSON, and a picture in three views.
+    Skeleton(cmd::skeleton::Args),
 }
 
 /// An error with the exit code it maps to.
@@ -64,6 +66,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info(args) => cmd::info::run(args),
+        Command::Skeleton(args) => cmd::skeleton::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

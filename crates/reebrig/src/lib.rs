@@ -20,6 +20,7 @@
 //! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
 //! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints |
 //! | [`picture`] | SVG pictures: the skeleton over the silhouette in three views |
+//! | [`rig`] | the whole pipeline in one call, options of every stage |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -33,6 +34,7 @@ pub mod io;
 pub mod mesh;
 pub mod picture;
 pub mod reeb;
+pub mod rig;
 pub mod shapes;
 pub mod simplify;
 pub mod skeleton;

@@ -1,3 +1,6 @@
 //! One module per subcommand: each has `Args` (clap) and `run`.
 
+pub mod demo;
 pub mod info;
+pub mod pipeline;
+pub mod skeleton;

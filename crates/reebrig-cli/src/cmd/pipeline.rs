@@ -1,0 +1,184 @@
+//! Options shared by the commands that run the pipeline (`skeleton`, `rig`):
+//! parsed by clap, validated into [`reebrig::rig::RigOptions`].
+
+use crate::Failure;
+use reebrig::embed::{RootChoice, Subdivide};
+use reebrig::field::laplacian::LaplacianKind;
+use reebrig::mesh::RawMesh;
+use reebrig::rig::{Features, RigOptions, Source};
+use std::path::{Path, PathBuf};
+
+/// Pipeline options (field, simplification, embedding).
+#[derive(clap::Args, Clone, Debug)]
+pub struct PipelineArgs {
+    /// The mesh file (OBJ, OFF, PLY, STL, glTF, GLB). Without it: the
+    /// built-in demo creature.
+    pub mesh: Option<PathBuf>,
+    /// Feature points (the limb tips): `auto`, or a comma-separated list of
+    /// vertex ids of the file, or of points `x:y:z`.
+    #[arg(long, default_value = "auto")]
+    pub features: String,
+    /// The source (head): a vertex id, or a point `x:y:z`. Default: automatic.
+    #[arg(long)]
+    pub source: Option<String>,
+    /// Laplacian of the harmonic field: `robust` (no spurious extremum) or `cotan`.
+    #[arg(long, default_value = "robust")]
+    pub laplacian: String,
+    /// Remove branches lighter than this (0..1 of the field range), or `auto`.
+    #[arg(long, default_value = "auto")]
+    pub alpha: String,
+    /// Merge saddles closer than this (0..1 of the field range).
+    #[arg(long, default_value_t = 0.0)]
+    pub beta: f64,
+    /// Tip joints this far into their limb (fraction of the limb's range).
+    #[arg(long, default_value_t = 0.05)]
+    pub sigma: f64,
+    /// Extra joints: `none`, `gamma=G`, `joints=N`, `auto`, or `arcs=I,J,...`.
+    #[arg(long, default_value = "none")]
+    pub subdivide: String,
+    /// Root joint: the joint nearest this point `x:y:z`. Default: the axis
+    /// joint nearest the centre of mass.
+    #[arg(long)]
+    pub root: Option<String>,
+}
+
+fn point(s: &str) -> Option<[f64; 3]> {
+    let v: Vec<f64> = s
+        .split(':')
+        .map(|x| x.trim().parse().ok())
+        .collect::<Option<_>>()?;
+    (v.len() == 3 && v.iter().all(|x| x.is_finite())).then(|| [v[0], v[1], v[2]])
+}
+
+fn usage(msg: String) -> Failure {
+    Failure {
+        code: 2,
+        error: anyhow::anyhow!(msg),
+    }
+}
+
+impl PipelineArgs {
+    /// Validates the flags into options.
+    pub fn options(&self) -> Result<RigOptions, Failure> {
+        let mut o = RigOptions::default();
+        o.features = match self.features.trim() {
+            "auto" => Features::Auto,
+            list if list.contains(':') => Features::Points(
+                list.split(',')
+                    .map(|p| {
+                        point(p)
+                            .ok_or_else(|| usage(format!("--features: {p:?} is not a point x:y:z")))
+                    })
+                    .collect::<Result<_, _>>()?,
+            ),
+            list => Features::Vertices(
+                list.split(',')
+                    .map(|p| {
+                        p.trim()
+                            .parse()
+                            .map_err(|_| usage(format!("--features: {p:?} is not a vertex id")))
+                    })
+                    .collect::<Result<_, _>>()?,
+            ),
+        };
+        if let Some(s) = &self.source {
+            o.source = if s.contains(':') {
+                Source::Point(
+                    point(s)
+                        .ok_or_else(|| usage(format!("--source: {s:?} is not a point x:y:z")))?,
+                )
+            } else {
+                Source::Vertex(
+                    s.trim().parse().map_err(|_| {
+                        usage(format!("--source: {s:?} is not a vertex id or a point"))
+                    })?,
+                )
+            };
+        }
+        o.harmonic.laplacian = match self.laplacian.as_str() {
+            "robust" => LaplacianKind::ROBUST,
+            "cotan" => LaplacianKind::Cotan,
+            "delaunay" => LaplacianKind::IntrinsicDelaunay,
+            other => {
+                return Err(usage(format!(
+                    "--laplacian: {other:?}: use robust, cotan or delaunay"
+                )));
+            }
+        };
+        o.simplify.alpha = match self.alpha.as_str() {
+            "auto" => None,
+            a => Some(
+                a.parse::<f64>()
+                    .ok()
+                    .filter(|x| (0.0..=1.0).contains(x))
+                    .ok_or_else(|| {
+                        usage(format!("--alpha: {a:?}: use auto or a number in [0, 1]"))
+                    })?,
+            ),
+        };
+        if !(0.0..=1.0).contains(&self.beta) {
+            return Err(usage("--beta must be in [0, 1]".into()));
+        }
+        o.simplify.beta = self.beta;
+        if !(0.0..0.5).contains(&self.sigma) {
+            return Err(usage("--sigma must be in [0, 0.5)".into()));
+        }
+        o.embed.sigma = self.sigma;
+        let sub = self.subdivide.trim();
+        o.embed.subdivide =
+            if sub == "none" {
+                Subdivide::None
+            } else if sub == "auto" {
+                Subdivide::Auto
+            } else if let Some(g) = sub.strip_prefix("gamma=") {
+                Subdivide::Gamma(
+                    g.parse::<f64>()
+                        .ok()
+                        .filter(|x| *x > 0.0 && *x <= 1.0)
+                        .ok_or_else(|| {
+                            usage(format!("--subdivide gamma={g}: use a number in (0, 1]"))
+                        })?,
+                )
+            } else if let Some(n) = sub.strip_prefix("joints=") {
+                Subdivide::Joints(n.parse().ok().filter(|&x: &usize| x <= 10_000).ok_or_else(
+                    || usage(format!("--subdivide joints={n}: use a count up to 10000")),
+                )?)
+            } else if let Some(list) = sub.strip_prefix("arcs=") {
+                Subdivide::Arcs(
+                    list.split(',')
+                        .map(|a| {
+                            a.trim().parse().map_err(|_| {
+                                usage(format!("--subdivide arcs: {a:?} is not an arc id"))
+                            })
+                        })
+                        .collect::<Result<_, _>>()?,
+                )
+            } else {
+                return Err(usage(format!(
+                    "--subdivide {sub:?}: use none, auto, gamma=G, joints=N or arcs=I,J"
+                )));
+            };
+        if let Some(r) = &self.root {
+            o.embed.root = RootChoice::Near(
+                point(r).ok_or_else(|| usage(format!("--root: {r:?} is not a point x:y:z")))?,
+            );
+        }
+        Ok(o)
+    }
+
+    /// Reads the mesh, or builds the demo.
+    pub fn load(&self) -> Result<(RawMesh, String), Failure> {
+        match &self.mesh {
+            Some(p) => Ok((read(p)?, p.display().to_string())),
+            None => Ok((
+                crate::cmd::demo::demo_raw(),
+                "the built-in demo creature".into(),
+            )),
+        }
+    }
+}
+
+/// Reads a mesh file, mapping errors to exit code 3.
+pub fn read(path: &Path) -> Result<RawMesh, Failure> {
+    reebrig::io::read_mesh(path).map_err(Failure::input)
+}

@@ -1,0 +1,102 @@
+//! `reebrig skeleton MESH [pipeline options] [--json] [-o skeleton.svg]`.
+
+use super::pipeline::PipelineArgs;
+use crate::Failure;
+use reebrig::rig::{Rig, rig};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `reebrig skeleton`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub pipeline: PipelineArgs,
+    /// Print the skeleton as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a picture: the skeleton over the mesh in three views (SVG).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// The skeleton JSON (keys read by outside tools: keep them stable).
+pub fn skeleton_json(r: &Rig) -> serde_json::Value {
+    let sk = r.skeleton();
+    let joints: Vec<_> = sk
+        .joints()
+        .iter()
+        .map(|j| {
+            json!({
+                "name": j.name,
+                "position": j.position,
+                "parent": j.parent.map(|p| p.0),
+                "twin": j.twin.map(|t| t.0),
+                "side": j.side,
+                "origin": j.origin,
+            })
+        })
+        .collect();
+    let e = &r.embedded;
+    // Symmetry in joint indices.
+    let axis: Vec<u32> = (0..sk.len() as u32)
+        .filter(|&j| {
+            let (n, a) = (e.joint_node[j as usize], e.joint_arc[j as usize]);
+            n.is_some_and(|n| e.symmetry.axis_nodes.contains(&n))
+                || a.is_some_and(|a| e.symmetry.axis_arcs.contains(&a))
+        })
+        .collect();
+    let twins: Vec<[u32; 2]> = sk
+        .joints()
+        .iter()
+        .enumerate()
+        .filter_map(|(i, j)| j.twin.filter(|t| t.idx() > i).map(|t| [i as u32, t.0]))
+        .collect();
+    let rotational: Vec<usize> = e.symmetry.rotational.iter().map(|c| c.arcs.len()).collect();
+    json!({
+        "joints": joints,
+        "symmetry": { "axis": axis, "twins": twins, "rotational": rotational },
+        "leaves": sk.leaves().len(),
+        "loops": r.graph.loops(),
+        "warnings": r.warnings,
+    })
+}
+
+/// Runs `reebrig skeleton`.
+pub fn run(args: Args) -> Result<(), Failure> {
+    let opts = args.pipeline.options()?;
+    let (raw, name) = args.pipeline.load()?;
+    let r = rig(&raw, &opts, &mut |_| {}).map_err(Failure::input)?;
+    if let Some(out) = &args.output {
+        let svg = reebrig::picture::skeleton_svg(
+            r.mesh().positions(),
+            r.mesh().faces(),
+            r.skeleton(),
+            &Default::default(),
+        );
+        reebrig::io::atomic_write(out, |w| std::io::Write::write_all(w, svg.as_bytes()))
+            .map_err(Failure::output)?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&skeleton_json(&r)).map_err(Failure::internal)?
+        );
+    } else {
+        let sk = r.skeleton();
+        println!(
+            "{name}: {} joints, {} bones, {} tips, {} twin pairs, {:.3} s",
+            sk.len(),
+            sk.bones().len(),
+            sk.leaves().len(),
+            sk.joints().iter().filter(|j| j.twin.is_some()).count() / 2,
+            r.total_seconds()
+        );
+        for w in &r.warnings {
+            println!("warning: {w}");
+        }
+        if let Some(out) = &args.output {
+            println!("picture written to {}", out.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,465 @@
+//! The whole pipeline in one call: a raw mesh in, a rig out.
+//!
+//! `mesh -> field -> reeb -> simplify -> embed -> skin`, each stage from its
+//! own module with its options gathered in [`RigOptions`]; the CLI, the
+//! batch runner and future front ends (a Blender add-on, a web page, Python
+//! bindings) call [`rig`] and read the [`Rig`] it returns, or call the
+//! stages one by one.
+//!
+//! What is skinned is the mesh as read: [`Rig::weights`] has one entry per
+//! vertex of the [`RawMesh`] given, in its order, so the exported file keeps
+//! the artist's vertices and faces. The skeleton is built on the
+//! conditioned mesh ([`Rig::mesh`]), from the component of the source (the
+//! largest component unless the user's source says otherwise); vertices of
+//! other components follow their nearest joint.
+//!
+//! Timings of every stage are in [`Rig::timings`]; the library never prints.
+//!
+//! ```
+//! use reebrig::rig::{rig, RigOptions};
+//! let m = reebrig::shapes::icosphere(1.0, 3);
+//! let (p, f) = m.into_parts();
+//! let raw = reebrig::mesh::RawMesh { positions: p, faces: f, non_triangle_faces: 0 };
+//! let r = rig(&raw, &RigOptions::default(), &mut |_| {}).unwrap();
+//! assert!(r.skeleton().len() >= 2);
+//! assert_eq!(r.weights.len(), raw.positions.len());
+//! ```
+
+use crate::embed::{EmbedError, EmbedInput, EmbedOptions, Embedded, embed_skeleton};
+use crate::field::features::{
+    BoundaryValues, FeatureOptions, FeatureSet, auto_features, snap_points, user_features,
+};
+use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+use crate::field::{FieldError, ScalarField};
+use crate::mesh::{
+    ConditionError, ConditionOptions, Conditioned, ManifoldMesh, RawMesh, VertexId, condition, vec3,
+};
+use crate::reeb::{ArcId, Place, ReebError, ReebGraph, contour, reeb_graph};
+use crate::simplify::{Graph, GraphError, Simplified, SimplifyOptions, simplify};
+use crate::skeleton::{JointId, Skeleton};
+use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
+use std::collections::HashMap;
+use std::time::Instant;
+
+/// Which feature points pin the harmonic field.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum Features {
+    /// Found automatically.
+    #[default]
+    Auto,
+    /// Vertex ids of the mesh as read (file order).
+    Vertices(Vec<u32>),
+    /// 3-D points, snapped to the nearest surface vertex.
+    Points(Vec<[f64; 3]>),
+}
+
+/// Where the source (the root of the symmetry walk: the head) is.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum Source {
+    /// Chosen deterministically (farthest from the centroid vertex).
+    #[default]
+    Auto,
+    /// A vertex id of the mesh as read.
+    Vertex(u32),
+    /// A 3-D point, snapped to the surface.
+    Point([f64; 3]),
+}
+
+/// Options of every stage.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigOptions {
+    /// Conditioning. Default: [`ConditionOptions::default`].
+    pub condition: ConditionOptions,
+    /// Feature points. Default: automatic.
+    pub features: Features,
+    /// Automatic feature detection. Default: [`FeatureOptions::default`].
+    pub feature_options: FeatureOptions,
+    /// Source. Default: automatic.
+    pub source: Source,
+    /// Values at the feature points. Default: geodesic distance (seed 2.3.3).
+    pub boundary_values: BoundaryValues,
+    /// Harmonic solve. Default: [`HarmonicOptions::default`] (robust Laplacian).
+    pub harmonic: HarmonicOptions,
+    /// Graph simplification. Default: automatic alpha, beta 0.
+    pub simplify: SimplifyOptions,
+    /// Embedding. Default: [`EmbedOptions::default`].
+    pub embed: EmbedOptions,
+    /// Skin weights. Default: smooth.
+    pub skin: SweepSkinOptions,
+    /// Snapping tolerance for user points, relative to the diagonal.
+    /// Default: 0.05.
+    pub snap_tolerance: f64,
+}
+
+impl Default for RigOptions {
+    fn default() -> Self {
+        RigOptions {
+            condition: ConditionOptions::default(),
+            features: Features::Auto,
+            feature_options: FeatureOptions::default(),
+            source: Source::Auto,
+            boundary_values: BoundaryValues::Distance,
+            harmonic: HarmonicOptions::default(),
+            simplify: SimplifyOptions::default(),
+            embed: EmbedOptions::default(),
+            skin: SweepSkinOptions::default(),
+            snap_tolerance: 0.05,
+        }
+    }
+}
+
+/// The stages, in order, as reported to the progress callback.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// Weld, clean, orient.
+    Condition,
+    /// Feature points.
+    Features,
+    /// Harmonic field.
+    Field,
+    /// Reeb graph.
+    Reeb,
+    /// Alpha / beta simplification.
+    Simplify,
+    /// Joint placement.
+    Embed,
+    /// Skin weights.
+    Skin,
+}
+
+impl Stage {
+    /// The stage's name as used in reports and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Condition => "condition",
+            Stage::Features => "features",
+            Stage::Field => "field",
+            Stage::Reeb => "reeb",
+            Stage::Simplify => "simplify",
+            Stage::Embed => "embed",
+            Stage::Skin => "skin",
+        }
+    }
+}
+
+/// Why the pipeline failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RigError {
+    /// Conditioning failed.
+    #[error("conditioning: {0}")]
+    Condition(#[from] ConditionError),
+    /// Feature points or the field failed.
+    #[error("field: {0}")]
+    Field(#[from] FieldError),
+    /// The Reeb graph failed.
+    #[error("Reeb graph: {0}")]
+    Reeb(#[from] ReebError),
+    /// The graph handed to simplification was malformed (a bug).
+    #[error("internal error in the contour graph: {0}; this is a bug, please report it")]
+    Graph(#[from] GraphError),
+    /// Embedding failed.
+    #[error("skeleton: {0}")]
+    Embed(#[from] EmbedError),
+    /// A user vertex id is not in the mesh as read.
+    #[error(
+        "vertex {vertex} given as a feature or source is not in the mesh (it has {vertices} vertices)"
+    )]
+    VertexOutOfRange {
+        /// The id given.
+        vertex: u32,
+        /// Vertices of the mesh as read.
+        vertices: usize,
+    },
+}
+
+/// The result of [`rig`]: every intermediate, for inspection and export.
+#[derive(Debug)]
+pub struct Rig {
+    /// The conditioned mesh the skeleton was built on.
+    pub conditioned: Conditioned,
+    /// Feature points (conditioned ids).
+    pub features: FeatureSet,
+    /// The source vertex of the main component (conditioned id).
+    pub source: VertexId,
+    /// The component the skeleton was built on.
+    pub main_component: usize,
+    /// The harmonic field (#V conditioned).
+    pub field: ScalarField,
+    /// The Reeb graph.
+    pub graph: ReebGraph,
+    /// The graph handed to simplification (node values and arcs).
+    pub contour_graph: Graph,
+    /// The simplified graph.
+    pub simplified: Simplified,
+    /// The embedded skeleton.
+    pub embedded: Embedded,
+    /// Sparse skin weights per vertex of the mesh AS READ (#V raw), each
+    /// list summing to 1, sorted by joint.
+    pub weights: Vec<Vec<(JointId, f64)>>,
+    /// Seconds per stage, in order.
+    pub timings: Vec<(Stage, f64)>,
+    /// Things the user should know (none is an error).
+    pub warnings: Vec<String>,
+}
+
+impl Rig {
+    /// The skeleton.
+    pub fn skeleton(&self) -> &Skeleton {
+        &self.embedded.skeleton
+    }
+    /// The conditioned mesh.
+    pub fn mesh(&self) -> &ManifoldMesh {
+        &self.conditioned.mesh
+    }
+    /// Total seconds.
+    pub fn total_seconds(&self) -> f64 {
+        self.timings.iter().map(|t| t.1).sum()
+    }
+}
+
+/// Raw vertex -> conditioned vertex (`u32::MAX` when it has none).
+fn raw_to_conditioned(raw: &RawMesh, c: &Conditioned) -> Vec<u32> {
+    let mut map = vec![u32::MAX; raw.positions.len()];
+    for (new, &old) in c.original_vertex.iter().enumerate() {
+        if (old as usize) < map.len() && map[old as usize] == u32::MAX {
+            map[old as usize] = new as u32;
+        }
+    }
+    let key = |p: [f64; 3]| p.map(f64::to_bits);
+    let mut by_pos: HashMap<[u64; 3], u32> = HashMap::new();
+    for (new, p) in c.mesh.positions().iter().enumerate() {
+        by_pos.entry(key(*p)).or_insert(new as u32);
+    }
+    for (r, m) in map.iter_mut().enumerate() {
+        if *m == u32::MAX
+            && let Some(&n) = by_pos.get(&key(raw.positions[r]))
+        {
+            *m = n;
+        }
+    }
+    map
+}
+
+/// Volume centroid of a component (area centroid when it is open or flat).
+fn center_of_mass(mesh: &ManifoldMesh, component: usize) -> [f64; 3] {
+    let comp = mesh.component_ids();
+    let mut vol = 0.0;
+    let mut cv = [0.0; 3];
+    let mut area = 0.0;
+    let mut ca = [0.0; 3];
+    for t in mesh.faces() {
+        if comp[t[0] as usize] as usize != component {
+            continue;
+        }
+        let [a, b, c] = t.map(|i| mesh.positions()[i as usize]);
+        let v = vec3::dot(a, vec3::cross(b, c)) / 6.0;
+        let g = vec3::scale(vec3::add(vec3::add(a, b), c), 0.25);
+        vol += v;
+        cv = vec3::add(cv, vec3::scale(g, v));
+        let ar = 0.5 * vec3::norm(vec3::cross(vec3::sub(b, a), vec3::sub(c, a)));
+        area += ar;
+        ca = vec3::add(ca, vec3::scale(vec3::add(vec3::add(a, b), c), ar / 3.0));
+    }
+    if mesh.components()[component].is_closed() && vol.abs() > 1e-12 * area.powf(1.5) {
+        vec3::scale(cv, 1.0 / vol)
+    } else if area > 0.0 {
+        vec3::scale(ca, 1.0 / area)
+    } else {
+        [0.0; 3]
+    }
+}
+
+/// Runs the pipeline. `progress` is called at the start of each stage.
+///
+/// # Errors
+/// The first [`RigError`] of any stage.
+pub fn rig(
+    raw: &RawMesh,
+    opts: &RigOptions,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<Rig, RigError> {
+    let mut timings = Vec::new();
+    let mut warnings = Vec::new();
+    let mut clock = Instant::now();
+    let mut lap = |stage: Stage, timings: &mut Vec<(Stage, f64)>| {
+        timings.push((stage, clock.elapsed().as_secs_f64()));
+        clock = Instant::now();
+    };
+
+    progress(Stage::Condition);
+    let conditioned = condition(raw, &opts.condition)?;
+    let raw_map = raw_to_conditioned(raw, &conditioned);
+    let mesh = &conditioned.mesh;
+    lap(Stage::Condition, &mut timings);
+
+    progress(Stage::Features);
+    let to_new = |v: u32| -> Result<VertexId, RigError> {
+        match raw_map.get(v as usize) {
+            Some(&n) if n != u32::MAX => Ok(VertexId(n)),
+            _ => Err(RigError::VertexOutOfRange {
+                vertex: v,
+                vertices: raw.positions.len(),
+            }),
+        }
+    };
+    let source = match &opts.source {
+        Source::Auto => None,
+        Source::Vertex(v) => Some(to_new(*v)?),
+        Source::Point(p) => Some(snap_points(mesh, &[*p], opts.snap_tolerance)?[0]),
+    };
+    let features = match &opts.features {
+        Features::Auto => auto_features(mesh, source, &opts.feature_options)?,
+        Features::Vertices(list) => {
+            let vs = list
+                .iter()
+                .map(|&v| to_new(v))
+                .collect::<Result<Vec<_>, _>>()?;
+            user_features(mesh, &vs, source)?
+        }
+        Features::Points(points) => {
+            let vs = snap_points(mesh, points, opts.snap_tolerance)?;
+            user_features(mesh, &vs, source)?
+        }
+    };
+    // The main component: the user's source's, else the largest.
+    let main_component = match source {
+        Some(s) => mesh.component_of(s),
+        None => (0..mesh.components().len())
+            .max_by_key(|&c| (mesh.components()[c].vertices, std::cmp::Reverse(c)))
+            .unwrap_or(0),
+    };
+    let main_source = features
+        .sources
+        .iter()
+        .copied()
+        .find(|&s| mesh.component_of(s) == main_component)
+        .unwrap_or(features.sources[0]);
+    lap(Stage::Features, &mut timings);
+
+    progress(Stage::Field);
+    let constraints = features.constraints(mesh, opts.boundary_values)?;
+    let field = harmonic_field(mesh, &constraints, &opts.harmonic)?;
+    lap(Stage::Field, &mut timings);
+
+    progress(Stage::Reeb);
+    let graph = reeb_graph(mesh, &field)?;
+    lap(Stage::Reeb, &mut timings);
+
+    progress(Stage::Simplify);
+    let contour_graph = Graph::new(
+        graph.nodes.iter().map(|n| n.value).collect(),
+        graph
+            .arcs
+            .iter()
+            .map(|a| (a.from.idx(), a.to.idx()))
+            .collect(),
+    )?;
+    let simplified = simplify(&contour_graph, &opts.simplify);
+    lap(Stage::Simplify, &mut timings);
+
+    progress(Stage::Embed);
+    let source_node = graph
+        .nodes
+        .iter()
+        .position(|n| n.vertex == main_source)
+        .unwrap_or(0);
+    let centroid = |arc: usize, level: f64| -> Option<[f64; 3]> {
+        contour(mesh, &field, &graph, ArcId(arc as u32), level)
+            .ok()
+            .filter(|c| c.length > 0.0)
+            .map(|c| c.centroid)
+    };
+    let node_position = |n: usize| mesh.position(graph.nodes[n].vertex);
+    let inside = |p: [f64; 3]| crate::mesh::winding_number(mesh.positions(), mesh.faces(), p) > 0.5;
+    let input = EmbedInput {
+        graph: &contour_graph,
+        simplified: &simplified,
+        source: source_node,
+        centroid: &centroid,
+        node_position: &node_position,
+        inside: Some(&inside),
+        center_of_mass: center_of_mass(mesh, main_component),
+    };
+    let embedded = embed_skeleton(&input, &opts.embed)?;
+    if embedded.dropped_joints > 0 {
+        warnings.push(format!(
+            "{} joints of {} other mesh component(s) were left out; their vertices follow the nearest joint",
+            embedded.dropped_joints,
+            mesh.components().len() - 1
+        ));
+    }
+    if graph.loops() > 0 {
+        warnings.push(format!(
+            "the contour graph has {} loop(s) (genus or holes); each was cut to make the skeleton a tree",
+            graph.loops()
+        ));
+    }
+    lap(Stage::Embed, &mut timings);
+
+    progress(Stage::Skin);
+    let located: Vec<Located> = graph
+        .vertex_arc
+        .iter()
+        .map(|p| match *p {
+            Place::Node(n) => Located::Node(n.idx()),
+            Place::Arc(a) => Located::Arc(a.idx()),
+        })
+        .collect();
+    let mut conditioned_weights = sweep_weights(
+        &SweepSkinInput {
+            graph: &contour_graph,
+            simplified: &simplified,
+            embedded: &embedded,
+            located: &located,
+            values: field.values(),
+            positions: mesh.positions(),
+        },
+        &opts.skin,
+    );
+    // Vertices of components without a skeleton: the nearest joint.
+    let sk = &embedded.skeleton;
+    let nearest = |p: [f64; 3]| -> JointId {
+        let j = (0..sk.len())
+            .min_by(|&x, &y| {
+                vec3::dist(sk.joints()[x].position, p)
+                    .total_cmp(&vec3::dist(sk.joints()[y].position, p))
+                    .then(x.cmp(&y))
+            })
+            .unwrap_or(0);
+        JointId(j as u32)
+    };
+    let comp = mesh.component_ids();
+    for (v, w) in conditioned_weights.iter_mut().enumerate() {
+        if comp[v] as usize != main_component {
+            *w = vec![(nearest(mesh.positions()[v]), 1.0)];
+        }
+    }
+    let weights = raw_map
+        .iter()
+        .enumerate()
+        .map(|(r, &n)| {
+            if n != u32::MAX {
+                conditioned_weights[n as usize].clone()
+            } else {
+                vec![(nearest(raw.positions[r]), 1.0)]
+            }
+        })
+        .collect();
+    lap(Stage::Skin, &mut timings);
+
+    Ok(Rig {
+        conditioned,
+        features,
+        source: main_source,
+        main_component,
+        field,
+        graph,
+        contour_graph,
+        simplified,
+        embedded,
+        weights,
+        timings,
+        warnings,
+    })
+}

@@ -7,6 +7,11 @@
 //! a warm-up, then criterion's statistics) and the bytes of the `RawMesh`
 //! per vertex (allocated capacity).
 //!
+//! The machine may be shared: next to wall time, the parse of bytes
+//! already in memory is also timed in CPU time of the thread
+//! (`/proc/thread-self/schedstat`), which waiting for a core does not
+//! inflate.
+//!
 //! Goals (issue 2): binary PLY >= 20M vertices/s, OBJ >= 5M vertices/s,
 //! memory under 200 bytes per vertex.
 
@@ -88,6 +93,15 @@ fn report(label: &str, path: &Path, nv: usize, run: impl Fn() -> (usize, usize))
     );
 }
 
+/// Time this thread has spent on a CPU, in ns (Linux `schedstat`; 0
+/// elsewhere): on a loaded machine it tells the cost apart from the wait.
+fn cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|t| t.parse().ok()))
+        .unwrap_or(0)
+}
+
 fn ours(path: PathBuf) -> impl Fn() -> (usize, usize) {
     move || {
         let m = read_mesh(&path).unwrap();
@@ -124,8 +138,39 @@ fn bench(c: &mut Criterion) {
     drop((p, f));
 
     println!("one read each ({nv} vertices):");
+    let (c0, t) = (cpu_ns(), Instant::now());
+    let mut fill_p: Vec<[f64; 3]> = Vec::with_capacity(nv);
+    let mut fill_f: Vec<[u32; 3]> = Vec::with_capacity(2 * nv);
+    for i in 0..nv {
+        fill_p.push([i as f64; 3]);
+        fill_f.push([i as u32; 3]);
+        fill_f.push([i as u32; 3]);
+    }
+    println!(
+        "baseline: filling a RawMesh of that size (first touch of its {} MB): {:.1} ms wall, {:.1} ms CPU",
+        (fill_p.capacity() * 24 + fill_f.capacity() * 12) >> 20,
+        t.elapsed().as_secs_f64() * 1e3,
+        (cpu_ns() - c0) as f64 * 1e-6
+    );
+    drop((fill_p, fill_f));
     for (label, path) in &files {
         report(label, path, nv, ours(path.clone()));
+        let t = Instant::now();
+        let bytes = std::fs::read(path).unwrap();
+        let s = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let c0 = cpu_ns();
+        let m = reebrig::io::read_mesh_bytes(&bytes, path, None).unwrap();
+        let c = (cpu_ns() - c0) as f64 * 1e-9;
+        let p = t.elapsed().as_secs_f64();
+        println!(
+            "  of which fs::read {:.1} ms, parsing {:.1} ms wall ({:.1} M vertices/s from memory), {:.1} ms on the CPU ({:.1} M vertices/s)",
+            s * 1e3,
+            p * 1e3,
+            m.positions.len() as f64 / p / 1e6,
+            c * 1e3,
+            m.positions.len() as f64 / c / 1e6
+        );
     }
     let obj6 = files[2].1.clone();
     report("tobj 4 on OBJ 6 decimals", &obj6, nv, || {

@@ -355,6 +355,12 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
             read_fixed_vertices(&ctx, &mut src, e, stride, roles, &mut out)?;
             continue;
         }
+        if !ascii
+            && let Kind::Face(roles) = kind
+            && read_binary_faces(&ctx, &mut src, e, roles, &mut out)?
+        {
+            continue;
+        }
         for i in 0..e.count {
             read_record(&ctx, &mut src, e, i, kind, &mut out)?;
         }
@@ -471,16 +477,16 @@ fn read_fixed_vertices(
     let n = (e.count as usize).min(avail);
     let data = &src.bytes[src.pos..src.pos + n * stride];
     let big = src.big;
-    for (i, rec) in data.chunks_exact(stride).enumerate() {
-        let p = [
-            offs[0].1.get(&rec[offs[0].0..], big),
-            offs[1].1.get(&rec[offs[1].0..], big),
-            offs[2].1.get(&rec[offs[2].0..], big),
-        ];
-        check_finite(ctx, p, || {
-            Place::byte((src.pos + i * stride) as u64).with(Element::Vertex(i as u64))
-        })?;
-        out.positions.push(p);
+    let same = offs.iter().all(|o| o.1 == offs[0].1);
+    let o = [offs[0].0, offs[1].0, offs[2].0];
+    let f32le = |b: &[u8]| f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64;
+    let f64le = |b: &[u8]| f64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]);
+    let any = |k: usize, b: &[u8]| offs[k].1.get(b, big);
+    let start = src.pos;
+    match (same && !big, offs[0].1) {
+        (true, Ty::F32) => fill(ctx, data, stride, start, o, |_, b| f32le(b), out)?,
+        (true, Ty::F64) => fill(ctx, data, stride, start, o, |_, b| f64le(b), out)?,
+        _ => fill(ctx, data, stride, start, o, any, out)?,
     }
     src.pos += n * stride;
     if (n as u64) < e.count {
@@ -490,6 +496,118 @@ fn read_fixed_vertices(
         ));
     }
     Ok(())
+}
+
+/// Pushes the positions of `data`'s fixed-size records; `get(k, bytes)`
+/// reads coordinate `k` at the start of `bytes`.
+#[inline(always)]
+fn fill(
+    ctx: &Ctx<'_>,
+    data: &[u8],
+    stride: usize,
+    start: usize,
+    o: [usize; 3],
+    get: impl Fn(usize, &[u8]) -> f64,
+    out: &mut Out,
+) -> Result<(), ReadError> {
+    for (i, rec) in data.chunks_exact(stride).enumerate() {
+        let p = [
+            get(0, &rec[o[0]..]),
+            get(1, &rec[o[1]..]),
+            get(2, &rec[o[2]..]),
+        ];
+        if !(p[0].is_finite() && p[1].is_finite() && p[2].is_finite()) {
+            check_finite(ctx, p, || {
+                Place::byte((start + i * stride) as u64).with(Element::Vertex(i as u64))
+            })?;
+        }
+        out.positions.push(p);
+    }
+    Ok(())
+}
+
+/// Binary faces whose only list is the index list: one tight loop. Returns
+/// `false` (nothing read) for other layouts, left to [`read_record`].
+fn read_binary_faces(
+    ctx: &Ctx<'_>,
+    src: &mut Source<'_>,
+    e: &ElementDef,
+    roles: &[Role],
+    out: &mut Out,
+) -> Result<bool, ReadError> {
+    let (mut pre, mut post, mut list) = (0usize, 0usize, None);
+    for (p, r) in e.props.iter().zip(roles) {
+        match (p, r, list) {
+            (Prop::Scalar { ty, .. }, _, None) => pre += ty.size(),
+            (Prop::Scalar { ty, .. }, _, Some(_)) => post += ty.size(),
+            (Prop::List { count, item, .. }, Role::Indices, None) if !item.is_float() => {
+                list = Some((*count, *item))
+            }
+            _ => return Ok(false),
+        }
+    }
+    let Some((cty, ity)) = list else {
+        return Ok(false);
+    };
+    let (csize, isize) = (cty.size(), ity.size());
+    let bytes = src.bytes;
+    let big = src.big;
+    let nv = out.nv;
+    let nvf = nv as f64;
+    let mut pos = src.pos;
+    for f in 0..e.count {
+        let at = |p: usize| Place::byte(p as u64).with(Element::Face(f));
+        let Some(cb) = bytes.get(pos + pre..pos + pre + csize) else {
+            return Err(ctx.truncated(
+                at(pos),
+                format!("{} faces announced, {f} complete", e.count),
+            ));
+        };
+        let n = cty.get(cb, big) as i64;
+        if n < 3 {
+            return Err(ctx.too_few(at(pos), n.max(0) as u64));
+        }
+        let n = n as usize;
+        let ib = pos + pre + csize;
+        let end = n.checked_mul(isize).and_then(|x| x.checked_add(ib + post));
+        let Some(end) = end.filter(|&x| x <= bytes.len()) else {
+            return Err(ctx.truncated(
+                at(pos),
+                format!(
+                    "a face of {n} corners, {} bytes left",
+                    bytes.len() - ib.min(bytes.len())
+                ),
+            ));
+        };
+        // Out-of-range indices are remembered and reported after the face.
+        let mut bad: Option<f64> = None;
+        let mut idx = |k: usize| -> u32 {
+            let v = ity.get(&bytes[ib + k * isize..], big);
+            if !(v >= 0.0 && v < nvf) {
+                bad = Some(v);
+            }
+            v as u32
+        };
+        if n == 3 {
+            let t = [idx(0), idx(1), idx(2)];
+            out.faces.push(t);
+        } else {
+            let c0 = idx(0);
+            let mut prev = idx(1);
+            for k in 2..n {
+                let c = idx(k);
+                out.faces.push([c0, prev, c]);
+                prev = c;
+            }
+            out.non_tri += 1;
+        }
+        if let Some(v) = bad {
+            return Err(ctx.out_of_range(at(pos), v as i64, nv, ", indices start at 0"));
+        }
+        pos = end;
+    }
+    src.pos = pos;
+    Ok(true)
 }
 
 fn read_record(

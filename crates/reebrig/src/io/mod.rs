@@ -263,8 +263,8 @@ pub enum ReadError {
         /// What was still expected.
         detail: String,
     },
-    /// The header announces more elements than the file's size could hold;
-    /// nothing was allocated for them. Fix: the header is corrupt, export
+    /// The header announces far more elements (over twice as many) than
+    /// the file's size could hold; nothing was allocated for them. Fix: the header is corrupt, export
     /// the mesh again.
     #[error(
         "{path}: {place}: the header announces {claimed} {what} but the {remaining} bytes that follow can hold at most {max}; the header is corrupt or the file truncated, export it again"
@@ -568,7 +568,10 @@ impl Ctx<'_> {
         }
     }
     /// Checks a header's count against what `remaining` bytes can hold at
-    /// `min_size` bytes per element; returns the capacity to reserve.
+    /// `min_size` bytes per element (separator included): more than twice
+    /// that is [`ReadError::TooLarge`]; otherwise returns the capacity to
+    /// reserve (never more than the bytes can hold), and a shortfall is
+    /// found as [`ReadError::Truncated`] where the data ends.
     pub fn capacity(
         &self,
         place: Place,
@@ -577,10 +580,14 @@ impl Ctx<'_> {
         remaining: usize,
         min_size: usize,
     ) -> Result<usize, ReadError> {
-        let max = remaining
+        // `min_size` counts a separator after each element; the last one
+        // may lack it, hence the + 1.
+        let max = (remaining + 1)
             .checked_div(min_size)
-            .map_or(u64::MAX, |m| m as u64 + 1);
-        if claimed > max {
+            .map_or(u64::MAX, |m| m as u64);
+        // A count a little beyond the bytes is a truncated file: let the
+        // reader report where the data stops. Far beyond: a corrupt header.
+        if claimed > max.saturating_mul(2).saturating_add(16) {
             return Err(ReadError::TooLarge {
                 path: self.path(),
                 place,

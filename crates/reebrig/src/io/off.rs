@@ -11,7 +11,7 @@
 //!
 //! Errors name the line and the vertex or face (0-based). Counts beyond
 //! what the rest of the file could hold are refused before any allocation
-//! (a vertex line needs at least 5 bytes, a face line at least 7).
+//! (a vertex line needs at least 6 bytes with its line end, a face line 8).
 
 use super::text::{Lines, Tokens, is_blank, parse_f64, parse_i64, show, strip_comment};
 use super::{Ctx, Element, Place, ReadError, check_finite};

@@ -215,7 +215,7 @@ fn parse_header(bytes: &[u8], ctx: &Ctx<'_>) -> Result<Header, ReadError> {
                         ctx.unsupported(
                             at,
                             format!(
-                                "unknown PLY property type `{}` (known: char uchar short ushort int uint float double, int8..float64)",
+                                "unknown PLY property type `{}` (known: char uchar short ushort int uint float double, int8..float64); re-export the file with standard types",
                                 show(t)
                             ),
                         )

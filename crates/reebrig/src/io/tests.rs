@@ -1046,6 +1046,21 @@ fn gltf_errors() {
         ),
         "{e:?}"
     );
+    // An accessor announcing 10^12 elements: refused, nothing allocated.
+    let e = rd(&glb(&quad_json("", 1_000_000_000_000), &buf));
+    assert!(
+        matches!(
+            e,
+            ReadError::Syntax {
+                place: Place {
+                    element: Some(Element::Accessor(0)),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     // Index out of range.
     let e = rd(&glb(&quad_json("", 4), &quad_buffer([0, 1, 2, 0, 2, 7])));
     assert!(

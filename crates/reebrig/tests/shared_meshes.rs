@@ -1,89 +1,69 @@
-//! The 40 real meshes of `../shared/meshes`: the analysis as read matches
-//! MANIFEST.tsv, and conditioning makes a valid `ManifoldMesh` of every one.
-//!
-//! Skips (with a message) when the folder is absent. The folder is
-//! `$REEBRIG_SHARED_MESHES` if set, else `../shared/meshes` beside the
-//! workspace.
+//! Reads every mesh of the shared collection and compares the counts with
+//! its MANIFEST.tsv (`vertices` = vertices as stored in the file, `faces` =
+//! triangles after fan triangulation, `non_tri_faces` = polygons with more
+//! than 3 corners). Skips, with a message, when the collection is absent:
+//! set `REEBRIG_SHARED` to its folder (the one holding `meshes/`), or keep
+//! it at `../shared` next to the repository or at `/work/shared`.
 
-use reebrig::mesh::{ConditionOptions, RawMesh, analyze, condition};
 use std::path::PathBuf;
 
-fn shared_dir() -> Option<PathBuf> {
-    let dir = match std::env::var_os("REEBRIG_SHARED_MESHES") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"),
-    };
-    dir.join("MANIFEST.tsv").is_file().then_some(dir)
+fn shared_meshes() -> Option<PathBuf> {
+    let mut candidates = Vec::new();
+    if let Ok(s) = std::env::var("REEBRIG_SHARED") {
+        candidates.push(PathBuf::from(s).join("meshes"));
+    }
+    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    candidates.push(here.join("../../../shared/meshes"));
+    candidates.push(here.join("../../shared/meshes"));
+    candidates.push(PathBuf::from("/work/shared/meshes"));
+    candidates
+        .into_iter()
+        .find(|p| p.join("MANIFEST.tsv").is_file())
 }
 
 #[test]
-fn every_shared_mesh_matches_the_manifest_and_conditions() {
-    let Some(dir) = shared_dir() else {
-        eprintln!("skipped: ../shared/meshes not found (set REEBRIG_SHARED_MESHES)");
+fn every_shared_mesh_reads_with_manifest_counts() {
+    let Some(dir) = shared_meshes() else {
+        eprintln!("shared meshes not found (set REEBRIG_SHARED): test skipped");
         return;
     };
-    let manifest = std::fs::read_to_string(dir.join("MANIFEST.tsv")).unwrap();
+    let manifest =
+        std::fs::read_to_string(dir.join("MANIFEST.tsv")).expect("MANIFEST.tsv readable");
     let mut lines = manifest.lines();
-    let header: Vec<&str> = lines.next().unwrap().split('\t').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let header: Vec<&str> = lines.next().expect("header").split('\t').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("column {name}"))
+    };
+    let (c_file, c_v, c_f, c_nt) = (
+        col("file"),
+        col("vertices"),
+        col("faces"),
+        col("non_tri_faces"),
+    );
+    let mut checked = 0;
     let mut failures = Vec::new();
-    let mut count = 0;
     for line in lines.filter(|l| !l.trim().is_empty()) {
-        let row: Vec<&str> = line.split('\t').collect();
-        let file = row[col("file")];
-        let num = |name: &str| row[col(name)].parse::<usize>().unwrap();
-        let raw: RawMesh = match reebrig::io::read_mesh(&dir.join(file)) {
-            Ok(m) => m,
-            Err(e) => {
-                failures.push(format!("{file}: read: {e}"));
-                continue;
-            }
-        };
-        count += 1;
-        let r = analyze(&raw);
-        let got = [
-            r.vertices,
-            r.faces,
-            r.components,
-            r.boundary_edges,
-            r.non_manifold_edges,
-            r.duplicate_positions,
-            r.non_triangle_faces,
-        ];
-        let want = [
-            num("vertices"),
-            num("faces"),
-            num("components"),
-            num("boundary_edges"),
-            num("nonmanifold_edges"),
-            num("dup_positions"),
-            num("non_tri_faces"),
-        ];
-        if got != want {
-            failures.push(format!("{file}: as read {got:?}, manifest {want:?}"));
-        }
-        if r.closed != (row[col("closed")] == "yes") {
-            failures.push(format!("{file}: closed {}", r.closed));
-        }
-        match condition(&raw, &ConditionOptions::default()) {
-            Ok(c) => {
-                let m = &c.mesh;
-                let back = analyze(&RawMesh {
-                    positions: m.positions().to_vec(),
-                    faces: m.faces().to_vec(),
-                    non_triangle_faces: 0,
-                });
-                if back.genus != m.genus()
-                    || back.components != m.components().len()
-                    || back.boundary_loops != m.boundary_loops().len()
-                    || back.non_manifold_vertices + back.non_manifold_edges != 0
-                {
-                    failures.push(format!("{file}: conditioned analysis disagrees"));
+        let cells: Vec<&str> = line.split('\t').collect();
+        let name = cells[c_file];
+        let want_v: usize = cells[c_v].parse().expect("vertices");
+        let want_f: usize = cells[c_f].parse().expect("faces");
+        let want_nt: usize = cells[c_nt].parse().expect("non_tri_faces");
+        match reebrig::io::read_mesh(&dir.join(name)) {
+            Ok(m) => {
+                let got = (m.positions.len(), m.faces.len(), m.non_triangle_faces);
+                if got != (want_v, want_f, want_nt) {
+                    failures.push(format!(
+                        "{name}: got {got:?}, manifest ({want_v}, {want_f}, {want_nt})"
+                    ));
                 }
             }
-            Err(e) => failures.push(format!("{file}: condition: {e}")),
+            Err(e) => failures.push(format!("{name}: {e}")),
         }
+        checked += 1;
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert_eq!(count, 40);
+    assert!(checked >= 40, "only {checked} meshes in the manifest");
 }

@@ -15,7 +15,7 @@ use crate::Failure;
 use reebrig::mesh::{
     ConditionOptions, ConditionReport, ManifoldMesh, RawMesh, TopologyReport, analyze, condition,
 };
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `reebrig info`.
 #[derive(clap::Args)]
@@ -47,8 +47,12 @@ pub fn demo_mesh() -> ManifoldMesh {
 pub fn run(args: Args) -> Result<(), Failure> {
     let (raw, file, format) = match &args.mesh {
         Some(p) => {
-            let raw = reebrig::io::read_mesh(p).map_err(Failure::input)?;
-            (raw, p.display().to_string(), format_of(p))
+            let bytes = std::fs::read(p)
+                .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", p.display())))?;
+            let format = reebrig::io::detect_format(&bytes, p);
+            let raw = reebrig::io::read_mesh_bytes(&bytes, p, format).map_err(Failure::input)?;
+            let name = format.map_or_else(|| "unknown".to_string(), |f| f.to_string());
+            (raw, p.display().to_string(), name)
         }
         None => {
             let (positions, faces) = demo_mesh().into_parts();
@@ -104,14 +108,6 @@ pub fn run(args: Args) -> Result<(), Failure> {
         .write_all(out.as_bytes())
         .and_then(|()| stdout.flush())
         .map_err(Failure::output)
-}
-
-/// The format name from the file's extension.
-// Once the readers land: `reebrig::io::detect_format` on the content.
-fn format_of(path: &Path) -> String {
-    path.extension()
-        .map(|e| e.to_string_lossy().to_ascii_uppercase())
-        .unwrap_or_else(|| "unknown".to_string())
 }
 
 fn json(
@@ -301,6 +297,12 @@ fn advice(read: &TopologyReport, cond: Option<&TopologyReport>) -> Vec<String> {
             "non-manifold parts were cut apart (faces detached, vertices split): check the result in a viewer"
                 .into(),
         );
+    }
+    if c.duplicate_positions > 0 {
+        v.push(format!(
+            "the {} duplicate positions after conditioning are the copies made by splitting: they are different vertices now",
+            c.duplicate_positions
+        ));
     }
     if read.non_orientable_components > 0 {
         v.push("a non-orientable (Möbius-like) piece was cut to orient it".into());

@@ -357,16 +357,19 @@ pub(crate) fn position_key(p: &[f64; 3]) -> [u64; 3] {
 /// For each vertex, the smallest index with exactly its position (itself
 /// when it is the first), in O(V log V).
 pub(crate) fn first_with_same_position(p: &[[f64; 3]]) -> Vec<u32> {
-    let mut order: Vec<u32> = (0..p.len() as u32).collect();
-    order.sort_by_key(|&v| (position_key(&p[v as usize]), v));
+    let mut order: Vec<([u64; 3], u32)> = p
+        .iter()
+        .enumerate()
+        .map(|(v, q)| (position_key(q), v as u32))
+        .collect();
+    order.sort_unstable();
     let mut rep = vec![0u32; p.len()];
     let mut i = 0;
     while i < order.len() {
-        let key = position_key(&p[order[i] as usize]);
-        let first = order[i];
+        let (key, first) = order[i];
         let mut j = i;
-        while j < order.len() && position_key(&p[order[j] as usize]) == key {
-            rep[order[j] as usize] = first;
+        while j < order.len() && order[j].0 == key {
+            rep[order[j].1 as usize] = first;
             j += 1;
         }
         i = j;

@@ -298,17 +298,20 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
         src.push(f as u32);
     }
     if opts.drop_duplicate {
-        let mut order: Vec<u32> = (0..faces.len() as u32).collect();
-        let key = |f: u32| {
-            let mut k = faces[f as usize];
-            k.sort_unstable();
-            k
-        };
-        order.sort_by_key(|&f| (key(f), f));
+        let mut order: Vec<([u32; 3], u32)> = faces
+            .iter()
+            .enumerate()
+            .map(|(f, t)| {
+                let mut k = *t;
+                k.sort_unstable();
+                (k, f as u32)
+            })
+            .collect();
+        order.sort_unstable();
         let mut keep = vec![true; faces.len()];
         for w in order.windows(2) {
-            if key(w[0]) == key(w[1]) {
-                keep[w[1] as usize] = false;
+            if w[0].0 == w[1].0 {
+                keep[w[1].1 as usize] = false;
             }
         }
         report.duplicate_faces_removed = keep.iter().filter(|&&k| !k).count();
@@ -393,7 +396,9 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
                 new_id[c as usize] = root_id[r];
             }
         }
-        if !opts.split_non_manifold {
+        // Faces that share an edge without being glued exist only next to
+        // a non-manifold edge or an orientation cut.
+        if !opts.split_non_manifold || report.non_manifold_edges + report.orientation_cuts == 0 {
             break;
         }
         let split: Vec<[u32; 3]> = (0..nf)

@@ -2,6 +2,12 @@
 //! topology report, and the validated manifold mesh the later stages use.
 //!
 //! - [`RawMesh`]: positions and triangles as read, no guarantee at all.
+//! - [`analyze`]: the topology of a soup as read, without repair
+//!   ([`TopologyReport`]: components, boundary loops, non-manifold edges and
+//!   vertices, orientability, Euler characteristic, genus where defined).
+//! - [`condition`]: weld, drop degenerate/duplicate faces and unreferenced
+//!   vertices, orient, cut non-manifold parts, into a [`ManifoldMesh`]
+//!   ([`Conditioned`], every step counted in a [`ConditionReport`]).
 //! - [`ManifoldMesh`]: a consistently oriented, edge- and vertex-manifold
 //!   triangle mesh (boundaries allowed) with half-edge adjacency, per-vertex
 //!   one-rings in cyclic order (the link of seed section 2.1.2), boundary

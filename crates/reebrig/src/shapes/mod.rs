@@ -1,153 +1,51 @@
 //! Procedural shapes for tests, doctests, benchmarks and the demo: shapes
-//! whose topology (and, for the creatures, whose true skeleton) is known.
+//! whose topology (and, for the creatures, whose true skeleton) is known,
+//! so that every later stage can be tested without files.
 //!
-//! Every function returns a closed, consistently outward-oriented
-//! [`ManifoldMesh`].
+//! | function | surface | topology |
+//! |---|---|---|
+//! | [`icosphere`] | subdivided icosahedron on a sphere | closed, genus 0 |
+//! | [`torus`] | torus of revolution around z | closed, genus 1 |
+//! | [`genus_surface`] | `g` tori fused in a row along x ("pretzel") | closed, genus `g` |
+//! | [`sphere_with_holes`] | icosphere with `k` caps cut off | `k` boundary loops, chi = 2 - k |
+//! | [`open_cylinder`] | tube around z, both ends open | 2 boundary loops, chi = 0 |
+//! | [`disk`] | flat disk in z = 0 | 1 boundary loop, chi = 1 |
+//! | [`plane_grid`] | unit square grid in z = 0 | 1 boundary loop, chi = 1 |
+//! | [`quadruped`], [`biped`], [`hand`], [`octopus`], [`demo`] | capsule [`Creature`]s with a [`TrueSkeleton`] | closed, genus 0 |
+//!
+//! Every function returns a consistently oriented [`crate::mesh::ManifoldMesh`] (closed
+//! ones outward, open ones as documented) with one connected component, and
+//! is deterministic: the same arguments give the same vertices and faces.
+//!
+//! Method for the implicit shapes ([`genus_surface`] and the creatures):
+//! a smooth union (quadratic smooth minimum, Inigo Quilez) of exact
+//! signed distances of tapered capsules, balls, tori and rounded boxes,
+//! sampled on a grid of cubic cells (`resolution` cells along the longest
+//! side of the bounding box) and meshed by naive surface nets
+//! (`fast-surface-nets`). Before meshing, the grid is made
+//! *well-composed* (no 2x2 square or 2x2x2 cube whose inside samples
+//! touch only along a diagonal), which is exactly what makes the surface
+//! nets output a 2-manifold; a mesher failure after that is a bug.
+//!
+//! Frame of the creatures (glTF convention): +Y up, the creature faces +X,
+//! its right side is +Z; mirror-symmetric creatures are exactly symmetric
+//! about the plane z = 0 (the implicit function is evaluated at
+//! `(x, y, |z|)` on a grid symmetric about z = 0). Units: the quadruped's
+//! body is about 1 long, the biped about 1.2 tall, before
+//! [`CreatureParams::scale`].
 
-use crate::mesh::{ManifoldMesh, vec3};
-use std::collections::HashMap;
-
-/// An icosphere of the given radius centred at the origin: an icosahedron
-/// subdivided `subdivisions` times (each step splits every triangle in four),
-/// its vertices pushed onto the sphere. 12 vertices at 0, 10 * 4^s + 2 after s
-/// steps.
-///
-/// ```
-/// let m = reebrig::shapes::icosphere(2.0, 1);
-/// assert_eq!(m.num_vertices(), 42);
-/// assert_eq!(m.genus(), Some(0));
-/// ```
-pub fn icosphere(radius: f64, subdivisions: u32) -> ManifoldMesh {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut p: Vec<[f64; 3]> = vec![
-        [-1., t, 0.],
-        [1., t, 0.],
-        [-1., -t, 0.],
-        [1., -t, 0.],
-        [0., -1., t],
-        [0., 1., t],
-        [0., -1., -t],
-        [0., 1., -t],
-        [t, 0., -1.],
-        [t, 0., 1.],
-        [-t, 0., -1.],
-        [-t, 0., 1.],
-    ];
-    let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..subdivisions {
-        let mut mid: HashMap<(u32, u32), u32> = HashMap::new();
-        let mut nf = Vec::with_capacity(f.len() * 4);
-        let mut midpoint = |a: u32, b: u32, p: &mut Vec<[f64; 3]>| -> u32 {
-            let key = (a.min(b), a.max(b));
-            *mid.entry(key).or_insert_with(|| {
-                p.push(vec3::lerp(p[a as usize], p[b as usize], 0.5));
-                (p.len() - 1) as u32
-            })
-        };
-        for &[a, b, c] in &f {
-            let ab = midpoint(a, b, &mut p);
-            let bc = midpoint(b, c, &mut p);
-            let ca = midpoint(c, a, &mut p);
-            nf.extend_from_slice(&[[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        f = nf;
-    }
-    for q in &mut p {
-        *q = vec3::scale(*q, radius / vec3::norm(*q));
-    }
-    ManifoldMesh::new(p, f).expect("icosphere is a closed manifold")
-}
-
-/// A torus of revolution around the z axis: tube centre at distance `major`
-/// from the axis, tube radius `minor`, `n_major` by `n_minor` quads split in
-/// two triangles. Genus 1.
-///
-/// ```
-/// let m = reebrig::shapes::torus(1.0, 0.3, 24, 12);
-/// assert_eq!(m.genus(), Some(1));
-/// ```
-pub fn torus(major: f64, minor: f64, n_major: u32, n_minor: u32) -> ManifoldMesh {
-    let n_major = n_major.max(3);
-    let n_minor = n_minor.max(3);
-    let mut p = Vec::with_capacity((n_major * n_minor) as usize);
-    for i in 0..n_major {
-        let u = i as f64 / n_major as f64 * std::f64::consts::TAU;
-        for j in 0..n_minor {
-            let v = j as f64 / n_minor as f64 * std::f64::consts::TAU;
-            let r = major + minor * v.cos();
-            p.push([r * u.cos(), r * u.sin(), minor * v.sin()]);
-        }
-    }
-    let id = |i: u32, j: u32| (i % n_major) * n_minor + (j % n_minor);
-    let mut f = Vec::with_capacity((2 * n_major * n_minor) as usize);
-    for i in 0..n_major {
-        for j in 0..n_minor {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            f.push([a, b, c]);
-            f.push([a, c, d]);
-        }
-    }
-    ManifoldMesh::new(p, f).expect("torus is a closed manifold")
-}
-
+mod basic;
+mod creature;
+mod genus;
+mod implicit;
+mod open;
 #[cfg(test)]
-mod tests {
-    use super::*;
+mod testutil;
 
-    /// Signed volume: positive when faces point outwards.
-    fn volume(m: &ManifoldMesh) -> f64 {
-        m.faces()
-            .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|i| m.positions()[i as usize]);
-                vec3::dot(a, vec3::cross(b, c)) / 6.0
-            })
-            .sum()
-    }
-
-    #[test]
-    fn icosphere_is_outward_and_converges_to_the_ball() {
-        for s in 0..4 {
-            let m = icosphere(1.0, s);
-            assert_eq!(m.num_vertices(), 10 * 4usize.pow(s) + 2);
-            assert_eq!(m.euler_characteristic(), 2);
-            assert!(volume(&m) > 0.0);
-        }
-        let v = volume(&icosphere(1.0, 4));
-        assert!((v - 4.0 / 3.0 * std::f64::consts::PI).abs() < 0.02);
-    }
-
-    #[test]
-    fn torus_volume_and_genus() {
-        let m = torus(1.0, 0.25, 64, 32);
-        assert_eq!(m.genus(), Some(1));
-        assert_eq!(m.components().len(), 1);
-        let exact = 2.0 * std::f64::consts::PI.powi(2) * 1.0 * 0.25f64.powi(2);
-        let v = volume(&m);
-        assert!(
-            v > 0.0 && (v - exact).abs() / exact < 0.02,
-            "{v} vs {exact}"
-        );
-    }
-}
+pub use basic::{icosphere, torus};
+pub use creature::{
+    Creature, CreatureKind, CreatureParams, TrueSkeleton, biped, creature, demo, hand, octopus,
+    quadruped,
+};
+pub use genus::genus_surface;
+pub use open::{disk, open_cylinder, plane_grid, sphere_with_holes};

@@ -1,0 +1,139 @@
+//! Closed parametric shapes: the icosphere and the torus of revolution.
+
+use crate::mesh::{ManifoldMesh, vec3};
+use std::collections::HashMap;
+
+/// An icosphere of the given radius centred at the origin: an icosahedron
+/// subdivided `subdivisions` times (each step splits every triangle in four),
+/// its vertices pushed onto the sphere. 12 vertices at 0, 10 * 4^s + 2 after s
+/// steps.
+///
+/// ```
+/// let m = reebrig::shapes::icosphere(2.0, 1);
+/// assert_eq!(m.num_vertices(), 42);
+/// assert_eq!(m.genus(), Some(0));
+/// ```
+pub fn icosphere(radius: f64, subdivisions: u32) -> ManifoldMesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut p: Vec<[f64; 3]> = vec![
+        [-1., t, 0.],
+        [1., t, 0.],
+        [-1., -t, 0.],
+        [1., -t, 0.],
+        [0., -1., t],
+        [0., 1., t],
+        [0., -1., -t],
+        [0., 1., -t],
+        [t, 0., -1.],
+        [t, 0., 1.],
+        [-t, 0., -1.],
+        [-t, 0., 1.],
+    ];
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..subdivisions {
+        let mut mid: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut nf = Vec::with_capacity(f.len() * 4);
+        let mut midpoint = |a: u32, b: u32, p: &mut Vec<[f64; 3]>| -> u32 {
+            let key = (a.min(b), a.max(b));
+            *mid.entry(key).or_insert_with(|| {
+                p.push(vec3::lerp(p[a as usize], p[b as usize], 0.5));
+                (p.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in &f {
+            let ab = midpoint(a, b, &mut p);
+            let bc = midpoint(b, c, &mut p);
+            let ca = midpoint(c, a, &mut p);
+            nf.extend_from_slice(&[[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = nf;
+    }
+    for q in &mut p {
+        *q = vec3::scale(*q, radius / vec3::norm(*q));
+    }
+    ManifoldMesh::new(p, f).expect("icosphere is a closed manifold")
+}
+
+/// A torus of revolution around the z axis: tube centre at distance `major`
+/// from the axis, tube radius `minor`, `n_major` by `n_minor` quads split in
+/// two triangles. Genus 1.
+///
+/// ```
+/// let m = reebrig::shapes::torus(1.0, 0.3, 24, 12);
+/// assert_eq!(m.genus(), Some(1));
+/// ```
+pub fn torus(major: f64, minor: f64, n_major: u32, n_minor: u32) -> ManifoldMesh {
+    let n_major = n_major.max(3);
+    let n_minor = n_minor.max(3);
+    let mut p = Vec::with_capacity((n_major * n_minor) as usize);
+    for i in 0..n_major {
+        let u = i as f64 / n_major as f64 * std::f64::consts::TAU;
+        for j in 0..n_minor {
+            let v = j as f64 / n_minor as f64 * std::f64::consts::TAU;
+            let r = major + minor * v.cos();
+            p.push([r * u.cos(), r * u.sin(), minor * v.sin()]);
+        }
+    }
+    let id = |i: u32, j: u32| (i % n_major) * n_minor + (j % n_minor);
+    let mut f = Vec::with_capacity((2 * n_major * n_minor) as usize);
+    for i in 0..n_major {
+        for j in 0..n_minor {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            f.push([a, b, c]);
+            f.push([a, c, d]);
+        }
+    }
+    ManifoldMesh::new(p, f).expect("torus is a closed manifold")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes::testutil::volume;
+
+    #[test]
+    fn icosphere_is_outward_and_converges_to_the_ball() {
+        for s in 0..4 {
+            let m = icosphere(1.0, s);
+            assert_eq!(m.num_vertices(), 10 * 4usize.pow(s) + 2);
+            assert_eq!(m.euler_characteristic(), 2);
+            assert!(volume(&m) > 0.0);
+        }
+        let v = volume(&icosphere(1.0, 4));
+        assert!((v - 4.0 / 3.0 * std::f64::consts::PI).abs() < 0.02);
+    }
+
+    #[test]
+    fn torus_volume_and_genus() {
+        let m = torus(1.0, 0.25, 64, 32);
+        assert_eq!(m.genus(), Some(1));
+        assert_eq!(m.components().len(), 1);
+        let exact = 2.0 * std::f64::consts::PI.powi(2) * 1.0 * 0.25f64.powi(2);
+        let v = volume(&m);
+        assert!(
+            v > 0.0 && (v - exact).abs() / exact < 0.02,
+            "{v} vs {exact}"
+        );
+    }
+}

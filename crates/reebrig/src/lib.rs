@@ -15,6 +15,11 @@
 //! | [`mesh`] | conditioning (weld, clean, orient), topology report, the validated [`mesh::ManifoldMesh`] |
 //! | [`field`] | scalar functions on the vertices and their total order ([`field::ScalarField`]) |
 //! | [`reeb`] | the augmented Reeb graph of a field |
+//! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
+//! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
+//! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
+//! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints |
+//! | [`picture`] | SVG pictures: the skeleton over the silhouette in three views |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -22,8 +27,13 @@
 //! [`mesh`] ([`mesh::VertexId`], [`mesh::FaceId`]).
 #![warn(missing_docs)]
 
+pub mod embed;
 pub mod field;
 pub mod io;
 pub mod mesh;
+pub mod picture;
 pub mod reeb;
 pub mod shapes;
+pub mod simplify;
+pub mod skeleton;
+pub mod skin;

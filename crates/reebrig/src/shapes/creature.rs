@@ -11,7 +11,7 @@
 //! depth of at least half its radius (tested).
 //!
 //! Frame: +Y up, facing +X, the creature's right is +Z; names use `left`
-//! (z < 0) and `right` (z > 0). The quadruped, the biped and the octopus
+//! (z < 0) and `right` (z > 0). All four creatures
 //! are exactly mirror-symmetric about z = 0 (function and grid), so the
 //! joints of a `left_*` / `right_*` pair are exact mirror images and the
 //! mesh maps onto itself under z -> -z (vertices within 1e-3 cells).
@@ -19,7 +19,8 @@
 //! axis (up to the grid).
 //!
 //! Knobs ([`CreatureParams`]): `resolution` sets the cost and vertex
-//! count (about `resolution^2` vertices; 64 builds in a few ms), the limb
+//! count (about `resolution^2` vertices; 64 builds in 25-45 ms of CPU in
+//! a debug build), the limb
 //! multipliers change the proportions within the ranges where the limbs
 //! stay apart (tested at the range ends).
 
@@ -447,11 +448,14 @@ pub fn creature(kind: CreatureKind, params: &CreatureParams) -> Creature {
 /// along x (about 1.7 long from tail tip to snout), neck and head up
 /// front, optional tail behind, legs down. Mirror-symmetric about z = 0.
 ///
-/// Joints (root first): `spine`, `pelvis`, `chest`, `neck`, `head`,
-/// `snout`, [`tail_base`, `tail_tip`], then for `back` (hips at the
-/// pelvis) and `front` (at the chest), `left` then `right`:
-/// `{back,front}_{side}_{hip,knee,foot}`... with `shoulder` and `elbow`
-/// instead of `hip` and `knee` at the front. 20 joints (18 without tail).
+/// Joints, in index order: `spine` (the root, mid-back), `pelvis`,
+/// `chest`, `neck`, `head`, `snout`, `tail_base`, `tail_tip` (without a
+/// tail these two are absent), then `back_left_hip`, `back_left_knee`,
+/// `back_left_foot`, the same three for `back_right`, then
+/// `front_left_shoulder`, `front_left_elbow`, `front_left_foot` and the
+/// same for `front_right`. 20 joints (18 without tail); the hips hang
+/// from the pelvis, the shoulders from the chest. Leaves: snout, tail tip,
+/// four feet (the soles touch y = 0).
 ///
 /// ```
 /// use reebrig::shapes::{quadruped, CreatureParams};
@@ -607,9 +611,12 @@ pub fn biped(params: &CreatureParams) -> Creature {
     b.finish(CreatureKind::Biped, &p, true)
 }
 
-/// An open right hand: a rounded-box palm centred at the origin (normal
-/// along z), fingers pointing +Y and fanned out, the thumb towards +X, a
-/// wrist stub towards -Y; about 1.1 tall. Not symmetric.
+/// An open hand: a rounded-box palm centred at the origin (normal along
+/// z), fingers pointing +Y and fanned out, the thumb towards +X, a wrist
+/// stub towards -Y; about 1.1 tall. Every bone lies in the plane z = 0 and
+/// the hand is exactly symmetric about it (a right hand with its palm
+/// towards +z, or a left hand with its palm towards -z); it has no
+/// left/right twins.
 ///
 /// Joints (root first): `palm`, `wrist` (the stub's end), then
 /// `thumb_{cmc,mcp,ip,tip}`, then for `index`, `middle`, `ring`, `pinky`:
@@ -671,7 +678,7 @@ pub fn hand(params: &CreatureParams) -> Creature {
             ],
         );
     }
-    b.finish(CreatureKind::Hand, &p, false)
+    b.finish(CreatureKind::Hand, &p, true)
 }
 
 /// An octopus: a mantle (`body` at the centre, `head` on top) on `arms`
@@ -716,9 +723,10 @@ pub fn octopus(arms: u32, params: &CreatureParams) -> Creature {
 /// The README's demo character: a friendly quadruped (tail up, default
 /// proportions) meshed at resolution 128.
 ///
-/// ```no_run
+/// ```
 /// let c = reebrig::shapes::demo();
-/// assert!(c.mesh.num_vertices() > 10_000);
+/// assert!(c.mesh.num_vertices() > 10_000 && c.mesh.num_vertices() < 20_000);
+/// assert_eq!(c.mesh.genus(), Some(0));
 /// ```
 pub fn demo() -> Creature {
     quadruped(&CreatureParams {
@@ -917,6 +925,30 @@ mod tests {
     }
 
     #[test]
+    fn frame_is_y_up_facing_plus_x_standing_on_the_ground() {
+        let d = CreatureParams::default();
+        for c in [quadruped(&d), biped(&d)] {
+            let s = &c.skeleton;
+            let (lo, _) = crate::mesh::bounding_box(c.mesh.positions()).unwrap();
+            assert!(
+                lo[1].abs() < c.cell,
+                "{:?} stands on y = 0: {}",
+                c.kind,
+                lo[1]
+            );
+            let head = s.index_of("head").unwrap();
+            let pelvis = s.index_of("pelvis").unwrap();
+            assert!(s.joints[head][1] > s.joints[pelvis][1]);
+            let toe_or_snout = s.index_of("snout").or(s.index_of("left_toe")).unwrap();
+            let heel_or_tail = s.index_of("tail_tip").or(s.index_of("left_ankle")).unwrap();
+            assert!(
+                s.joints[toe_or_snout][0] > s.joints[heel_or_tail][0],
+                "faces +x"
+            );
+        }
+    }
+
+    #[test]
     fn twins_are_exact_mirror_images_and_axis_joints_lie_on_the_plane() {
         for c in [
             quadruped(&CreatureParams::default()),
@@ -944,6 +976,7 @@ mod tests {
             quadruped(&CreatureParams::default()),
             biped(&CreatureParams::default()),
             octopus(6, &CreatureParams::default()),
+            hand(&CreatureParams::default()),
         ] {
             let pts = c.mesh.positions();
             let hash = PointHash::new(pts, c.cell);
@@ -1077,27 +1110,89 @@ mod tests {
     }
 
     #[test]
-    #[ignore = "prints sizes and timings"]
-    fn stats() {
+    #[ignore = "writes OBJ files to /tmp/reebrig-shapes for looking at"]
+    fn dump_obj() {
+        use std::io::Write;
+        let dir = std::path::Path::new("/tmp/reebrig-shapes");
+        std::fs::create_dir_all(dir).unwrap();
         let p = CreatureParams::default();
-        for kind in [
-            CreatureKind::Quadruped,
-            CreatureKind::Biped,
-            CreatureKind::Hand,
-            CreatureKind::Octopus { arms: 8 },
+        for (name, c) in [
+            ("quadruped", demo()),
+            ("biped", biped(&p)),
+            ("hand", hand(&p)),
+            ("octopus", octopus(8, &p)),
         ] {
-            let t = std::time::Instant::now();
-            let cr = creature(kind, &p);
+            let mut f = std::fs::File::create(dir.join(format!("{name}.obj"))).unwrap();
+            for v in c.mesh.positions() {
+                writeln!(f, "v {} {} {}", v[0], v[1], v[2]).unwrap();
+            }
+            for t in c.mesh.faces() {
+                writeln!(f, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
+            }
+            let mut j = std::fs::File::create(dir.join(format!("{name}.joints"))).unwrap();
+            for (i, q) in c.skeleton.joints.iter().enumerate() {
+                let par = c.skeleton.parents[i].map_or(-1, |x| x as i64);
+                writeln!(j, "{} {} {} {par}", q[0], q[1], q[2]).unwrap();
+            }
+        }
+    }
+
+    /// CPU time of this thread in seconds (Linux; 0 elsewhere): wall
+    /// time is meaningless on a shared machine.
+    fn thread_cpu() -> f64 {
+        let s = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
+        let after = s.rsplit(')').next().unwrap_or("");
+        let f: Vec<&str> = after.split_whitespace().collect();
+        let tick = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0);
+        // Fields 14 and 15 (utime, stime) are 11 and 12 after the name.
+        (tick(11) + tick(12)) / 100.0
+    }
+
+    #[test]
+    #[ignore = "prints sizes and CPU times; run with --ignored --nocapture"]
+    fn stats() {
+        let n = 10;
+        let mut rows: Vec<(String, Box<dyn Fn() -> ManifoldMesh>)> = vec![
+            (
+                "quadruped".into(),
+                Box::new(move || quadruped(&CreatureParams::default()).mesh),
+            ),
+            (
+                "biped".into(),
+                Box::new(move || biped(&CreatureParams::default()).mesh),
+            ),
+            (
+                "hand".into(),
+                Box::new(move || hand(&CreatureParams::default()).mesh),
+            ),
+            (
+                "octopus(8)".into(),
+                Box::new(move || octopus(8, &CreatureParams::default()).mesh),
+            ),
+            ("demo".into(), Box::new(|| demo().mesh)),
+        ];
+        for g in [0u32, 1, 3, 5] {
+            rows.push((
+                format!("genus_surface({g}, 0)"),
+                Box::new(move || crate::shapes::genus_surface(g, 0)),
+            ));
+        }
+        rows.push((
+            "sphere_with_holes(8, 3)".into(),
+            Box::new(|| crate::shapes::sphere_with_holes(8, 3)),
+        ));
+        for (name, build) in rows {
+            let t = thread_cpu();
+            let mut m = build();
+            for _ in 1..n {
+                m = build();
+            }
+            let ms = (thread_cpu() - t) * 1000.0 / n as f64;
             eprintln!(
-                "{kind:?}: v {} f {} cell {:.4} {:?}",
-                cr.mesh.num_vertices(),
-                cr.mesh.num_faces(),
-                cr.cell,
-                t.elapsed()
+                "| {name} | {} | {} | {ms:.1} |",
+                m.num_vertices(),
+                m.num_faces()
             );
         }
-        let t = std::time::Instant::now();
-        let d = demo();
-        eprintln!("demo v {} {:?}", d.mesh.num_vertices(), t.elapsed());
     }
 }

@@ -14,7 +14,9 @@ const MINOR: f64 = 0.4;
 /// by a smooth union; genus 0 is a ball of radius 1.4. Meshed by surface
 /// nets with `resolution` cells along the longest side (x), raised to at
 /// least `16 * genus + 16` so that every hole and tube stays several cells
-/// wide. About `50 * resolution^2 / (2 genus + 0.8)` vertices.
+/// wide. Sizes: 1160 vertices for genus 0 at resolution 16, 2928 for
+/// genus 1 at 32, 6936 for genus 5 at 96 (vertices grow as the square of
+/// `resolution`).
 ///
 /// ```
 /// let m = reebrig::shapes::genus_surface(3, 64);

@@ -4,7 +4,7 @@
 //!
 //! Method: the function is sampled on a regular grid of cubic cells (f32,
 //! in cell units) covering the solid with three cells of positive padding.
-//! Surface nets (the `fast-surface-nets` crate) makes the boundary of the
+//! Surface nets (our own, see [`surface_nets`] for why) makes the boundary of the
 //! union of the voxels centred at the negative samples, with its vertices
 //! moved onto the zero set. That boundary is a 2-manifold exactly when the
 //! sample set is *well-composed* (Latecki 1997): no 2x2 square of samples
@@ -14,7 +14,7 @@
 //! one with the smallest value, ties all together, so a mirror-symmetric
 //! grid stays symmetric), a monotone process that ends.
 //!
-//! Cost: only the samples within `2 * blend + 3` cells of a primitive's
+//! Cost: only the samples within `2 blend + 3 cells` of a primitive's
 //! bounding box evaluate it; farther samples keep a positive constant,
 //! which never touches a cell the surface crosses.
 

@@ -833,6 +833,27 @@ mod tests {
         for c in defaults() {
             check_surface(&c);
             check_joints_inside(&c);
+            // Every face points outwards: its normal agrees with the
+            // gradient of the implicit function (no fold-overs).
+            let pos = c.mesh.positions();
+            for t in c.mesh.faces() {
+                let [a, b, q] = t.map(|i| pos[i as usize]);
+                let n = vec3::cross(vec3::sub(b, a), vec3::sub(q, a));
+                assert!(vec3::norm(n) > 0.0, "{:?}: zero-area face", c.kind);
+                let m = vec3::scale(vec3::add(vec3::add(a, b), q), 1.0 / 3.0);
+                let e = 1e-4 * c.cell;
+                let g = [0, 1, 2].map(|k| {
+                    let (mut lo, mut hi) = (m, m);
+                    lo[k] -= e;
+                    hi[k] += e;
+                    c.implicit(hi) - c.implicit(lo)
+                });
+                assert!(
+                    vec3::dot(n, g) > 0.0,
+                    "{:?}: face {t:?} points inwards",
+                    c.kind
+                );
+            }
             // Within 1.5 cells of the zero set (certified), and |f| small.
             assert_eq!(
                 vertices_off_zero_set(&c.mesh, |p| c.implicit(p), 1.5 * c.cell),
@@ -980,17 +1001,40 @@ mod tests {
         ] {
             let pts = c.mesh.positions();
             let hash = PointHash::new(pts, c.cell);
+            let mut worst = 0.0f64;
+            let mut far = 0;
             for p in pts {
                 let d = hash
                     .nearest_within_cell([p[0], p[1], -p[2]])
                     .unwrap_or(f64::INFINITY);
-                assert!(
-                    d < 1e-3 * c.cell,
-                    "{:?}: {p:?} mirrored is {d} away",
-                    c.kind
-                );
+                worst = worst.max(d);
+                far += (d != 0.0) as usize;
+            }
+            eprintln!("{:?}: worst {worst}, {far} of {} off", c.kind, pts.len());
+            assert_eq!(far, 0, "{:?}: the mirror image is exact", c.kind);
+            // The connectivity is symmetric too: mirrored faces are faces.
+            let index: std::collections::HashMap<[u64; 3], usize> = pts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (p.map(|x| (x + 0.0).to_bits()), i))
+                .collect();
+            let mirror = |i: u32| {
+                let p = pts[i as usize];
+                index[&[p[0], p[1], -p[2]].map(|x| (x + 0.0).to_bits())] as u32
+            };
+            let mut faces: Vec<[u32; 3]> = c.mesh.faces().iter().map(|t| rotate_min(*t)).collect();
+            faces.sort();
+            for t in c.mesh.faces() {
+                // Mirroring reverses the orientation.
+                let m = rotate_min([mirror(t[0]), mirror(t[2]), mirror(t[1])]);
+                assert!(faces.binary_search(&m).is_ok(), "{:?}: face {t:?}", c.kind);
             }
         }
+    }
+
+    fn rotate_min(t: [u32; 3]) -> [u32; 3] {
+        let k = (0..3).min_by_key(|&k| t[k]).unwrap();
+        [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
     }
 
     #[test]
@@ -1188,10 +1232,34 @@ mod tests {
                 m = build();
             }
             let ms = (thread_cpu() - t) * 1000.0 / n as f64;
+            // Triangle quality: smallest angle, share of obtuse triangles,
+            // smallest area relative to the mean.
+            let (mut min_angle, mut obtuse) = (180.0f64, 0usize);
+            let (mut min_area, mut sum_area) = (f64::INFINITY, 0.0);
+            for t in m.faces() {
+                let p = t.map(|i| m.positions()[i as usize]);
+                let e = vec3::cross(vec3::sub(p[1], p[0]), vec3::sub(p[2], p[0]));
+                let area = 0.5 * vec3::norm(e);
+                min_area = min_area.min(area);
+                sum_area += area;
+                let mut big = false;
+                for k in 0..3 {
+                    let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+                    let (u, v) = (vec3::sub(b, a), vec3::sub(c, a));
+                    let cos = vec3::dot(u, v) / (vec3::norm(u) * vec3::norm(v));
+                    let ang = cos.clamp(-1.0, 1.0).acos().to_degrees();
+                    min_angle = min_angle.min(ang);
+                    big |= ang > 90.0;
+                }
+                obtuse += big as usize;
+            }
+            let mean = sum_area / m.num_faces() as f64;
             eprintln!(
-                "| {name} | {} | {} | {ms:.1} |",
+                "| {name} | {} | {} | {ms:.1} | {min_angle:.2} | {:.1} % | {:.2e} |",
                 m.num_vertices(),
-                m.num_faces()
+                m.num_faces(),
+                100.0 * obtuse as f64 / m.num_faces() as f64,
+                min_area / mean
             );
         }
     }

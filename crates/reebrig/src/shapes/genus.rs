@@ -65,6 +65,15 @@ mod tests {
             assert!(m.is_closed(), "genus {g}");
             assert_eq!(m.components().len(), 1, "genus {g}");
             assert_eq!(m.genus(), Some(g as i64), "genus {g}");
+            // No degenerate triangle (cotangent weights need positive areas).
+            for t in m.faces() {
+                let [a, b, c] = t.map(|i| m.positions()[i as usize]);
+                let n = crate::mesh::vec3::cross(
+                    crate::mesh::vec3::sub(b, a),
+                    crate::mesh::vec3::sub(c, a),
+                );
+                assert!(crate::mesh::vec3::norm(n) > 1e-6, "genus {g}: sliver {t:?}");
+            }
             // Against a voxel count of the implicit solid on a finer grid.
             let v = volume(&m);
             let e = g.max(1) as f64 - 1.0 + 1.5;

@@ -260,7 +260,7 @@ pub(crate) fn mesh_implicit(model: &Model, resolution: u32) -> Meshed {
     // repair and mesh again (rare: most grids need no repair).
     let mut repaired = 0;
     let nets = loop {
-        let nets = surface_nets(&sdf, grid.dims);
+        let nets = surface_nets(&sdf, grid.dims, model.mirror_z);
         let mut fixes = critical_fixes(&sdf, grid.dims, &nets.cells);
         fixes.retain(|&s| !is_border(s));
         if fixes.is_empty() {
@@ -271,16 +271,20 @@ pub(crate) fn mesh_implicit(model: &Model, resolution: u32) -> Meshed {
         }
         repaired += fixes.len();
     };
-    let half = [grid.half(0), grid.half(1), grid.half(2)];
+    let mut nets = nets;
+    relax(&mut nets.positions, &nets.faces, RELAX_ITERATIONS);
+    if let Some(mirror) = &nets.mirror {
+        symmetrize(&mut nets.positions, mirror);
+    }
     let (centre, cell) = (grid.centre, grid.cell);
     let positions: Vec<[f64; 3]> = nets
         .positions
         .iter()
         .map(|p| {
             [
-                centre[0] + (p[0] - half[0]) * cell,
-                centre[1] + (p[1] - half[1]) * cell,
-                centre[2] + (p[2] - half[2]) * cell,
+                centre[0] + p[0] * cell,
+                centre[1] + p[1] * cell,
+                centre[2] + p[2] * cell,
             ]
         })
         .collect();
@@ -311,7 +315,11 @@ fn sample(model: &Model, resolution: u32) -> (Grid, Vec<f32>) {
         dims[k] = (ext[k] / cell).ceil() as u32 + 1 + 2 * pad;
     }
     if model.mirror_z {
+        // Centred at z = 0 with an even sample count: no sample lies on the
+        // mirror plane, so no quad is its own mirror image and the
+        // triangulation can be exactly symmetric.
         centre[2] = 0.0;
+        dims[2] += dims[2] % 2;
     }
     let grid = Grid { centre, cell, dims };
     let [nx, ny, nz] = dims.map(|d| d as usize);
@@ -377,11 +385,76 @@ fn sample(model: &Model, resolution: u32) -> (Grid, Vec<f32>) {
     (grid, sdf)
 }
 
-/// The output of [`surface_nets`], in grid units (sample `(i, j, k)` at
-/// `(i, j, k)`).
+/// Rounds of [`relax`] after meshing.
+const RELAX_ITERATIONS: usize = 3;
+
+/// Tangential relaxation: each round moves every vertex half-way towards
+/// the mean of its neighbours, minus the component along its normal (the
+/// sum of its faces' area vectors), so triangles become rounder while the
+/// vertices stay on the surface to first order (no shrinking). Surface
+/// nets alone leaves slivers, even zero-area triangles where several
+/// cells' vertices meet at a sample lying on the surface, which would break
+/// cotangent weights downstream.
+fn relax(p: &mut [[f64; 3]], faces: &[[u32; 3]], rounds: usize) {
+    let n = p.len();
+    let mut sum = vec![[0.0f64; 3]; n];
+    let mut count = vec![0.0f64; n];
+    let mut normal = vec![[0.0f64; 3]; n];
+    for _ in 0..rounds {
+        sum.fill([0.0; 3]);
+        count.fill(0.0);
+        normal.fill([0.0; 3]);
+        for t in faces {
+            let [a, b, c] = t.map(|i| i as usize);
+            let (pa, pb, pc) = (p[a], p[b], p[c]);
+            let u = sub(pb, pa);
+            let v = sub(pc, pa);
+            let area = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
+            // Every edge of a closed mesh is in two faces: each neighbour
+            // is counted twice, so the mean is the plain one.
+            for k in 0..3 {
+                sum[a][k] += pb[k] + pc[k];
+                sum[b][k] += pc[k] + pa[k];
+                sum[c][k] += pa[k] + pb[k];
+                normal[a][k] += area[k];
+                normal[b][k] += area[k];
+                normal[c][k] += area[k];
+            }
+            count[a] += 2.0;
+            count[b] += 2.0;
+            count[c] += 2.0;
+        }
+        for v in 0..n {
+            let mut d = [0.0; 3];
+            for k in 0..3 {
+                d[k] = 0.5 * (sum[v][k] / count[v] - p[v][k]);
+            }
+            let nn = dot(normal[v], normal[v]);
+            if nn > 0.0 {
+                let s = dot(d, normal[v]) / nn;
+                for k in 0..3 {
+                    d[k] -= s * normal[v][k];
+                }
+            }
+            for k in 0..3 {
+                p[v][k] += d[k];
+            }
+        }
+    }
+}
+
+/// The output of [`surface_nets`], in centred grid units (sample
+/// `(i, j, k)` at `(i, j, k) - (dims - 1) / 2`, so the mirror z -> -z of a
+/// grid with an even z count maps samples onto samples).
 struct Nets {
     /// Per vertex: the sample index of its cell's minimum corner.
     cells: Vec<usize>,
+    /// With `mirror_z`: per vertex, the vertex of the mirrored cell.
+    mirror: Option<Vec<u32>>,
     /// Per vertex: its position, the mean of the zero crossings on its
     /// cell's edges.
     positions: Vec<[f64; 3]>,
@@ -409,13 +482,17 @@ const CUBE_EDGES: [[usize; 2]; 12] = [
 /// Naive surface nets (Gibson 1998) over a grid of samples, negative
 /// inside: one vertex per cell with a sign change, one quad per
 /// sign-changing edge joining the four cells around it, split along its
-/// shorter diagonal. Written here rather than calling `fast-surface-nets`
+/// shorter diagonal. With `mirror_z` (the grid and the samples must be
+/// symmetric about z = 0, with an even z count), the positions are made
+/// exactly symmetric before the quads are split, and ties are broken by
+/// mirror-invariant keys, so the whole mesh is its own mirror image.
+/// Written here rather than calling `fast-surface-nets`
 /// because that crate's generic entry point is compiled in this crate
 /// (unoptimized in debug builds, where the tests run), and because only
 /// the cells along sign-changing edges need visiting.
 ///
 /// Precondition: inside samples have indices in `1..=n-3` on every axis.
-fn surface_nets(sdf: &[f32], dims: [u32; 3]) -> Nets {
+fn surface_nets(sdf: &[f32], dims: [u32; 3], mirror_z: bool) -> Nets {
     let [nx, ny, nz] = dims.map(|d| d as usize);
     let nxy = nx * ny;
     let strides = [1, nx, nxy];
@@ -456,6 +533,7 @@ fn surface_nets(sdf: &[f32], dims: [u32; 3]) -> Nets {
         }
     }
     let corner = |c: usize, q: usize| c + (q & 1) + ((q >> 1) & 1) * nx + (q >> 2) * nxy;
+    let half = dims.map(|d| (d - 1) as f64 / 2.0);
     let positions: Vec<[f64; 3]> = cells
         .iter()
         .map(|&c| {
@@ -475,12 +553,30 @@ fn surface_nets(sdf: &[f32], dims: [u32; 3]) -> Nets {
             }
             let (i, j, k) = (c % nx, (c / nx) % ny, c / nxy);
             [
-                i as f64 + sum[0] / count,
-                j as f64 + sum[1] / count,
-                k as f64 + sum[2] / count,
+                i as f64 - half[0] + sum[0] / count,
+                j as f64 - half[1] + sum[1] / count,
+                k as f64 - half[2] + sum[2] / count,
             ]
         })
         .collect();
+    let mirror = mirror_z.then(|| {
+        cells
+            .iter()
+            .map(|&c| {
+                let (ij, k) = (c % nxy, c / nxy);
+                let m = vertex_of[ij + (nz - 2 - k) * nxy];
+                assert!(
+                    m != u32::MAX,
+                    "mirror_z needs a symmetric grid (this is a bug)"
+                );
+                m
+            })
+            .collect::<Vec<u32>>()
+    });
+    let mut positions = positions;
+    if let Some(m) = &mirror {
+        symmetrize(&mut positions, m);
+    }
     let mut faces = Vec::with_capacity(2 * edges.len());
     for &(s, axis) in &edges {
         let mut q = around(s, axis).map(|c| vertex_of[c]);
@@ -493,7 +589,29 @@ fn surface_nets(sdf: &[f32], dims: [u32; 3]) -> Nets {
             let (p, r) = (positions[a as usize], positions[b as usize]);
             (p[0] - r[0]).powi(2) + (p[1] - r[1]).powi(2) + (p[2] - r[2]).powi(2)
         };
-        if d(q[0], q[2]) <= d(q[1], q[3]) {
+        // Shorter diagonal; ties by mirror-invariant keys: the midpoint's x
+        // and y, then the direction with z seen from the side of the mirror
+        // plane the edge is on (so a quad and its mirror image decide
+        // alike), sign-normalized.
+        let side = {
+            let zc = (s / nxy) as f64 - half[2] + if axis == 2 { 0.5 } else { 0.0 };
+            if zc > 0.0 { 1.0 } else { -1.0 }
+        };
+        let key = |a: u32, b: u32| {
+            let (p, r) = (positions[a as usize], positions[b as usize]);
+            let mut dir = [r[0] - p[0], r[1] - p[1], side * (r[2] - p[2])];
+            if dir < [0.0; 3] {
+                dir = dir.map(|x| -x);
+            }
+            (-(p[0] + r[0]), -(p[1] + r[1]), dir)
+        };
+        let (d02, d13) = (d(q[0], q[2]), d(q[1], q[3]));
+        let first = if d02 != d13 {
+            d02 < d13
+        } else {
+            key(q[0], q[2]) <= key(q[1], q[3])
+        };
+        if first {
             faces.push([q[0], q[1], q[2]]);
             faces.push([q[0], q[2], q[3]]);
         } else {
@@ -503,8 +621,28 @@ fn surface_nets(sdf: &[f32], dims: [u32; 3]) -> Nets {
     }
     Nets {
         cells,
+        mirror,
         positions,
         faces,
+    }
+}
+
+/// Makes positions (centred, so the mirror is z -> -z) exactly symmetric:
+/// each vertex and its mirror partner `mirror[v]` move to the average of
+/// one and the other's reflection. Exact in floating point: `(a - b) / 2`
+/// is the negation of `(b - a) / 2`, and sums commute.
+fn symmetrize(p: &mut [[f64; 3]], mirror: &[u32]) {
+    for v in 0..p.len() {
+        let m = mirror[v] as usize;
+        if m < v {
+            continue;
+        }
+        let (a, b) = (p[v], p[m]);
+        let x = (a[0] + b[0]) / 2.0;
+        let y = (a[1] + b[1]) / 2.0;
+        let z = (a[2] - b[2]) / 2.0;
+        p[v] = [x, y, z];
+        p[m] = [x, y, (b[2] - a[2]) / 2.0];
     }
 }
 
@@ -666,7 +804,7 @@ mod tests {
 
     /// Meshes a small grid with the crate's own surface nets.
     fn nets_mesh(sdf: &[f32], dims: [u32; 3]) -> Result<ManifoldMesh, crate::mesh::TopologyError> {
-        let n = surface_nets(sdf, dims);
+        let n = surface_nets(sdf, dims, false);
         ManifoldMesh::new(n.positions, n.faces)
     }
 
@@ -715,7 +853,7 @@ mod tests {
         // This grid has critical configurations (a thin blend): repair
         // first, or both meshes have non-manifold edges.
         assert!(make_well_composed(&mut sdf, grid.dims) > 0);
-        let ours = surface_nets(&sdf, grid.dims);
+        let ours = surface_nets(&sdf, grid.dims, false);
         let mut buf = fast_surface_nets::SurfaceNetsBuffer::default();
         let shape = RuntimeShape::<u32, 3>::new(grid.dims);
         let max = grid.dims.map(|d| d - 1);
@@ -724,7 +862,13 @@ mod tests {
         assert_eq!(ours.faces.len() * 3, buf.indices.len());
         // Same vertex set (the crate stores f32 positions).
         let mut a: Vec<[f64; 3]> = ours.positions.clone();
-        let mut b: Vec<[f64; 3]> = buf.positions.iter().map(|p| p.map(f64::from)).collect();
+        // The crate's positions are in plain grid units, ours centred.
+        let half = grid.dims.map(|d| (d - 1) as f64 / 2.0);
+        let mut b: Vec<[f64; 3]> = buf
+            .positions
+            .iter()
+            .map(|p| [0, 1, 2].map(|k| f64::from(p[k]) - half[k]))
+            .collect();
         let key = |p: &[f64; 3]| p.map(|c| (c * 1e3).round() as i64);
         a.sort_by_key(key);
         b.sort_by_key(key);

@@ -14,7 +14,8 @@
 //! (z < 0) and `right` (z > 0). All four creatures
 //! are exactly mirror-symmetric about z = 0 (function and grid), so the
 //! joints of a `left_*` / `right_*` pair are exact mirror images and the
-//! mesh maps onto itself under z -> -z (vertices within 1e-3 cells).
+//! mesh maps exactly onto itself under z -> -z: every vertex's reflection
+//! is bitwise another vertex, and reflected faces are faces.
 //! The octopus also has the rotational symmetry of its arms about the y
 //! axis (up to the grid).
 //!

@@ -19,10 +19,10 @@
 //! Nothing here fails or panics on odd arguments: counts and parameters are
 //! clamped to the documented ranges.
 //!
-//! Cost (debug build, CPU time per call): quadruped 25 ms, biped 43 ms,
-//! hand 36 ms, octopus with 8 arms 45 ms at the default resolution 64
-//! (4200 to 6700 vertices); [`demo`] (17k vertices) 115 ms;
-//! `genus_surface(5, 0)` 36 ms. Release builds are several times faster.
+//! Cost (debug build, CPU time per call, measured on a loaded 2-core
+//! machine): quadruped, biped, hand and 8-arm octopus 35 to 55 ms at the
+//! default resolution 64 (4300 to 6700 vertices); [`demo`] (17k vertices)
+//! about 140 ms; `genus_surface(5, 0)` about 50 ms.
 //!
 //! Method for the implicit shapes ([`genus_surface`] and the creatures):
 //! a smooth union (quadratic smooth minimum, Inigo Quilez) of exact
@@ -34,7 +34,10 @@
 //! builds the tests run in). Before meshing, the grid is made
 //! *well-composed* (no 2x2 square or 2x2x2 cube whose inside samples
 //! touch only along a diagonal), which is exactly what makes the surface
-//! nets output a 2-manifold; a mesher failure after that is a bug.
+//! nets output a 2-manifold; a mesher failure after that is a bug. Three
+//! rounds of tangential relaxation then round the triangles (smallest
+//! angle about 23 degrees, 6 to 9 % obtuse triangles, no slivers) while
+//! every vertex stays within half a cell of the implicit surface.
 //!
 //! Frame of the creatures (glTF convention): +Y up, the creature faces +X,
 //! its right side is +Z; mirror-symmetric creatures are exactly symmetric

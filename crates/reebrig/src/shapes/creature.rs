@@ -161,6 +161,25 @@ pub enum CreatureKind {
     },
 }
 
+impl CreatureKind {
+    /// One of each kind (the octopus with 8 arms), for tests that loop
+    /// over all creatures.
+    ///
+    /// ```
+    /// use reebrig::shapes::{creature, CreatureKind, CreatureParams};
+    /// for kind in CreatureKind::ALL {
+    ///     let c = creature(kind, &CreatureParams { resolution: 32, ..Default::default() });
+    ///     assert_eq!(c.mesh.genus(), Some(0));
+    /// }
+    /// ```
+    pub const ALL: [CreatureKind; 4] = [
+        CreatureKind::Quadruped,
+        CreatureKind::Biped,
+        CreatureKind::Hand,
+        CreatureKind::Octopus { arms: 8 },
+    ];
+}
+
 /// Shape and meshing parameters shared by all creatures. Out-of-range
 /// values are clamped (documented per field), never rejected.
 #[derive(Clone, Debug, PartialEq)]

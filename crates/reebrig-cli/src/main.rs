@@ -25,6 +25,9 @@ struct Cli {
 enum Command {
     /// Counts and topology of a mesh, as read and after conditioning.
     Info(cmd::info::Args),
+    /// A scalar field on the mesh (harmonic, distance, height), its feature
+    /// points and critical points.
+    Field(cmd::field::Args),
 }
 
 /// An error with the exit code it maps to.
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info(args) => cmd::info::run(args),
+        Command::Field(args) => cmd::field::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,389 @@
+//! `reebrig field [MESH] [--kind harmonic|distance|height] [--laplacian
+//! cotan|robust|idt] [--features auto|diameter|LIST] [--source S] [-o
+//! out.ply] [--json]`: computes a scalar field on the mesh, classifies its
+//! critical points, writes the values (PLY with a per-vertex `quality` and
+//! colours) and reports.
+//!
+//! Vertex ids (in `--features`, `--source` and in the report) are those of
+//! the file (before conditioning); a vertex merged away by conditioning is
+//! mapped to the conditioned vertex at its position.
+//!
+//! JSON keys: `file`, `kind`, `laplacian`, `vertices` (conditioned),
+//! `features` (vertex ids, sorted), `source` (the source of the first
+//! component), `sources` (one per component), `minima`, `maxima`,
+//! `saddles` (counts on the mesh's own links, seed 2.1.2),
+//! `spurious_extrema` (minima and maxima that are not feature points;
+//! for the harmonic kind), `range` ([min, max]), `seconds` (per step).
+
+use crate::Failure;
+use anyhow::anyhow;
+use reebrig::field::ScalarField;
+use reebrig::field::critical::{CriticalKind, classify_all, count};
+use reebrig::field::distance::{EdgeGraph, HeatOptions, HeightAxis, heat_geodesic, height};
+use reebrig::field::features::{
+    BoundaryValues, FeatureMethod, FeatureOptions, FeatureSet, auto_features, snap_points,
+    user_features,
+};
+use reebrig::field::harmonic::HarmonicSolver;
+use reebrig::field::laplacian::{Laplacian, LaplacianKind};
+use reebrig::mesh::{ConditionOptions, ManifoldMesh, RawMesh, VertexId, condition};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Which function.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Kind {
+    /// Harmonic field pinned at the feature points (seed 2.3.3).
+    Harmonic,
+    /// Geodesic distance from the source (Dijkstra, or heat with --heat).
+    Distance,
+    /// Height along --axis (default: the principal axis).
+    Height,
+}
+
+/// Which Laplacian.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Lap {
+    /// Plain cotangent weights.
+    Cotan,
+    /// Non-negative weights (clamped cotangent): no spurious extremum.
+    Robust,
+    /// Intrinsic Delaunay weights on the original edges.
+    Idt,
+}
+
+/// Boundary values at the tips.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Values {
+    /// Each tip its distance from the source (seed's choice).
+    Distance,
+    /// Every tip 1.
+    Ones,
+}
+
+/// Arguments of `reebrig field`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The mesh file (OBJ, OFF, PLY, STL, glTF, GLB). Without it: the
+    /// built-in demo shape.
+    pub mesh: Option<PathBuf>,
+    /// The function to compute.
+    #[arg(long, value_enum, default_value_t = Kind::Harmonic)]
+    pub kind: Kind,
+    /// Edge weights of the harmonic field.
+    #[arg(long, value_enum, default_value_t = Lap::Robust)]
+    pub laplacian: Lap,
+    /// Feature points: `auto` (local maxima of the distance from the
+    /// source), `diameter` (extremal for both ends of the diameter), or a
+    /// comma-separated list of vertex ids.
+    #[arg(long, default_value = "auto")]
+    pub features: String,
+    /// Feature points as 3-D points snapped to the surface:
+    /// `x,y,z;x,y,z;...` (added to --features when that is a list;
+    /// replaces `auto`).
+    #[arg(long, value_name = "POINTS")]
+    pub points: Option<String>,
+    /// The source vertex (value 0). Default: the farthest vertex from the
+    /// vertex nearest the centroid (auto), or the first listed feature.
+    #[arg(long)]
+    pub source: Option<u32>,
+    /// Values at the tips.
+    #[arg(long, value_enum, default_value_t = Values::Distance)]
+    pub values: Values,
+    /// Clustering radius of the automatic features (fraction of the diagonal).
+    #[arg(long, default_value_t = 0.05)]
+    pub cluster_radius: f64,
+    /// Smallest persistence of an automatic feature (fraction of the diagonal).
+    #[arg(long, default_value_t = 0.05)]
+    pub min_persistence: f64,
+    /// Snapping tolerance of --points (fraction of the diagonal).
+    #[arg(long, default_value_t = 0.02)]
+    pub snap_tolerance: f64,
+    /// Height axis `x,y,z` (with --kind height). Default: principal axis.
+    #[arg(long)]
+    pub axis: Option<String>,
+    /// Geodesic distance by the heat method instead of Dijkstra (--kind distance).
+    #[arg(long)]
+    pub heat: bool,
+    /// Write the field as PLY (per-vertex `quality` and colours).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_triples(s: &str, what: &str) -> Result<Vec<[f64; 3]>, Failure> {
+    s.split(';')
+        .filter(|t| !t.trim().is_empty())
+        .map(|t| {
+            let c: Vec<f64> = t
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| Failure::input(anyhow!("{what} {t:?}: {e}")))?;
+            match c[..] {
+                [x, y, z] if c.iter().all(|v| v.is_finite()) => Ok([x, y, z]),
+                _ => Err(Failure::input(anyhow!(
+                    "{what} {t:?}: expected three finite numbers x,y,z"
+                ))),
+            }
+        })
+        .collect()
+}
+
+/// Blue (low) to red (high) through white, for the PLY colours.
+fn color(t: f64) -> [u8; 3] {
+    let t = t.clamp(0.0, 1.0);
+    let (r, g, b) = if t < 0.5 {
+        let s = t * 2.0;
+        (s, s, 1.0)
+    } else {
+        let s = (1.0 - t) * 2.0;
+        (1.0, s, s)
+    };
+    [r, g, b].map(|c| (c * 255.0).round() as u8)
+}
+
+/// Runs `reebrig field`.
+pub fn run(args: Args) -> Result<(), Failure> {
+    let t_all = Instant::now();
+    let mut seconds = serde_json::Map::new();
+    fn step(seconds: &mut serde_json::Map<String, serde_json::Value>, name: &str, t: Instant) {
+        seconds.insert(name.into(), serde_json::json!(t.elapsed().as_secs_f64()));
+    }
+    let t = Instant::now();
+    let (raw, file) = match &args.mesh {
+        Some(p) => (
+            reebrig::io::read_mesh(p).map_err(Failure::input)?,
+            p.display().to_string(),
+        ),
+        None => {
+            let (positions, faces) = super::info::demo_mesh().into_parts();
+            (
+                RawMesh {
+                    positions,
+                    faces,
+                    non_triangle_faces: 0,
+                },
+                "(built-in demo)".into(),
+            )
+        }
+    };
+    step(&mut seconds, "read", t);
+    let t = Instant::now();
+    let cond = condition(&raw, &ConditionOptions::default())
+        .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
+    let mesh: &ManifoldMesh = &cond.mesh;
+    step(&mut seconds, "condition", t);
+    let n_raw = raw.positions.len();
+    let mut to_new = vec![u32::MAX; n_raw];
+    for (v, o) in cond.original_vertex.iter().enumerate() {
+        if to_new[*o as usize] == u32::MAX {
+            to_new[*o as usize] = v as u32;
+        }
+    }
+    let map_id = |id: u32, what: &str| -> Result<VertexId, Failure> {
+        let k = id as usize;
+        if k >= n_raw {
+            return Err(Failure::input(anyhow!(
+                "{file}: {what} {id} is not a vertex (the file has {n_raw})"
+            )));
+        }
+        if to_new[k] != u32::MAX {
+            return Ok(VertexId(to_new[k]));
+        }
+        let v = snap_points(mesh, &[raw.positions[k]], 1e-9)
+            .map_err(|e| Failure::input(anyhow!("{file}: {what} {id}: {e}")))?;
+        Ok(v[0])
+    };
+    let back = |v: VertexId| cond.original_vertex[v.idx()];
+    let source = args.source.map(|s| map_id(s, "source")).transpose()?;
+
+    // Feature points.
+    let t = Instant::now();
+    let needs_features = args.kind != Kind::Height;
+    let feats: Option<FeatureSet> = if !needs_features {
+        None
+    } else {
+        let mut listed: Vec<VertexId> = Vec::new();
+        let auto = match args.features.trim() {
+            "auto" => Some(FeatureMethod::LocalMaxima),
+            "diameter" => Some(FeatureMethod::Diameter),
+            list => {
+                for tok in list.split(',').filter(|t| !t.trim().is_empty()) {
+                    let id: u32 = tok.trim().parse().map_err(|e| {
+                        Failure::input(anyhow!("--features: {tok:?} is not a vertex id ({e})"))
+                    })?;
+                    listed.push(map_id(id, "feature")?);
+                }
+                None
+            }
+        };
+        if let Some(p) = &args.points {
+            let pts = parse_triples(p, "--points")?;
+            listed.extend(
+                snap_points(mesh, &pts, args.snap_tolerance)
+                    .map_err(|e| Failure::input(anyhow!("{file}: --points: {e}")))?,
+            );
+        }
+        let fs = match auto {
+            Some(method) if args.points.is_none() => auto_features(
+                mesh,
+                source,
+                &FeatureOptions {
+                    method,
+                    cluster_radius: args.cluster_radius,
+                    min_persistence: args.min_persistence,
+                },
+            ),
+            _ => user_features(mesh, &listed, source),
+        }
+        .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
+        Some(fs)
+    };
+    step(&mut seconds, "features", t);
+
+    // The field.
+    let lap_kind = match args.laplacian {
+        Lap::Cotan => LaplacianKind::Cotan,
+        Lap::Robust => LaplacianKind::ROBUST,
+        Lap::Idt => LaplacianKind::IntrinsicDelaunay,
+    };
+    let values: Vec<f64> = match args.kind {
+        Kind::Harmonic => {
+            let fs = feats.as_ref().expect("features computed");
+            let bv = match args.values {
+                Values::Distance => BoundaryValues::Distance,
+                Values::Ones => BoundaryValues::Ones,
+            };
+            let cons = fs
+                .constraints(mesh, bv)
+                .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
+            let t = Instant::now();
+            let lap = Laplacian::new(mesh, lap_kind);
+            step(&mut seconds, "laplacian", t);
+            let vs: Vec<VertexId> = cons.iter().map(|c| c.0).collect();
+            let vals: Vec<f64> = cons.iter().map(|c| c.1).collect();
+            let solver = HarmonicSolver::new(mesh, &lap, &vs)
+                .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
+            seconds.insert("assembly".into(), solver.timings.assembly.into());
+            seconds.insert("symbolic".into(), solver.timings.symbolic.into());
+            seconds.insert("numeric".into(), solver.timings.numeric.into());
+            let t = Instant::now();
+            let f = solver
+                .solve(&vals)
+                .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
+            seconds.insert("solve".into(), t.elapsed().as_secs_f64().into());
+            f.values().to_vec()
+        }
+        Kind::Distance => {
+            let t = Instant::now();
+            let fs = feats.as_ref().expect("features computed");
+            let d = if args.heat {
+                heat_geodesic(mesh, &fs.sources, &HeatOptions::default())
+            } else {
+                EdgeGraph::new(mesh).dijkstra(&fs.sources)
+            }
+            .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
+            step(&mut seconds, "distance", t);
+            d
+        }
+        Kind::Height => {
+            let t = Instant::now();
+            let axis = match &args.axis {
+                None => HeightAxis::Principal,
+                Some(a) => {
+                    let v = parse_triples(a, "--axis")?;
+                    match v[..] {
+                        [d] => HeightAxis::Direction(d),
+                        _ => return Err(Failure::input(anyhow!("--axis: give one x,y,z"))),
+                    }
+                }
+            };
+            let h = height(mesh, axis).map_err(|e| Failure::input(anyhow!("{e}")))?;
+            step(&mut seconds, "height", t);
+            h
+        }
+    };
+    let field = ScalarField::new(values).map_err(Failure::internal)?;
+
+    let t = Instant::now();
+    let crit = classify_all(mesh, &field);
+    let counts = count(&crit);
+    let spurious = feats.as_ref().map(|fs| {
+        crit.iter()
+            .enumerate()
+            .filter(|(v, c)| {
+                matches!(c.kind, CriticalKind::Minimum | CriticalKind::Maximum)
+                    && !fs.contains(VertexId(*v as u32))
+            })
+            .count()
+    });
+    step(&mut seconds, "critical", t);
+
+    if let Some(out) = &args.output {
+        let t = Instant::now();
+        let (lo, hi) = field.range();
+        let span = if hi > lo { hi - lo } else { 1.0 };
+        let colors: Vec<[u8; 3]> = field
+            .values()
+            .iter()
+            .map(|x| color((x - lo) / span))
+            .collect();
+        reebrig::io::write_ply(
+            out,
+            mesh.positions(),
+            mesh.faces(),
+            Some(field.values()),
+            Some(&colors),
+            reebrig::io::PlyEncoding::BinaryLittleEndian,
+        )
+        .map_err(Failure::output)?;
+        step(&mut seconds, "write", t);
+    }
+    seconds.insert("total".into(), t_all.elapsed().as_secs_f64().into());
+
+    let ids = |v: &[VertexId]| v.iter().map(|x| back(*x)).collect::<Vec<u32>>();
+    let mut features: Vec<u32> = feats.as_ref().map(|f| ids(&f.all())).unwrap_or_default();
+    features.sort_unstable();
+    let sources: Vec<u32> = feats.as_ref().map(|f| ids(&f.sources)).unwrap_or_default();
+    if args.json {
+        let j = serde_json::json!({
+            "file": file,
+            "kind": format!("{:?}", args.kind).to_lowercase(),
+            "laplacian": format!("{lap_kind:?}"),
+            "vertices": mesh.num_vertices(),
+            "features": features,
+            "source": sources.first(),
+            "sources": sources,
+            "minima": counts.minima,
+            "maxima": counts.maxima,
+            "saddles": counts.saddles,
+            "spurious_extrema": spurious,
+            "range": [field.range().0, field.range().1],
+            "seconds": seconds,
+        });
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&j).map_err(Failure::internal)?
+        );
+    } else {
+        println!(
+            "{file}: {} vertices, {:?} field",
+            mesh.num_vertices(),
+            args.kind
+        );
+        println!("features {features:?} source {sources:?}");
+        println!(
+            "minima {} maxima {} saddles {} spurious extrema {}",
+            counts.minima,
+            counts.maxima,
+            counts.saddles,
+            spurious.map_or("-".into(), |s| s.to_string())
+        );
+        let total = seconds.get("total").and_then(|v| v.as_f64()).unwrap_or(0.0);
+        println!("{:.3} s", total);
+    }
+    Ok(())
+}

@@ -1,17 +1,15 @@
 //! Spurious extrema of the harmonic field on the shared closed meshes
 //! (issue 3): with a non-negative Laplacian there must be none (discrete
 //! maximum principle); the plain cotangent Laplacian is measured alongside.
+//! Meshes are read with `reebrig::io::read_mesh` and conditioned with the
+//! default options; those closed after conditioning are used.
 //! Skips when ../shared/meshes is absent.
-
-mod support {
-    pub mod tiny_reader;
-}
 
 use reebrig::field::critical::{CriticalKind, classify_all};
 use reebrig::field::features::{BoundaryValues, FeatureOptions, auto_features};
 use reebrig::field::harmonic::HarmonicSolver;
 use reebrig::field::laplacian::{Laplacian, LaplacianKind};
-use reebrig::mesh::{ManifoldMesh, VertexId};
+use reebrig::mesh::{ConditionOptions, ManifoldMesh, VertexId, condition};
 use std::path::Path;
 
 fn spurious(m: &ManifoldMesh, kind: LaplacianKind) -> Option<(usize, usize, usize)> {
@@ -48,27 +46,27 @@ fn shared_meshes(max_vertices: usize) -> Vec<(String, ManifoldMesh)> {
     files.sort();
     let mut out = Vec::new();
     for p in files {
-        let Some((pos, faces)) = support::tiny_reader::read(&p) else {
+        let Ok(raw) = reebrig::io::read_mesh(&p) else {
             continue;
         };
-        if pos.len() > max_vertices {
+        if raw.positions.len() > max_vertices {
             continue;
         }
-        let Ok(m) = ManifoldMesh::new(pos, faces) else {
+        let Ok(c) = condition(&raw, &ConditionOptions::default()) else {
             continue;
         };
-        if m.is_closed() {
-            out.push((p.file_name().unwrap().to_string_lossy().to_string(), m));
+        if c.mesh.is_closed() {
+            out.push((p.file_name().unwrap().to_string_lossy().to_string(), c.mesh));
         }
     }
     out
 }
 
-/// The invariant on the default Laplacian, on the shared closed meshes up
-/// to 10k vertices (debug builds are slow; the full table below).
+/// The invariant on the default Laplacian, on the shared closed meshes of
+/// up to 5k vertices (debug builds are slow; the full table below).
 #[test]
 fn default_laplacian_leaves_no_spurious_extremum_on_shared_meshes() {
-    for (name, m) in shared_meshes(10_000) {
+    for (name, m) in shared_meshes(5_000) {
         let r = spurious(&m, LaplacianKind::default());
         assert_eq!(r.map(|x| x.0), Some(0), "{name}: spurious extrema");
     }

@@ -247,18 +247,19 @@ pub(crate) fn max_persistence(graph: &EdgeGraph, d: &[f64], vs: &[u32]) -> Vec<(
         let (ka, kb) = (key(*a), key(*b));
         kb.0.total_cmp(&ka.0).then(kb.1.cmp(&ka.1))
     });
-    let mut parent: std::collections::HashMap<u32, u32> =
-        std::collections::HashMap::with_capacity(order.len());
-    // Per root: the maximum of its component.
-    let mut top: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
-    fn find(parent: &mut std::collections::HashMap<u32, u32>, mut v: u32) -> u32 {
+    const UNSEEN: u32 = u32::MAX;
+    // Union-find over the whole index space (vertices outside `vs` stay
+    // UNSEEN); per root: the maximum of its component.
+    let mut parent = vec![UNSEEN; d.len()];
+    let mut top = vec![UNSEEN; d.len()];
+    fn find(parent: &mut [u32], mut v: u32) -> u32 {
         let mut root = v;
-        while parent[&root] != root {
-            root = parent[&root];
+        while parent[root as usize] != root {
+            root = parent[root as usize];
         }
-        while parent[&v] != root {
-            let next = parent[&v];
-            parent.insert(v, root);
+        while parent[v as usize] != root {
+            let next = parent[v as usize];
+            parent[v as usize] = root;
             v = next;
         }
         root
@@ -270,11 +271,12 @@ pub(crate) fn max_persistence(graph: &EdgeGraph, d: &[f64], vs: &[u32]) -> Vec<(
             .is_gt()
     };
     let mut out = Vec::new();
+    let mut roots: Vec<u32> = Vec::new();
     for &v in &order {
-        parent.insert(v, v);
-        let mut roots: Vec<u32> = Vec::new();
+        parent[v as usize] = v;
+        roots.clear();
         for (w, _) in graph.neighbours(v) {
-            if parent.contains_key(&w) && w != v {
+            if parent[w as usize] != UNSEEN && w != v {
                 let r = find(&mut parent, w);
                 if !roots.contains(&r) {
                     roots.push(r);
@@ -282,35 +284,31 @@ pub(crate) fn max_persistence(graph: &EdgeGraph, d: &[f64], vs: &[u32]) -> Vec<(
             }
         }
         if roots.is_empty() {
-            top.insert(v, v);
+            top[v as usize] = v;
             continue;
         }
         // The component with the highest maximum survives.
-        let best = *roots
-            .iter()
-            .max_by(|a, b| {
-                if higher(top[*a], top[*b]) {
-                    std::cmp::Ordering::Greater
-                } else {
-                    std::cmp::Ordering::Less
-                }
-            })
-            .expect("non-empty");
-        for &r in &roots {
-            if r != best {
-                let m = top[&r];
-                out.push((m, d[m as usize] - d[v as usize]));
-                parent.insert(r, best);
+        let mut best = roots[0];
+        for &r in &roots[1..] {
+            if higher(top[r as usize], top[best as usize]) {
+                best = r;
             }
         }
-        parent.insert(v, best);
+        for &r in &roots {
+            if r != best {
+                let m = top[r as usize];
+                out.push((m, d[m as usize] - d[v as usize]));
+                parent[r as usize] = best;
+            }
+        }
+        parent[v as usize] = best;
     }
     // Survivors: one per connected piece.
     let mut roots: Vec<u32> = order.iter().map(|v| find(&mut parent, *v)).collect();
     roots.sort_unstable();
     roots.dedup();
     for r in roots {
-        out.push((top[&r], f64::INFINITY));
+        out.push((top[r as usize], f64::INFINITY));
     }
     out
 }
@@ -660,6 +658,62 @@ mod tests {
             user_features(&m, &[VertexId(4), VertexId(9999)], None),
             Err(FieldError::FeatureOutOfRange { index: 1, .. })
         ));
+    }
+
+    /// Brute force: the persistence of a maximum m is d(m) minus the highest
+    /// level t at which m is connected, through vertices with d >= t, to a
+    /// vertex higher than m (in the total order).
+    #[test]
+    fn persistence_matches_brute_force_on_random_fields() {
+        let m = icosphere(1.0, 2);
+        let g = EdgeGraph::new(&m);
+        let n = m.num_vertices();
+        let mut rng = crate::field::testutil::Rng(99);
+        let vs: Vec<u32> = (0..n as u32).collect();
+        for _ in 0..3 {
+            let d: Vec<f64> = (0..n).map(|_| (rng.next() * 50.0).floor()).collect();
+            let higher = |a: usize, b: usize| d[a].total_cmp(&d[b]).then(a.cmp(&b)).is_gt();
+            let fast = max_persistence(&g, &d, &vs);
+            let mut levels: Vec<f64> = d.clone();
+            levels.sort_by(|a, b| b.total_cmp(a));
+            levels.dedup();
+            for (mx, p) in fast {
+                let mx = mx as usize;
+                assert!(
+                    g.neighbours(mx as u32).all(|(w, _)| higher(mx, w as usize)),
+                    "{mx} is not a maximum"
+                );
+                // Highest level t (decreasing scan) at which a higher vertex is reachable.
+                let mut expect = f64::INFINITY;
+                for &t in &levels {
+                    if t > d[mx] {
+                        continue;
+                    }
+                    let mut seen = vec![false; n];
+                    let mut stack = vec![mx];
+                    seen[mx] = true;
+                    let mut found = false;
+                    while let Some(v) = stack.pop() {
+                        if higher(v, mx) {
+                            found = true;
+                            break;
+                        }
+                        for (w, _) in g.neighbours(v as u32) {
+                            let w = w as usize;
+                            if !seen[w] && d[w] >= t {
+                                seen[w] = true;
+                                stack.push(w);
+                            }
+                        }
+                    }
+                    if found {
+                        expect = d[mx] - t;
+                        break;
+                    }
+                }
+                assert_eq!(p, expect, "maximum {mx}");
+            }
+        }
     }
 
     #[test]

@@ -27,6 +27,9 @@ enum Command {
     Info(cmd::info::Args),
     /// The skeleton of a mesh: JSON, and a picture in three views.
     Skeleton(cmd::skeleton::Args),
+    /// A scalar field on the mesh (harmonic, distance, height), its feature
+    /// points and critical points.
+    Field(cmd::field::Args),
 }
 
 /// An error with the exit code it maps to.
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info(args) => cmd::info::run(args),
         Command::Skeleton(args) => cmd::skeleton::run(args),
+        Command::Field(args) => cmd::field::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! One module per subcommand: each has `Args` (clap) and `run`.
 
 pub mod demo;
+pub mod field;
 pub mod info;
 pub mod pipeline;
 pub mod skeleton;

@@ -25,6 +25,8 @@ struct Cli {
 enum Command {
     /// Counts and topology of a mesh, as read and after conditioning.
     Info(cmd::info::Args),
+    /// The Reeb graph of a field on a mesh (JSON, SVG picture).
+    Graph(cmd::graph::Args),
 }
 
 /// An error with the exit code it maps to.
@@ -64,6 +66,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info(args) => cmd::info::run(args),
+        Command::Graph(args) => cmd::graph::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -544,3 +544,65 @@ fn open_contours_end_on_the_boundary() {
     // x = 5.5 crosses the plate between the holes: one path.
     assert_eq!(open, 1);
 }
+
+/// The shared genus meshes (skipped when ../shared is absent): loops = genus
+/// under height, distance and harmonic fields, and the sweep equals the
+/// brute-force reference.
+#[test]
+fn shared_genus_meshes_have_genus_loops() {
+    use crate::field::distance::{EdgeGraph, HeightAxis, height as height_field};
+    use crate::field::features::{BoundaryValues, FeatureOptions, auto_features, default_source};
+    use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes");
+    let dir = if dir.exists() {
+        dir
+    } else {
+        std::path::PathBuf::from("/work/shared/meshes")
+    };
+    if !dir.exists() {
+        eprintln!("skipping: {} is absent", dir.display());
+        return;
+    }
+    for (file, genus) in [
+        ("odedstein_torus.obj", 1),
+        ("alec_rocker-arm.obj", 1),
+        ("libigl_3holes.off", 3),
+        ("libigl_fertility.off", 4),
+        ("magicarticulate_pig.obj", 4),
+    ] {
+        let raw = crate::io::read_mesh(&dir.join(file)).unwrap();
+        let m = crate::mesh::condition(&raw, &Default::default())
+            .unwrap()
+            .mesh;
+        assert_eq!(m.genus(), Some(genus), "{file}");
+        let mut fields = Vec::new();
+        for d in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] {
+            fields.push((
+                "height",
+                ScalarField::new(height_field(&m, HeightAxis::Direction(d)).unwrap()).unwrap(),
+            ));
+        }
+        let graph = EdgeGraph::new(&m);
+        let src = default_source(&m, &graph, 0);
+        fields.push((
+            "distance",
+            ScalarField::new(graph.dijkstra(&[src]).unwrap()).unwrap(),
+        ));
+        let feats = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+        let cons = feats.constraints(&m, BoundaryValues::Distance).unwrap();
+        fields.push((
+            "harmonic",
+            harmonic_field(&m, &cons, &HarmonicOptions::default()).unwrap(),
+        ));
+        for (name, f) in fields {
+            let t = std::time::Instant::now();
+            let g = reeb_graph(&m, &f).unwrap_or_else(|e| panic!("{file} {name}: {e}"));
+            assert_eq!(g.loops(), genus, "{file} {name}");
+            let crit = g.nodes.len();
+            if crit * m.num_edges() < 3_000_000 {
+                check_against_reference(file, &m, &f);
+            }
+            eprintln!("{file} {name}: {} nodes, {:?}", crit, t.elapsed());
+        }
+    }
+}

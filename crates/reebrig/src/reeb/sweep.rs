@@ -66,6 +66,8 @@ struct Forest<'a> {
     ne: u32,
     /// Per junction: currently a tree edge of the forest.
     in_forest: Vec<bool>,
+    /// Per mesh edge: never linked yet (a singleton tree).
+    fresh: Vec<bool>,
 }
 
 impl Forest<'_> {
@@ -85,9 +87,39 @@ impl Forest<'_> {
         Ok(())
     }
 
+    /// Removes junction 0 of a face whose middle corner is being swept: it
+    /// joins a dying edge `x` to a living one `y`; only the link to `y` is
+    /// cut, the rest (dying edges and junctions) is never visited again.
+    fn remove_dying(&mut self, j: usize) -> Result<(), ReebError> {
+        if !self.in_forest[j] {
+            return Ok(());
+        }
+        self.in_forest[j] = false;
+        let (_, y) = junction_ends(self.mesh, self.rank, j);
+        let l = self.ne + j as u32;
+        self.lc.make_root(l);
+        if !self.lc.cut_from_root(l, y) {
+            return Err(ReebError::internal(format!(
+                "junction {j} was not adjacent to its living edge in the forest"
+            )));
+        }
+        Ok(())
+    }
+
     fn insert(&mut self, j: usize) -> Result<(), ReebError> {
         let (x, y) = junction_ends(self.mesh, self.rank, j);
         let l = self.ne + j as u32;
+        let (fx, fy) = (self.fresh[x as usize], self.fresh[y as usize]);
+        if fx || fy {
+            // A singleton cannot be connected to anything: link for free.
+            let (single, other) = if fx { (x, y) } else { (y, x) };
+            self.lc.attach(l, other);
+            self.lc.attach(single, l);
+            self.fresh[x as usize] = false;
+            self.fresh[y as usize] = false;
+            self.in_forest[j] = true;
+            return Ok(());
+        }
         self.lc.make_root(x);
         if self.lc.find_root(y) == x {
             let m = self.lc.path_min_from_root(y);
@@ -132,6 +164,7 @@ pub(super) fn sweep(
         lc: LinkCut::new(keys),
         ne: ne as u32,
         in_forest: vec![false; 2 * nf],
+        fresh: vec![true; ne],
     };
     let mut label: Vec<u32> = vec![NIL; ne + 2 * nf];
     let mut nodes: Vec<Node> = Vec::new();
@@ -155,10 +188,13 @@ pub(super) fn sweep(
             let p = mesh.prev(h);
             incident.push((mesh.edge_of(p) as u32, mesh.from(p)));
         }
-        // Down-arcs: the contours through the lower edges, before the update.
+        let c = &crit[v.idx()];
+        let regular = c.kind == CriticalKind::Regular;
+        // Down-arcs: the contours through the lower edges, before the update
+        // (a regular vertex's lower edges are one run: one contour).
         down.clear();
         for &(e, w) in &incident {
-            if rank[w.idx()] < r {
+            if rank[w.idx()] < r && !(regular && !down.is_empty()) {
                 let root = forest.lc.find_root(e);
                 let a = label[root as usize];
                 if a == NIL {
@@ -176,8 +212,11 @@ pub(super) fn sweep(
             let fi = h.0 as usize / 3;
             let s = sorted_corners(&faces[fi], rank);
             let pos = (0..3).find(|&k| faces[fi][s[k]] == v.0).unwrap_or(0);
-            if pos >= 1 {
-                forest.remove(2 * fi + pos - 1)?;
+            if pos == 1 {
+                forest.remove_dying(2 * fi)?;
+            } else if pos == 2 {
+                // Joins two dying edges: left in the dead part of the forest.
+                forest.in_forest[2 * fi + 1] = false;
             }
         }
         for h in mesh.outgoing(v) {
@@ -191,14 +230,13 @@ pub(super) fn sweep(
         // Up-arcs: the contours through the upper edges, after the update.
         ups.clear();
         for &(e, w) in &incident {
-            if rank[w.idx()] > r {
+            if rank[w.idx()] > r && !(regular && !ups.is_empty()) {
                 let root = forest.lc.find_root(e);
                 if !ups.iter().any(|&(x, _)| x == root) {
                     ups.push((root, w));
                 }
             }
         }
-        let c = &crit[v.idx()];
         let consistent = match c.kind {
             CriticalKind::Minimum => down.is_empty() && !ups.is_empty(),
             CriticalKind::Maximum => ups.is_empty() && !down.is_empty(),

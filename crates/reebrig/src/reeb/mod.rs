@@ -32,7 +32,18 @@
 //! root of its tree (roots of trees untouched by a vertex do not move). At
 //! vertex `v` the contours through its lower edges are its down-arcs, those
 //! through its upper edges, after the update, its up-arcs; a regular vertex
-//! continues its arc.
+//! continues its arc. Work per vertex: one find-root per side for a regular
+//! vertex, junctions to a never-linked edge are linked without a test, and
+//! the dying part of the forest is cut off at its two ends and left.
+//!
+//! **Multiple saddles.** An interior saddle of multiplicity `m >= 2` can
+//! split a contour and merge the pieces again at the same point, which
+//! would pinch a loop of the surface. Such vertices are first *unfolded*
+//! (split into `m` simple saddles at the same position, infinitesimally
+//! apart in the order: the effect of a generic perturbation); the graph then
+//! has `m` saddle nodes of multiplicity 1 on that vertex, consecutive in
+//! node order and joined by arcs that contain no vertex and span no level.
+//! Boundary saddles keep their multiplicity.
 //!
 //! Why not the contour-splicing sweep of Cole-McLaughlin et al. 2003 (the
 //! seed's reference)? It has the same bound but needs the contours as
@@ -48,7 +59,8 @@
 //! every level strictly between two consecutive ranks is regular and every
 //! vertex has a distinct level. Node ids ([`NodeId`]) index
 //! [`ReebGraph::nodes`], which is sorted by the total order of the node
-//! vertices. Arc ids ([`ArcId`]) index [`ReebGraph::arcs`] in creation
+//! vertices (the nodes of an unfolded saddle are consecutive; the
+//! vertex's [`Place`] is the first). Arc ids ([`ArcId`]) index [`ReebGraph::arcs`] in creation
 //! order: by the rank of their lower node, then by the order their first
 //! upper edge appears around that node. `component` is the index into
 //! [`ManifoldMesh::components`].

@@ -278,9 +278,10 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Horizontal order of the nodes: discovery order of a walk from the lowest
-/// node of each component, smoothed by a few barycentre passes, then spread
-/// evenly (each node its own column). #nodes, in [0, 1].
+/// Horizontal positions of the nodes in [0, 1]: discovery order of a
+/// walk from the lowest node of each component, then barycentre passes
+/// (each node drawn towards its neighbours) with the nodes of each band of
+/// values pushed apart so that none overlap. #nodes.
 fn layout_x(g: &ReebGraph) -> Vec<f64> {
     let n = g.nodes.len();
     let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
@@ -308,35 +309,73 @@ fn layout_x(g: &ReebGraph) -> Vec<f64> {
             }
         }
     }
-    let mut x: Vec<f64> = order.iter().map(|&o| o as f64).collect();
-    for _ in 0..8 {
+    if n < 2 {
+        return vec![0.5; n];
+    }
+    let (lo, hi) = g
+        .nodes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| {
+            (a.min(n.value), b.max(n.value))
+        });
+    let bands = 24usize;
+    let band = |v: f64| {
+        if hi > lo {
+            (((v - lo) / (hi - lo)) * (bands as f64 - 1.0)).round() as usize
+        } else {
+            0
+        }
+    };
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); bands];
+    for (i, nd) in g.nodes.iter().enumerate() {
+        members[band(nd.value)].push(i);
+    }
+    let widest = members.iter().map(Vec::len).max().unwrap_or(1).max(2);
+    let gap = 1.0 / widest as f64;
+    let mut x: Vec<f64> = order.iter().map(|&o| o as f64 / n as f64).collect();
+    for _ in 0..40 {
         let mut y = x.clone();
         for i in 0..n {
             if !adj[i].is_empty() {
                 let m: f64 =
                     adj[i].iter().map(|&j| x[j as usize]).sum::<f64>() / adj[i].len() as f64;
-                y[i] = 0.5 * x[i] + 0.5 * m;
+                y[i] = 0.3 * x[i] + 0.7 * m;
             }
         }
-        // Spread: each node its rank.
-        let mut idx: Vec<usize> = (0..n).collect();
-        idx.sort_by(|&a, &b| y[a].total_cmp(&y[b]).then(a.cmp(&b)));
-        for (r, &i) in idx.iter().enumerate() {
-            x[i] = r as f64;
+        for m in &mut members {
+            m.sort_by(|&a, &b| y[a].total_cmp(&y[b]).then(a.cmp(&b)));
+            let mean = m.iter().map(|&i| y[i]).sum::<f64>() / m.len().max(1) as f64;
+            // Push apart, keeping the band's mean.
+            for k in 1..m.len() {
+                if y[m[k]] < y[m[k - 1]] + gap {
+                    y[m[k]] = y[m[k - 1]] + gap;
+                }
+            }
+            let shift = mean - m.iter().map(|&i| y[i]).sum::<f64>() / m.len().max(1) as f64;
+            for &i in m.iter() {
+                y[i] += shift;
+            }
         }
+        x = y;
     }
-    let d = (n.max(2) - 1) as f64;
-    x.iter().map(|v| v / d).collect()
+    let (a, b) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    x.iter()
+        .map(|v| if b > a { (v - a) / (b - a) } else { 0.5 })
+        .collect()
 }
 
 /// An SVG picture: the vertical axis is the field value (up = higher),
 /// nodes coloured by kind, arcs as lines, a legend and a value axis.
 pub fn svg(g: &ReebGraph, file: &str, kind: &str) -> String {
     let (w, h) = (
-        (160.0 + 24.0 * g.nodes.len() as f64).clamp(480.0, 1400.0),
-        640.0,
+        (260.0 + 30.0 * g.nodes.len() as f64).clamp(520.0, 1400.0),
+        680.0,
     );
-    let (left, right, top, bottom) = (90.0, 30.0, 60.0, 40.0);
+    let (left, right, top, bottom) = (130.0, 150.0, 60.0, 40.0);
     let (lo, hi) = g
         .nodes
         .iter()
@@ -364,9 +403,12 @@ pub fn svg(g: &ReebGraph, file: &str, kind: &str) -> String {
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
     let _ = writeln!(
         s,
-        r#"<text x="{left}" y="20" font-size="14">Reeb graph of the {} field on {}: {} nodes, {} arcs, {} loops</text>"#,
+        r#"<text x="10" y="20" font-size="14">Reeb graph of the {} field on {}</text><text x="10" y="38">{} nodes, {} arcs, {} loops</text>"#,
         esc(kind),
-        esc(file),
+        esc(std::path::Path::new(file)
+            .file_name()
+            .map_or(file.into(), |f| f.to_string_lossy())
+            .as_ref()),
         g.nodes.len(),
         g.arcs.len(),
         g.loops()
@@ -374,7 +416,7 @@ pub fn svg(g: &ReebGraph, file: &str, kind: &str) -> String {
     // Value axis with five ticks.
     let _ = writeln!(
         s,
-        r##"<line x1="60" y1="{:.1}" x2="60" y2="{:.1}" stroke="#444"/>"##,
+        r##"<line x1="100" y1="{:.1}" x2="100" y2="{:.1}" stroke="#444"/>"##,
         py(hi),
         py(lo)
     );
@@ -383,7 +425,7 @@ pub fn svg(g: &ReebGraph, file: &str, kind: &str) -> String {
         let y = py(v);
         let _ = writeln!(
             s,
-            r##"<line x1="55" y1="{y:.1}" x2="60" y2="{y:.1}" stroke="#444"/><text x="52" y="{:.1}" text-anchor="end">{}</text>"##,
+            r##"<line x1="95" y1="{y:.1}" x2="100" y2="{y:.1}" stroke="#444"/><text x="92" y="{:.1}" text-anchor="end">{}</text>"##,
             y + 4.0,
             fmt_value(v)
         );
@@ -394,15 +436,28 @@ pub fn svg(g: &ReebGraph, file: &str, kind: &str) -> String {
         0.5 * (py(hi) + py(lo)),
         0.5 * (py(hi) + py(lo))
     );
+    // Parallel arcs (same two nodes) bend apart so that each is visible.
+    let mut count = std::collections::HashMap::new();
+    for a in &g.arcs {
+        *count.entry((a.from, a.to)).or_insert(0usize) += 1;
+    }
+    let mut seen = std::collections::HashMap::new();
     for a in &g.arcs {
         let (i, j) = (a.from.idx(), a.to.idx());
+        let (x1, y1, x2, y2) = (px(i), py(g.nodes[i].value), px(j), py(g.nodes[j].value));
+        let k = seen.entry((a.from, a.to)).or_insert(0usize);
+        let total = count[&(a.from, a.to)];
+        let bend = (*k as f64 - (total as f64 - 1.0) / 2.0) * 40.0;
+        *k += 1;
+        let (len, mx, my) = (
+            ((x2 - x1).powi(2) + (y2 - y1).powi(2)).sqrt().max(1e-9),
+            0.5 * (x1 + x2),
+            0.5 * (y1 + y2),
+        );
+        let (cx, cy) = (mx - (y2 - y1) / len * bend, my + (x2 - x1) / len * bend);
         let _ = writeln!(
             s,
-            r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#888" stroke-width="1.5"/>"##,
-            px(i),
-            py(g.nodes[i].value),
-            px(j),
-            py(g.nodes[j].value)
+            r##"<path d="M{x1:.1} {y1:.1} Q{cx:.1} {cy:.1} {x2:.1} {y2:.1}" fill="none" stroke="#888" stroke-width="1.5"/>"##
         );
     }
     let r = if g.nodes.len() > 200 { 2.5 } else { 5.0 };
@@ -420,7 +475,7 @@ pub fn svg(g: &ReebGraph, file: &str, kind: &str) -> String {
         );
     }
     // Legend.
-    let lx = w - right - 110.0;
+    let lx = w - right + 30.0;
     let _ = writeln!(
         s,
         r##"<rect x="{:.0}" y="30" width="110" height="66" fill="white" stroke="#ccc"/>"##,
@@ -448,10 +503,15 @@ pub fn svg(g: &ReebGraph, file: &str, kind: &str) -> String {
     s
 }
 
-/// A value with 4 significant digits, deterministic.
+/// A value with about 4 significant digits, deterministic.
 fn fmt_value(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
+    let a = v.abs();
+    if v != 0.0 && !(1e-3..1e5).contains(&a) {
         format!("{v:.3e}")
+    } else if a >= 100.0 {
+        format!("{v:.1}")
+    } else if a >= 1.0 {
+        format!("{v:.3}")
     } else {
         format!("{v:.4}")
     }

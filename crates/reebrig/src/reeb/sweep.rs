@@ -194,7 +194,7 @@ pub(super) fn sweep(
         // (a regular vertex's lower edges are one run: one contour).
         down.clear();
         for &(e, w) in &incident {
-            if rank[w.idx()] < r && !(regular && !down.is_empty()) {
+            if rank[w.idx()] < r && (!regular || down.is_empty()) {
                 let root = forest.lc.find_root(e);
                 let a = label[root as usize];
                 if a == NIL {
@@ -230,7 +230,7 @@ pub(super) fn sweep(
         // Up-arcs: the contours through the upper edges, after the update.
         ups.clear();
         for &(e, w) in &incident {
-            if rank[w.idx()] > r && !(regular && !ups.is_empty()) {
+            if rank[w.idx()] > r && (!regular || ups.is_empty()) {
                 let root = forest.lc.find_root(e);
                 if !ups.iter().any(|&(x, _)| x == root) {
                     ups.push((root, w));

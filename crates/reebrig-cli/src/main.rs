@@ -30,6 +30,8 @@ enum Command {
     /// A scalar field on the mesh (harmonic, distance, height), its feature
     /// points and critical points.
     Field(cmd::field::Args),
+    /// The Reeb graph of a field on a mesh (JSON, SVG picture).
+    Graph(cmd::graph::Args),
 }
 
 /// An error with the exit code it maps to.
@@ -71,6 +73,7 @@ fn main() -> ExitCode {
         Command::Info(args) => cmd::info::run(args),
         Command::Skeleton(args) => cmd::skeleton::run(args),
         Command::Field(args) => cmd::field::run(args),
+        Command::Graph(args) => cmd::graph::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,6 +2,7 @@
 
 pub mod demo;
 pub mod field;
+pub mod graph;
 pub mod info;
 pub mod pipeline;
 pub mod skeleton;

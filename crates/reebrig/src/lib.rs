@@ -18,6 +18,9 @@
 //! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
 //! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
 //! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
+//! | [`skin`] | per-vertex skin weights (at most 4 influences) and their checks |
+//! | [`pose`] | posing: joint rotations, linear blend and dual quaternion skinning |
+//! | [`export`] | skinned GLB, BVH, JSON and coloured PLY files, written atomically |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -26,10 +29,13 @@
 #![warn(missing_docs)]
 
 pub mod embed;
+pub mod export;
 pub mod field;
 pub mod io;
 pub mod mesh;
+pub mod pose;
 pub mod reeb;
 pub mod shapes;
 pub mod simplify;
 pub mod skeleton;
+pub mod skin;

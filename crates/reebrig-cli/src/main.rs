@@ -25,6 +25,11 @@ struct Cli {
 enum Command {
     /// Counts and topology of a mesh, as read and after conditioning.
     Info(cmd::info::Args),
+    /// Deform a skinned GLB by joint rotations and write the posed mesh (OBJ).
+    Pose(cmd::pose::Args),
+    /// Write a procedural demo rig (GLB, BVH, JSON, PLY) for development.
+    #[command(hide = true)]
+    DemoRig(cmd::demo_rig::Args),
 }
 
 /// An error with the exit code it maps to.
@@ -64,6 +69,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info(args) => cmd::info::run(args),
+        Command::Pose(args) => cmd::pose::run(args),
+        Command::DemoRig(args) => cmd::demo_rig::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,188 @@
+//! `reebrig demo-rig` and `reebrig pose` end to end.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_reebrig"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("reebrig-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn read_obj(p: &Path) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let text = std::fs::read_to_string(p).unwrap();
+    let mut v = Vec::new();
+    let mut f = Vec::new();
+    for line in text.lines() {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        match t.first() {
+            Some(&"v") => v.push([
+                t[1].parse().unwrap(),
+                t[2].parse().unwrap(),
+                t[3].parse().unwrap(),
+            ]),
+            Some(&"f") => f.push([
+                t[1].parse().unwrap(),
+                t[2].parse().unwrap(),
+                t[3].parse().unwrap(),
+            ]),
+            _ => {}
+        }
+    }
+    (v, f)
+}
+
+fn demo(d: &Path) {
+    let st = bin()
+        .args(["demo-rig", "--subdivisions", "3", "-o"])
+        .arg(d)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    for f in ["demo.glb", "demo.bvh", "demo.json", "demo.ply"] {
+        assert!(d.join(f).is_file(), "{f} missing");
+    }
+}
+
+#[test]
+fn pose_bends_the_upper_half_about_the_middle_joint() {
+    let d = tmp("bend");
+    demo(&d);
+    let glb = d.join("demo.glb");
+    let st = bin()
+        .arg("pose")
+        .arg(&glb)
+        .arg("-o")
+        .arg(d.join("rest.obj"))
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let (rest, faces) = read_obj(&d.join("rest.obj"));
+    assert_eq!(rest.len(), 642);
+    assert_eq!(faces.len(), 1280);
+    for lbs_or_dqs in [None, Some("--dqs")] {
+        let mut c = bin();
+        c.arg("pose")
+            .arg(&glb)
+            .args(["--rotate", "middle=z,90", "-o"])
+            .arg(d.join("bent.obj"));
+        if let Some(flag) = lbs_or_dqs {
+            c.arg(flag);
+        }
+        assert!(c.status().unwrap().success());
+        let (bent, f2) = read_obj(&d.join("bent.obj"));
+        assert_eq!(f2, faces);
+        let (mut moved, mut still) = (0, 0);
+        for (a, b) in rest.iter().zip(&bent) {
+            // Rigid demo weights: above y = 0.6 + (a little) everything is
+            // bound to `middle`, below 0.6 to `root`.
+            if a[1] > 0.65 {
+                // 90 degrees about z through (0, 0.6, 0): (x, y) -> (0.6 - y... )
+                let e = [-(a[1] - 0.6), 0.6 + a[0], a[2]];
+                for k in 0..3 {
+                    assert!((b[k] - e[k]).abs() < 1e-5, "{a:?} -> {b:?}, expected {e:?}");
+                }
+                moved += 1;
+            } else if a[1] < 0.55 {
+                assert_eq!(a, b);
+                still += 1;
+            }
+        }
+        assert!(moved > 200 && still > 200, "{moved} {still}");
+    }
+    // A joint by skin index and a vector axis give the same as by name.
+    let st = bin()
+        .arg("pose")
+        .arg(&glb)
+        .args(["--rotate", "1=0,0,2,90", "-o"])
+        .arg(d.join("bent2.obj"))
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let (a, fa) = read_obj(&d.join("bent2.obj"));
+    let (b, fb) = read_obj(&d.join("bent.obj"));
+    assert!(fa == fb && a.len() == b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!(
+            (0..3).all(|k| (x[k] - y[k]).abs() < 1e-12),
+            "{x:?} vs {y:?}"
+        );
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn pose_errors_exit_codes_and_no_partial_output() {
+    let d = tmp("errors");
+    demo(&d);
+    let glb = d.join("demo.glb");
+    let out = d.join("x.obj");
+    let o = bin()
+        .arg("pose")
+        .arg(&glb)
+        .args(["--rotate", "nope=z,9", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nope"));
+    for bad in [
+        "middle=w,9",
+        "middle=z",
+        "middle=z,abc",
+        "middle=0,0,0,9",
+        "middle",
+    ] {
+        let o = bin()
+            .arg("pose")
+            .arg(&glb)
+            .args(["--rotate", bad, "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(3), "{bad}");
+    }
+    assert!(!out.exists());
+    // Not a GLB: exit 3 naming the file.
+    let o = bin()
+        .arg("pose")
+        .arg(d.join("demo.json"))
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("demo.json"));
+    // A truncated GLB: exit 3, no panic.
+    let bytes = std::fs::read(&glb).unwrap();
+    std::fs::write(d.join("cut.glb"), &bytes[..bytes.len() / 2]).unwrap();
+    let o = bin()
+        .arg("pose")
+        .arg(d.join("cut.glb"))
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // Output directory missing: exit 4, nothing created.
+    let o = bin()
+        .arg("pose")
+        .arg(&glb)
+        .arg("-o")
+        .arg(d.join("no").join("x.obj"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(4));
+    assert!(!d.join("no").exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -18,9 +18,10 @@
 //! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
 //! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
 //! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
-//! | [`skin`] | per-vertex skin weights (at most 4 influences) and their checks |
+//! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints; the checked 4-influence [`skin::SkinWeights`] |
 //! | [`pose`] | posing: joint rotations, linear blend and dual quaternion skinning |
 //! | [`export`] | skinned GLB, BVH, JSON and coloured PLY files, written atomically |
+//! | [`picture`] | SVG pictures: the skeleton over the silhouette in three views |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -33,6 +34,7 @@ pub mod export;
 pub mod field;
 pub mod io;
 pub mod mesh;
+pub mod picture;
 pub mod pose;
 pub mod reeb;
 pub mod shapes;

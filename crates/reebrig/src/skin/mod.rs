@@ -1,10 +1,12 @@
 //! Skin weights: which joints move each vertex, and how much.
 //!
-//! This module holds the weights **type** and its checks, plus a rigid
-//! nearest-bone fallback ([`nearest_bone_weights`]). The weight computation
-//! of the pipeline (rigid binding by the sweep of seed section 6.1, smooth
-//! weights across the joints, seed 6.2) comes later and produces the same
-//! [`SkinWeights`].
+//! - [`sweep`]: the pipeline's weights, rigid binding by the sweep (seed
+//!   6.1) and smooth blending across the joints (seed 6.2), returned sparse;
+//! - [`SkinWeights`]: the checked dense type (at most 4 influences per
+//!   vertex) that posing and export take, built from sparse weights by
+//!   [`SkinWeights::from_sparse`];
+//! - [`nearest_bone_weights`]: a rigid nearest-bone fallback for tests and
+//!   demos.
 //!
 //! ## Conventions
 //! - Per vertex, at most 4 influences (glTF `JOINTS_0`/`WEIGHTS_0`): #V by 4
@@ -36,6 +38,8 @@
 //! assert_eq!(w.weights()[0], [0.75, 0.25, 0.0, 0.0]);
 //! assert_eq!(w.weights()[1], [1.0, 0.0, 0.0, 0.0]);
 //! ```
+
+pub mod sweep;
 
 use crate::mesh::vec3;
 use crate::skeleton::{JointId, Skeleton};

@@ -1,9 +1,14 @@
 //! `reebrig demo-rig -o DIR` (hidden, for development and the client
-//! checks): writes `demo.glb`, `demo.bvh` (with the test animation),
-//! `demo.json` and `demo.ply` for a procedural rig: an icosphere stretched
-//! into a capsule along +Y with a 3-joint chain and the rigid
-//! nearest-bone fallback weights ([`reebrig::skin::nearest_bone_weights`]),
-//! until the pipeline's own skeleton and skinning land.
+//! checks): writes procedural rigs until the pipeline's own skeleton and
+//! skinning are wired in:
+//! - `demo.glb`, `demo.bvh` (with the test animation), `demo.json`,
+//!   `demo.ply`: an icosphere stretched into a capsule along +Y, a 3-joint
+//!   chain, the rigid nearest-bone fallback weights
+//!   ([`reebrig::skin::nearest_bone_weights`]);
+//! - `star.glb`, `star.bvh`, `star.json`, `star.ply`: a five-armed
+//!   starfish (an icosphere pushed out along five directions), a branching
+//!   16-joint skeleton and smooth weights (up to 4 influences, blended
+//!   over 0.15 units around each bone boundary).
 
 use crate::Failure;
 use reebrig::export::{ExportOptions, Rig, bvh, glb, json, ply};
@@ -45,6 +50,95 @@ pub fn capsule_rig(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton
     (positions, faces, skeleton)
 }
 
+/// The five-armed star: positions, faces, skeleton (root + 3 joints per arm).
+pub fn star_rig(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
+    let (p, faces) = reebrig::shapes::icosphere(1.0, subdivisions).into_parts();
+    let arms: Vec<[f64; 3]> = (0..5)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 5.0;
+            [a.cos(), 0.0, a.sin()]
+        })
+        .collect();
+    let c = (35f64).to_radians().cos();
+    let positions = p
+        .iter()
+        .map(|u| {
+            let bump: f64 = arms
+                .iter()
+                .map(|a| {
+                    let t = ((u[0] * a[0] + u[1] * a[1] + u[2] * a[2]) - c).max(0.0) / (1.0 - c);
+                    t * t
+                })
+                .sum();
+            let r = 0.35 + 0.9 * bump;
+            [u[0] * r, u[1] * r * 0.6, u[2] * r]
+        })
+        .collect();
+    let mut joints = vec![Joint {
+        name: "body".into(),
+        position: [0.0; 3],
+        parent: None,
+        origin: JointOrigin::Template,
+        twin: None,
+        side: Side::Center,
+    }];
+    for (k, a) in arms.iter().enumerate() {
+        for (m, (part, d)) in [("base", 0.35), ("mid", 0.75), ("tip", 1.1)]
+            .iter()
+            .enumerate()
+        {
+            let parent = if m == 0 { 0 } else { joints.len() as u32 - 1 };
+            joints.push(Joint {
+                name: format!("arm{k}_{part}"),
+                position: [a[0] * d, 0.0, a[2] * d],
+                parent: Some(JointId(parent)),
+                origin: JointOrigin::Template,
+                twin: None,
+                side: Side::Center,
+            });
+        }
+    }
+    (
+        positions,
+        faces,
+        Skeleton::new(joints).expect("a valid tree"),
+    )
+}
+
+/// Smooth demo weights: each bone (carried by its parent joint) within
+/// `blend` of the nearest bone gets weight `(nearest + blend - d)^2`.
+pub fn blended_bone_weights(
+    positions: &[[f64; 3]],
+    skeleton: &Skeleton,
+    blend: f64,
+) -> reebrig::skin::SkinWeights {
+    use reebrig::skin::point_segment_distance;
+    let bones = skeleton.bones();
+    let sparse: Vec<Vec<(JointId, f64)>> = positions
+        .iter()
+        .map(|&x| {
+            let d: Vec<f64> = bones
+                .iter()
+                .map(|&(p, c)| {
+                    point_segment_distance(
+                        x,
+                        skeleton.joint(p).position,
+                        skeleton.joint(c).position,
+                    )
+                })
+                .collect();
+            let near = d.iter().copied().fold(f64::INFINITY, f64::min);
+            bones
+                .iter()
+                .zip(&d)
+                .filter(|(_, dk)| **dk < near + blend)
+                .map(|(&(p, _), dk)| (p, (near + blend - dk).powi(2)))
+                .collect()
+        })
+        .collect();
+    reebrig::skin::SkinWeights::from_sparse(&sparse, skeleton.len()).expect("positive weights")
+}
+
 /// Runs `reebrig demo-rig`.
 pub fn run(args: Args) -> Result<(), Failure> {
     if args.subdivisions > 7 {
@@ -55,21 +149,48 @@ pub fn run(args: Args) -> Result<(), Failure> {
     }
     let (positions, faces, skeleton) = capsule_rig(args.subdivisions);
     let weights = reebrig::skin::nearest_bone_weights(&positions, &skeleton);
+    write_all(
+        &args.output,
+        "demo",
+        &positions,
+        &faces,
+        &skeleton,
+        &weights,
+    )?;
+    let (positions, faces, skeleton) = star_rig(args.subdivisions);
+    let weights = blended_bone_weights(&positions, &skeleton, 0.15);
+    write_all(
+        &args.output,
+        "star",
+        &positions,
+        &faces,
+        &skeleton,
+        &weights,
+    )
+}
+
+fn write_all(
+    d: &std::path::Path,
+    stem: &str,
+    positions: &[[f64; 3]],
+    faces: &[[u32; 3]],
+    skeleton: &Skeleton,
+    weights: &reebrig::skin::SkinWeights,
+) -> Result<(), Failure> {
     let rig = Rig {
-        positions: &positions,
-        faces: &faces,
-        skeleton: &skeleton,
-        weights: &weights,
+        positions,
+        faces,
+        skeleton,
+        weights,
     };
     let o = ExportOptions::default();
-    let d = &args.output;
-    glb::write_glb(&d.join("demo.glb"), &rig, &o).map_err(Failure::output)?;
+    glb::write_glb(&d.join(format!("{stem}.glb")), &rig, &o).map_err(Failure::output)?;
     let b = bvh::BvhOptions {
         test_animation: true,
         ..Default::default()
     };
-    bvh::write_bvh(&d.join("demo.bvh"), &rig, &o, &b).map_err(Failure::output)?;
-    json::write_json(&d.join("demo.json"), &rig, &o, None).map_err(Failure::output)?;
-    ply::write_ply(&d.join("demo.ply"), &rig, &o).map_err(Failure::output)?;
+    bvh::write_bvh(&d.join(format!("{stem}.bvh")), &rig, &o, &b).map_err(Failure::output)?;
+    json::write_json(&d.join(format!("{stem}.json")), &rig, &o, None).map_err(Failure::output)?;
+    ply::write_ply(&d.join(format!("{stem}.ply")), &rig, &o).map_err(Failure::output)?;
     Ok(())
 }

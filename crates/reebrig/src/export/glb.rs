@@ -512,6 +512,30 @@ mod tests {
     }
 
     #[test]
+    fn more_than_65536_joints_fail_clearly() {
+        use crate::skeleton::Skeleton;
+        let o = test_rig::capsule();
+        let joints: Vec<_> = (0..65537u32)
+            .map(|i| {
+                test_rig::joint(
+                    &format!("j{i}"),
+                    [0.0, i as f64 * 1e-4, 0.0],
+                    (i > 0).then(|| i - 1),
+                )
+            })
+            .collect();
+        let big = Skeleton::new(joints).unwrap();
+        let rig = Rig {
+            skeleton: &big,
+            ..o.rig()
+        };
+        match glb_bytes(&rig, &ExportOptions::default()) {
+            Err(ExportError::TooManyJoints { joints: 65537, .. }) => {}
+            other => panic!("expected TooManyJoints, got {other:?}"),
+        }
+    }
+
+    #[test]
     fn normals_of_a_flat_square_point_up() {
         let p = [
             [0.0, 0.0, 0.0],

@@ -9,8 +9,12 @@ armature with one bone per skin joint (same names) and a mesh with a vertex
 group per bone; rotates one bone (a non-root bone with a child, bound 100 %
 to some vertices) 45 degrees in pose mode and checks that the vertices bound
 only to that bone's subtree move (those off the rotation axis) and that the
-vertices bound to no bone of the subtree do not. Any failure raises, so that
-Blender exits 1 (with --python-exit-code 1).
+vertices bound to no bone of the subtree do not. When a BVH with the same
+stem sits next to the GLB (as `reebrig demo-rig` writes), it is imported
+too with Blender's BVH importer: one bone per joint, the frame count of the
+file, and at the peak of each joint's test bend that bone (and no other)
+rotated by the bend angle. Any failure raises, so that Blender exits 1
+(with --python-exit-code 1).
 """
 
 import json
@@ -127,9 +131,58 @@ def check(path):
     )
 
 
+def check_bvh(path, bend_degrees=60.0, frames_per_bend=10):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    with open(path) as f:
+        text = f.read()
+    toks = text.split()
+    names = [toks[i + 1] for i, t in enumerate(toks) if t in ("ROOT", "JOINT")]
+    frames = int(toks[toks.index("Frames:") + 1])
+    # Debian's Blender 3.4 BVH importer opens the file in mode "rU", which
+    # Python 3.11 refuses: give its module an open() that drops the "U".
+    import builtins
+
+    import io_anim_bvh.import_bvh as import_bvh
+
+    import_bvh.open = lambda f, mode="r", *a, **k: builtins.open(f, mode.replace("U", ""), *a, **k)
+    bpy.ops.import_anim.bvh(filepath=path, update_scene_duration=True)
+    arms = [o for o in bpy.data.objects if o.type == "ARMATURE"]
+    if len(arms) != 1:
+        raise RuntimeError(f"{path}: {len(arms)} armatures after the BVH import")
+    arm = arms[0]
+    if [b.name for b in arm.data.bones] != names:
+        raise RuntimeError(f"{path}: bones {[b.name for b in arm.data.bones][:5]} vs joints {names[:5]}")
+    scene = bpy.context.scene
+    action = arm.animation_data.action if arm.animation_data else None
+    if action is None:
+        raise RuntimeError(f"{path}: the BVH import made no action")
+    start, end = action.frame_range
+    nframes = int(round(end - start)) + 1
+    if nframes != frames:
+        raise RuntimeError(f"{path}: Blender sees {nframes} frames, the file has {frames}")
+    checked = 0
+    if frames > 1:
+        for k, name in enumerate(names):
+            # File frame 0 is the rest pose; joint k peaks at file frame
+            # 2 n k + n, which is scene frame start + that.
+            scene.frame_set(int(round(start)) + 2 * frames_per_bend * k + frames_per_bend)
+            for b in arm.pose.bones:
+                angle = math.degrees(b.matrix_basis.to_quaternion().angle)
+                want = bend_degrees if b.name == name else 0.0
+                if abs(angle - want) > 1e-3:
+                    raise RuntimeError(f"{path}: at the peak of {name}, bone {b.name} is rotated {angle:.4f} deg, expected {want}")
+            checked += 1
+    print(f"{path}: Blender BVH import: {len(names)} bones = {len(names)} joints, {frames} frames, {checked} test bends of {bend_degrees:g} deg found")
+
+
 files = sys.argv[sys.argv.index("--") + 1 :] if "--" in sys.argv else []
 if not files:
     raise SystemExit("usage: blender -b --python blender_check.py -- FILE.glb ...")
+import os  # noqa: E402
+
 for f in files:
     check(f)
+    bvh = os.path.splitext(f)[0] + ".bvh"
+    if os.path.exists(bvh):
+        check_bvh(bvh)
 print(f"blender_check: {len(files)} file(s) OK")

@@ -16,5 +16,6 @@ fi
 # --python-exit-code 1: without it Blender exits 0 even when the script fails.
 blender -b --factory-startup --python-exit-code 1 \
   --python "$here/blender_check.py" -- "${files[@]}" 2>&1 \
-  | grep -v -e '^Read prefs' -e '^Blender quit' -e 'start creating Blender stuff' -e 'import finished'
+  | grep -v -e '^Read prefs' -e '^Blender quit' -e 'start creating Blender stuff' -e 'import finished' \
+    -e 'parsing bvh' -e 'importing to blender' -e '^[0-9.]*$' -e '^$'
 exit "${PIPESTATUS[0]}"

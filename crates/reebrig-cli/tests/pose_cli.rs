@@ -192,7 +192,7 @@ fn edit_glb_json(bytes: &[u8], edit: impl Fn(&str) -> String) -> Vec<u8> {
     let jlen = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
     let json = std::str::from_utf8(&bytes[20..20 + jlen]).unwrap();
     let mut j = edit(json).into_bytes();
-    while j.len() % 4 != 0 {
+    while !j.len().is_multiple_of(4) {
         j.push(b' ');
     }
     let bin = &bytes[20 + jlen..];

@@ -16,7 +16,6 @@ use anyhow::{anyhow, bail};
 use reebrig::pose::{Pose, deform_dqs, deform_lbs};
 use reebrig::skeleton::{Joint, JointId, JointOrigin, Side, Skeleton};
 use reebrig::skin::SkinWeights;
-use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `reebrig pose`.
@@ -397,20 +396,6 @@ pub fn parse_rotation(
     Ok((j, axis, deg))
 }
 
-/// OBJ text of a mesh: `v x y z` lines (shortest round-trip decimal) and
-/// 1-based `f a b c` lines.
-pub fn obj_string(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> String {
-    let mut s = String::with_capacity(40 * positions.len() + 24 * faces.len());
-    s.push_str("# posed by reebrig\n");
-    for p in positions {
-        let _ = writeln!(s, "v {} {} {}", p[0], p[1], p[2]);
-    }
-    for f in faces {
-        let _ = writeln!(s, "f {} {} {}", f[0] + 1, f[1] + 1, f[2] + 1);
-    }
-    s
-}
-
 fn read_file(path: &Path) -> Result<Vec<u8>, Failure> {
     std::fs::read(path).map_err(|e| Failure::input(anyhow!("{}: {e}", path.display())))
 }
@@ -450,7 +435,6 @@ pub fn run(args: Args) -> Result<(), Failure> {
         deform_lbs(&rig.positions, &rig.weights, &rig.skeleton, &pose)
     }
     .map_err(Failure::internal)?;
-    reebrig::export::atomic_write(&args.output, obj_string(&out, &rig.faces).as_bytes())
-        .map_err(Failure::output)?;
+    reebrig::io::write_obj(&args.output, &out, &rig.faces).map_err(Failure::output)?;
     Ok(())
 }

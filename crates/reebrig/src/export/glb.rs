@@ -490,6 +490,18 @@ mod tests {
     }
 
     #[test]
+    fn the_io_reader_reads_the_mesh_back() {
+        let o = test_rig::branching();
+        let bytes = glb_bytes(&o.rig(), &ExportOptions::default()).unwrap();
+        let m = crate::io::read_mesh_bytes(&bytes, Path::new("r.glb"), None).unwrap();
+        assert_eq!(m.faces, o.faces);
+        assert_eq!(m.positions.len(), o.positions.len());
+        for (a, b) in m.positions.iter().zip(&o.positions) {
+            assert_eq!(*a, b.map(|c| c as f32 as f64));
+        }
+    }
+
+    #[test]
     fn same_bytes_twice() {
         let o = test_rig::branching();
         let a = glb_bytes(&o.rig(), &ExportOptions::default()).unwrap();

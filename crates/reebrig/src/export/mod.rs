@@ -27,8 +27,9 @@
 //! - **Determinism.** The same rig and options give the same bytes.
 //! - **Atomic writes.** Every `write_*` function writes a temporary file in
 //!   the target's directory and renames it over the target
-//!   ([`atomic_write`]): on any error no file is left behind, and an
-//!   existing target is either fully replaced or untouched.
+//!   ([`atomic_write`], over [`crate::io::atomic_write`]): on any error no
+//!   file is left behind, and an existing target is either fully replaced
+//!   or untouched.
 //!
 //! ## Errors
 //! [`ExportError`]: a rig whose parts disagree (naming the vertex, face or
@@ -316,52 +317,23 @@ impl Rig<'_> {
     }
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same
-/// directory (`.NAME.tmp-PID-N`), flushed to disk, then renamed over
-/// `path`. On error the temporary file is removed and `path` is untouched.
+/// Writes `bytes` to `path` atomically with [`crate::io::atomic_write`]:
+/// a temporary file in the same directory, flushed to disk, then renamed
+/// over `path`. On error the temporary file is removed and `path` is
+/// untouched.
 ///
 /// # Errors
 /// [`ExportError::Io`] naming `path` (for instance when its directory does
 /// not exist).
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
     use std::io::Write;
-    use std::sync::atomic::{AtomicU64, Ordering};
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let io = |source| ExportError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let name = path.file_name().ok_or_else(|| {
-        io(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a file name",
-        ))
-    })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}-{}",
-        name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| {
-        let mut f = std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(e));
-    }
-    Ok(())
+    crate::io::atomic_write(path, |w| w.write_all(bytes)).map_err(|e| match e {
+        crate::io::WriteError::Io { path, source } => ExportError::Io { path, source },
+        other => ExportError::Internal {
+            format: "file",
+            message: other.to_string(),
+        },
+    })
 }
 
 #[cfg(test)]

@@ -1,9 +1,10 @@
 //! PLY with every vertex coloured by its main bone (the joint with the
 //! largest weight), the picture of seed figure 6.1.
 //!
-//! Binary little-endian PLY written by hand (it is a few lines): `float x y
-//! z`, `uchar red green blue` per vertex, `list uchar int vertex_indices`
-//! per face, in the rig's vertex and face order and the export frame.
+//! Binary little-endian PLY written by [`crate::io::write_ply_to`]: `double
+//! x y z`, `uchar red green blue` per vertex, `list uchar int
+//! vertex_indices` per face, in the rig's vertex and face order and the
+//! export frame.
 //! Colours come from [`joint_color`], a deterministic palette whose hues
 //! step by the golden angle, so that neighbouring joint indices get well
 //! separated colours.
@@ -38,33 +39,28 @@ pub fn joint_color(j: u32) -> [u8; 3] {
 pub fn ply_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError> {
     let framed = rig.framed(opts)?;
     let nv = framed.positions.len();
-    let nf = framed.faces.len();
     if nv > i32::MAX as usize {
         return Err(ExportError::TooLarge {
             format: "PLY",
-            bytes: nv as u64 * 15,
+            bytes: nv as u64 * 27,
         });
     }
-    let header = format!(
-        "ply\nformat binary_little_endian 1.0\ncomment reebrig: vertices coloured by main joint\n\
-         element vertex {nv}\nproperty float x\nproperty float y\nproperty float z\n\
-         property uchar red\nproperty uchar green\nproperty uchar blue\n\
-         element face {nf}\nproperty list uchar int vertex_indices\nend_header\n"
-    );
-    let mut out = Vec::with_capacity(header.len() + 15 * nv + 13 * nf);
-    out.extend_from_slice(header.as_bytes());
-    for (v, p) in framed.positions.iter().enumerate() {
-        for c in p {
-            out.extend_from_slice(&(*c as f32).to_le_bytes());
-        }
-        out.extend_from_slice(&joint_color(rig.weights.main_joint(v).0));
-    }
-    for t in &framed.faces {
-        out.push(3);
-        for &i in t {
-            out.extend_from_slice(&(i as i32).to_le_bytes());
-        }
-    }
+    let colors: Vec<[u8; 3]> = (0..nv)
+        .map(|v| joint_color(rig.weights.main_joint(v).0))
+        .collect();
+    let mut out = Vec::with_capacity(300 + 27 * nv + 13 * framed.faces.len());
+    crate::io::write_ply_to(
+        &mut out,
+        &framed.positions,
+        &framed.faces,
+        None,
+        Some(&colors),
+        crate::io::PlyEncoding::BinaryLittleEndian,
+    )
+    .map_err(|e| ExportError::Internal {
+        format: "PLY",
+        message: e.to_string(),
+    })?;
     Ok(out)
 }
 
@@ -80,41 +76,45 @@ pub fn write_ply(path: &Path, rig: &Rig, opts: &ExportOptions) -> Result<(), Exp
 mod tests {
     use super::*;
     use crate::export::test_rig;
-    use ply_rs_bw::ply::Property;
 
+    /// Hand decoding of the binary body: per vertex 3 f64 + 3 u8, per
+    /// face a u8 count and 3 i32.
     #[test]
-    fn reads_back_with_ply_rs_and_colours_follow_the_main_joint() {
+    fn reads_back_and_colours_follow_the_main_joint() {
         let o = test_rig::branching();
         let bytes = ply_bytes(&o.rig(), &ExportOptions::default()).unwrap();
-        let parser = ply_rs_bw::parser::Parser::<ply_rs_bw::ply::DefaultElement>::new();
-        let ply = parser
-            .read_ply(&mut bytes.as_slice())
-            .expect("ply-rs reads it");
-        let verts = &ply.payload["vertex"];
-        let faces = &ply.payload["face"];
-        assert_eq!(verts.len(), o.positions.len());
-        assert_eq!(faces.len(), o.faces.len());
-        for (v, e) in verts.iter().enumerate() {
-            let f = |k: &str| match e[k] {
-                Property::Float(x) => x,
-                _ => panic!("{k} is not a float"),
-            };
-            assert_eq!([f("x"), f("y"), f("z")], o.positions[v].map(|c| c as f32));
-            let u = |k: &str| match e[k] {
-                Property::UChar(x) => x,
-                _ => panic!("{k} is not a uchar"),
-            };
-            assert_eq!(
-                [u("red"), u("green"), u("blue")],
-                joint_color(o.weights.main_joint(v).0)
-            );
-        }
-        for (k, e) in faces.iter().enumerate() {
-            match &e["vertex_indices"] {
-                Property::ListInt(l) => assert_eq!(l, &o.faces[k].map(|i| i as i32).to_vec()),
-                _ => panic!("not a list of int"),
+        let end = b"end_header\n";
+        let h = bytes.windows(end.len()).position(|w| w == end).unwrap() + end.len();
+        let header = std::str::from_utf8(&bytes[..h]).unwrap();
+        assert!(header.contains("format binary_little_endian 1.0"));
+        assert!(header.contains(&format!("element vertex {}", o.positions.len())));
+        assert!(header.contains("property uchar red\nproperty uchar green\nproperty uchar blue"));
+        let mut at = h;
+        for (v, p) in o.positions.iter().enumerate() {
+            for c in p {
+                let x = f64::from_le_bytes(bytes[at..at + 8].try_into().unwrap());
+                assert_eq!(x, *c);
+                at += 8;
             }
+            assert_eq!(bytes[at..at + 3], joint_color(o.weights.main_joint(v).0));
+            at += 3;
         }
+        for f in &o.faces {
+            assert_eq!(bytes[at], 3);
+            for (k, &i) in f.iter().enumerate() {
+                let s = at + 1 + 4 * k;
+                assert_eq!(
+                    i32::from_le_bytes(bytes[s..s + 4].try_into().unwrap()),
+                    i as i32
+                );
+            }
+            at += 13;
+        }
+        assert_eq!(at, bytes.len());
+        // The io reader reads the same mesh back.
+        let m = crate::io::read_mesh_bytes(&bytes, std::path::Path::new("x.ply"), None).unwrap();
+        assert_eq!(m.positions, o.positions);
+        assert_eq!(m.faces, o.faces);
     }
 
     #[test]

@@ -20,10 +20,11 @@
 //! - **Rest pose.** Joints have no rotation at rest: a joint's local
 //!   translation is its position minus its parent's, its inverse bind
 //!   matrix is the translation by minus its position.
-//! - **Order.** The mesh's vertices and faces are written in their order;
-//!   joint `j` of the skeleton is glTF node `j`, skin joint `j` and BVH
-//!   joint `j` in depth-first order (which is the skeleton's order when
-//!   its joints are stored depth-first; see [`bvh`]).
+//! - **Order.** The mesh's vertices and faces are written in their order.
+//!   Joint `j` of the skeleton is glTF node `j`, skin joint `j` and JSON
+//!   joint `j`; BVH nests joints depth-first, so its k-th joint is
+//!   [`bvh::depth_first_order`]`[k]` (the same order when the skeleton's
+//!   joints are stored depth-first).
 //! - **Determinism.** The same rig and options give the same bytes.
 //! - **Atomic writes.** Every `write_*` function writes a temporary file in
 //!   the target's directory and renames it over the target
@@ -36,11 +37,20 @@
 //! joint), a format limit (65536 joints in GLB, 4 GiB), or the file system
 //! (naming the path).
 //!
-//! ```no_run
-//! # fn demo(rig: &reebrig::export::Rig) -> Result<(), reebrig::export::ExportError> {
-//! use reebrig::export::{ExportOptions, glb};
-//! glb::write_glb(std::path::Path::new("rig.glb"), rig, &ExportOptions::default())?;
-//! # Ok(()) }
+//! ```
+//! use reebrig::export::{ExportOptions, Rig, glb};
+//! use reebrig::skeleton::{Joint, JointId, JointOrigin, Side, Skeleton};
+//! let j = |name: &str, y: f64, parent: Option<u32>| Joint {
+//!     name: name.into(), position: [0.0, y, 0.0], parent: parent.map(JointId),
+//!     origin: JointOrigin::Template, twin: None, side: Side::Center,
+//! };
+//! let skeleton = Skeleton::new(vec![j("root", -0.5, None), j("tip", 0.5, Some(0))]).unwrap();
+//! let (positions, faces) = reebrig::shapes::icosphere(1.0, 1).into_parts();
+//! let weights = reebrig::skin::nearest_bone_weights(&positions, &skeleton);
+//! let rig = Rig { positions: &positions, faces: &faces, skeleton: &skeleton, weights: &weights };
+//! let bytes = glb::glb_bytes(&rig, &ExportOptions::default()).unwrap();
+//! assert_eq!(&bytes[..4], b"glTF");
+//! // glb::write_glb(path, &rig, &opts) writes the same bytes atomically.
 //! ```
 
 pub mod bvh;

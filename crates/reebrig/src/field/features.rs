@@ -1,0 +1,679 @@
+//! Feature points: the vertices where the harmonic field is pinned (its
+//! extrema: the tips of the limbs), found automatically or given by the
+//! user (seed 2.3.2, 2.3.3; DESIGN "Field").
+//!
+//! Place in the pipeline: `mesh -> field`; the result feeds
+//! [`super::harmonic`] through [`FeatureSet::constraints`].
+//!
+//! # Method
+//! Every connected component is handled on its own: it gets one source and
+//! its own tips.
+//! - Source ([`default_source`]): the vertex farthest (Dijkstra) from the
+//!   vertex nearest (Euclidean) to the component's centroid (seed 2.3.2).
+//! - [`FeatureMethod::LocalMaxima`]: the local maxima of the Dijkstra
+//!   distance `d` from the source (under the total order value then id)
+//!   whose persistence is at least `min_persistence * diagonal` (0-dim
+//!   persistence of the superlevel sets of `d` by union-find: a maximum on
+//!   a bump of the body dies quickly, the tip of a limb survives for the
+//!   limb's length), then clustered as seed 2.3.3 asks: by decreasing `d`,
+//!   a tip is kept only if no kept tip lies within geodesic distance
+//!   `r = cluster_radius * diagonal` (one point per cluster, the farthest
+//!   from the source).
+//! - [`FeatureMethod::Diameter`]: with `a` the default source and `b` the
+//!   vertex farthest from `a` (the ends of the shape's diameter), the tips
+//!   of the distance from `a` that have a tip of the distance from `b`
+//!   within `r` (points extremal for both, Tierny et al. 2006), plus `b`;
+//!   the source is `a`.
+//! - User vertex ids ([`user_features`]), or 3-D points snapped to the
+//!   nearest vertex of the nearest triangle ([`snap_points`]). The source of
+//!   a component is the user's `source` if it lies on it, else the first
+//!   listed feature on it.
+//!
+//! # Boundary values (seed 2.3.3)
+//! [`BoundaryValues::Distance`] (default): 0 at the source, each tip its
+//! Dijkstra distance from the source of its component (longer limbs get
+//! larger values: lower gradients on short branches, which the seed finds
+//! better). [`BoundaryValues::Ones`]: 0 at the source, 1 at every tip.
+//!
+//! # Errors
+//! [`FieldError::FeatureOutOfRange`], [`FieldError::DuplicateFeature`],
+//! [`FieldError::PointFarFromSurface`].
+//!
+//! ```
+//! use reebrig::field::features::{auto_features, FeatureOptions};
+//! let m = reebrig::shapes::icosphere(1.0, 3);
+//! let f = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+//! assert_eq!(f.sources.len(), 1);
+//! assert!(!f.tips.is_empty());
+//! ```
+//!
+//! # Knobs
+//! | knob | raise it when | lower it when |
+//! |---|---|---|
+//! | [`FeatureOptions::cluster_radius`] (0.05) | bumps and noise become tips | short limbs (ears, fingers) are missed |
+//! | [`FeatureOptions::min_persistence`] (0.05) | bumps of the body become tips | short limbs are missed |
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > t)` is the NaN-safe test
+
+use super::FieldError;
+use super::distance::EdgeGraph;
+use crate::mesh::{ManifoldMesh, VertexId, vec3};
+
+/// How automatic tips are found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FeatureMethod {
+    /// Local maxima of the distance from the source, clustered.
+    #[default]
+    LocalMaxima,
+    /// Points extremal for the distances from both ends of the diameter.
+    Diameter,
+}
+
+/// Options of [`auto_features`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct FeatureOptions {
+    /// Which detector. Default: [`FeatureMethod::LocalMaxima`].
+    pub method: FeatureMethod,
+    /// Clustering radius, relative to the bounding-box diagonal. Default: 0.05.
+    pub cluster_radius: f64,
+    /// Smallest persistence of a kept maximum (how far the distance must
+    /// fall from it before a higher maximum is reached), relative to the
+    /// diagonal. Default: 0.05.
+    pub min_persistence: f64,
+}
+
+impl Default for FeatureOptions {
+    fn default() -> Self {
+        FeatureOptions {
+            method: FeatureMethod::LocalMaxima,
+            cluster_radius: 0.05,
+            min_persistence: 0.05,
+        }
+    }
+}
+
+/// Values given to the feature points.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BoundaryValues {
+    /// 0 at the source, the tip's distance from the source elsewhere.
+    #[default]
+    Distance,
+    /// 0 at the source, 1 at every tip.
+    Ones,
+}
+
+/// Feature points: one source per component and the tips.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FeatureSet {
+    /// One source per component, in component order.
+    pub sources: Vec<VertexId>,
+    /// The other feature points, sorted by vertex id.
+    pub tips: Vec<VertexId>,
+}
+
+impl FeatureSet {
+    /// Sources and tips, sorted by vertex id.
+    pub fn all(&self) -> Vec<VertexId> {
+        let mut v: Vec<VertexId> = self.sources.iter().chain(&self.tips).copied().collect();
+        v.sort_unstable();
+        v
+    }
+
+    /// True when `v` is a source or a tip.
+    pub fn contains(&self, v: VertexId) -> bool {
+        self.sources.contains(&v) || self.tips.binary_search(&v).is_ok()
+    }
+
+    /// The Dirichlet constraints of the harmonic field: sources first (value
+    /// 0), then tips in id order.
+    ///
+    /// # Errors
+    /// [`FieldError::FeatureOutOfRange`] if a vertex is not in `mesh`.
+    pub fn constraints(
+        &self,
+        mesh: &ManifoldMesh,
+        values: BoundaryValues,
+    ) -> Result<Vec<(VertexId, f64)>, FieldError> {
+        let d = match values {
+            BoundaryValues::Distance => Some(EdgeGraph::new(mesh).dijkstra(&self.sources)?),
+            BoundaryValues::Ones => None,
+        };
+        let mut out: Vec<(VertexId, f64)> = self.sources.iter().map(|s| (*s, 0.0)).collect();
+        for (k, t) in self.tips.iter().enumerate() {
+            if t.idx() >= mesh.num_vertices() {
+                return Err(FieldError::FeatureOutOfRange {
+                    index: self.sources.len() + k,
+                    vertex: t.0 as u64,
+                    vertices: mesh.num_vertices(),
+                });
+            }
+            let v = match &d {
+                Some(d) => d[t.idx()],
+                None => 1.0,
+            };
+            // A tip on a component without source (cannot happen through
+            // this module's constructors): keep the solve finite.
+            out.push((*t, if v.is_finite() { v } else { 1.0 }));
+        }
+        Ok(out)
+    }
+}
+
+/// Per component: its vertices in increasing id.
+fn component_vertices(mesh: &ManifoldMesh) -> Vec<Vec<u32>> {
+    let mut out = vec![Vec::new(); mesh.components().len()];
+    for (v, c) in mesh.component_ids().iter().enumerate() {
+        out[*c as usize].push(v as u32);
+    }
+    out
+}
+
+/// The vertex of `vertices` nearest to their centroid (ties: smallest id).
+fn nearest_to_centroid(mesh: &ManifoldMesh, vertices: &[u32]) -> u32 {
+    let mut c = [0.0; 3];
+    for v in vertices {
+        c = vec3::add(c, mesh.position(VertexId(*v)));
+    }
+    c = vec3::scale(c, 1.0 / vertices.len().max(1) as f64);
+    let mut best = (f64::INFINITY, u32::MAX);
+    for &v in vertices {
+        let d = vec3::dist(mesh.position(VertexId(v)), c);
+        if d < best.0 {
+            best = (d, v);
+        }
+    }
+    best.1
+}
+
+/// The vertex of `vertices` with the largest `d` (ties: smallest id).
+fn farthest(d: &[f64], vertices: &[u32]) -> u32 {
+    let mut best = (f64::NEG_INFINITY, u32::MAX);
+    for &v in vertices {
+        if d[v as usize] > best.0 {
+            best = (d[v as usize], v);
+        }
+    }
+    best.1
+}
+
+/// The deterministic source of component `component`: the vertex farthest
+/// (Dijkstra) from the vertex nearest to the centroid (seed 2.3.2).
+pub fn default_source(mesh: &ManifoldMesh, graph: &EdgeGraph, component: usize) -> VertexId {
+    let vs = &component_vertices(mesh)[component];
+    default_source_of(mesh, graph, vs)
+}
+
+fn default_source_of(mesh: &ManifoldMesh, graph: &EdgeGraph, vs: &[u32]) -> VertexId {
+    let c = nearest_to_centroid(mesh, vs);
+    let d = graph
+        .dijkstra(&[VertexId(c)])
+        .expect("the centroid vertex is in range");
+    VertexId(farthest(&d, vs))
+}
+
+/// Tips of `d` on `vs` (module doc): maxima of persistence at least
+/// `min_pers`, then greedy clustering by decreasing `d` (a tip is dropped
+/// when an accepted one lies within geodesic distance `r`).
+fn tips_of(graph: &EdgeGraph, d: &[f64], vs: &[u32], r: f64, min_pers: f64) -> Vec<u32> {
+    let pers = max_persistence(graph, d, vs);
+    let mut cand: Vec<u32> = pers
+        .iter()
+        .filter(|(_, p)| *p >= min_pers)
+        .map(|(v, _)| *v)
+        .collect();
+    cand.sort_unstable_by(|a, b| d[*b as usize].total_cmp(&d[*a as usize]).then(a.cmp(b)));
+    let mut accepted: Vec<u32> = Vec::new();
+    let mut is_tip = std::collections::HashSet::new();
+    for m in cand {
+        if graph.within(m, r, |w, _| !is_tip.contains(&w)) {
+            is_tip.insert(m);
+            accepted.push(m);
+        }
+    }
+    accepted
+}
+
+/// Persistence of every local maximum of `d` on `vs` (superlevel-set
+/// components by union-find, vertices by decreasing value then id; the
+/// highest maximum of a component has infinite persistence). Returns
+/// (maximum, persistence) pairs.
+pub(crate) fn max_persistence(graph: &EdgeGraph, d: &[f64], vs: &[u32]) -> Vec<(u32, f64)> {
+    let mut order: Vec<u32> = vs
+        .iter()
+        .copied()
+        .filter(|v| d[*v as usize].is_finite())
+        .collect();
+    let key = |v: u32| (d[v as usize], v);
+    order.sort_unstable_by(|a, b| {
+        let (ka, kb) = (key(*a), key(*b));
+        kb.0.total_cmp(&ka.0).then(kb.1.cmp(&ka.1))
+    });
+    let mut parent: std::collections::HashMap<u32, u32> =
+        std::collections::HashMap::with_capacity(order.len());
+    // Per root: the maximum of its component.
+    let mut top: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+    fn find(parent: &mut std::collections::HashMap<u32, u32>, mut v: u32) -> u32 {
+        let mut root = v;
+        while parent[&root] != root {
+            root = parent[&root];
+        }
+        while parent[&v] != root {
+            let next = parent[&v];
+            parent.insert(v, root);
+            v = next;
+        }
+        root
+    }
+    let higher = |a: u32, b: u32| {
+        d[a as usize]
+            .total_cmp(&d[b as usize])
+            .then(a.cmp(&b))
+            .is_gt()
+    };
+    let mut out = Vec::new();
+    for &v in &order {
+        parent.insert(v, v);
+        let mut roots: Vec<u32> = Vec::new();
+        for (w, _) in graph.neighbours(v) {
+            if parent.contains_key(&w) && w != v {
+                let r = find(&mut parent, w);
+                if !roots.contains(&r) {
+                    roots.push(r);
+                }
+            }
+        }
+        if roots.is_empty() {
+            top.insert(v, v);
+            continue;
+        }
+        // The component with the highest maximum survives.
+        let best = *roots
+            .iter()
+            .max_by(|a, b| {
+                if higher(top[*a], top[*b]) {
+                    std::cmp::Ordering::Greater
+                } else {
+                    std::cmp::Ordering::Less
+                }
+            })
+            .expect("non-empty");
+        for &r in &roots {
+            if r != best {
+                let m = top[&r];
+                out.push((m, d[m as usize] - d[v as usize]));
+                parent.insert(r, best);
+            }
+        }
+        parent.insert(v, best);
+    }
+    // Survivors: one per connected piece.
+    let mut roots: Vec<u32> = order.iter().map(|v| find(&mut parent, *v)).collect();
+    roots.sort_unstable();
+    roots.dedup();
+    for r in roots {
+        out.push((top[&r], f64::INFINITY));
+    }
+    out
+}
+
+/// Automatic feature points on every component (module doc). `source`:
+/// the user's source, used for its component instead of the default one
+/// (ignored with [`FeatureMethod::Diameter`], whose source is the end of
+/// the diameter).
+///
+/// # Errors
+/// [`FieldError::FeatureOutOfRange`] when `source` is not a vertex.
+pub fn auto_features(
+    mesh: &ManifoldMesh,
+    source: Option<VertexId>,
+    opts: &FeatureOptions,
+) -> Result<FeatureSet, FieldError> {
+    let n = mesh.num_vertices();
+    if let Some(s) = source
+        && s.idx() >= n
+    {
+        return Err(FieldError::FeatureOutOfRange {
+            index: 0,
+            vertex: s.0 as u64,
+            vertices: n,
+        });
+    }
+    let graph = EdgeGraph::new(mesh);
+    let r = opts.cluster_radius.max(0.0) * mesh.diagonal();
+    let p = opts.min_persistence.max(0.0) * mesh.diagonal();
+    let mut sources = Vec::new();
+    let mut tips = Vec::new();
+    for (c, vs) in component_vertices(mesh).iter().enumerate() {
+        let user = source.filter(|s| mesh.component_of(*s) == c);
+        let (s, mut t) = match opts.method {
+            FeatureMethod::LocalMaxima => {
+                let s = user.unwrap_or_else(|| default_source_of(mesh, &graph, vs));
+                let d = graph.dijkstra(&[s])?;
+                (s, tips_of(&graph, &d, vs, r, p))
+            }
+            FeatureMethod::Diameter => {
+                let a = default_source_of(mesh, &graph, vs);
+                let da = graph.dijkstra(&[a])?;
+                let b = farthest(&da, vs);
+                let db = graph.dijkstra(&[VertexId(b)])?;
+                let ta = tips_of(&graph, &da, vs, r, p);
+                let tb = tips_of(&graph, &db, vs, r, p);
+                let mut near_b = vec![false; n];
+                for &m in &tb {
+                    graph.within(m, r, |w, _| {
+                        near_b[w as usize] = true;
+                        true
+                    });
+                }
+                let mut t: Vec<u32> = ta.into_iter().filter(|m| near_b[*m as usize]).collect();
+                if !t.contains(&b) {
+                    t.push(b);
+                }
+                (a, t)
+            }
+        };
+        t.retain(|v| *v != s.0);
+        sources.push(s);
+        tips.extend(t.into_iter().map(VertexId));
+    }
+    tips.sort_unstable();
+    tips.dedup();
+    Ok(FeatureSet { sources, tips })
+}
+
+/// Feature points given as vertex ids. The source of each component is
+/// `source` if it lies on it (added if not listed), else the first listed
+/// feature on it; a component with no feature gets none (the harmonic
+/// solver then names it in [`FieldError::UnconstrainedComponent`]).
+///
+/// # Errors
+/// [`FieldError::FeatureOutOfRange`] (also for `source`, reported with
+/// index = the list length), [`FieldError::DuplicateFeature`].
+pub fn user_features(
+    mesh: &ManifoldMesh,
+    vertices: &[VertexId],
+    source: Option<VertexId>,
+) -> Result<FeatureSet, FieldError> {
+    let n = mesh.num_vertices();
+    let mut seen = std::collections::HashMap::new();
+    for (k, v) in vertices.iter().enumerate() {
+        if v.idx() >= n {
+            return Err(FieldError::FeatureOutOfRange {
+                index: k,
+                vertex: v.0 as u64,
+                vertices: n,
+            });
+        }
+        if let Some(first) = seen.insert(*v, k) {
+            return Err(FieldError::DuplicateFeature {
+                vertex: v.0,
+                first,
+                second: k,
+            });
+        }
+    }
+    if let Some(s) = source
+        && s.idx() >= n
+    {
+        return Err(FieldError::FeatureOutOfRange {
+            index: vertices.len(),
+            vertex: s.0 as u64,
+            vertices: n,
+        });
+    }
+    let nc = mesh.components().len();
+    let mut src: Vec<Option<VertexId>> = vec![None; nc];
+    if let Some(s) = source {
+        src[mesh.component_of(s)] = Some(s);
+    }
+    for v in vertices {
+        let c = mesh.component_of(*v);
+        if src[c].is_none() {
+            src[c] = Some(*v);
+        }
+    }
+    let sources: Vec<VertexId> = src.into_iter().flatten().collect();
+    let mut tips: Vec<VertexId> = vertices
+        .iter()
+        .copied()
+        .filter(|v| !sources.contains(v))
+        .collect();
+    tips.sort_unstable();
+    Ok(FeatureSet { sources, tips })
+}
+
+/// Closest point to `p` on triangle `abc` (Ericson, Real-Time Collision
+/// Detection 5.1.5).
+fn closest_on_triangle(p: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
+    use vec3::{add, dot, scale, sub};
+    let ab = sub(b, a);
+    let ac = sub(c, a);
+    let ap = sub(p, a);
+    let d1 = dot(ab, ap);
+    let d2 = dot(ac, ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = sub(p, b);
+    let d3 = dot(ab, bp);
+    let d4 = dot(ac, bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return add(a, scale(ab, v));
+    }
+    let cp = sub(p, c);
+    let d5 = dot(ab, cp);
+    let d6 = dot(ac, cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return add(a, scale(ac, w));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return add(b, scale(sub(c, b), w));
+    }
+    let denom = va + vb + vc;
+    if !(denom.abs() > 0.0) {
+        return a;
+    }
+    let v = vb / denom;
+    let w = vc / denom;
+    add(a, add(scale(ab, v), scale(ac, w)))
+}
+
+/// Snaps 3-D points to the surface: for each point, the nearest triangle
+/// (brute force, O(F) per point; ties: smallest face id), then its corner
+/// nearest to the closest point. `tolerance` is relative to the diagonal.
+///
+/// # Errors
+/// [`FieldError::PointFarFromSurface`] when a point is farther than
+/// `tolerance * diagonal` from the surface (or not finite).
+pub fn snap_points(
+    mesh: &ManifoldMesh,
+    points: &[[f64; 3]],
+    tolerance: f64,
+) -> Result<Vec<VertexId>, FieldError> {
+    let tol = tolerance * mesh.diagonal();
+    let pos = mesh.positions();
+    let mut out = Vec::with_capacity(points.len());
+    for (k, p) in points.iter().enumerate() {
+        let mut best = (f64::INFINITY, [0.0; 3], 0usize);
+        for (f, t) in mesh.faces().iter().enumerate() {
+            let q = closest_on_triangle(
+                *p,
+                pos[t[0] as usize],
+                pos[t[1] as usize],
+                pos[t[2] as usize],
+            );
+            let d = vec3::dist(*p, q);
+            if d < best.0 {
+                best = (d, q, f);
+            }
+        }
+        if !(best.0 <= tol) {
+            return Err(FieldError::PointFarFromSurface {
+                index: k,
+                point: *p,
+                distance: best.0,
+                tolerance: tol,
+            });
+        }
+        let t = mesh.faces()[best.2];
+        let v = *t
+            .iter()
+            .min_by(|a, b| {
+                vec3::dist(pos[**a as usize], best.1)
+                    .total_cmp(&vec3::dist(pos[**b as usize], best.1))
+                    .then(a.cmp(b))
+            })
+            .expect("three corners");
+        out.push(VertexId(v));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+    use crate::field::testutil::{SPIKES, spiky, transform};
+    use crate::shapes::icosphere;
+
+    /// Index of the spike whose direction is nearest to `p`'s.
+    fn spike_of(p: [f64; 3]) -> Option<usize> {
+        let pn = vec3::scale(p, 1.0 / vec3::norm(p));
+        SPIKES.iter().position(|(d, _)| {
+            let dn = vec3::scale(*d, 1.0 / vec3::norm(*d));
+            vec3::dot(pn, dn) > 0.97
+        })
+    }
+
+    #[test]
+    fn automatic_features_are_the_spike_tips() {
+        let m = spiky(4);
+        for method in [FeatureMethod::LocalMaxima, FeatureMethod::Diameter] {
+            let f = auto_features(
+                &m,
+                None,
+                &FeatureOptions {
+                    method,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let mut hit: Vec<usize> = f
+                .all()
+                .iter()
+                .map(|v| {
+                    spike_of(m.position(*v))
+                        .unwrap_or_else(|| panic!("{method:?}: {v} is on no spike"))
+                })
+                .collect();
+            hit.sort_unstable();
+            assert_eq!(
+                hit,
+                vec![0, 1, 2, 3, 4],
+                "{method:?}: one feature per spike"
+            );
+        }
+        // A user source on the body is kept, and the five tips still found.
+        let body = (0..m.num_vertices() as u32)
+            .map(VertexId)
+            .find(|v| spike_of(m.position(*v)).is_none())
+            .unwrap();
+        let f = auto_features(&m, Some(body), &FeatureOptions::default()).unwrap();
+        assert_eq!(f.sources, vec![body]);
+        let mut hit: Vec<usize> = f
+            .tips
+            .iter()
+            .filter_map(|v| spike_of(m.position(*v)))
+            .collect();
+        hit.sort_unstable();
+        assert_eq!(hit, vec![0, 1, 2, 3, 4]);
+    }
+
+    #[test]
+    fn features_and_field_survive_rotation_and_scaling() {
+        let m = spiky(3);
+        let opts = FeatureOptions::default();
+        let f = auto_features(&m, None, &opts).unwrap();
+        let cons = f.constraints(&m, BoundaryValues::Distance).unwrap();
+        let u = harmonic_field(&m, &cons, &HarmonicOptions::default()).unwrap();
+        let s = 2.5;
+        let t = transform(&m, s);
+        let ft = auto_features(&t, None, &opts).unwrap();
+        assert_eq!(f, ft);
+        let ct = ft.constraints(&t, BoundaryValues::Distance).unwrap();
+        let ut = harmonic_field(&t, &ct, &HarmonicOptions::default()).unwrap();
+        for (a, b) in u.values().iter().zip(ut.values()) {
+            assert!((a * s - b).abs() < 1e-9 * s, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn boundary_values_follow_the_seed() {
+        let m = spiky(3);
+        let f = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+        let d = EdgeGraph::new(&m).dijkstra(&f.sources).unwrap();
+        for (v, x) in f.constraints(&m, BoundaryValues::Distance).unwrap() {
+            assert_eq!(x, d[v.idx()]);
+        }
+        let ones = f.constraints(&m, BoundaryValues::Ones).unwrap();
+        assert_eq!(ones[0], (f.sources[0], 0.0));
+        assert!(ones[1..].iter().all(|c| c.1 == 1.0));
+    }
+
+    #[test]
+    fn user_features_and_snapping() {
+        let m = icosphere(1.0, 3);
+        let p = m.position(VertexId(17));
+        let near = vec3::scale(p, 1.001);
+        assert_eq!(snap_points(&m, &[near], 0.01).unwrap(), vec![VertexId(17)]);
+        let err = snap_points(&m, &[[0.0, 0.0, 3.0]], 0.01).unwrap_err();
+        assert!(matches!(
+            err,
+            FieldError::PointFarFromSurface { index: 0, .. }
+        ));
+        let f = user_features(&m, &[VertexId(4), VertexId(9), VertexId(2)], None).unwrap();
+        assert_eq!(f.sources, vec![VertexId(4)]);
+        assert_eq!(f.tips, vec![VertexId(2), VertexId(9)]);
+        let f = user_features(&m, &[VertexId(4), VertexId(9)], Some(VertexId(30))).unwrap();
+        assert_eq!(f.sources, vec![VertexId(30)]);
+        assert_eq!(f.tips, vec![VertexId(4), VertexId(9)]);
+        assert!(matches!(
+            user_features(&m, &[VertexId(4), VertexId(4)], None),
+            Err(FieldError::DuplicateFeature {
+                vertex: 4,
+                first: 0,
+                second: 1
+            })
+        ));
+        assert!(matches!(
+            user_features(&m, &[VertexId(4), VertexId(9999)], None),
+            Err(FieldError::FeatureOutOfRange { index: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn every_component_gets_a_source() {
+        let (mut p, mut f) = spiky(2).into_parts();
+        let (p2, f2) = icosphere(0.5, 2).into_parts();
+        let off = p.len() as u32;
+        p.extend(p2.iter().map(|q| [q[0] + 9.0, q[1], q[2]]));
+        f.extend(f2.iter().map(|t| t.map(|i| i + off)));
+        let m = ManifoldMesh::new(p, f).unwrap();
+        let fs = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+        assert_eq!(fs.sources.len(), 2);
+        assert_eq!(m.component_of(fs.sources[1]), 1);
+        let cons = fs.constraints(&m, BoundaryValues::Distance).unwrap();
+        assert!(harmonic_field(&m, &cons, &HarmonicOptions::default()).is_ok());
+    }
+}

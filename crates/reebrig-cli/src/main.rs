@@ -32,6 +32,11 @@ enum Command {
     Field(cmd::field::Args),
     /// The Reeb graph of a field on a mesh (JSON, SVG picture).
     Graph(cmd::graph::Args),
+    /// Deform a skinned GLB by joint rotations and write the posed mesh (OBJ).
+    Pose(cmd::pose::Args),
+    /// Write a procedural demo rig (GLB, BVH, JSON, PLY) for development.
+    #[command(hide = true)]
+    DemoRig(cmd::demo_rig::Args),
 }
 
 /// An error with the exit code it maps to.
@@ -74,6 +79,8 @@ fn main() -> ExitCode {
         Command::Skeleton(args) => cmd::skeleton::run(args),
         Command::Field(args) => cmd::field::run(args),
         Command::Graph(args) => cmd::graph::run(args),
+        Command::Pose(args) => cmd::pose::run(args),
+        Command::DemoRig(args) => cmd::demo_rig::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -18,7 +18,9 @@
 //! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
 //! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
 //! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
-//! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints |
+//! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints; the checked 4-influence [`skin::SkinWeights`] |
+//! | [`pose`] | posing: joint rotations, linear blend and dual quaternion skinning |
+//! | [`export`] | skinned GLB, BVH, JSON and coloured PLY files, written atomically |
 //! | [`picture`] | SVG pictures: the skeleton over the silhouette in three views |
 //! | [`rig`] | the whole pipeline in one call, options of every stage |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
@@ -29,10 +31,12 @@
 #![warn(missing_docs)]
 
 pub mod embed;
+pub mod export;
 pub mod field;
 pub mod io;
 pub mod mesh;
 pub mod picture;
+pub mod pose;
 pub mod reeb;
 pub mod rig;
 pub mod shapes;

@@ -4,7 +4,7 @@ use reebrig::mesh::RawMesh;
 
 /// The demo creature as a raw mesh.
 pub fn demo_raw() -> RawMesh {
-    let (p, f) = reebrig::shapes::icosphere(1.0, 3).into_parts();
+    let (p, f) = reebrig::shapes::demo().mesh.into_parts();
     RawMesh {
         positions: p,
         faces: f,

@@ -37,10 +37,8 @@ pub struct Args {
 }
 
 /// The built-in demo shape, used when no MESH is given.
-// The lead switches this to `reebrig::shapes::demo().mesh` when the shapes
-// branch lands.
 pub fn demo_mesh() -> ManifoldMesh {
-    reebrig::shapes::icosphere(1.0, 2)
+    reebrig::shapes::demo().mesh
 }
 
 /// Runs `reebrig info`.

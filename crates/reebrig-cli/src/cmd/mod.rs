@@ -1,8 +1,10 @@
 //! One module per subcommand: each has `Args` (clap) and `run`.
 
 pub mod demo;
+pub mod demo_rig;
 pub mod field;
 pub mod graph;
 pub mod info;
 pub mod pipeline;
+pub mod pose;
 pub mod skeleton;

@@ -23,6 +23,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Rig a mesh: skeleton, skin weights, a skinned GLB (the main job).
+    Rig(cmd::rig::Args),
+    /// Rig every mesh of a folder, in parallel, with a report.
+    Batch(cmd::batch::Args),
     /// Counts and topology of a mesh, as read and after conditioning.
     Info(cmd::info::Args),
     /// The skeleton of a mesh: JSON, and a picture in three views.
@@ -75,6 +79,8 @@ impl Failure {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Rig(args) => cmd::rig::run(args),
+        Command::Batch(args) => cmd::batch::run(args),
         Command::Info(args) => cmd::info::run(args),
         Command::Skeleton(args) => cmd::skeleton::run(args),
         Command::Field(args) => cmd::field::run(args),

@@ -1,0 +1,185 @@
+//! `reebrig batch DIR [-o OUTDIR] [--jobs N]`: rig every mesh of a folder
+//! in parallel, never stopping at a bad file; a TSV and a JSON report.
+
+use super::pipeline::{PipelineArgs, read};
+use crate::Failure;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
+use reebrig::skin::SkinWeights;
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `reebrig batch`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The folder of meshes (OBJ, OFF, PLY, STL, glTF, GLB).
+    pub dir: PathBuf,
+    /// Where the GLBs and the reports go (created if missing).
+    #[arg(short, long, default_value = "rigs")]
+    pub output: PathBuf,
+    /// Meshes rigged at once. Default: the number of cores.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Print nothing but the summary line.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+const EXTENSIONS: [&str; 6] = ["obj", "off", "ply", "stl", "gltf", "glb"];
+
+fn one(path: &Path, outdir: &Path) -> serde_json::Value {
+    let file = path
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let start = Instant::now();
+    let res = std::panic::catch_unwind(|| -> Result<serde_json::Value, String> {
+        let raw = read(path).map_err(|f| format!("{:#}", f.error))?;
+        let opts = PipelineArgs {
+            mesh: None,
+            features: "auto".into(),
+            source: None,
+            laplacian: "robust".into(),
+            alpha: "auto".into(),
+            beta: 0.0,
+            sigma: 0.05,
+            subdivide: "none".into(),
+            root: None,
+        }
+        .options()
+        .map_err(|f| format!("{:#}", f.error))?;
+        let r = reebrig::rig::rig(&raw, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
+        let w =
+            SkinWeights::from_sparse(&r.weights, r.skeleton().len()).map_err(|e| e.to_string())?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let out = outdir.join(format!("{stem}.glb"));
+        let er = ExportRig {
+            positions: &raw.positions,
+            faces: &raw.faces,
+            skeleton: r.skeleton(),
+            weights: &w,
+        };
+        glb::write_glb(&out, &er, &ExportOptions::default()).map_err(|e| e.to_string())?;
+        let stages: serde_json::Map<String, serde_json::Value> = r
+            .timings
+            .iter()
+            .map(|(s, t)| (s.name().to_string(), json!(t)))
+            .collect();
+        Ok(json!({
+            "vertices": raw.positions.len(),
+            "joints": r.skeleton().len(),
+            "leaves": r.skeleton().leaves().len(),
+            "loops": r.graph.loops(),
+            "seconds": stages,
+            "warnings": r.warnings,
+            "glb": out.file_name().map(|s| s.to_string_lossy().into_owned()),
+        }))
+    });
+    let mut v = match res {
+        Ok(Ok(v)) => v,
+        Ok(Err(e)) => json!({ "error": e }),
+        Err(_) => json!({ "error": "internal error (panic); this is a bug, please report it" }),
+    };
+    v["file"] = json!(file);
+    v["ok"] = json!(v.get("error").is_none());
+    v["total_seconds"] = json!(start.elapsed().as_secs_f64());
+    v
+}
+
+/// Runs `reebrig batch`.
+pub fn run(args: Args) -> Result<(), Failure> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&args.dir)
+        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", args.dir.display())))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.is_file()
+                && p.extension()
+                    .and_then(|e| e.to_str())
+                    .is_some_and(|e| EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
+        })
+        .collect();
+    files.sort();
+    std::fs::create_dir_all(&args.output)
+        .map_err(|e| Failure::output(anyhow::anyhow!("{}: {e}", args.output.display())))?;
+    let bar = if !args.quiet && std::io::stderr().is_terminal() {
+        let b = ProgressBar::new(files.len() as u64);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}]")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(Failure::internal)?;
+    let reports: Vec<serde_json::Value> = pool.install(|| {
+        files
+            .par_iter()
+            .map(|p| {
+                let r = one(p, &args.output);
+                if let Some(b) = &bar {
+                    b.inc(1);
+                    b.set_message(r["file"].as_str().unwrap_or("").to_string());
+                }
+                r
+            })
+            .collect()
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let mut tsv =
+        String::from("file\tok\tvertices\tjoints\tleaves\tloops\tseconds\twarnings_or_error\n");
+    for r in &reports {
+        let note = match r.get("error") {
+            Some(e) => e.as_str().unwrap_or("").to_string(),
+            None => r["warnings"]
+                .as_array()
+                .map(|w| {
+                    w.iter()
+                        .filter_map(|x| x.as_str())
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                })
+                .unwrap_or_default(),
+        };
+        tsv.push_str(&format!(
+            "{}\t{}\t{}\t{}\t{}\t{}\t{:.3}\t{}\n",
+            r["file"].as_str().unwrap_or(""),
+            r["ok"],
+            r.get("vertices").map(|x| x.to_string()).unwrap_or_default(),
+            r.get("joints").map(|x| x.to_string()).unwrap_or_default(),
+            r.get("leaves").map(|x| x.to_string()).unwrap_or_default(),
+            r.get("loops").map(|x| x.to_string()).unwrap_or_default(),
+            r["total_seconds"].as_f64().unwrap_or(0.0),
+            note.replace(['\t', '\n'], " ")
+        ));
+    }
+    let failed = reports.iter().filter(|r| r["ok"] == json!(false)).count();
+    reebrig::io::atomic_write(&args.output.join("report.tsv"), |w| {
+        std::io::Write::write_all(w, tsv.as_bytes())
+    })
+    .map_err(Failure::output)?;
+    let js =
+        serde_json::to_string_pretty(&json!({ "files": reports })).map_err(Failure::internal)?;
+    reebrig::io::atomic_write(&args.output.join("report.json"), |w| {
+        std::io::Write::write_all(w, js.as_bytes())
+    })
+    .map_err(Failure::output)?;
+    println!(
+        "batch: {} rigged, {} failed; reports in {}",
+        reports.len() - failed,
+        failed,
+        args.output.join("report.tsv").display()
+    );
+    Ok(())
+}

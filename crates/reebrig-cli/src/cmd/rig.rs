@@ -1,0 +1,167 @@
+//! `reebrig rig MESH [-o rig.glb] [--bvh rig.bvh] [--json rig.json] [--ply
+//! rig.ply] [--svg rig.svg] [pipeline options] [--quiet]`: the main job.
+
+use super::pipeline::PipelineArgs;
+use super::skeleton::skeleton_json;
+use crate::Failure;
+use indicatif::{ProgressBar, ProgressStyle};
+use reebrig::export::{ExportOptions, Rig as ExportRig, bvh, glb, json, ply};
+use reebrig::mesh::RawMesh;
+use reebrig::rig::{Rig, RigOptions, Stage, rig};
+use reebrig::skin::SkinWeights;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// Arguments of `reebrig rig`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub pipeline: PipelineArgs,
+    /// The skinned glTF binary to write. Default: MESH's name with `.glb`
+    /// in the current folder (`demo.glb` for the demo).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Also write the skeleton as BVH (rest pose, plus a test animation
+    /// bending every joint with --bvh-animation).
+    #[arg(long)]
+    pub bvh: Option<PathBuf>,
+    /// Add the test animation to the BVH.
+    #[arg(long)]
+    pub bvh_animation: bool,
+    /// Also write the skeleton and weights as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Also write the mesh coloured by main bone (PLY).
+    #[arg(long)]
+    pub ply: Option<PathBuf>,
+    /// Also write a picture of the skeleton in three views (SVG).
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Rigid weights (each vertex follows one joint) instead of smooth.
+    #[arg(long)]
+    pub rigid: bool,
+    /// Print nothing but errors.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// The rig's weights as the export type.
+pub fn export_weights(r: &Rig) -> Result<SkinWeights, Failure> {
+    SkinWeights::from_sparse(&r.weights, r.skeleton().len()).map_err(Failure::internal)
+}
+
+/// Writes every file asked for; the GLB always.
+pub fn write_outputs(raw: &RawMesh, r: &Rig, glb_path: &Path, extra: &Args) -> Result<(), Failure> {
+    let weights = export_weights(r)?;
+    let er = ExportRig {
+        positions: &raw.positions,
+        faces: &raw.faces,
+        skeleton: r.skeleton(),
+        weights: &weights,
+    };
+    let eo = ExportOptions::default();
+    glb::write_glb(glb_path, &er, &eo).map_err(Failure::output)?;
+    if let Some(p) = &extra.bvh {
+        let bo = bvh::BvhOptions {
+            test_animation: extra.bvh_animation,
+            ..bvh::BvhOptions::default()
+        };
+        bvh::write_bvh(p, &er, &eo, &bo).map_err(Failure::output)?;
+    }
+    if let Some(p) = &extra.json {
+        let sym = skeleton_json(r)["symmetry"].clone();
+        json::write_json(p, &er, &eo, Some(&sym)).map_err(Failure::output)?;
+    }
+    if let Some(p) = &extra.ply {
+        ply::write_ply(p, &er, &eo).map_err(Failure::output)?;
+    }
+    if let Some(p) = &extra.svg {
+        let svg = reebrig::picture::skeleton_svg(
+            r.mesh().positions(),
+            r.mesh().faces(),
+            r.skeleton(),
+            &Default::default(),
+        );
+        reebrig::io::atomic_write(p, |w| std::io::Write::write_all(w, svg.as_bytes()))
+            .map_err(Failure::output)?;
+    }
+    Ok(())
+}
+
+/// Runs the pipeline with a spinner per stage on a terminal.
+pub fn run_pipeline(raw: &RawMesh, opts: &RigOptions, show: bool) -> Result<Rig, Failure> {
+    let bar = if show {
+        let b = ProgressBar::new_spinner();
+        b.set_style(
+            ProgressStyle::with_template("{spinner} {prefix:>9} {msg} [{elapsed}]")
+                .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+        );
+        b.enable_steady_tick(Duration::from_millis(100));
+        Some(b)
+    } else {
+        None
+    };
+    let mut stage_no = 0;
+    let result = rig(raw, opts, &mut |s: Stage| {
+        stage_no += 1;
+        if let Some(b) = &bar {
+            b.set_prefix(format!("[{stage_no}/7]"));
+            b.set_message(s.name());
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    result.map_err(Failure::input)
+}
+
+/// The one-paragraph summary.
+pub fn summary(name: &str, r: &Rig, out: &Path) -> String {
+    let sk = r.skeleton();
+    let times: Vec<String> = r
+        .timings
+        .iter()
+        .map(|(s, t)| format!("{} {:.0} ms", s.name(), t * 1e3))
+        .collect();
+    let mut s = format!(
+        "Rigged {name}: {} vertices, {} joints, {} bones, {} tips, {} twin pairs, {} loop(s) in the contour graph; {:.2} s in all ({}). Wrote {}.",
+        r.weights.len(),
+        sk.len(),
+        sk.bones().len(),
+        sk.leaves().len(),
+        sk.joints().iter().filter(|j| j.twin.is_some()).count() / 2,
+        r.graph.loops(),
+        r.total_seconds(),
+        times.join(", "),
+        out.display()
+    );
+    for w in &r.warnings {
+        s.push_str(&format!("\nwarning: {w}"));
+    }
+    s
+}
+
+/// Runs `reebrig rig`.
+pub fn run(mut args: Args) -> Result<(), Failure> {
+    let mut opts = args.pipeline.options()?;
+    opts.skin.smooth = !args.rigid;
+    let (raw, name) = args.pipeline.load()?;
+    let out = args.output.take().unwrap_or_else(|| {
+        let stem = args
+            .pipeline
+            .mesh
+            .as_ref()
+            .and_then(|p| p.file_stem())
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "demo".into());
+        PathBuf::from(format!("{stem}.glb"))
+    });
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let r = run_pipeline(&raw, &opts, show)?;
+    write_outputs(&raw, &r, &out, &args)?;
+    if !args.quiet {
+        println!("{}", summary(&name, &r, &out));
+    }
+    Ok(())
+}

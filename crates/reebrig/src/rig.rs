@@ -80,7 +80,11 @@ pub struct RigOptions {
     pub boundary_values: BoundaryValues,
     /// Harmonic solve. Default: [`HarmonicOptions::default`] (robust Laplacian).
     pub harmonic: HarmonicOptions,
-    /// Graph simplification. Default: automatic alpha, beta 0.
+    /// Graph simplification. Default: automatic alpha, beta 0.01 (merges
+    /// the two saddles where a pair of legs joins the body, so that the
+    /// legs come out as twins, figure 3.3). Automatic
+    /// alpha here keeps the branch of every feature point and removes every
+    /// other extremum (there are none with the robust Laplacian).
     pub simplify: SimplifyOptions,
     /// Embedding. Default: [`EmbedOptions::default`].
     pub embed: EmbedOptions,
@@ -100,7 +104,10 @@ impl Default for RigOptions {
             source: Source::Auto,
             boundary_values: BoundaryValues::Distance,
             harmonic: HarmonicOptions::default(),
-            simplify: SimplifyOptions::default(),
+            simplify: SimplifyOptions {
+                beta: 0.01,
+                ..SimplifyOptions::default()
+            },
             embed: EmbedOptions::default(),
             skin: SweepSkinOptions::default(),
             snap_tolerance: 0.05,
@@ -355,7 +362,22 @@ pub fn rig(
             .map(|a| (a.from.idx(), a.to.idx()))
             .collect(),
     )?;
-    let simplified = simplify(&contour_graph, &opts.simplify);
+    // Automatic alpha with a harmonic field: keep the branch of every
+    // feature point (the limbs asked for) and remove every other extremum
+    // (seed 3.3.1: "on pourrait ne garder que les arêtes correspondant aux
+    // extrema choisis").
+    let mut sopts = opts.simplify.clone();
+    if sopts.alpha.is_none() {
+        sopts.alpha = Some(1.0);
+        sopts.keep = graph
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| features.contains(n.vertex))
+            .map(|(i, _)| i)
+            .collect();
+    }
+    let simplified = simplify(&contour_graph, &sopts);
     lap(Stage::Simplify, &mut timings);
 
     progress(Stage::Embed);

@@ -44,7 +44,7 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             source: None,
             laplacian: "robust".into(),
             alpha: "auto".into(),
-            beta: 0.0,
+            beta: 0.01,
             sigma: 0.05,
             subdivide: "none".into(),
             root: None,

@@ -27,8 +27,9 @@ pub struct PipelineArgs {
     /// Remove branches lighter than this (0..1 of the field range), or `auto`.
     #[arg(long, default_value = "auto")]
     pub alpha: String,
-    /// Merge saddles closer than this (0..1 of the field range).
-    #[arg(long, default_value_t = 0.0)]
+    /// Merge saddles closer than this (0..1 of the field range): pairs of
+    /// legs then hang from one joint and come out as twins.
+    #[arg(long, default_value_t = 0.01)]
     pub beta: f64,
     /// Tip joints this far into their limb (fraction of the limb's range).
     #[arg(long, default_value_t = 0.05)]

@@ -614,6 +614,7 @@ mod tests {
             &SimplifyOptions {
                 alpha: Some(0.0),
                 beta: 0.0,
+                ..SimplifyOptions::default()
             },
         );
         let centroid = |arc: usize, level: f64| {

@@ -44,7 +44,7 @@
 //! // A minimum (0), a saddle (1) where a light noise minimum (2) joins,
 //! // and a maximum (3).
 //! let g = Graph::new(vec![0.0, 0.5, 0.45, 1.0], vec![(0, 1), (2, 1), (1, 3)]).unwrap();
-//! let s = simplify(&g, &SimplifyOptions { alpha: Some(0.1), beta: 0.0 });
+//! let s = simplify(&g, &SimplifyOptions { alpha: Some(0.1), beta: 0.0, ..SimplifyOptions::default() });
 //! assert_eq!(s.arcs.len(), 1); // one arc, minimum to maximum
 //! assert_eq!(s.arcs[0].chain, vec![0, 2]);
 //! ```
@@ -165,6 +165,9 @@ pub struct SimplifyOptions {
     /// Contract saddle-saddle arcs of normalized weight `<= beta`.
     /// Default: 0 (contract nothing).
     pub beta: f64,
+    /// Original nodes whose branch alpha never removes (the feature points
+    /// of a harmonic field: the limbs the user asked for). Default: empty.
+    pub keep: Vec<usize>,
 }
 
 impl Default for SimplifyOptions {
@@ -172,6 +175,7 @@ impl Default for SimplifyOptions {
         SimplifyOptions {
             alpha: None,
             beta: 0.0,
+            keep: Vec::new(),
         }
     }
 }
@@ -276,9 +280,12 @@ impl Simplified {
 /// Automatic alpha from the gap in the weight spectrum (figure 3.2).
 ///
 /// Looks at the normalized weights of the extremum-saddle arcs that alpha
-/// could remove, sorted: when some weight below 0.1 is followed by one at
-/// least 4 times larger, alpha is the weight before the largest such jump
-/// (the noise group), else 0.
+/// could remove, sorted: when some weight below 0.02 (the noise level of
+/// figure 3.2) is followed by one at least 4 times larger, alpha is the
+/// weight before the largest such jump (the noise group), else 0. Real
+/// limbs can weigh as little as 0.03 when one long arc dominates the range,
+/// so the noise level is kept low; with a harmonic field, prefer keeping
+/// the feature points ([`SimplifyOptions::keep`]) and removing the rest.
 pub fn auto_alpha(g: &Graph) -> f64 {
     let w = g.weights();
     let (down, up) = side_degrees(g);
@@ -297,7 +304,7 @@ pub fn auto_alpha(g: &Graph) -> f64 {
     let mut best = (0.0, 0.0); // (ratio, alpha)
     for pair in cand.windows(2) {
         let (lo, hi) = (pair[0], pair[1]);
-        if lo >= 0.1 {
+        if lo >= 0.02 {
             break;
         }
         let ratio = hi / lo.max(1e-12);
@@ -333,6 +340,8 @@ struct Work<'a> {
     contracted: Vec<(usize, usize)>,
     /// Union-find over nodes for beta contraction.
     parent: Vec<usize>,
+    /// Nodes whose branch alpha must not remove.
+    keep: Vec<bool>,
 }
 
 #[derive(Clone, Copy)]
@@ -384,6 +393,7 @@ impl<'a> Work<'a> {
             absorbed: Vec::new(),
             contracted: Vec::new(),
             parent: (0..g.values.len()).collect(),
+            keep: vec![false; g.values.len()],
         }
     }
 
@@ -408,9 +418,9 @@ impl<'a> Work<'a> {
         let (a, b, _) = self.arcs[arc].as_ref()?;
         let (da, ua) = self.down_up(*a);
         let (db, ub) = self.down_up(*b);
-        if da == 0 && ua == 1 && db >= 2 {
+        if da == 0 && ua == 1 && db >= 2 && !self.keep[*a] {
             Some(*b)
-        } else if ub == 0 && db == 1 && ua >= 2 {
+        } else if ub == 0 && db == 1 && ua >= 2 && !self.keep[*b] {
             Some(*a)
         } else {
             None
@@ -716,6 +726,11 @@ fn finish(mut w: Work<'_>, alpha: f64, removals: Vec<Removal>) -> Simplified {
 pub fn simplify(g: &Graph, opts: &SimplifyOptions) -> Simplified {
     let alpha = opts.alpha.unwrap_or_else(|| auto_alpha(g));
     let mut w = Work::new(g);
+    for &n in &opts.keep {
+        if n < w.keep.len() {
+            w.keep[n] = true;
+        }
+    }
     let removals = w.alpha(alpha, true);
     w.beta(opts.beta);
     finish(w, alpha, removals)
@@ -731,6 +746,7 @@ pub fn levels_of_detail(g: &Graph, alphas: &[f64], beta: f64) -> Vec<Simplified>
                 &SimplifyOptions {
                     alpha: Some(a),
                     beta,
+                    keep: Vec::new(),
                 },
             )
         })
@@ -791,6 +807,7 @@ mod tests {
             &SimplifyOptions {
                 alpha: Some(0.05),
                 beta: 0.0,
+                ..SimplifyOptions::default()
             },
         );
         // Left: the minimum, the saddle of the 0.5 branch, two maxima.
@@ -831,6 +848,7 @@ mod tests {
             &SimplifyOptions {
                 alpha: Some(alpha),
                 beta: 0.0,
+                ..SimplifyOptions::default()
             },
         );
         let unsorted = simplify_unsorted(&g, alpha);
@@ -846,10 +864,56 @@ mod tests {
     }
 
     #[test]
+    fn kept_nodes_survive_any_alpha() {
+        let g = comb(&[0.02, 0.5, 0.03]);
+        // Maxima are nodes 4, 5, 6 (branches) and 7 (spine top).
+        let s = simplify(
+            &g,
+            &SimplifyOptions {
+                alpha: Some(1.0),
+                beta: 0.0,
+                keep: vec![0, 4, 6],
+            },
+        );
+        for n in [0, 4, 6] {
+            assert!(s.node_of[n].is_some(), "node {n} removed");
+        }
+        assert!(s.node_of[5].is_none() || s.node_of[7].is_none());
+    }
+
+    /// The cow's graph (alec_cow.obj under the harmonic field): the legs
+    /// weigh 0.03 to 0.1 next to a 0.78 head-to-body arc; the noise gap
+    /// must not take the legs for noise.
+    #[test]
+    fn auto_alpha_keeps_light_limbs() {
+        let vals = [
+            0.0, 10.462, 10.487, 10.957, 10.962, 12.318, 12.32, 12.987, 12.991, 13.183, 13.215,
+            13.698, 13.726, 14.117,
+        ];
+        let arcs = [
+            (0, 3),
+            (1, 3),
+            (2, 4),
+            (3, 4),
+            (4, 5),
+            (5, 6),
+            (5, 11),
+            (6, 7),
+            (6, 12),
+            (7, 9),
+            (7, 8),
+            (8, 10),
+            (8, 13),
+        ];
+        let g = Graph::new(vals.to_vec(), arcs.to_vec()).unwrap();
+        assert_eq!(auto_alpha(&g), 0.0);
+    }
+
+    #[test]
     fn auto_alpha_finds_the_noise_gap() {
-        let g = comb(&[0.01, 0.012, 0.4, 0.5, 0.011]);
+        let g = comb(&[0.001, 0.0012, 0.4, 0.5, 0.0011]);
         let a = auto_alpha(&g);
-        assert!((0.012..0.4).contains(&a), "{a}");
+        assert!((0.0012..0.4).contains(&a), "{a}");
         let s = simplify(&g, &SimplifyOptions::default());
         assert_eq!(s.removals.len(), 3);
         // No gap: nothing removed.
@@ -882,6 +946,7 @@ mod tests {
             &SimplifyOptions {
                 alpha: Some(0.0),
                 beta: 0.02,
+                ..SimplifyOptions::default()
             },
         );
         assert_eq!(s.nodes.len(), 5);
@@ -895,6 +960,7 @@ mod tests {
             &SimplifyOptions {
                 alpha: Some(0.0),
                 beta: 0.005,
+                ..SimplifyOptions::default()
             },
         );
         assert_eq!(s.arcs.len(), 5);
@@ -914,6 +980,7 @@ mod tests {
             &SimplifyOptions {
                 alpha: Some(0.0),
                 beta: 0.5,
+                ..SimplifyOptions::default()
             },
         );
         assert_eq!(s.loops(), 1);

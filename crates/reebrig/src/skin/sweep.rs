@@ -266,6 +266,7 @@ mod tests {
             &SimplifyOptions {
                 alpha: Some(0.0),
                 beta: 0.0,
+                ..SimplifyOptions::default()
             },
         );
         let centroid = |_: usize, level: f64| Some([level, 0.0, 0.0]);

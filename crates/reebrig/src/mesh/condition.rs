@@ -58,7 +58,11 @@
 //! | `min_area` | slivers make the cotangent Laplacian blow up | thin features vanish |
 //! | `orient`, `outward` | (always on) | the file's orientation must be kept |
 //!
-//! Cost: O(F log F) time, about 100 bytes per face.
+//! Cost: O(F log F) time (four sorts of the half-edges or faces), about 150
+//! bytes per face at peak besides the result. `benches/condition.rs`: a
+//! 655k-vertex icosphere in 3.4 s and its 3.9M-corner exploded soup in 5.2 s
+//! on a 2-core machine under a load of about 10 (so roughly 4x faster alone);
+//! the sorts dominate.
 //!
 //! ```
 //! use reebrig::mesh::{RawMesh, condition, ConditionOptions};

@@ -280,7 +280,12 @@ fn advice(read: &TopologyReport, cond: Option<&TopologyReport>) -> Vec<String> {
             read.components, c.components
         ));
     }
-    if c.components > 1 {
+    if c.components > read.components {
+        v.push(format!(
+            "{} components after cutting non-manifold parts apart: small ones are usually debris to delete",
+            c.components
+        ));
+    } else if c.components > 1 {
         v.push(format!(
             "{} separate components: if they are one body that merely touches, try --weld-tolerance 1e-5",
             c.components

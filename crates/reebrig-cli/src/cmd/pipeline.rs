@@ -60,6 +60,9 @@ fn usage(msg: String) -> Failure {
 
 impl PipelineArgs {
     /// Validates the flags into options.
+    // Each flag sets one field of the defaults, in flag order: clearer than
+    // one struct literal with a computation per field.
+    #[allow(clippy::field_reassign_with_default)]
     pub fn options(&self) -> Result<RigOptions, Failure> {
         let mut o = RigOptions::default();
         o.features = match self.features.trim() {

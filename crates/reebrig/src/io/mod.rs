@@ -22,13 +22,17 @@
 //! | STL | own ([`stl`]) | ascii and binary; 3 new vertices per triangle (no welding) |
 //! | glTF 2.0 / GLB | `gltf` crate for the JSON, own accessor reading ([`gltf`]) | every TRIANGLES/STRIP/FAN primitive of every mesh node of the default scene, world transforms applied |
 //!
-//! Why own readers where crates exist (measured, see
-//! `benches/read.rs`): `tobj` reads about 0.4M vertices/s (goal: 5M) and
-//! reports errors without line numbers; `ply-rs-bw` reads about 2M
-//! vertices/s in binary (goal: 20M) and allocates from the header's counts;
-//! `stl_io` welds vertices while reading and gives no byte offsets. The
-//! readers here work on the whole file in memory, never allocate more than
-//! the remaining bytes could hold, and name the place of every error.
+//! Why own readers where crates exist: `tobj` reads about 0.4M vertices/s
+//! (goal: 5M; `benches/read.rs` runs it next to ours on the same OBJ: ours
+//! is 5-6 times faster) and reports errors without line numbers;
+//! `ply-rs-bw` reads about 2M binary vertices/s (goal: 20M) and allocates
+//! from the header's counts; `stl_io` welds vertices while reading and
+//! gives no byte offsets. The readers here work on the whole file in
+//! memory, never allocate more than the remaining bytes could hold, and
+//! name the place of every error.
+//!
+//! Fuzzing: `fuzz/` at the repository root has one cargo-fuzz target per
+//! reader (`fuzz/README.md`).
 //!
 //! **Format detection** ([`detect_format`]) looks at the content first:
 //! `ply` magic, `glTF` magic (GLB), `{` (glTF JSON), an `OFF`-family

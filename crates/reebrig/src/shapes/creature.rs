@@ -1173,6 +1173,46 @@ mod tests {
         }
     }
 
+    /// End to end with the next stages: a harmonic field pinned at the
+    /// limb tips (0 at the source tip, the distance from it at the others)
+    /// has exactly one minimum and one maximum per other tip, and its Reeb
+    /// graph is a tree with one leaf per limb: what the skeleton stages
+    /// expect of these creatures.
+    #[test]
+    fn harmonic_field_from_the_tips_has_one_branch_per_limb() {
+        use crate::field::critical::{classify_all, count};
+        use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+        use crate::reeb::reeb_graph;
+        for c in defaults() {
+            let s = &c.skeleton;
+            let tips = c.tip_vertices();
+            let source_name = match c.kind {
+                CreatureKind::Quadruped => "snout",
+                CreatureKind::Biped => "head_top",
+                CreatureKind::Hand => "wrist",
+                CreatureKind::Octopus { .. } => "head",
+            };
+            let leaves = s.leaves();
+            let si = leaves
+                .iter()
+                .position(|&l| s.names[l] == source_name)
+                .unwrap();
+            let src = c.mesh.position(tips[si]);
+            let cons: Vec<(VertexId, f64)> = tips
+                .iter()
+                .map(|&v| (v, vec3::dist(c.mesh.position(v), src)))
+                .collect();
+            let f = harmonic_field(&c.mesh, &cons, &HarmonicOptions::default()).unwrap();
+            let counts = count(&classify_all(&c.mesh, &f));
+            assert_eq!(counts.minima, 1, "{:?}", c.kind);
+            assert_eq!(counts.maxima, leaves.len() - 1, "{:?}", c.kind);
+            let g = reeb_graph(&c.mesh, &f).unwrap();
+            assert_eq!(g.loops(), 0, "{:?}", c.kind);
+            let ends = g.degrees().iter().filter(|d| d[0] + d[1] == 1).count();
+            assert_eq!(ends, leaves.len(), "{:?}", c.kind);
+        }
+    }
+
     #[test]
     #[ignore = "writes OBJ files to /tmp/reebrig-shapes for looking at"]
     fn dump_obj() {

@@ -1214,6 +1214,67 @@ mod tests {
     }
 
     #[test]
+    #[ignore = "prints how the default rig pipeline does on the creatures"]
+    fn rig_preview() {
+        use crate::rig::{RigOptions, rig};
+        let d = CreatureParams::default();
+        for c in [quadruped(&d), biped(&d), hand(&d), octopus(8, &d), demo()] {
+            let (p, f) = c.mesh.clone().into_parts();
+            let raw = crate::mesh::RawMesh {
+                positions: p,
+                faces: f,
+                non_triangle_faces: 0,
+            };
+            let t = std::time::Instant::now();
+            let r = match rig(&raw, &RigOptions::default(), &mut |_| {}) {
+                Ok(r) => r,
+                Err(e) => {
+                    eprintln!("{:?}: rig failed: {e}", c.kind);
+                    continue;
+                }
+            };
+            let secs = t.elapsed().as_secs_f64();
+            let ours: Vec<[f64; 3]> = r.skeleton().joints().iter().map(|j| j.position).collect();
+            let s = &c.skeleton;
+            // Chamfer: our joints to the true bones, true bone samples to
+            // our joints; over the bounding-box diagonal.
+            let to_true =
+                ours.iter().map(|&p| s.distance_to_bones(p)).sum::<f64>() / ours.len() as f64;
+            let mut samples = Vec::new();
+            for [a, b] in s.bones() {
+                for k in 0..=10 {
+                    samples.push(vec3::lerp(s.joints[a], s.joints[b], k as f64 / 10.0));
+                }
+            }
+            let to_ours = samples
+                .iter()
+                .map(|&q| {
+                    ours.iter()
+                        .map(|&p| vec3::dist(p, q))
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .sum::<f64>()
+                / samples.len() as f64;
+            let diag = c.mesh.diagonal();
+            let twins = r
+                .skeleton()
+                .joints()
+                .iter()
+                .filter(|j| j.twin.is_some())
+                .count();
+            eprintln!(
+                "| {:?} | {} | {} | {} | {:.1} % | {:.1} % | {twins} | {secs:.2} |",
+                c.kind,
+                c.mesh.num_vertices(),
+                ours.len(),
+                r.skeleton().leaves().len(),
+                100.0 * to_true / diag,
+                100.0 * to_ours / diag,
+            );
+        }
+    }
+
+    #[test]
     #[ignore = "writes OBJ files to /tmp/reebrig-shapes for looking at"]
     fn dump_obj() {
         use std::io::Write;

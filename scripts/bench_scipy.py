@@ -6,7 +6,8 @@ written by the field benchmark, for comparison with faer (issue 3).
     python3 scripts/bench_scipy.py /tmp/mtx
 
 Prints, per matrix: spsolve (factor + 1 solve), splu factor, 1 solve and
-20 solves (a 20-column right-hand side), in ms, best of `--repeat` runs.
+20 solves (a 20-column right-hand side), in CPU ms, best of `--repeat`
+runs. Run with OMP_NUM_THREADS=1 for a one-core comparison.
 Matrices above `--max-n` rows are skipped (SuperLU needs > 6 GB at 1M).
 """
 import argparse
@@ -21,12 +22,14 @@ import scipy.sparse.linalg as spla
 
 
 def best(f, repeat):
+    """Best process CPU time in ms (the machine is shared: CPU time, not
+    wall time, is comparable with the Rust benchmark's thread CPU time)."""
     t = float("inf")
     out = None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         out = f()
-        t = min(t, time.perf_counter() - t0)
+        t = min(t, time.process_time() - t0)
     return t * 1e3, out
 
 

@@ -188,58 +188,80 @@ fn simplicial(m: &ManifoldMesh, l: &Laplacian, fixed: &[VertexId]) -> (f64, f64)
     ((t1 - t0).as_secs_f64(), (t2 - t1).as_secs_f64())
 }
 
+/// CPU seconds of this thread (the machine is shared: wall time includes
+/// waiting for a core; every step here runs on one thread).
+fn cpu() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes into the timespec we own.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// (wall, cpu) seconds of `f`, and its result.
+fn timed<T>(f: impl FnOnce() -> T) -> ((f64, f64), T) {
+    let (w, c) = (Instant::now(), cpu());
+    let r = f();
+    ((w.elapsed().as_secs_f64(), cpu() - c), r)
+}
+
 fn oneshot() {
     let max: usize = std::env::var("REEBRIG_BENCH_MAX")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_100_000);
     let mtx = std::env::var("REEBRIG_BENCH_MTX").ok();
-    println!(
-        "| mesh | V | laplacian ms | assembly ms | symbolic ms | numeric ms | 1 solve ms | 20 solves ms | whole field ms | auto features ms | factor MB | peak RSS MB | simplicial symbolic / numeric ms |"
-    );
+    println!("Thread CPU ms (wall ms in parentheses).");
+    println!("| mesh | V | laplacian | assembly | symbolic | numeric | 1 solve | 20 solves | whole field | auto features | factor MB | peak RSS MB | simplicial symbolic / numeric |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, m) in base_meshes(max) {
         let n = m.num_vertices();
         let (fixed, vals) = constraints(&m);
-        let t0 = Instant::now();
-        let l = Laplacian::new(&m, LaplacianKind::default());
-        let t_lap = t0.elapsed().as_secs_f64();
-        let s = HarmonicSolver::new(&m, &l, &fixed).unwrap();
-        let whole = t0.elapsed().as_secs_f64();
-        let t1 = Instant::now();
-        let f = s.solve(&vals).unwrap();
-        let one = t1.elapsed().as_secs_f64();
+        let (t_lap, l) = timed(|| Laplacian::new(&m, LaplacianKind::default()));
+        let (t_fac, s) = timed(|| HarmonicSolver::new(&m, &l, &fixed).unwrap());
+        let (t_one, f) = timed(|| s.solve(&vals).unwrap());
         black_box(f);
         let cols: Vec<Vec<f64>> = (0..20)
             .map(|j| vals.iter().map(|x| x * (j as f64 + 1.0)).collect())
             .collect();
-        let t2 = Instant::now();
-        black_box(s.solve_many(&cols).unwrap());
-        let twenty = t2.elapsed().as_secs_f64();
-        let whole = whole + one;
-        let t3 = Instant::now();
-        let feats = auto_features(&m, None, &FeatureOptions::default()).unwrap();
-        black_box(feats.constraints(&m, BoundaryValues::Distance).unwrap());
-        let t_feat = t3.elapsed().as_secs_f64();
+        let (t_20, r) = timed(|| s.solve_many(&cols).unwrap());
+        black_box(r);
+        let (t_feat, c) = timed(|| {
+            let feats = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+            feats.constraints(&m, BoundaryValues::Distance).unwrap()
+        });
+        black_box(c);
         let fb = s.factor_bytes() as f64 / 1048576.0;
         let rss = peak_rss_mb();
         drop(s);
+        // Split of the factorization, from a second (CPU-timed) build.
+        let c0 = cpu();
+        let s2 = HarmonicSolver::new(&m, &l, &fixed).unwrap();
+        let fac_cpu = cpu() - c0;
+        let sw = s2.timings;
+        let scale = fac_cpu / (sw.assembly + sw.symbolic + sw.numeric).max(1e-12);
+        drop(s2);
         let simp = if n <= 300_000 {
+            let c0 = cpu();
             let (a, b) = simplicial(&m, &l, &fixed);
-            format!("{:.0} / {:.0}", a * 1e3, b * 1e3)
+            let sc = (cpu() - c0) / (a + b).max(1e-12);
+            format!("{:.0} / {:.0}", a * sc * 1e3, b * sc * 1e3)
         } else {
             "skipped".into()
         };
-        let ms = |x: f64| format!("{:.1}", x * 1e3);
-        let sol = HarmonicSolver::new(&m, &l, &fixed).unwrap().timings;
+        let ms = |t: (f64, f64)| format!("{:.1} ({:.0})", t.1 * 1e3, t.0 * 1e3);
+        let split = |x: f64| format!("{:.1}", x * scale * 1e3);
+        let whole = (t_lap.0 + t_fac.0 + t_one.0, t_lap.1 + t_fac.1 + t_one.1);
         println!(
             "| {name} | {n} | {} | {} | {} | {} | {} | {} | {} | {} | {fb:.0} | {rss:.0} | {simp} |",
             ms(t_lap),
-            ms(sol.assembly),
-            ms(sol.symbolic),
-            ms(sol.numeric),
-            ms(one),
-            ms(twenty),
+            split(sw.assembly),
+            split(sw.symbolic),
+            split(sw.numeric),
+            ms(t_one),
+            ms(t_20),
             ms(whole),
             ms(t_feat),
         );

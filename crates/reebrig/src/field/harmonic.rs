@@ -40,8 +40,10 @@
 //! |---|---|
 //! | [`HarmonicOptions::laplacian`] | `ClampedCotan` (default) obeys the maximum principle; `Cotan` is the plain P1 operator (more accurate on good meshes, spurious extrema on obtuse ones) |
 //!
-//! Cost at 50k vertices on one core: about 10 ms assembly, 80 ms symbolic,
-//! 50 ms numeric, 10 ms per solve (see `benches/field.rs`).
+//! Cost on one core (thread CPU time, `benches/field.rs`, the armadillo
+//! subdivided to 58k vertices): Laplacian 5 ms, assembly 4 ms, symbolic
+//! 28 ms, numeric 72 ms, one solve 12 ms, twenty solves 41 ms: the whole
+//! field in about 125 ms. At 933k: 5.2 s, 1.3 GB peak.
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > t)` is the NaN-safe test
 
 use super::cholesky::{FactorError, SpdFactor, lower_from_edges};

@@ -214,7 +214,9 @@ fn oneshot() {
         .unwrap_or(1_100_000);
     let mtx = std::env::var("REEBRIG_BENCH_MTX").ok();
     println!("Thread CPU ms (wall ms in parentheses).");
-    println!("| mesh | V | laplacian | assembly | symbolic | numeric | 1 solve | 20 solves | whole field | auto features | factor MB | peak RSS MB | simplicial symbolic / numeric |");
+    println!(
+        "| mesh | V | laplacian | assembly | symbolic | numeric | 1 solve | 20 solves | whole field | auto features | factor MB | peak RSS MB | simplicial symbolic / numeric |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, m) in base_meshes(max) {
         let n = m.num_vertices();

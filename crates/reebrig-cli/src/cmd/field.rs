@@ -94,7 +94,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0.05)]
     pub cluster_radius: f64,
     /// Smallest persistence of an automatic feature (fraction of the diagonal).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.02)]
     pub min_persistence: f64,
     /// Snapping tolerance of --points (fraction of the diagonal).
     #[arg(long, default_value_t = 0.02)]

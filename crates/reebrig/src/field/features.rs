@@ -51,7 +51,7 @@
 //! | knob | raise it when | lower it when |
 //! |---|---|---|
 //! | [`FeatureOptions::cluster_radius`] (0.05) | bumps and noise become tips | short limbs (ears, fingers) are missed |
-//! | [`FeatureOptions::min_persistence`] (0.05) | bumps of the body become tips | short limbs are missed |
+//! | [`FeatureOptions::min_persistence`] (0.02) | bumps of the body become tips | short limbs are missed |
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > t)` is the NaN-safe test
 
 use super::FieldError;
@@ -77,7 +77,7 @@ pub struct FeatureOptions {
     pub cluster_radius: f64,
     /// Smallest persistence of a kept maximum (how far the distance must
     /// fall from it before a higher maximum is reached), relative to the
-    /// diagonal. Default: 0.05.
+    /// diagonal. Default: 0.02.
     pub min_persistence: f64,
 }
 
@@ -86,7 +86,7 @@ impl Default for FeatureOptions {
         FeatureOptions {
             method: FeatureMethod::LocalMaxima,
             cluster_radius: 0.05,
-            min_persistence: 0.05,
+            min_persistence: 0.02,
         }
     }
 }
@@ -557,13 +557,20 @@ mod tests {
     #[test]
     fn automatic_features_are_the_spike_tips() {
         let m = spiky(4);
+        // The ball body (radius 1, diagonal about 9) has genuine maxima of
+        // the distance between the spikes, of persistence about 0.26 = 0.03
+        // diagonal: above the default threshold, below the spikes (> 1.5).
+        let opts = FeatureOptions {
+            min_persistence: 0.05,
+            ..Default::default()
+        };
         for method in [FeatureMethod::LocalMaxima, FeatureMethod::Diameter] {
             let f = auto_features(
                 &m,
                 None,
                 &FeatureOptions {
                     method,
-                    ..Default::default()
+                    ..opts.clone()
                 },
             )
             .unwrap();
@@ -587,7 +594,7 @@ mod tests {
             .map(VertexId)
             .find(|v| spike_of(m.position(*v)).is_none())
             .unwrap();
-        let f = auto_features(&m, Some(body), &FeatureOptions::default()).unwrap();
+        let f = auto_features(&m, Some(body), &opts).unwrap();
         assert_eq!(f.sources, vec![body]);
         let mut hit: Vec<usize> = f
             .tips

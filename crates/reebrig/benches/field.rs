@@ -215,13 +215,15 @@ fn oneshot() {
     let mtx = std::env::var("REEBRIG_BENCH_MTX").ok();
     println!("Thread CPU ms (wall ms in parentheses).");
     println!(
-        "| mesh | V | laplacian | assembly | symbolic | numeric | 1 solve | 20 solves | whole field | auto features | factor MB | peak RSS MB | simplicial symbolic / numeric |"
+        "| mesh | V | laplacian (cotan / iDT) | assembly | symbolic | numeric | 1 solve | 20 solves | whole field | auto features | factor MB | peak RSS MB | simplicial symbolic / numeric |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, m) in base_meshes(max) {
         let n = m.num_vertices();
         let (fixed, vals) = constraints(&m);
         let (t_lap, l) = timed(|| Laplacian::new(&m, LaplacianKind::default()));
+        let (t_cot, _) = timed(|| Laplacian::new(&m, LaplacianKind::Cotan));
+        let (t_idt, _) = timed(|| Laplacian::new(&m, LaplacianKind::IntrinsicDelaunay));
         let (t_fac, s) = timed(|| HarmonicSolver::new(&m, &l, &fixed).unwrap());
         let (t_one, f) = timed(|| s.solve(&vals).unwrap());
         black_box(f);
@@ -257,8 +259,10 @@ fn oneshot() {
         let split = |x: f64| format!("{:.1}", x * scale * 1e3);
         let whole = (t_lap.0 + t_fac.0 + t_one.0, t_lap.1 + t_fac.1 + t_one.1);
         println!(
-            "| {name} | {n} | {} | {} | {} | {} | {} | {} | {} | {} | {fb:.0} | {rss:.0} | {simp} |",
+            "| {name} | {n} | {} ({:.1} / {:.1}) | {} | {} | {} | {} | {} | {} | {} | {fb:.0} | {rss:.0} | {simp} |",
             ms(t_lap),
+            t_cot.1 * 1e3,
+            t_idt.1 * 1e3,
             split(sw.assembly),
             split(sw.symbolic),
             split(sw.numeric),

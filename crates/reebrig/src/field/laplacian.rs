@@ -239,9 +239,11 @@ impl Laplacian {
             .expect("indices are in range by construction")
     }
 
-    /// Writes the full symmetric matrix (plus `shift` times the identity,
-    /// to make a Laplacian with constraints-free SPD) as Matrix Market
-    /// `coordinate real symmetric`, lower triangle, 1-based.
+    /// Writes the matrix restricted to the vertices with `free[v]` (#V
+    /// flags; with constrained vertices removed this is the SPD matrix the
+    /// harmonic solver factors) as Matrix Market `coordinate real
+    /// symmetric`, lower triangle, 1-based, free vertices renumbered in
+    /// increasing id.
     ///
     /// # Errors
     /// The writer's I/O error.

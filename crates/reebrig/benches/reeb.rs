@@ -63,7 +63,7 @@ fn bench(c: &mut Criterion) {
                 stats.working_bytes as f64 / n as f64
             );
             group.throughput(Throughput::Elements(n as u64));
-            group.bench_with_input(BenchmarkId::new(*name, fname), &values, |b, v| {
+            group.bench_with_input(BenchmarkId::new(name.as_str(), fname), &values, |b, v| {
                 b.iter(|| {
                     let f = ScalarField::new(v.clone()).unwrap();
                     black_box(reeb_graph(m, &f).unwrap())

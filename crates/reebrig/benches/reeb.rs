@@ -4,7 +4,8 @@
 //! throughput) and, once per mesh, the sweep's working memory per vertex.
 //!
 //! Run: `nice cargo bench -p reebrig --bench reeb`; `REEB_BENCH_MAX=N`
-//! skips meshes above N vertices (default 3000000).
+//! skips meshes above N vertices (default 200000; the single-run table
+//! of `reeb_cpu` covers the larger ones).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use reebrig::field::ScalarField;
@@ -35,7 +36,7 @@ fn bench(c: &mut Criterion) {
     let max: usize = std::env::var("REEB_BENCH_MAX")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(3_000_000);
+        .unwrap_or(200_000);
     let mut meshes: Vec<(String, ManifoldMesh)> = Vec::new();
     for s in 5..=9u32 {
         if 10 * 4usize.pow(s) + 2 <= max {

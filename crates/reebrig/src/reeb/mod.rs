@@ -85,8 +85,13 @@
 //! assert_eq!(g.loops(), 1);
 //! ```
 //!
-//! **Costs.** O(n log n) time; about 250 bytes per vertex of working memory
-//! besides the mesh and the field (see the benchmark `reeb`).
+//! **Costs.** O(n log n) time. Measured (benches `reeb_cpu` and `reeb`, one
+//! core, CPU time, sorting included): about 200k-300k vertices per second
+//! under height fields (10k to 2.6M vertices, time per vertex growing like
+//! log n), 100k-240k under random fields full of multiple saddles: below
+//! the 1M/s goal; the link-cut tree's splaying is 60 % of the time. Working
+//! memory: 226 bytes per vertex besides the mesh and the field, about 410
+//! when multiple saddles make the unfolded copy of the mesh.
 
 pub mod contour;
 mod lct;

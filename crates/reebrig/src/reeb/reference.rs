@@ -47,6 +47,13 @@ pub fn labelled(g: &ReebGraph) -> LabelledGraph {
         })
         .collect();
     arcs.sort();
+    // Every vertex is placed, on a node of its own or an arc listing it.
+    for (v, p) in g.vertex_arc.iter().enumerate() {
+        match *p {
+            Place::Node(j) => assert_eq!(g.node(j).vertex.idx(), v),
+            Place::Arc(a) => assert!(g.arc(a).vertices.contains(&VertexId(v as u32))),
+        }
+    }
     for n in &g.nodes {
         match g.vertex_arc[n.vertex.idx()] {
             Place::Node(j) => assert_eq!(g.node(j).vertex, n.vertex),

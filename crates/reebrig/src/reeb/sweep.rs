@@ -68,6 +68,8 @@ struct Forest<'a> {
     in_forest: Vec<bool>,
     /// Per mesh edge: never linked yet (a singleton tree).
     fresh: Vec<bool>,
+    /// The root of the tree the last full insertion left, when known.
+    last_root: Option<u32>,
 }
 
 impl Forest<'_> {
@@ -121,7 +123,9 @@ impl Forest<'_> {
             return Ok(());
         }
         self.lc.make_root(x);
-        if self.lc.find_root(y) == x {
+        let r = self.lc.find_root(y);
+        self.last_root = Some(r);
+        if r == x {
             let m = self.lc.path_min_from_root(y);
             if self.lc.key(m) >= self.lc.key(l) || m < self.ne {
                 return Ok(()); // stays out of the forest
@@ -129,7 +133,9 @@ impl Forest<'_> {
             // Swap: the junction leaving first goes out of the forest.
             self.remove((m - self.ne) as usize)?;
             self.lc.make_root(x);
+            self.last_root = None;
         }
+        // x's tree hangs below y's: y's root stays the root.
         self.lc.attach(l, y);
         self.lc.attach(x, l);
         self.in_forest[j] = true;
@@ -165,6 +171,7 @@ pub(super) fn sweep(
         ne: ne as u32,
         in_forest: vec![false; 2 * nf],
         fresh: vec![true; ne],
+        last_root: None,
     };
     let mut label: Vec<u32> = vec![NIL; ne + 2 * nf];
     let mut nodes: Vec<Node> = Vec::new();
@@ -219,6 +226,7 @@ pub(super) fn sweep(
                 forest.in_forest[2 * fi + 1] = false;
             }
         }
+        forest.last_root = None;
         for h in mesh.outgoing(v) {
             let fi = h.0 as usize / 3;
             let s = sorted_corners(&faces[fi], rank);
@@ -229,6 +237,10 @@ pub(super) fn sweep(
         }
         // Up-arcs: the contours through the upper edges, after the update.
         ups.clear();
+        if regular && let Some(r) = forest.last_root {
+            // Free links after the last full insertion keep its root.
+            ups.push((r, v));
+        }
         for &(e, w) in &incident {
             if rank[w.idx()] > r && (!regular || ups.is_empty()) {
                 let root = forest.lc.find_root(e);

@@ -8,7 +8,12 @@
 //! - `star.glb`, `star.bvh`, `star.json`, `star.ply`: a five-armed
 //!   starfish (an icosphere pushed out along five directions), a branching
 //!   16-joint skeleton and smooth weights (up to 4 influences, blended
-//!   over 0.15 units around each bone boundary).
+//!   over 0.15 units around each bone boundary);
+//! - `quadruped.glb`, `biped.glb`, `hand.glb`, `octopus.glb` (8 arms) and
+//!   `creature.glb` (the demo quadruped of [`reebrig::shapes::demo`]),
+//!   with their `.bvh`, `.json`, `.ply`: the procedural creatures with
+//!   their true skeletons ([`skeleton_from_true`]) and the same blended
+//!   weights (blend width 3 % of the bounding-box diagonal).
 
 use crate::Failure;
 use reebrig::export::{ExportOptions, Rig, bvh, glb, json, ply};
@@ -105,13 +110,40 @@ pub fn star_rig(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
     )
 }
 
+/// The [`Skeleton`] of a creature's true skeleton: same joints, names and
+/// parents; side from the words `left` / `right` in the name, twins from
+/// [`reebrig::shapes::TrueSkeleton::twins`].
+pub fn skeleton_from_true(t: &reebrig::shapes::TrueSkeleton) -> Skeleton {
+    let mut joints: Vec<Joint> = (0..t.len())
+        .map(|i| Joint {
+            name: t.names[i].clone(),
+            position: t.joints[i],
+            parent: t.parents[i].map(|p| JointId(p as u32)),
+            origin: JointOrigin::Template,
+            twin: None,
+            side: if t.names[i].contains("left") {
+                Side::Left
+            } else if t.names[i].contains("right") {
+                Side::Right
+            } else {
+                Side::Center
+            },
+        })
+        .collect();
+    for (l, r) in t.twins() {
+        joints[l].twin = Some(JointId(r as u32));
+        joints[r].twin = Some(JointId(l as u32));
+    }
+    Skeleton::new(joints).expect("a true skeleton is parent-first with unique names")
+}
+
 /// Smooth demo weights: each bone (carried by its parent joint) within
 /// `blend` of the nearest bone gets weight `(nearest + blend - d)^2`.
 pub fn blended_bone_weights(
     positions: &[[f64; 3]],
     skeleton: &Skeleton,
     blend: f64,
-) -> reebrig::skin::SkinWeights {
+) -> Result<reebrig::skin::SkinWeights, reebrig::skin::SkinError> {
     use reebrig::skin::point_segment_distance;
     let bones = skeleton.bones();
     let sparse: Vec<Vec<(JointId, f64)>> = positions
@@ -136,7 +168,7 @@ pub fn blended_bone_weights(
                 .collect()
         })
         .collect();
-    reebrig::skin::SkinWeights::from_sparse(&sparse, skeleton.len()).expect("positive weights")
+    reebrig::skin::SkinWeights::from_sparse(&sparse, skeleton.len())
 }
 
 /// Runs `reebrig demo-rig`.
@@ -158,7 +190,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         &weights,
     )?;
     let (positions, faces, skeleton) = star_rig(args.subdivisions);
-    let weights = blended_bone_weights(&positions, &skeleton, 0.15);
+    let weights = blended_bone_weights(&positions, &skeleton, 0.15).map_err(Failure::internal)?;
     write_all(
         &args.output,
         "star",
@@ -166,7 +198,31 @@ pub fn run(args: Args) -> Result<(), Failure> {
         &faces,
         &skeleton,
         &weights,
-    )
+    )?;
+    use reebrig::shapes::{CreatureParams, biped, demo, hand, octopus, quadruped};
+    let p = CreatureParams::default();
+    for (stem, c) in [
+        ("quadruped", quadruped(&p)),
+        ("biped", biped(&p)),
+        ("hand", hand(&p)),
+        ("octopus", octopus(8, &p)),
+        ("creature", demo()),
+    ] {
+        let skeleton = skeleton_from_true(&c.skeleton);
+        let positions = c.mesh.positions();
+        let blend = 0.03 * c.mesh.diagonal();
+        let weights =
+            blended_bone_weights(positions, &skeleton, blend).map_err(Failure::internal)?;
+        write_all(
+            &args.output,
+            stem,
+            positions,
+            c.mesh.faces(),
+            &skeleton,
+            &weights,
+        )?;
+    }
+    Ok(())
 }
 
 fn write_all(

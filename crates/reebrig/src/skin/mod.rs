@@ -206,7 +206,9 @@ impl SkinWeights {
                 ix[k] = j;
                 wt[k] = (w / total) as f32;
             }
-            // Drop slots that rounded to zero in f32, then make the sum exact.
+            // Drop slots that rounded to zero in f32, then make the sum exact
+            // by giving the rounding error to the largest weight; that can
+            // break a tie by one ulp, so sort the slots again.
             for k in 1..4 {
                 if wt[k] == 0.0 {
                     ix[k] = 0;
@@ -214,11 +216,13 @@ impl SkinWeights {
             }
             let rest: f64 = wt[1..].iter().map(|&w| w as f64).sum();
             wt[0] = (1.0 - rest) as f32;
+            let mut slots: [(u32, f32); 4] = std::array::from_fn(|k| (ix[k], wt[k]));
+            slots.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+            let (ix, wt) = (slots.map(|s| s.0), slots.map(|s| s.1));
             indices.push(ix);
             weights.push(wt);
         }
-        // The rounding can in rare cases break the descending order by one
-        // ulp; the full check catches any such bug.
+        // The full check, against any bug above.
         SkinWeights::new(indices, weights, num_joints)
     }
 
@@ -479,6 +483,41 @@ mod tests {
             let s: f64 = row.iter().map(|&x| x as f64).sum();
             assert!((s - 1.0).abs() < 1.2e-7, "vertex {v}: sum {s}");
         }
+    }
+
+    /// Regression (found by `reebrig demo-rig` on the octopus): tied
+    /// weights whose f32 rounding made the first slot one ulp smaller than
+    /// the second, which `new` refused as NotSorted.
+    #[test]
+    fn tied_and_integer_weights_stay_sorted() {
+        let mut sparse: Vec<Vec<(JointId, f64)>> = Vec::new();
+        for n in 1..=6u32 {
+            sparse.push((0..n).map(|j| (JointId(j), 1.0)).collect());
+            sparse.push((0..n).rev().map(|j| (JointId(j), 0.1)).collect());
+        }
+        let mut s = 7u64;
+        for _ in 0..5000 {
+            let row = (0..4)
+                .map(|_| {
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    (JointId(((s >> 33) % 7) as u32), ((s >> 40) % 5) as f64)
+                })
+                .collect::<Vec<_>>();
+            if row.iter().any(|r| r.1 > 0.0) {
+                sparse.push(row);
+            }
+        }
+        let w = SkinWeights::from_sparse(&sparse, 7).unwrap();
+        for (v, row) in w.weights().iter().enumerate() {
+            let s: f64 = row.iter().map(|&x| x as f64).sum();
+            assert!((s - 1.0).abs() < 1.2e-7, "vertex {v}: sum {s}");
+            assert!(row.windows(2).all(|p| p[0] >= p[1]), "vertex {v}: {row:?}");
+        }
+        // Three equal weights: a third each, up to the exact-sum fix.
+        let third = &w.weights()[4];
+        assert!(third[..3].iter().all(|&x| (x - 1.0 / 3.0).abs() < 1e-7));
     }
 
     #[test]

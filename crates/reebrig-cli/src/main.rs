@@ -25,6 +25,13 @@ struct Cli {
 enum Command {
     /// Counts and topology of a mesh, as read and after conditioning.
     Info(cmd::info::Args),
+    /// The skeleton of a mesh: JSON, and a picture in three views.
+    Skeleton(cmd::skeleton::Args),
+    /// A scalar field on the mesh (harmonic, distance, height), its feature
+    /// points and critical points.
+    Field(cmd::field::Args),
+    /// The Reeb graph of a field on a mesh (JSON, SVG picture).
+    Graph(cmd::graph::Args),
     /// Deform a skinned GLB by joint rotations and write the posed mesh (OBJ).
     Pose(cmd::pose::Args),
     /// Write a procedural demo rig (GLB, BVH, JSON, PLY) for development.
@@ -69,6 +76,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info(args) => cmd::info::run(args),
+        Command::Skeleton(args) => cmd::skeleton::run(args),
+        Command::Field(args) => cmd::field::run(args),
+        Command::Graph(args) => cmd::graph::run(args),
         Command::Pose(args) => cmd::pose::run(args),
         Command::DemoRig(args) => cmd::demo_rig::run(args),
     };

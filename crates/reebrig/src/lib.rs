@@ -22,6 +22,7 @@
 //! | [`pose`] | posing: joint rotations, linear blend and dual quaternion skinning |
 //! | [`export`] | skinned GLB, BVH, JSON and coloured PLY files, written atomically |
 //! | [`picture`] | SVG pictures: the skeleton over the silhouette in three views |
+//! | [`rig`] | the whole pipeline in one call, options of every stage |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
 //! Conventions: `f64` inside; per-vertex data is a `Vec<T>` whose length is
@@ -37,6 +38,7 @@ pub mod mesh;
 pub mod picture;
 pub mod pose;
 pub mod reeb;
+pub mod rig;
 pub mod shapes;
 pub mod simplify;
 pub mod skeleton;

@@ -14,7 +14,8 @@
 //! (z < 0) and `right` (z > 0). All four creatures
 //! are exactly mirror-symmetric about z = 0 (function and grid), so the
 //! joints of a `left_*` / `right_*` pair are exact mirror images and the
-//! mesh maps onto itself under z -> -z (vertices within 1e-3 cells).
+//! mesh maps exactly onto itself under z -> -z: every vertex's reflection
+//! is bitwise another vertex, and reflected faces are faces.
 //! The octopus also has the rotational symmetry of its arms about the y
 //! axis (up to the grid).
 //!
@@ -158,6 +159,25 @@ pub enum CreatureKind {
         /// Number of arms (clamped to 1..=12; 2..=8 are tested).
         arms: u32,
     },
+}
+
+impl CreatureKind {
+    /// One of each kind (the octopus with 8 arms), for tests that loop
+    /// over all creatures.
+    ///
+    /// ```
+    /// use reebrig::shapes::{creature, CreatureKind, CreatureParams};
+    /// for kind in CreatureKind::ALL {
+    ///     let c = creature(kind, &CreatureParams { resolution: 32, ..Default::default() });
+    ///     assert_eq!(c.mesh.genus(), Some(0));
+    /// }
+    /// ```
+    pub const ALL: [CreatureKind; 4] = [
+        CreatureKind::Quadruped,
+        CreatureKind::Biped,
+        CreatureKind::Hand,
+        CreatureKind::Octopus { arms: 8 },
+    ];
 }
 
 /// Shape and meshing parameters shared by all creatures. Out-of-range
@@ -833,6 +853,27 @@ mod tests {
         for c in defaults() {
             check_surface(&c);
             check_joints_inside(&c);
+            // Every face points outwards: its normal agrees with the
+            // gradient of the implicit function (no fold-overs).
+            let pos = c.mesh.positions();
+            for t in c.mesh.faces() {
+                let [a, b, q] = t.map(|i| pos[i as usize]);
+                let n = vec3::cross(vec3::sub(b, a), vec3::sub(q, a));
+                assert!(vec3::norm(n) > 0.0, "{:?}: zero-area face", c.kind);
+                let m = vec3::scale(vec3::add(vec3::add(a, b), q), 1.0 / 3.0);
+                let e = 1e-4 * c.cell;
+                let g = [0, 1, 2].map(|k| {
+                    let (mut lo, mut hi) = (m, m);
+                    lo[k] -= e;
+                    hi[k] += e;
+                    c.implicit(hi) - c.implicit(lo)
+                });
+                assert!(
+                    vec3::dot(n, g) > 0.0,
+                    "{:?}: face {t:?} points inwards",
+                    c.kind
+                );
+            }
             // Within 1.5 cells of the zero set (certified), and |f| small.
             assert_eq!(
                 vertices_off_zero_set(&c.mesh, |p| c.implicit(p), 1.5 * c.cell),
@@ -980,17 +1021,40 @@ mod tests {
         ] {
             let pts = c.mesh.positions();
             let hash = PointHash::new(pts, c.cell);
+            let mut worst = 0.0f64;
+            let mut far = 0;
             for p in pts {
                 let d = hash
                     .nearest_within_cell([p[0], p[1], -p[2]])
                     .unwrap_or(f64::INFINITY);
-                assert!(
-                    d < 1e-3 * c.cell,
-                    "{:?}: {p:?} mirrored is {d} away",
-                    c.kind
-                );
+                worst = worst.max(d);
+                far += (d != 0.0) as usize;
+            }
+            eprintln!("{:?}: worst {worst}, {far} of {} off", c.kind, pts.len());
+            assert_eq!(far, 0, "{:?}: the mirror image is exact", c.kind);
+            // The connectivity is symmetric too: mirrored faces are faces.
+            let index: std::collections::HashMap<[u64; 3], usize> = pts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (p.map(|x| (x + 0.0).to_bits()), i))
+                .collect();
+            let mirror = |i: u32| {
+                let p = pts[i as usize];
+                index[&[p[0], p[1], -p[2]].map(|x| (x + 0.0).to_bits())] as u32
+            };
+            let mut faces: Vec<[u32; 3]> = c.mesh.faces().iter().map(|t| rotate_min(*t)).collect();
+            faces.sort();
+            for t in c.mesh.faces() {
+                // Mirroring reverses the orientation.
+                let m = rotate_min([mirror(t[0]), mirror(t[2]), mirror(t[1])]);
+                assert!(faces.binary_search(&m).is_ok(), "{:?}: face {t:?}", c.kind);
             }
         }
+    }
+
+    fn rotate_min(t: [u32; 3]) -> [u32; 3] {
+        let k = (0..3).min_by_key(|&k| t[k]).unwrap();
+        [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
     }
 
     #[test]
@@ -1188,10 +1252,34 @@ mod tests {
                 m = build();
             }
             let ms = (thread_cpu() - t) * 1000.0 / n as f64;
+            // Triangle quality: smallest angle, share of obtuse triangles,
+            // smallest area relative to the mean.
+            let (mut min_angle, mut obtuse) = (180.0f64, 0usize);
+            let (mut min_area, mut sum_area) = (f64::INFINITY, 0.0);
+            for t in m.faces() {
+                let p = t.map(|i| m.positions()[i as usize]);
+                let e = vec3::cross(vec3::sub(p[1], p[0]), vec3::sub(p[2], p[0]));
+                let area = 0.5 * vec3::norm(e);
+                min_area = min_area.min(area);
+                sum_area += area;
+                let mut big = false;
+                for k in 0..3 {
+                    let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+                    let (u, v) = (vec3::sub(b, a), vec3::sub(c, a));
+                    let cos = vec3::dot(u, v) / (vec3::norm(u) * vec3::norm(v));
+                    let ang = cos.clamp(-1.0, 1.0).acos().to_degrees();
+                    min_angle = min_angle.min(ang);
+                    big |= ang > 90.0;
+                }
+                obtuse += big as usize;
+            }
+            let mean = sum_area / m.num_faces() as f64;
             eprintln!(
-                "| {name} | {} | {} | {ms:.1} |",
+                "| {name} | {} | {} | {ms:.1} | {min_angle:.2} | {:.1} % | {:.2e} |",
                 m.num_vertices(),
-                m.num_faces()
+                m.num_faces(),
+                100.0 * obtuse as f64 / m.num_faces() as f64,
+                min_area / mean
             );
         }
     }

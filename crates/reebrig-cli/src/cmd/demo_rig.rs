@@ -26,6 +26,12 @@ pub struct Args {
     /// The output folder (must exist).
     #[arg(short = 'o', long, default_value = ".")]
     pub output: PathBuf,
+    /// Rig these mesh files with the pipeline (default options) and write
+    /// `STEM.glb/.bvh/.json/.ply` for each instead of the procedural rigs;
+    /// a file that fails is reported on stderr and skipped (exit 3 at the
+    /// end if any failed).
+    #[arg(long, num_args = 1..)]
+    pub mesh: Vec<PathBuf>,
     /// Icosphere subdivisions (4 gives 2562 vertices).
     #[arg(long, default_value_t = 4)]
     pub subdivisions: u32,
@@ -171,8 +177,51 @@ pub fn blended_bone_weights(
     reebrig::skin::SkinWeights::from_sparse(&sparse, skeleton.len())
 }
 
+fn rig_files(args: &Args) -> Result<(), Failure> {
+    let mut failed = 0;
+    for path in &args.mesh {
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "mesh".into());
+        let result = (|| -> Result<usize, Failure> {
+            let raw = reebrig::io::read_mesh(path).map_err(Failure::input)?;
+            let r = reebrig::rig::rig(&raw, &reebrig::rig::RigOptions::default(), &mut |_| {})
+                .map_err(Failure::input)?;
+            let weights = reebrig::skin::SkinWeights::from_sparse(&r.weights, r.skeleton().len())
+                .map_err(Failure::internal)?;
+            write_all(
+                &args.output,
+                &stem,
+                &raw.positions,
+                &raw.faces,
+                r.skeleton(),
+                &weights,
+            )?;
+            Ok(r.skeleton().len())
+        })();
+        match result {
+            Ok(n) => eprintln!("{}: {n} joints -> {stem}.glb", path.display()),
+            Err(f) => {
+                eprintln!("{}: {:#}", path.display(), f.error);
+                failed += 1;
+            }
+        }
+    }
+    if failed > 0 {
+        return Err(Failure::input(anyhow::anyhow!(
+            "{failed} of {} meshes failed",
+            args.mesh.len()
+        )));
+    }
+    Ok(())
+}
+
 /// Runs `reebrig demo-rig`.
 pub fn run(args: Args) -> Result<(), Failure> {
+    if !args.mesh.is_empty() {
+        return rig_files(&args);
+    }
     if args.subdivisions > 7 {
         return Err(Failure::input(anyhow::anyhow!(
             "--subdivisions {} is over 7",

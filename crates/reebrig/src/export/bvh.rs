@@ -355,7 +355,14 @@ mod tests {
 
     #[test]
     fn hierarchy_parses_back_and_offsets_sum_to_positions() {
-        let o = test_rig::branching();
+        let mut rigs = vec![test_rig::branching()];
+        rigs.extend(test_rig::creatures());
+        for o in rigs {
+            hierarchy_of(&o);
+        }
+    }
+
+    fn hierarchy_of(o: &test_rig::Owned) {
         let text = bvh_string(&o.rig(), &ExportOptions::default(), &BvhOptions::default()).unwrap();
         let b = parse(&text);
         let s = &o.skeleton;
@@ -365,7 +372,9 @@ mod tests {
         assert_eq!(b.frames.len(), 1);
         assert_eq!(b.declared_frames, 1);
         // Rest frame: root position then zeros.
-        assert_eq!(&b.frames[0][..3], &s.joints()[0].position[..]);
+        for k in 0..3 {
+            assert!((b.frames[0][k] - s.joints()[0].position[k]).abs() <= 5e-7);
+        }
         assert!(b.frames[0][3..].iter().all(|&x| x == 0.0));
         let mut world: Vec<[f64; 3]> = Vec::new();
         for (name, parent, off) in &b.joints {

@@ -379,7 +379,9 @@ mod tests {
 
     #[test]
     fn round_trip_through_the_gltf_crate() {
-        for o in [test_rig::capsule(), test_rig::branching()] {
+        let mut rigs = vec![test_rig::capsule(), test_rig::branching()];
+        rigs.extend(test_rig::creatures());
+        for (ri, o) in rigs.into_iter().enumerate() {
             let bytes = glb_bytes(&o.rig(), &ExportOptions::default()).unwrap();
             assert_eq!(bytes.len() % 4, 0);
             let (doc, blob) = read(&bytes);
@@ -400,8 +402,8 @@ mod tests {
                 let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
                 assert!((l - 1.0).abs() < 1e-6);
             }
-            // Outward normals on a convex shape centred on the y axis.
-            for (n, p) in normals.iter().zip(&pos) {
+            // Outward normals on the capsules (convex, around the y axis).
+            for (n, p) in normals.iter().zip(&pos).filter(|_| ri < 2) {
                 let c = [p[0], p[1] - p[1].clamp(0.0, 2.0), p[2]];
                 assert!(n[0] * c[0] + n[1] * c[1] + n[2] * c[2] > 0.0);
             }

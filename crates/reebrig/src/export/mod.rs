@@ -407,6 +407,34 @@ pub(crate) mod test_rig {
         }
     }
 
+    /// The procedural creatures (quadruped, biped, hand, octopus) at a low
+    /// resolution, with their true skeletons and nearest-bone weights.
+    pub fn creatures() -> Vec<Owned> {
+        use crate::shapes::{CreatureParams, biped, hand, octopus, quadruped};
+        let p = CreatureParams {
+            resolution: 32,
+            ..CreatureParams::default()
+        };
+        [quadruped(&p), biped(&p), hand(&p), octopus(5, &p)]
+            .into_iter()
+            .map(|c| {
+                let t = &c.skeleton;
+                let joints = (0..t.len())
+                    .map(|i| joint(&t.names[i], t.joints[i], t.parents[i].map(|p| p as u32)))
+                    .collect();
+                let skeleton = Skeleton::new(joints).unwrap();
+                let (positions, faces) = c.mesh.into_parts();
+                let weights = nearest_bone_weights(&positions, &skeleton);
+                Owned {
+                    positions,
+                    faces,
+                    skeleton,
+                    weights,
+                }
+            })
+            .collect()
+    }
+
     /// A small branching skeleton (a Y) for the format tests.
     pub fn branching() -> Owned {
         let mut o = capsule();

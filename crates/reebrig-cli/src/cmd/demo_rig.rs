@@ -8,7 +8,12 @@
 //! - `star.glb`, `star.bvh`, `star.json`, `star.ply`: a five-armed
 //!   starfish (an icosphere pushed out along five directions), a branching
 //!   16-joint skeleton and smooth weights (up to 4 influences, blended
-//!   over 0.15 units around each bone boundary).
+//!   over 0.15 units around each bone boundary);
+//! - `quadruped.glb`, `biped.glb`, `hand.glb`, `octopus.glb` (8 arms) and
+//!   `creature.glb` (the demo quadruped of [`reebrig::shapes::demo`]),
+//!   with their `.bvh`, `.json`, `.ply`: the procedural creatures with
+//!   their true skeletons ([`skeleton_from_true`]) and the same blended
+//!   weights (blend width 3 % of the bounding-box diagonal).
 
 use crate::Failure;
 use reebrig::export::{ExportOptions, Rig, bvh, glb, json, ply};
@@ -21,6 +26,12 @@ pub struct Args {
     /// The output folder (must exist).
     #[arg(short = 'o', long, default_value = ".")]
     pub output: PathBuf,
+    /// Rig these mesh files with the pipeline (default options) and write
+    /// `STEM.glb/.bvh/.json/.ply` for each instead of the procedural rigs;
+    /// a file that fails is reported on stderr and skipped (exit 3 at the
+    /// end if any failed).
+    #[arg(long, num_args = 1..)]
+    pub mesh: Vec<PathBuf>,
     /// Icosphere subdivisions (4 gives 2562 vertices).
     #[arg(long, default_value_t = 4)]
     pub subdivisions: u32,
@@ -105,13 +116,40 @@ pub fn star_rig(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
     )
 }
 
+/// The [`Skeleton`] of a creature's true skeleton: same joints, names and
+/// parents; side from the words `left` / `right` in the name, twins from
+/// [`reebrig::shapes::TrueSkeleton::twins`].
+pub fn skeleton_from_true(t: &reebrig::shapes::TrueSkeleton) -> Skeleton {
+    let mut joints: Vec<Joint> = (0..t.len())
+        .map(|i| Joint {
+            name: t.names[i].clone(),
+            position: t.joints[i],
+            parent: t.parents[i].map(|p| JointId(p as u32)),
+            origin: JointOrigin::Template,
+            twin: None,
+            side: if t.names[i].contains("left") {
+                Side::Left
+            } else if t.names[i].contains("right") {
+                Side::Right
+            } else {
+                Side::Center
+            },
+        })
+        .collect();
+    for (l, r) in t.twins() {
+        joints[l].twin = Some(JointId(r as u32));
+        joints[r].twin = Some(JointId(l as u32));
+    }
+    Skeleton::new(joints).expect("a true skeleton is parent-first with unique names")
+}
+
 /// Smooth demo weights: each bone (carried by its parent joint) within
 /// `blend` of the nearest bone gets weight `(nearest + blend - d)^2`.
 pub fn blended_bone_weights(
     positions: &[[f64; 3]],
     skeleton: &Skeleton,
     blend: f64,
-) -> reebrig::skin::SkinWeights {
+) -> Result<reebrig::skin::SkinWeights, reebrig::skin::SkinError> {
     use reebrig::skin::point_segment_distance;
     let bones = skeleton.bones();
     let sparse: Vec<Vec<(JointId, f64)>> = positions
@@ -136,11 +174,54 @@ pub fn blended_bone_weights(
                 .collect()
         })
         .collect();
-    reebrig::skin::SkinWeights::from_sparse(&sparse, skeleton.len()).expect("positive weights")
+    reebrig::skin::SkinWeights::from_sparse(&sparse, skeleton.len())
+}
+
+fn rig_files(args: &Args) -> Result<(), Failure> {
+    let mut failed = 0;
+    for path in &args.mesh {
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "mesh".into());
+        let result = (|| -> Result<usize, Failure> {
+            let raw = reebrig::io::read_mesh(path).map_err(Failure::input)?;
+            let r = reebrig::rig::rig(&raw, &reebrig::rig::RigOptions::default(), &mut |_| {})
+                .map_err(Failure::input)?;
+            let weights = reebrig::skin::SkinWeights::from_sparse(&r.weights, r.skeleton().len())
+                .map_err(Failure::internal)?;
+            write_all(
+                &args.output,
+                &stem,
+                &raw.positions,
+                &raw.faces,
+                r.skeleton(),
+                &weights,
+            )?;
+            Ok(r.skeleton().len())
+        })();
+        match result {
+            Ok(n) => eprintln!("{}: {n} joints -> {stem}.glb", path.display()),
+            Err(f) => {
+                eprintln!("{}: {:#}", path.display(), f.error);
+                failed += 1;
+            }
+        }
+    }
+    if failed > 0 {
+        return Err(Failure::input(anyhow::anyhow!(
+            "{failed} of {} meshes failed",
+            args.mesh.len()
+        )));
+    }
+    Ok(())
 }
 
 /// Runs `reebrig demo-rig`.
 pub fn run(args: Args) -> Result<(), Failure> {
+    if !args.mesh.is_empty() {
+        return rig_files(&args);
+    }
     if args.subdivisions > 7 {
         return Err(Failure::input(anyhow::anyhow!(
             "--subdivisions {} is over 7",
@@ -158,7 +239,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         &weights,
     )?;
     let (positions, faces, skeleton) = star_rig(args.subdivisions);
-    let weights = blended_bone_weights(&positions, &skeleton, 0.15);
+    let weights = blended_bone_weights(&positions, &skeleton, 0.15).map_err(Failure::internal)?;
     write_all(
         &args.output,
         "star",
@@ -166,7 +247,31 @@ pub fn run(args: Args) -> Result<(), Failure> {
         &faces,
         &skeleton,
         &weights,
-    )
+    )?;
+    use reebrig::shapes::{CreatureParams, biped, demo, hand, octopus, quadruped};
+    let p = CreatureParams::default();
+    for (stem, c) in [
+        ("quadruped", quadruped(&p)),
+        ("biped", biped(&p)),
+        ("hand", hand(&p)),
+        ("octopus", octopus(8, &p)),
+        ("creature", demo()),
+    ] {
+        let skeleton = skeleton_from_true(&c.skeleton);
+        let positions = c.mesh.positions();
+        let blend = 0.03 * c.mesh.diagonal();
+        let weights =
+            blended_bone_weights(positions, &skeleton, blend).map_err(Failure::internal)?;
+        write_all(
+            &args.output,
+            stem,
+            positions,
+            c.mesh.faces(),
+            &skeleton,
+            &weights,
+        )?;
+    }
+    Ok(())
 }
 
 fn write_all(

@@ -606,3 +606,33 @@ fn shared_genus_meshes_have_genus_loops() {
         }
     }
 }
+
+#[test]
+fn shapes_genus_surfaces_and_creatures_match_the_reference() {
+    use crate::shapes::{demo, genus_surface, open_cylinder, sphere_with_holes};
+    let mut rng = Rng(31337);
+    for g in 1..=5u32 {
+        let m = genus_surface(g, 16 * g + 16);
+        for d in [[1.0, 0.05, 0.02], [0.1, 1.0, 0.3], [0.2, -0.3, 1.0]] {
+            let gr = check_against_reference("genus_surface", &m, &height(&m, d));
+            assert_eq!(gr.loops(), g as i64);
+        }
+        if g <= 2 {
+            let gr = check_against_reference("genus_surface", &m, &random(&m, &mut rng, 5));
+            assert_eq!(gr.loops(), g as i64);
+        }
+    }
+    for (name, m) in [
+        ("sphere_with_holes", sphere_with_holes(3, 2)),
+        ("open_cylinder", open_cylinder(1.0, 2.0, 16, 6)),
+    ] {
+        for f in [height(&m, [0.3, 0.2, 1.0]), random(&m, &mut rng, 7)] {
+            check_against_reference(name, &m, &f);
+        }
+    }
+    let c = demo();
+    for d in [[1.0, 0.02, 0.01], [0.01, 1.0, 0.02], [0.02, 0.01, 1.0]] {
+        let g = check_against_reference("demo creature", &c.mesh, &height(&c.mesh, d));
+        assert_eq!(g.loops(), 0);
+    }
+}

@@ -223,19 +223,13 @@ fn escape(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::skeleton::{Joint, JointId, JointOrigin, Side};
+    use crate::skeleton::{Joint, JointId};
 
     #[test]
     fn silhouette_covers_the_disc_and_output_is_deterministic() {
         let m = crate::shapes::icosphere(1.0, 3);
-        let j = |name: &str, p: [f64; 3], parent: Option<u32>| Joint {
-            name: name.into(),
-            position: p,
-            parent: parent.map(JointId),
-            origin: JointOrigin::Template,
-            twin: None,
-            side: Side::Center,
-        };
+        let j =
+            |name: &str, p: [f64; 3], parent: Option<u32>| Joint::new(name, p, parent.map(JointId));
         let s = Skeleton::new(vec![
             j("root", [0.0; 3], None),
             j("tip<1>", [0.0, 0.8, 0.0], Some(0)),

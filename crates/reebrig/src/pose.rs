@@ -386,17 +386,10 @@ pub fn deform_dqs(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::skeleton::{Joint, JointOrigin, Side};
+    use crate::skeleton::Joint;
 
     fn joint(name: &str, p: [f64; 3], parent: Option<u32>) -> Joint {
-        Joint {
-            name: name.into(),
-            position: p,
-            parent: parent.map(JointId),
-            origin: JointOrigin::Template,
-            twin: None,
-            side: Side::Center,
-        }
+        Joint::new(name, p, parent.map(JointId))
     }
 
     /// A chain along +y: root (0,0,0), mid (0,1,0), tip (0,2,0).

@@ -70,6 +70,26 @@ pub struct Joint {
     pub side: Side,
 }
 
+impl Joint {
+    /// A joint placed by hand or by a template: no twin, on the axis.
+    ///
+    /// ```
+    /// use reebrig::skeleton::{Joint, JointId};
+    /// let j = Joint::new("elbow", [0.0, 1.0, 0.0], Some(JointId(0)));
+    /// assert_eq!(j.name, "elbow");
+    /// ```
+    pub fn new(name: impl Into<String>, position: [f64; 3], parent: Option<JointId>) -> Joint {
+        Joint {
+            name: name.into(),
+            position,
+            parent,
+            origin: JointOrigin::Template,
+            twin: None,
+            side: Side::Center,
+        }
+    }
+}
+
 /// Why a list of joints is not a skeleton.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SkeletonError {

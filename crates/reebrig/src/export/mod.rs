@@ -350,7 +350,7 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
 pub(crate) mod test_rig {
     //! A procedural rig for the export tests: an icosphere stretched into a
     //! capsule along +y with a 3-joint chain and nearest-bone weights.
-    use crate::skeleton::{Joint, JointId, JointOrigin, Side, Skeleton};
+    use crate::skeleton::{Joint, JointId, Skeleton};
     use crate::skin::{SkinWeights, nearest_bone_weights};
 
     pub struct Owned {
@@ -372,14 +372,7 @@ pub(crate) mod test_rig {
     }
 
     pub fn joint(name: &str, p: [f64; 3], parent: Option<u32>) -> Joint {
-        Joint {
-            name: name.into(),
-            position: p,
-            parent: parent.map(JointId),
-            origin: JointOrigin::Template,
-            twin: None,
-            side: Side::Center,
-        }
+        Joint::new(name, p, parent.map(JointId))
     }
 
     /// A capsule of radius 0.3 from y = -0.3 to y = 2.3, joints at y = 0, 1, 2.

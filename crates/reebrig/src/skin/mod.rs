@@ -369,7 +369,7 @@ pub fn point_segment_distance(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::skeleton::{Joint, JointOrigin, Side};
+    use crate::skeleton::Joint;
 
     #[test]
     fn from_sparse_keeps_four_largest_and_normalizes() {
@@ -522,14 +522,8 @@ mod tests {
 
     #[test]
     fn nearest_bone_binds_to_the_carrying_joint() {
-        let j = |name: &str, p: [f64; 3], parent: Option<u32>| Joint {
-            name: name.into(),
-            position: p,
-            parent: parent.map(JointId),
-            origin: JointOrigin::Template,
-            twin: None,
-            side: Side::Center,
-        };
+        let j =
+            |name: &str, p: [f64; 3], parent: Option<u32>| Joint::new(name, p, parent.map(JointId));
         // An L: root at the origin, elbow at y = 1, hand at x = 1, y = 1.
         let s = Skeleton::new(vec![
             j("root", [0.0; 3], None),

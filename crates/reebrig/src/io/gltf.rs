@@ -40,7 +40,13 @@ const MAX_EMPTY_ACCESSOR: usize = 1 << 24;
 /// primitive at fault.
 pub fn read(bytes: &[u8], name: &Path, base: Option<&Path>) -> Result<RawMesh, ReadError> {
     let ctx = Ctx { path: name };
-    let doc = ::gltf::Gltf::from_slice(bytes).map_err(|e| gltf_error(&ctx, bytes, e))?;
+    let raw = ::gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| gltf_error(&ctx, bytes, e))?;
+    let blob = raw.blob;
+    let json = raw.document.into_json();
+    precheck(&ctx, &json)?;
+    let document = ::gltf::Document::from_json(json).map_err(|e| gltf_error(&ctx, bytes, e))?;
+    let doc = ::gltf::Gltf { document, blob };
     let mut buffers = Buffers {
         data: vec![None; doc.buffers().len()],
         blob: doc.blob.as_deref(),
@@ -93,6 +99,42 @@ pub fn read(bytes: &[u8], name: &Path, base: Option<&Path>) -> Result<RawMesh, R
         }
     }
     Ok(out)
+}
+
+/// Checks the accessor indices of every primitive before the crate's
+/// validation, which indexes the POSITION accessor unchecked and panics on
+/// an index out of range (found by `fuzz_gltf`; gltf-json 1.4.1).
+fn precheck(ctx: &Ctx<'_>, json: &::gltf::json::Root) -> Result<(), ReadError> {
+    let n = json.accessors.len();
+    for (mi, m) in json.meshes.iter().enumerate() {
+        for (pi, p) in m.primitives.iter().enumerate() {
+            let targets = p
+                .targets
+                .iter()
+                .flatten()
+                .flat_map(|t| [t.positions, t.normals, t.tangents]);
+            let all = p
+                .attributes
+                .values()
+                .copied()
+                .map(Some)
+                .chain([p.indices])
+                .chain(targets);
+            if let Some(bad) = all.flatten().find(|i| i.value() >= n) {
+                return Err(ctx.syntax(
+                    Place::element(Element::Primitive {
+                        mesh: mi as u64,
+                        primitive: pi as u64,
+                    }),
+                    format!(
+                        "refers to accessor {} but the file has {n} accessors",
+                        bad.value()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn gltf_error(ctx: &Ctx<'_>, bytes: &[u8], e: ::gltf::Error) -> ReadError {

@@ -1115,6 +1115,30 @@ fn gltf_errors() {
     )
     .unwrap_err();
     assert!(matches!(e, ReadError::Truncated { .. }), "{e:?}");
+    // Regression (fuzz_gltf): a POSITION accessor index out of range made
+    // gltf-json's validation panic.
+    let j = quad_json("", 4).replace(
+        r#"{"attributes":{"POSITION":0},"mode":5}"#,
+        r#"{"attributes":{"POSITION":5},"mode":5}"#,
+    );
+    assert!(j.contains("\"POSITION\":5"));
+    let e = rd(&glb(&j, &buf));
+    assert!(
+        matches!(
+            e,
+            ReadError::Syntax {
+                place: Place {
+                    element: Some(Element::Primitive {
+                        mesh: 2,
+                        primitive: 0
+                    }),
+                    ..
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     // NaN position.
     let mut nan = buf.clone();
     nan[16..20].copy_from_slice(&f32::NAN.to_le_bytes());

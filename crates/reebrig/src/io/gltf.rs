@@ -40,9 +40,17 @@ const MAX_EMPTY_ACCESSOR: usize = 1 << 24;
 /// primitive at fault.
 pub fn read(bytes: &[u8], name: &Path, base: Option<&Path>) -> Result<RawMesh, ReadError> {
     let ctx = Ctx { path: name };
-    let raw = ::gltf::Gltf::from_slice_without_validation(bytes)
-        .map_err(|e| gltf_error(&ctx, bytes, e))?;
-    let blob = raw.blob;
+    let (json_bytes, bin) = if bytes.starts_with(b"glTF") {
+        split_glb(&ctx, bytes)?
+    } else {
+        (bytes, None)
+    };
+    if json_bytes.starts_with(b"glTF") {
+        return Err(ctx.syntax(Place::byte(20), "the GLB JSON chunk holds another GLB"));
+    }
+    let raw = ::gltf::Gltf::from_slice_without_validation(json_bytes)
+        .map_err(|e| gltf_error(&ctx, json_bytes, e))?;
+    let blob = bin.map(<[u8]>::to_vec);
     let json = raw.document.into_json();
     precheck(&ctx, &json)?;
     let document = ::gltf::Document::from_json(json).map_err(|e| gltf_error(&ctx, bytes, e))?;
@@ -99,6 +107,71 @@ pub fn read(bytes: &[u8], name: &Path, base: Option<&Path>) -> Result<RawMesh, R
         }
     }
     Ok(out)
+}
+
+fn le32(b: &[u8], at: usize) -> Option<usize> {
+    b.get(at..at + 4)
+        .map(|x| u32::from_le_bytes([x[0], x[1], x[2], x[3]]) as usize)
+}
+
+/// Splits a GLB into its JSON and optional BIN chunks. Own code: the
+/// crate's `Glb::from_slice` overflows on a header length below 12
+/// (found by `fuzz_gltf`; gltf 1.4.1).
+fn split_glb<'b>(
+    ctx: &Ctx<'_>,
+    bytes: &'b [u8],
+) -> Result<(&'b [u8], Option<&'b [u8]>), ReadError> {
+    let (Some(version), Some(length)) = (le32(bytes, 4), le32(bytes, 8)) else {
+        return Err(ctx.truncated(Place::byte(bytes.len() as u64), "the 12-byte GLB header"));
+    };
+    if version != 2 {
+        return Err(ctx.unsupported(
+            Place::byte(4),
+            format!("GLB version {version}: reebrig reads glTF 2.0"),
+        ));
+    }
+    if length < 20 {
+        return Err(ctx.syntax(
+            Place::byte(8),
+            format!("GLB length {length} is below the 20 bytes of header and JSON chunk header"),
+        ));
+    }
+    if length > bytes.len() {
+        return Err(ctx.truncated(
+            Place::byte(bytes.len() as u64),
+            format!(
+                "the GLB header announces {length} bytes, the file has {}",
+                bytes.len()
+            ),
+        ));
+    }
+    let data = &bytes[..length];
+    let chunk = |at: usize| -> Result<Option<(usize, &'b [u8])>, ReadError> {
+        let (Some(len), Some(kind)) = (le32(data, at), le32(data, at + 4)) else {
+            return Ok(None);
+        };
+        let end = (at + 8)
+            .checked_add(len)
+            .filter(|&e| e <= data.len())
+            .ok_or_else(|| {
+                ctx.truncated(
+                    Place::byte(at as u64),
+                    format!("a GLB chunk of {len} bytes, {} left", data.len() - at - 8),
+                )
+            })?;
+        Ok(Some((kind, &data[at + 8..end])))
+    };
+    const JSON: usize = 0x4E4F_534A;
+    const BIN: usize = 0x004E_4942;
+    let Some((JSON, json)) = chunk(12)? else {
+        return Err(ctx.syntax(Place::byte(16), "the first GLB chunk must be JSON"));
+    };
+    let next = 20 + json.len().next_multiple_of(4);
+    let bin = match chunk(next)? {
+        Some((BIN, b)) => Some(b),
+        _ => None,
+    };
+    Ok((json, bin))
 }
 
 /// Checks the accessor indices of every primitive before the crate's

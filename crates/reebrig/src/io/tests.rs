@@ -1139,6 +1139,21 @@ fn gltf_errors() {
         ),
         "{e:?}"
     );
+    // Regression (fuzz_gltf): a GLB header length below 12 overflowed in
+    // the gltf crate's GLB splitter.
+    let mut g = glb(&quad_json("", 4), &buf);
+    g[8..12].copy_from_slice(&2u32.to_le_bytes());
+    assert!(matches!(
+        rd(&g),
+        ReadError::Syntax {
+            place: Place { byte: Some(8), .. },
+            ..
+        }
+    ));
+    let g = glb(&quad_json("", 4), &buf);
+    for cut in [0, 5, 11, 12, 19, 20, 40, g.len() - 1] {
+        let _ = rd(&g[..cut.max(4)]);
+    }
     // NaN position.
     let mut nan = buf.clone();
     nan[16..20].copy_from_slice(&f32::NAN.to_le_bytes());

@@ -41,6 +41,13 @@ pub struct Args {
     /// Rigid weights (each vertex follows one joint) instead of smooth.
     #[arg(long)]
     pub rigid: bool,
+    /// The mesh's up axis: `y` (glTF's, written as is) or `z` (rotated to
+    /// +Y up in the files written).
+    #[arg(long, default_value = "y")]
+    pub up: String,
+    /// Scale applied to the files written (0.01 turns centimetres into metres).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
     /// Print nothing but errors.
     #[arg(short, long)]
     pub quiet: bool,
@@ -60,7 +67,26 @@ pub fn write_outputs(raw: &RawMesh, r: &Rig, glb_path: &Path, extra: &Args) -> R
         skeleton: r.skeleton(),
         weights: &weights,
     };
-    let eo = ExportOptions::default();
+    let eo = ExportOptions {
+        transform: match extra.up.as_str() {
+            "y" => None,
+            "z" => Some(reebrig::export::Z_UP_TO_Y_UP),
+            other => {
+                return Err(Failure {
+                    code: 2,
+                    error: anyhow::anyhow!("--up {other:?}: use y or z"),
+                });
+            }
+        },
+        scale: if extra.scale.is_finite() && extra.scale > 0.0 {
+            extra.scale
+        } else {
+            return Err(Failure {
+                code: 2,
+                error: anyhow::anyhow!("--scale must be a positive number"),
+            });
+        },
+    };
     glb::write_glb(glb_path, &er, &eo).map_err(Failure::output)?;
     if let Some(p) = &extra.bvh {
         let bo = bvh::BvhOptions {
@@ -157,6 +183,12 @@ pub fn run(mut args: Args) -> Result<(), Failure> {
             .unwrap_or_else(|| "demo".into());
         PathBuf::from(format!("{stem}.glb"))
     });
+    if !matches!(args.up.as_str(), "y" | "z") || !(args.scale.is_finite() && args.scale > 0.0) {
+        return Err(Failure {
+            code: 2,
+            error: anyhow::anyhow!("--up takes y or z, --scale a positive number"),
+        });
+    }
     let show = !args.quiet && std::io::stderr().is_terminal();
     let r = run_pipeline(&raw, &opts, show)?;
     write_outputs(&raw, &r, &out, &args)?;

@@ -183,7 +183,7 @@ pub fn run(mut args: Args) -> Result<(), Failure> {
             .unwrap_or_else(|| "demo".into());
         PathBuf::from(format!("{stem}.glb"))
     });
-    if !matches!(args.up.as_str(), "y" | "z") || !(args.scale.is_finite() && args.scale > 0.0) {
+    if !(matches!(args.up.as_str(), "y" | "z") && args.scale.is_finite() && args.scale > 0.0) {
         return Err(Failure {
             code: 2,
             error: anyhow::anyhow!("--up takes y or z, --scale a positive number"),

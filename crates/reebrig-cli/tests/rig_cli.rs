@@ -1,0 +1,143 @@
+//! `reebrig rig`, `reebrig skeleton` and `reebrig batch` end to end: the
+//! files written, the JSON keys outside tools read, exit codes, and no
+//! partial output on failure.
+
+use std::process::Command;
+
+fn reebrig() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_reebrig"))
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("reebrig-rig-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn rig_writes_a_glb_and_the_json_of_the_skeleton() {
+    let d = tmp("demo");
+    let out = reebrig()
+        .current_dir(&d)
+        .args(["rig", "--quiet", "--json", "demo.json", "--bvh", "demo.bvh"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let glb = std::fs::read(d.join("demo.glb")).unwrap();
+    assert_eq!(&glb[..4], b"glTF");
+    let js: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("demo.json")).unwrap()).unwrap();
+    let joints = js["joints"].as_array().unwrap();
+    assert!(
+        joints.len() >= 6,
+        "a quadruped needs a joint per limb at least"
+    );
+    for (i, j) in joints.iter().enumerate() {
+        assert!(j["name"].is_string());
+        assert_eq!(j["position"].as_array().unwrap().len(), 3);
+        match j["parent"].as_u64() {
+            None => assert_eq!(i, 0, "only the root has no parent"),
+            Some(p) => assert!((p as usize) < i),
+        }
+    }
+    assert!(js["weights"].is_object() || js["weights"].is_array());
+    let bvh = std::fs::read_to_string(d.join("demo.bvh")).unwrap();
+    assert_eq!(
+        bvh.matches("JOINT").count() + bvh.matches("ROOT").count(),
+        joints.len()
+    );
+}
+
+#[test]
+fn bad_input_exits_3_and_writes_nothing() {
+    let d = tmp("bad");
+    std::fs::write(d.join("broken.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
+    let out = reebrig()
+        .current_dir(&d)
+        .args(["rig", "broken.obj", "-o", "broken.glb"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("broken.obj"),
+        "the message names the file: {err}"
+    );
+    assert!(!d.join("broken.glb").exists());
+    assert_eq!(
+        std::fs::read_dir(&d).unwrap().count(),
+        1,
+        "no temporary file left"
+    );
+    let out = reebrig().args(["rig", "--up", "w"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn skeleton_json_and_picture() {
+    let d = tmp("skeleton");
+    let out = reebrig()
+        .current_dir(&d)
+        .args(["skeleton", "--json", "-o", "s.svg"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let js: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(js["joints"].as_array().is_some_and(|j| !j.is_empty()));
+    assert!(js["symmetry"]["axis"].is_array());
+    assert!(js["symmetry"]["twins"].is_array());
+    let svg = std::fs::read_to_string(d.join("s.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("front") && svg.contains("side"));
+}
+
+#[test]
+fn batch_goes_on_after_a_bad_file() {
+    let d = tmp("batch");
+    let input = d.join("in");
+    std::fs::create_dir_all(&input).unwrap();
+    std::fs::write(input.join("garbage.ply"), b"ply\nformat nonsense\n").unwrap();
+    // A tetrahedron that rigs.
+    std::fs::write(
+        input.join("tet.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n",
+    )
+    .unwrap();
+    let out = reebrig()
+        .args(["batch"])
+        .arg(&input)
+        .arg("-o")
+        .arg(d.join("out"))
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rep: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("out/report.json")).unwrap()).unwrap();
+    let files = rep["files"].as_array().unwrap();
+    assert_eq!(files.len(), 2);
+    let by = |n: &str| files.iter().find(|f| f["file"] == n).unwrap().clone();
+    assert_eq!(by("garbage.ply")["ok"], false);
+    assert!(
+        by("garbage.ply")["error"]
+            .as_str()
+            .unwrap()
+            .contains("garbage.ply")
+    );
+    assert_eq!(by("tet.obj")["ok"], true);
+    assert!(d.join("out/tet.glb").exists());
+    let tsv = std::fs::read_to_string(d.join("out/report.tsv")).unwrap();
+    assert_eq!(tsv.lines().count(), 3);
+}

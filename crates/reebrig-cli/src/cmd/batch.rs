@@ -71,8 +71,17 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             .iter()
             .map(|(s, t)| (s.name().to_string(), json!(t)))
             .collect();
+        let sk = r.skeleton();
+        let inside = sk
+            .joints()
+            .iter()
+            .filter(|j| reebrig::mesh::winding_number(&raw.positions, &raw.faces, j.position) > 0.5)
+            .count() as f64
+            / sk.len() as f64;
         Ok(json!({
             "vertices": raw.positions.len(),
+            "inside": inside,
+            "twins": sk.joints().iter().filter(|j| j.twin.is_some()).count() / 2,
             "joints": r.skeleton().len(),
             "leaves": r.skeleton().leaves().len(),
             "loops": r.graph.loops(),
@@ -137,8 +146,9 @@ pub fn run(args: Args) -> Result<(), Failure> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let mut tsv =
-        String::from("file\tok\tvertices\tjoints\tleaves\tloops\tseconds\twarnings_or_error\n");
+    let mut tsv = String::from(
+        "file\tok\tvertices\tjoints\tleaves\ttwins\tinside\tloops\tseconds\twarnings_or_error\n",
+    );
     for r in &reports {
         let note = match r.get("error") {
             Some(e) => e.as_str().unwrap_or("").to_string(),
@@ -153,12 +163,17 @@ pub fn run(args: Args) -> Result<(), Failure> {
                 .unwrap_or_default(),
         };
         tsv.push_str(&format!(
-            "{}\t{}\t{}\t{}\t{}\t{}\t{:.3}\t{}\n",
+            "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{:.3}\t{}\n",
             r["file"].as_str().unwrap_or(""),
             r["ok"],
             r.get("vertices").map(|x| x.to_string()).unwrap_or_default(),
             r.get("joints").map(|x| x.to_string()).unwrap_or_default(),
             r.get("leaves").map(|x| x.to_string()).unwrap_or_default(),
+            r.get("twins").map(|x| x.to_string()).unwrap_or_default(),
+            r.get("inside")
+                .and_then(|x| x.as_f64())
+                .map(|x| format!("{x:.2}"))
+                .unwrap_or_default(),
             r.get("loops").map(|x| x.to_string()).unwrap_or_default(),
             r["total_seconds"].as_f64().unwrap_or(0.0),
             note.replace(['\t', '\n'], " ")

@@ -1,4 +1,4 @@
-//! Rigid against smooth weights under test poses (issue 6, "Quality"):
+//! Rigid, blended and heat weights under test poses (issue 6, "Quality"):
 //! every joint that has a parent and a child is bent 60 degrees in turn
 //! (about an axis perpendicular to its bone), the mesh is deformed by
 //! linear blend skinning, and the stretch `| |e'| / |e| - 1 |` of the mesh
@@ -9,7 +9,7 @@
 
 use reebrig::mesh::{RawMesh, vec3};
 use reebrig::pose::{Pose, deform_lbs};
-use reebrig::rig::{RigOptions, rig};
+use reebrig::rig::{RigOptions, WeightMethod, rig};
 use reebrig::skeleton::JointId;
 use reebrig::skin::SkinWeights;
 use std::collections::BTreeSet;
@@ -20,9 +20,11 @@ struct Stretch {
     bends: usize,
 }
 
-fn measure(raw: &RawMesh, smooth: bool) -> Result<(usize, Stretch), String> {
-    let mut opts = RigOptions::default();
-    opts.skin.smooth = smooth;
+fn measure(raw: &RawMesh, method: WeightMethod) -> Result<(usize, Stretch), String> {
+    let opts = RigOptions {
+        weights: method,
+        ..RigOptions::default()
+    };
     let r = rig(raw, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
     let sk = r.skeleton();
     let w = SkinWeights::from_sparse(&r.weights, sk.len()).map_err(|e| e.to_string())?;
@@ -111,15 +113,21 @@ fn main() {
             }
         }
     }
-    println!("| mesh | joints | bends | rigid max | rigid mean | smooth max | smooth mean |");
-    println!("|---|---|---|---|---|---|---|");
+    println!(
+        "| mesh | joints | bends | rigid max | rigid mean | blend max | blend mean | heat max | heat mean |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (name, raw) in &inputs {
-        match (measure(raw, false), measure(raw, true)) {
-            (Ok((n, r)), Ok((_, s))) => println!(
-                "| {name} | {n} | {} | {:.3} | {:.4} | {:.3} | {:.4} |",
-                r.bends, r.max, r.mean, s.max, s.mean
+        match (
+            measure(raw, WeightMethod::Rigid),
+            measure(raw, WeightMethod::Blend),
+            measure(raw, WeightMethod::Heat),
+        ) {
+            (Ok((n, r)), Ok((_, b)), Ok((_, h))) => println!(
+                "| {name} | {n} | {} | {:.3} | {:.4} | {:.3} | {:.4} | {:.3} | {:.4} |",
+                r.bends, r.max, r.mean, b.max, b.mean, h.max, h.mean
             ),
-            (Err(e), _) | (_, Err(e)) => println!("| {name} | error: {e} |"),
+            (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => println!("| {name} | error: {e} |"),
         }
     }
 }

@@ -37,6 +37,7 @@ use crate::mesh::{
 use crate::reeb::{ArcId, Place, ReebError, ReebGraph, contour, reeb_graph};
 use crate::simplify::{Graph, GraphError, Simplified, SimplifyOptions, simplify};
 use crate::skeleton::{JointId, Skeleton};
+use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
 use std::collections::HashMap;
 use std::time::Instant;
@@ -65,6 +66,20 @@ pub enum Source {
     Point([f64; 3]),
 }
 
+/// How the skin weights are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WeightMethod {
+    /// Each vertex follows the bone of its arc and level (seed 6.1).
+    Rigid,
+    /// The rigid binding blended linearly along f across each joint.
+    Blend,
+    /// Heat diffusion from the bones seeded by the rigid binding
+    /// ([`crate::skin::heat`]).
+    #[default]
+    Heat,
+}
+
 /// Options of every stage.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigOptions {
@@ -88,7 +103,10 @@ pub struct RigOptions {
     pub simplify: SimplifyOptions,
     /// Embedding. Default: [`EmbedOptions::default`].
     pub embed: EmbedOptions,
-    /// Skin weights. Default: smooth.
+    /// How the weights are computed. Default: heat diffusion (the
+    /// smallest tears under test bends, see `examples/pose_stretch.rs`).
+    pub weights: WeightMethod,
+    /// Blend zone of [`WeightMethod::Blend`]. Default: smooth, 0.3.
     pub skin: SweepSkinOptions,
     /// Snapping tolerance for user points, relative to the diagonal.
     /// Default: 0.05.
@@ -109,6 +127,7 @@ impl Default for RigOptions {
                 ..SimplifyOptions::default()
             },
             embed: EmbedOptions::default(),
+            weights: WeightMethod::default(),
             skin: SweepSkinOptions::default(),
             snap_tolerance: 0.05,
         }
@@ -168,6 +187,9 @@ pub enum RigError {
     /// Embedding failed.
     #[error("skeleton: {0}")]
     Embed(#[from] EmbedError),
+    /// Skin weights could not be computed (a bug).
+    #[error("internal error in the skin weights: {0}; this is a bug, please report it")]
+    Skin(String),
     /// A user vertex id is not in the mesh as read.
     #[error(
         "vertex {vertex} given as a feature or source is not in the mesh (it has {vertices} vertices)"
@@ -428,6 +450,8 @@ pub fn rig(
             Place::Arc(a) => Located::Arc(a.idx()),
         })
         .collect();
+    let mut sweep_opts = opts.skin.clone();
+    sweep_opts.smooth = opts.weights == WeightMethod::Blend;
     let mut conditioned_weights = sweep_weights(
         &SweepSkinInput {
             graph: &contour_graph,
@@ -437,7 +461,7 @@ pub fn rig(
             values: field.values(),
             positions: mesh.positions(),
         },
-        &opts.skin,
+        &sweep_opts,
     );
     // Vertices of components without a skeleton: the nearest joint.
     let sk = &embedded.skeleton;
@@ -456,6 +480,19 @@ pub fn rig(
         if comp[v] as usize != main_component {
             *w = vec![(nearest(mesh.positions()[v]), 1.0)];
         }
+    }
+    if opts.weights == WeightMethod::Heat {
+        let seed: Vec<JointId> = conditioned_weights
+            .iter()
+            .map(|w| {
+                w.iter()
+                    .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+                    .map(|x| x.0)
+                    .unwrap_or(JointId(0))
+            })
+            .collect();
+        conditioned_weights = heat_weights(mesh, sk, &seed, &HeatWeightOptions::default())
+            .map_err(|e| RigError::Skin(e.to_string()))?;
     }
     let weights = raw_map
         .iter()

@@ -7,7 +7,7 @@ use crate::Failure;
 use indicatif::{ProgressBar, ProgressStyle};
 use reebrig::export::{ExportOptions, Rig as ExportRig, bvh, glb, json, ply};
 use reebrig::mesh::RawMesh;
-use reebrig::rig::{Rig, RigOptions, Stage, rig};
+use reebrig::rig::{Rig, RigOptions, Stage, WeightMethod, rig};
 use reebrig::skin::SkinWeights;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -38,9 +38,11 @@ pub struct Args {
     /// Also write a picture of the skeleton in three views (SVG).
     #[arg(long)]
     pub svg: Option<PathBuf>,
-    /// Rigid weights (each vertex follows one joint) instead of smooth.
-    #[arg(long)]
-    pub rigid: bool,
+    /// Skin weights: `heat` (diffusion from the bones, seeded by the sweep:
+    /// the smallest tears), `blend` (the sweep's binding blended along the
+    /// field across each joint) or `rigid` (each vertex follows one joint).
+    #[arg(long, default_value = "heat")]
+    pub weights: String,
     /// The mesh's up axis: `y` (glTF's, written as is) or `z` (rotated to
     /// +Y up in the files written).
     #[arg(long, default_value = "y")]
@@ -171,7 +173,17 @@ pub fn summary(name: &str, r: &Rig, out: &Path) -> String {
 /// Runs `reebrig rig`.
 pub fn run(mut args: Args) -> Result<(), Failure> {
     let mut opts = args.pipeline.options()?;
-    opts.skin.smooth = !args.rigid;
+    opts.weights = match args.weights.as_str() {
+        "heat" => WeightMethod::Heat,
+        "blend" => WeightMethod::Blend,
+        "rigid" => WeightMethod::Rigid,
+        other => {
+            return Err(Failure {
+                code: 2,
+                error: anyhow::anyhow!("--weights {other:?}: use heat, blend or rigid"),
+            });
+        }
+    };
     let (raw, name) = args.pipeline.load()?;
     let out = args.output.take().unwrap_or_else(|| {
         let stem = args

@@ -5,7 +5,7 @@
 //! total order "value, then vertex id" (simulation of simplicity, DESIGN
 //! "Conventions"), so that every stage is deterministic.
 
-mod cholesky;
+pub(crate) mod cholesky;
 pub mod critical;
 pub mod distance;
 pub mod features;

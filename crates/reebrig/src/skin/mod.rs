@@ -39,6 +39,7 @@
 //! assert_eq!(w.weights()[1], [1.0, 0.0, 0.0, 0.0]);
 //! ```
 
+pub mod heat;
 pub mod sweep;
 
 use crate::mesh::vec3;

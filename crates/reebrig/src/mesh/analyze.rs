@@ -436,24 +436,7 @@ impl EdgeGroups {
 /// Vertices with more than one fan (faces joined through shared edges at the
 /// vertex), in increasing order.
 fn non_manifold_vertices(faces: &[[u32; 3]], nv: usize) -> Vec<u32> {
-    // Corners grouped by vertex (CSR).
-    let mut start = vec![0u32; nv + 1];
-    for t in faces {
-        for &v in t {
-            start[v as usize + 1] += 1;
-        }
-    }
-    for v in 0..nv {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut corners = vec![0u32; 3 * faces.len()];
-    for (f, t) in faces.iter().enumerate() {
-        for &v in t {
-            corners[fill[v as usize] as usize] = f as u32;
-            fill[v as usize] += 1;
-        }
-    }
+    let (start, corners) = super::condition::corners_by_vertex(faces, nv);
     let mut out = Vec::new();
     let mut pairs: Vec<(u32, u32)> = Vec::new();
     let mut local = UnionFind::new(0);
@@ -463,8 +446,8 @@ fn non_manifold_vertices(faces: &[[u32; 3]], nv: usize) -> Vec<u32> {
             continue;
         }
         pairs.clear();
-        for (i, &f) in fs.iter().enumerate() {
-            for &w in &faces[f as usize] {
+        for (i, &c) in fs.iter().enumerate() {
+            for &w in &faces[c as usize / 3] {
                 if w as usize != v {
                     pairs.push((w, i as u32));
                 }

@@ -524,7 +524,7 @@ fn weld_grid(p: &[[f64; 3]], exact: &[u32], dist: f64) -> Vec<u32> {
 
 /// Corners (3 f + k) grouped by vertex: CSR `(start #V+1, list #3F)`, each
 /// vertex's corners in increasing order.
-fn corners_by_vertex(faces: &[[u32; 3]], nv: usize) -> (Vec<u32>, Vec<u32>) {
+pub(super) fn corners_by_vertex(faces: &[[u32; 3]], nv: usize) -> (Vec<u32>, Vec<u32>) {
     let mut start = vec![0u32; nv + 1];
     for t in faces {
         for &v in t {

@@ -5,7 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use reebrig::export::{ExportOptions, Rig, bvh, glb, json, ply};
 use reebrig::pose::{Pose, deform_dqs, deform_lbs};
-use reebrig::skeleton::{Joint, JointId, JointOrigin, Side, Skeleton};
+use reebrig::skeleton::{Joint, JointId, Skeleton};
 use std::hint::black_box;
 
 fn capsule(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
@@ -14,13 +14,8 @@ fn capsule(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
         .iter()
         .map(|q| [q[0], if q[1] > 0.0 { q[1] + 2.0 } else { q[1] }, q[2]])
         .collect();
-    let j = |name: &str, y: f64, parent: Option<u32>| Joint {
-        name: name.into(),
-        position: [0.0, y, 0.0],
-        parent: parent.map(JointId),
-        origin: JointOrigin::Template,
-        twin: None,
-        side: Side::Center,
+    let j = |name: &str, y: f64, parent: Option<u32>| {
+        Joint::new(name, [0.0, y, 0.0], parent.map(JointId))
     };
     let s = Skeleton::new(vec![
         j("a", 0.0, None),

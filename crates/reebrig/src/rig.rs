@@ -465,16 +465,7 @@ pub fn rig(
     );
     // Vertices of components without a skeleton: the nearest joint.
     let sk = &embedded.skeleton;
-    let nearest = |p: [f64; 3]| -> JointId {
-        let j = (0..sk.len())
-            .min_by(|&x, &y| {
-                vec3::dist(sk.joints()[x].position, p)
-                    .total_cmp(&vec3::dist(sk.joints()[y].position, p))
-                    .then(x.cmp(&y))
-            })
-            .unwrap_or(0);
-        JointId(j as u32)
-    };
+    let nearest = |p: [f64; 3]| sk.nearest_joint(p);
     let comp = mesh.component_ids();
     for (v, w) in conditioned_weights.iter_mut().enumerate() {
         if comp[v] as usize != main_component {

@@ -218,6 +218,18 @@ impl Skeleton {
             .filter_map(|(i, j)| j.parent.map(|p| (p, JointId(i as u32))))
             .collect()
     }
+    /// The joint nearest a point (ties: the smaller id).
+    pub fn nearest_joint(&self, p: [f64; 3]) -> JointId {
+        let d = |j: &Joint| crate::mesh::vec3::dist(j.position, p);
+        let i = (0..self.joints.len())
+            .min_by(|&x, &y| {
+                d(&self.joints[x])
+                    .total_cmp(&d(&self.joints[y]))
+                    .then(x.cmp(&y))
+            })
+            .unwrap_or(0);
+        JointId(i as u32)
+    }
     /// Finds a joint by name.
     pub fn find(&self, name: &str) -> Option<JointId> {
         self.joints

@@ -44,13 +44,8 @@ pub fn capsule_rig(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton
         .iter()
         .map(|q| [q[0], if q[1] > 0.0 { q[1] + 1.2 } else { q[1] }, q[2]])
         .collect();
-    let j = |name: &str, y: f64, parent: Option<u32>| Joint {
-        name: name.into(),
-        position: [0.0, y, 0.0],
-        parent: parent.map(JointId),
-        origin: JointOrigin::Template,
-        twin: None,
-        side: Side::Center,
+    let j = |name: &str, y: f64, parent: Option<u32>| {
+        Joint::new(name, [0.0, y, 0.0], parent.map(JointId))
     };
     let skeleton = Skeleton::new(vec![
         j("root", 0.0, None),
@@ -85,28 +80,18 @@ pub fn star_rig(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
             [u[0] * r, u[1] * r * 0.6, u[2] * r]
         })
         .collect();
-    let mut joints = vec![Joint {
-        name: "body".into(),
-        position: [0.0; 3],
-        parent: None,
-        origin: JointOrigin::Template,
-        twin: None,
-        side: Side::Center,
-    }];
+    let mut joints = vec![Joint::new("body", [0.0; 3], None)];
     for (k, a) in arms.iter().enumerate() {
         for (m, (part, d)) in [("base", 0.35), ("mid", 0.75), ("tip", 1.1)]
             .iter()
             .enumerate()
         {
             let parent = if m == 0 { 0 } else { joints.len() as u32 - 1 };
-            joints.push(Joint {
-                name: format!("arm{k}_{part}"),
-                position: [a[0] * d, 0.0, a[2] * d],
-                parent: Some(JointId(parent)),
-                origin: JointOrigin::Template,
-                twin: None,
-                side: Side::Center,
-            });
+            joints.push(Joint::new(
+                format!("arm{k}_{part}"),
+                [a[0] * d, 0.0, a[2] * d],
+                Some(JointId(parent)),
+            ));
         }
     }
     (

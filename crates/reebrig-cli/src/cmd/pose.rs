@@ -14,7 +14,7 @@
 use crate::Failure;
 use anyhow::{anyhow, bail};
 use reebrig::pose::{Pose, deform_dqs, deform_lbs};
-use reebrig::skeleton::{Joint, JointId, JointOrigin, Side, Skeleton};
+use reebrig::skeleton::{Joint, JointId, Skeleton};
 use reebrig::skin::SkinWeights;
 use std::path::{Path, PathBuf};
 
@@ -265,13 +265,12 @@ pub fn read_glb_rig(bytes: &[u8]) -> anyhow::Result<GlbRig> {
     }
     let joints: Vec<Joint> = order
         .iter()
-        .map(|&old| Joint {
-            name: names[old].clone(),
-            position: pos[old],
-            parent: jparent[old].map(|p| JointId(new_of[p])),
-            origin: JointOrigin::Template,
-            twin: None,
-            side: Side::Center,
+        .map(|&old| {
+            Joint::new(
+                names[old].clone(),
+                pos[old],
+                jparent[old].map(|p| JointId(new_of[p])),
+            )
         })
         .collect();
     let skeleton = Skeleton::new(joints).map_err(|e| anyhow!("skin joints: {e}"))?;

@@ -60,17 +60,10 @@ pub fn export_weights(r: &Rig) -> Result<SkinWeights, Failure> {
     SkinWeights::from_sparse(&r.weights, r.skeleton().len()).map_err(Failure::internal)
 }
 
-/// Writes every file asked for; the GLB always.
-pub fn write_outputs(raw: &RawMesh, r: &Rig, glb_path: &Path, extra: &Args) -> Result<(), Failure> {
-    let weights = export_weights(r)?;
-    let er = ExportRig {
-        positions: &raw.positions,
-        faces: &raw.faces,
-        skeleton: r.skeleton(),
-        weights: &weights,
-    };
-    let eo = ExportOptions {
-        transform: match extra.up.as_str() {
+/// The file frame from `--up` and `--scale` (exit code 2 when invalid).
+pub fn export_options(args: &Args) -> Result<ExportOptions, Failure> {
+    Ok(ExportOptions {
+        transform: match args.up.as_str() {
             "y" => None,
             "z" => Some(reebrig::export::Z_UP_TO_Y_UP),
             other => {
@@ -80,29 +73,46 @@ pub fn write_outputs(raw: &RawMesh, r: &Rig, glb_path: &Path, extra: &Args) -> R
                 });
             }
         },
-        scale: if extra.scale.is_finite() && extra.scale > 0.0 {
-            extra.scale
+        scale: if args.scale.is_finite() && args.scale > 0.0 {
+            args.scale
         } else {
             return Err(Failure {
                 code: 2,
                 error: anyhow::anyhow!("--scale must be a positive number"),
             });
         },
+    })
+}
+
+/// Writes every file asked for; the GLB always.
+pub fn write_outputs(
+    raw: &RawMesh,
+    r: &Rig,
+    glb_path: &Path,
+    extra: &Args,
+    eo: &ExportOptions,
+) -> Result<(), Failure> {
+    let weights = export_weights(r)?;
+    let er = ExportRig {
+        positions: &raw.positions,
+        faces: &raw.faces,
+        skeleton: r.skeleton(),
+        weights: &weights,
     };
-    glb::write_glb(glb_path, &er, &eo).map_err(Failure::output)?;
+    glb::write_glb(glb_path, &er, eo).map_err(Failure::output)?;
     if let Some(p) = &extra.bvh {
         let bo = bvh::BvhOptions {
             test_animation: extra.bvh_animation,
             ..bvh::BvhOptions::default()
         };
-        bvh::write_bvh(p, &er, &eo, &bo).map_err(Failure::output)?;
+        bvh::write_bvh(p, &er, eo, &bo).map_err(Failure::output)?;
     }
     if let Some(p) = &extra.json {
         let sym = skeleton_json(r)["symmetry"].clone();
-        json::write_json(p, &er, &eo, Some(&sym)).map_err(Failure::output)?;
+        json::write_json(p, &er, eo, Some(&sym)).map_err(Failure::output)?;
     }
     if let Some(p) = &extra.ply {
-        ply::write_ply(p, &er, &eo).map_err(Failure::output)?;
+        ply::write_ply(p, &er, eo).map_err(Failure::output)?;
     }
     if let Some(p) = &extra.svg {
         let svg = reebrig::picture::skeleton_svg(
@@ -195,15 +205,11 @@ pub fn run(mut args: Args) -> Result<(), Failure> {
             .unwrap_or_else(|| "demo".into());
         PathBuf::from(format!("{stem}.glb"))
     });
-    if !(matches!(args.up.as_str(), "y" | "z") && args.scale.is_finite() && args.scale > 0.0) {
-        return Err(Failure {
-            code: 2,
-            error: anyhow::anyhow!("--up takes y or z, --scale a positive number"),
-        });
-    }
+    // The frame flags are checked before the pipeline runs.
+    let eo = export_options(&args)?;
     let show = !args.quiet && std::io::stderr().is_terminal();
     let r = run_pipeline(&raw, &opts, show)?;
-    write_outputs(&raw, &r, &out, &args)?;
+    write_outputs(&raw, &r, &out, &args, &eo)?;
     if !args.quiet {
         println!("{}", summary(&name, &r, &out));
     }

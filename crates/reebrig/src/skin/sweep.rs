@@ -24,7 +24,6 @@
 //! >= 0 and they sum to 1.
 
 use crate::embed::Embedded;
-use crate::mesh::vec3;
 use crate::simplify::{Fate, Graph, Simplified};
 use crate::skeleton::{JointId, JointOrigin};
 
@@ -162,15 +161,7 @@ pub fn sweep_weights(
     }
     let degree = s.degrees();
     let h = opts.blend.clamp(1e-6, 0.5);
-    let nearest = |p: [f64; 3]| -> usize {
-        (0..nj)
-            .min_by(|&x, &y| {
-                vec3::dist(sk.joints()[x].position, p)
-                    .total_cmp(&vec3::dist(sk.joints()[y].position, p))
-                    .then(x.cmp(&y))
-            })
-            .expect("a skeleton has a joint")
-    };
+    let nearest = |p: [f64; 3]| sk.nearest_joint(p).idx();
     let reachable = |j: Option<usize>| j.filter(|&j| j < nj);
 
     (0..input.located.len())

@@ -84,11 +84,11 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
     }
 }
 
-/// Issue 5's aim: both pairs of legs detected as twins. Today the hind
-/// legs are found and the front legs, which join the body at two saddles
-/// too far apart for the default beta, are not.
+/// Issue 5's aim: both pairs of legs detected as twins. The front legs
+/// hang from the chest beside the neck, whose weight is within the
+/// symmetry tolerance of theirs: the class of three must split into the
+/// twin legs and the neck.
 #[test]
-#[ignore = "issue 5: the front legs are not yet twins"]
 fn quadruped_legs_are_twins() {
     let c = quadruped(&CreatureParams::default());
     let r = rig(&raw(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();

@@ -29,7 +29,7 @@
 //! | `subdivide` | none | more joints along the limbs |
 //! | `merge_axis` | true | fewer, more meaningful joints on the axis |
 
-use super::symmetry::{Symmetry, SymmetryOptions, detect_symmetry};
+use super::symmetry::{Symmetry, SymmetryOptions, detect_symmetry_from_best_leaf};
 use crate::mesh::vec3;
 use crate::simplify::{Graph, Simplified};
 use crate::skeleton::{Joint, JointId, JointOrigin, Side, Skeleton, SkeletonError};
@@ -189,7 +189,8 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
     let degrees = s.degrees();
     let weights: Vec<f64> = s.arcs.iter().map(|a| a.weight).collect();
     let pairs: Vec<(usize, usize)> = s.arcs.iter().map(|a| (a.from, a.to)).collect();
-    let symmetry = detect_symmetry(s.nodes.len(), &pairs, &weights, source, &opts.symmetry);
+    let symmetry =
+        detect_symmetry_from_best_leaf(s.nodes.len(), &pairs, &weights, source, &opts.symmetry);
 
     let at = |arc: usize, level: f64, fallback: [f64; 3]| -> [f64; 3] {
         let o = chain_arc(g, &s.arcs[arc].chain, level);

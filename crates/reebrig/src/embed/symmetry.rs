@@ -15,6 +15,11 @@
 //! [`SymmetryOptions::weight_tolerance`], so that a leg is not the twin of a
 //! tail of the same shape.
 //!
+//! The seed walks from the source of the field, which it puts on the head
+//! by hand. Our automatic source may sit on a hand or a foot, from where no
+//! symmetry is seen: [`detect_symmetry_from_best_leaf`] walks from every
+//! leaf and keeps the walk that finds the most twins (the head or the tail).
+//!
 //! Graphs with loops (genus > 0) are walked through a breadth-first spanning
 //! tree from the root; the arcs left out do not take part.
 //!
@@ -28,12 +33,18 @@ pub struct SymmetryOptions {
     /// Largest difference between the normalized weights of corresponding
     /// arcs of two subtrees that are still twins. Default: 0.05.
     pub weight_tolerance: f64,
+    /// In [`detect_symmetry_from_best_leaf`]: walk from the leaf that finds
+    /// the most symmetry when it finds more than the given source (a source
+    /// on a hand or a foot sees no symmetry; the head or the tail does).
+    /// Default: true.
+    pub best_leaf: bool,
 }
 
 impl Default for SymmetryOptions {
     fn default() -> Self {
         SymmetryOptions {
             weight_tolerance: 0.05,
+            best_leaf: true,
         }
     }
 }
@@ -131,6 +142,109 @@ impl Tree {
     }
 }
 
+/// Splits a class of three or more subtrees where the sorted total weights
+/// show one gap much wider than the others: a neck a little heavier than
+/// two equal legs is within the tolerance of both, but the legs are twins
+/// and the neck continues the axis. Arms of nearly equal weights (the
+/// octopus) have no dominant gap and stay one rotational class.
+fn split_at_gaps(
+    tree: &Tree,
+    classes: Vec<Vec<(usize, usize)>>,
+    tol: f64,
+) -> Vec<Vec<(usize, usize)>> {
+    let mut out = Vec::new();
+    let mut todo = classes;
+    todo.reverse();
+    while let Some(mut c) = todo.pop() {
+        if c.len() < 3 {
+            out.push(c);
+            continue;
+        }
+        let key = |x: &(usize, usize)| tree.total(x.0, x.1);
+        c.sort_by(|x, y| key(x).total_cmp(&key(y)).then(x.1.cmp(&y.1)));
+        let gaps: Vec<f64> = c.windows(2).map(|w| key(&w[1]) - key(&w[0])).collect();
+        let (at, widest) =
+            gaps.iter()
+                .copied()
+                .enumerate()
+                .fold(
+                    (0, f64::NEG_INFINITY),
+                    |b, (i, g)| if g > b.1 { (i, g) } else { b },
+                );
+        let others = gaps
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != at)
+            .map(|(_, &g)| g)
+            .fold(0.0, f64::max);
+        if widest > 0.1 * tol && widest > 3.0 * others {
+            let hi = c.split_off(at + 1);
+            // Arc order inside each part, as the classes were built.
+            let mut lo = c;
+            let mut hi = hi;
+            lo.sort_by_key(|x| x.1);
+            hi.sort_by_key(|x| x.1);
+            todo.push(hi);
+            todo.push(lo);
+        } else {
+            c.sort_by_key(|x| x.1);
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// How much symmetry a walk found: twin pairs first, then members of
+/// rotational classes, then the length of the axis.
+fn score(s: &Symmetry) -> (usize, usize, usize) {
+    (
+        s.twin_nodes.len(),
+        s.rotational.iter().map(|c| c.arcs.len()).sum(),
+        s.axis_nodes.len(),
+    )
+}
+
+/// [`detect_symmetry`] from `source`, or, when
+/// [`SymmetryOptions::best_leaf`] is set, from the leaf (a node of degree
+/// 1) whose walk finds strictly more symmetry (more twin pairs, then more
+/// rotational members, then a longer axis; ties go to the source, then to
+/// the smaller node id). Cost: one walk per leaf, O(L N log N).
+///
+/// ```
+/// use reebrig::embed::symmetry::{detect_symmetry_from_best_leaf, SymmetryOptions};
+/// // The quadruped of `detect_symmetry`'s example, walked from a hind foot (7):
+/// let arcs = [(0, 1), (1, 2), (2, 3), (1, 4), (1, 5), (2, 6), (2, 7)];
+/// let w = [0.2, 0.4, 0.3, 0.35, 0.35, 0.4, 0.4];
+/// let s = detect_symmetry_from_best_leaf(8, &arcs, &w, 7, &SymmetryOptions::default());
+/// assert_eq!(s.twin_nodes, vec![(4, 5), (6, 7)]);
+/// ```
+pub fn detect_symmetry_from_best_leaf(
+    nodes: usize,
+    arcs: &[(usize, usize)],
+    weights: &[f64],
+    source: usize,
+    opts: &SymmetryOptions,
+) -> Symmetry {
+    let mut best = detect_symmetry(nodes, arcs, weights, source, opts);
+    if !opts.best_leaf {
+        return best;
+    }
+    let mut degree = vec![0usize; nodes];
+    for &(a, b) in arcs {
+        if a < nodes && b < nodes {
+            degree[a] += 1;
+            degree[b] += 1;
+        }
+    }
+    for leaf in (0..nodes).filter(|&n| degree[n] == 1 && n != source) {
+        let s = detect_symmetry(nodes, arcs, weights, leaf, opts);
+        if score(&s) > score(&best) {
+            best = s;
+        }
+    }
+    best
+}
+
 /// Detects the symmetry axis from `root` of a graph given by its node count,
 /// its arcs (as node pairs, any direction) and their normalized weights.
 ///
@@ -212,6 +326,7 @@ pub fn detect_symmetry(
                 None => classes.push(vec![k]),
             }
         }
+        let classes = split_at_gaps(&tree, classes, opts.weight_tolerance);
         for c in classes.iter().filter(|c| c.len() >= 2) {
             let mut arcs: Vec<usize> = c.iter().map(|x| x.1).collect();
             arcs.sort_unstable();
@@ -304,9 +419,28 @@ mod tests {
             0,
             &SymmetryOptions {
                 weight_tolerance: 1.0,
+                ..SymmetryOptions::default()
             },
         );
         assert_eq!(s.twin_nodes, vec![(2, 3)]);
+    }
+
+    #[test]
+    fn a_neck_a_little_heavier_than_the_legs_is_not_their_triplet() {
+        // Tail 0 -> pelvis 1 (hind legs 2, 3) -> chest 4 with front legs 5,
+        // 6 and the neck-head 7, all within the tolerance of each other.
+        let arcs = vec![(0, 1), (1, 2), (1, 3), (1, 4), (4, 5), (4, 6), (4, 7)];
+        let w = vec![0.3, 0.35, 0.351, 0.4, 0.3, 0.301, 0.34];
+        let s = detect_symmetry(8, &arcs, &w, 0, &SymmetryOptions::default());
+        assert!(s.rotational.is_empty(), "{:?}", s.rotational);
+        assert_eq!(s.twin_nodes, vec![(2, 3), (5, 6)]);
+        assert_eq!(s.axis_nodes, vec![0, 1, 4, 7]);
+        // Without the gap (a neck as heavy as the legs) the three are one
+        // rotational class and the axis stops at the chest.
+        let w = vec![0.3, 0.35, 0.351, 0.4, 0.3, 0.301, 0.302];
+        let s = detect_symmetry(8, &arcs, &w, 0, &SymmetryOptions::default());
+        assert_eq!(s.rotational.len(), 1);
+        assert_eq!(s.axis_nodes, vec![0, 1, 4]);
     }
 
     #[test]

@@ -1,0 +1,168 @@
+//! The whole rig, per stage (issues 5 and 6): file bytes -> mesh -> rig ->
+//! GLB bytes, on procedural quadrupeds from about 10k to 200k vertices and,
+//! when `../shared` is beside the checkout, on the 52k-vertex TOSCA
+//! michael and the 42k-vertex elephant.
+//!
+//! - `nice cargo bench --bench rig`: criterion on the whole job (load to
+//!   GLB bytes) for the ~50k-vertex quadruped and michael.
+//! - `REEBRIG_BENCH_ONESHOT=1 nice cargo bench --bench rig`: every mesh,
+//!   the median of five runs of every stage (read, the stages of
+//!   [`reebrig::rig::Rig::timings`], GLB bytes), printed as a markdown
+//!   table with microseconds per vertex and the ratio of simplification +
+//!   embedding to the harmonic field (issue 5 asks for under 1).
+//!
+//! Run with `RAYON_NUM_THREADS=1` for the one-core figures (the winding
+//! numbers of the inside test are the only parallel part).
+
+use criterion::{Criterion, criterion_group};
+use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
+use reebrig::io::{PlyEncoding, read_mesh_bytes, write_ply_to};
+use reebrig::rig::{RigOptions, rig};
+use reebrig::shapes::{CreatureParams, quadruped};
+use reebrig::skin::SkinWeights;
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// A named mesh file, as bytes.
+struct Input {
+    name: String,
+    path: PathBuf,
+    bytes: Vec<u8>,
+}
+
+fn quadruped_ply(resolution: u32) -> Input {
+    let c = quadruped(&CreatureParams {
+        resolution,
+        ..CreatureParams::default()
+    });
+    let mut bytes = Vec::new();
+    write_ply_to(
+        &mut bytes,
+        c.mesh.positions(),
+        c.mesh.faces(),
+        None,
+        None,
+        PlyEncoding::BinaryLittleEndian,
+    )
+    .expect("writing to memory");
+    Input {
+        name: format!("quadruped/{resolution} ({} v)", c.mesh.num_vertices()),
+        path: PathBuf::from(format!("quadruped_{resolution}.ply")),
+        bytes,
+    }
+}
+
+fn shared(file: &str) -> Option<Input> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes");
+    let path = dir.join(file);
+    let bytes = std::fs::read(&path).ok()?;
+    Some(Input {
+        name: file.to_string(),
+        path,
+        bytes,
+    })
+}
+
+/// Read, rig and write the GLB bytes; the per-stage seconds, read first
+/// and GLB last.
+fn job(input: &Input, opts: &RigOptions) -> (usize, Vec<(&'static str, f64)>) {
+    let t = Instant::now();
+    let raw = read_mesh_bytes(&input.bytes, &input.path, None).expect("readable");
+    let mut stages = vec![("read", t.elapsed().as_secs_f64())];
+    let r = rig(&raw, opts, &mut |_| {}).expect("rigged");
+    stages.extend(r.timings.iter().map(|(s, t)| (s.name(), *t)));
+    let t = Instant::now();
+    let weights = SkinWeights::from_sparse(&r.weights, r.skeleton().len()).expect("weights");
+    let er = ExportRig {
+        positions: &raw.positions,
+        faces: &raw.faces,
+        skeleton: r.skeleton(),
+        weights: &weights,
+    };
+    let bytes = glb::glb_bytes(&er, &ExportOptions::default()).expect("glb");
+    black_box(bytes);
+    stages.push(("glb", t.elapsed().as_secs_f64()));
+    (raw.positions.len(), stages)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn oneshot(inputs: &[Input]) {
+    let opts = RigOptions::default();
+    let mut header = false;
+    for input in inputs {
+        let runs: Vec<_> = (0..5).map(|_| job(input, &opts)).collect();
+        let n = runs[0].0;
+        let names: Vec<&str> = runs[0].1.iter().map(|s| s.0).collect();
+        let med: Vec<f64> = (0..names.len())
+            .map(|k| median(runs.iter().map(|r| r.1[k].1).collect()))
+            .collect();
+        if !header {
+            println!(
+                "| mesh | vertices | {} | total ms | us/vertex | (simplify+embed)/field |",
+                names.join(" ms | ") + " ms"
+            );
+            println!("|{}", "---|".repeat(names.len() + 5));
+            header = true;
+        }
+        let get = |name: &str| {
+            names
+                .iter()
+                .position(|&x| x == name)
+                .map_or(0.0, |k| med[k])
+        };
+        let total: f64 = med.iter().sum();
+        let cells: Vec<String> = med.iter().map(|t| format!("{:.1}", t * 1e3)).collect();
+        println!(
+            "| {} | {n} | {} | {:.1} | {:.2} | {:.3} |",
+            input.name,
+            cells.join(" | "),
+            total * 1e3,
+            total * 1e6 / n as f64,
+            (get("simplify") + get("embed")) / get("field"),
+        );
+    }
+}
+
+fn inputs(oneshot: bool) -> Vec<Input> {
+    let sizes: &[u32] = if oneshot {
+        &[100, 160, 230, 330]
+    } else {
+        &[230]
+    };
+    let mut v: Vec<Input> = sizes.iter().map(|&r| quadruped_ply(r)).collect();
+    let files: &[&str] = if oneshot {
+        &["tosca_michael0.off", "sumner_elephant_cragl.obj"]
+    } else {
+        &["tosca_michael0.off"]
+    };
+    v.extend(files.iter().filter_map(|f| shared(f)));
+    v
+}
+
+fn bench(c: &mut Criterion) {
+    let opts = RigOptions::default();
+    for input in inputs(false) {
+        let mut g = c.benchmark_group("rig");
+        g.sample_size(10);
+        g.bench_function(format!("load to glb {}", input.name), |b| {
+            b.iter(|| job(black_box(&input), &opts))
+        });
+        g.finish();
+    }
+}
+
+criterion_group!(benches, bench);
+
+fn main() {
+    if std::env::var_os("REEBRIG_BENCH_ONESHOT").is_some() {
+        oneshot(&inputs(true));
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -205,8 +205,8 @@ fn score(s: &Symmetry) -> (usize, usize, usize) {
 }
 
 /// [`detect_symmetry`] from `source`, or, when
-/// [`SymmetryOptions::best_leaf`] is set, from the leaf (a node of degree
-/// 1) whose walk finds strictly more symmetry (more twin pairs, then more
+/// [`SymmetryOptions::best_leaf`] is set, from the leaf (a node of one
+/// arc) whose walk finds strictly more symmetry (more twin pairs, then more
 /// rotational members, then a longer axis; ties go to the source, then to
 /// the smaller node id). Cost: one walk per leaf, O(L N log N).
 ///

@@ -21,6 +21,8 @@
 //!   symmetry axis nearest the centre of mass), which also breaks the loops
 //!   of genus > 0 graphs (the arc that closes a loop loses its last bone).
 //!   Joints of other mesh components are left out and counted.
+//! - Inside (beyond the seed): a joint the inside test rejects moves along
+//!   one of its bones, at most halfway, to the first point inside.
 //!
 //! | option | default | effect |
 //! |---|---|---|
@@ -28,6 +30,7 @@
 //! | `epsilon` | 0.02 | saddle neighbours further from the saddle when raised |
 //! | `subdivide` | none | more joints along the limbs |
 //! | `merge_axis` | true | fewer, more meaningful joints on the axis |
+//! | `pull_inside` | true | joints outside the mesh move inside along a bone |
 
 use super::symmetry::{Symmetry, SymmetryOptions, detect_symmetry_from_best_leaf};
 use crate::mesh::vec3;
@@ -79,6 +82,10 @@ pub struct EmbedOptions {
     pub subdivide: Subdivide,
     /// Root joint. Default: [`RootChoice::Auto`].
     pub root: RootChoice,
+    /// Move a joint that lies outside the mesh a little along one of its
+    /// bones until it is inside (needs [`EmbedInput::inside`]). Default:
+    /// true.
+    pub pull_inside: bool,
 }
 
 impl Default for EmbedOptions {
@@ -90,6 +97,7 @@ impl Default for EmbedOptions {
             merge_axis: true,
             subdivide: Subdivide::None,
             root: RootChoice::Auto,
+            pull_inside: true,
         }
     }
 }
@@ -140,6 +148,51 @@ pub struct Embedded {
     pub joint_arc: Vec<Option<usize>>,
     /// Joints left out because they belong to another component.
     pub dropped_joints: usize,
+    /// Joints moved along a bone to get inside the mesh
+    /// ([`EmbedOptions::pull_inside`]).
+    pub pulled_inside: usize,
+}
+
+/// Moves each joint that `inside` rejects along one of its bones, to the
+/// nearest of the points at 10 %, 20 %, ... 50 % of the way to its parent
+/// or to a child (parent first, then children in joint order) that
+/// `inside` accepts; a joint with no such point stays. Contour centroids
+/// fall outside where a level set is strongly curved (the flat sole of a
+/// foot, an ear, a face); the bone to a neighbour almost always enters the
+/// limb. Top-down, so a child sees its parent's new place. Returns how
+/// many joints moved.
+fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize {
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); joints.len()];
+    for (j, joint) in joints.iter().enumerate() {
+        if let Some(p) = joint.parent {
+            children[p.idx()].push(j);
+        }
+    }
+    let mut moved = 0;
+    for j in 0..joints.len() {
+        let here = joints[j].position;
+        if inside(here) {
+            continue;
+        }
+        let neighbours: Vec<[f64; 3]> = joints[j]
+            .parent
+            .map(|p| joints[p.idx()].position)
+            .into_iter()
+            .chain(children[j].iter().map(|&c| joints[c].position))
+            .collect();
+        let found = (1..=5).find_map(|k| {
+            let t = 0.1 * k as f64;
+            neighbours
+                .iter()
+                .map(|&q| vec3::lerp(here, q, t))
+                .find(|&p| inside(p))
+        });
+        if let Some(p) = found {
+            joints[j].position = p;
+            moved += 1;
+        }
+    }
+    moved
 }
 
 #[derive(Clone, Debug)]
@@ -533,9 +586,14 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
             out[i2].twin = Some(JointId(i1 as u32));
         }
     }
+    let pulled_inside = match input.inside {
+        Some(inside) if opts.pull_inside => pull_inside(&mut out, inside),
+        _ => 0,
+    };
     let joint_node = order.iter().map(|&j| joints[j].node).collect();
     let joint_arc = order.iter().map(|&j| joints[j].arc).collect();
     Ok(Embedded {
+        pulled_inside,
         skeleton: Skeleton::new(out)?,
         symmetry,
         joint_node,
@@ -610,6 +668,14 @@ mod tests {
     }
 
     fn run(st: &Star, opts: &EmbedOptions) -> Embedded {
+        run_with(st, opts, None)
+    }
+
+    fn run_with(
+        st: &Star,
+        opts: &EmbedOptions,
+        inside: Option<&dyn Fn([f64; 3]) -> bool>,
+    ) -> Embedded {
         let s = simplify(
             &st.graph,
             &SimplifyOptions {
@@ -631,7 +697,7 @@ mod tests {
             source: 0,
             centroid: &centroid,
             node_position: &node_position,
-            inside: None,
+            inside,
             center_of_mass: [1.0, 0.0, 0.0],
         };
         embed_skeleton(&input, opts).unwrap()
@@ -705,6 +771,30 @@ mod tests {
             let on_leg = (p[0] >= 1.0 - 1e-9) && ((p[1].abs() - (p[0] - 1.0)).abs() < 1e-9);
             assert!(on_axis || on_leg, "{p:?}");
         }
+    }
+
+    #[test]
+    fn joints_outside_are_pulled_along_a_bone() {
+        // "Inside" is the slab x <= 1.9: the leg tips at x = 1.95 are out.
+        let st = star();
+        let inside = |p: [f64; 3]| p[0] <= 1.9;
+        let e = run_with(&st, &EmbedOptions::default(), Some(&inside));
+        assert_eq!(e.pulled_inside, 2);
+        for (i, j) in e.skeleton.joints().iter().enumerate() {
+            assert!(inside(j.position), "joint {i} at {:?}", j.position);
+            // Still on its bone: the leg segments y = +-(x - 1).
+            if j.position[0] > 1.0 {
+                assert!((j.position[1].abs() - (j.position[0] - 1.0)).abs() < 1e-9);
+            }
+        }
+        // Switched off, the tips stay where the contours put them.
+        let off = EmbedOptions {
+            pull_inside: false,
+            ..EmbedOptions::default()
+        };
+        let e = run_with(&st, &off, Some(&inside));
+        assert_eq!(e.pulled_inside, 0);
+        assert!(e.skeleton.joints().iter().any(|j| !inside(j.position)));
     }
 
     #[test]

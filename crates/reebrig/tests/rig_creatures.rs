@@ -16,6 +16,42 @@ fn raw(m: &reebrig::mesh::ManifoldMesh) -> RawMesh {
     }
 }
 
+/// Distance from `p` to the segment `a b`.
+fn to_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let ab = vec3::sub(b, a);
+    let l2 = vec3::dot(ab, ab);
+    let t = if l2 > 0.0 {
+        (vec3::dot(vec3::sub(p, a), ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    vec3::dist(p, vec3::lerp(a, b, t))
+}
+
+/// Mean distance from points sampled every `step` along the true bones to
+/// the nearest bone of `sk` (the other half of the chamfer distance).
+fn true_to_ours(c: &reebrig::shapes::Creature, sk: &reebrig::skeleton::Skeleton, step: f64) -> f64 {
+    let ours: Vec<([f64; 3], [f64; 3])> = sk
+        .joints()
+        .iter()
+        .filter_map(|j| j.parent.map(|p| (sk.joint(p).position, j.position)))
+        .collect();
+    let (mut sum, mut n) = (0.0, 0usize);
+    for [a, b] in c.skeleton.bones() {
+        let (pa, pb) = (c.skeleton.joints[a], c.skeleton.joints[b]);
+        let k = (vec3::dist(pa, pb) / step).ceil().max(1.0) as usize;
+        for i in 0..=k {
+            let q = vec3::lerp(pa, pb, i as f64 / k as f64);
+            sum += ours
+                .iter()
+                .map(|&(x, y)| to_segment(q, x, y))
+                .fold(f64::INFINITY, f64::min);
+            n += 1;
+        }
+    }
+    sum / n as f64
+}
+
 #[test]
 fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
     let p = CreatureParams::default();
@@ -55,15 +91,16 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
             .iter()
             .filter(|j| winding_number(c.mesh.positions(), c.mesh.faces(), j.position) > 0.5)
             .count();
-        // Issue 5 aims at 100 %; the biped's shoulders sit outside today
-        // (14 of 16). This floor must not regress.
-        assert!(
-            inside as f64 >= 0.85 * sk.len() as f64,
+        // Issue 5 aims at 100 % (joints outside move along a bone).
+        assert_eq!(
+            inside,
+            sk.len(),
             "{name}: only {inside} of {} joints inside",
             sk.len()
         );
-        // Every joint is near a true bone (2 % of the diagonal is the
-        // issue's aim; 6 % here, as a floor that must not regress).
+        // Every joint is near a true bone and back (chamfer): 2 % of the
+        // diagonal is the issue's aim; 1.7-2.7 % measured each way today,
+        // 3 % here as a floor that must not regress.
         let mean: f64 = sk
             .joints()
             .iter()
@@ -71,9 +108,23 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
             .sum::<f64>()
             / sk.len() as f64;
         assert!(
-            mean / diag < 0.06,
+            mean / diag < 0.03,
             "{name}: joints {:.3} of the diagonal from the true bones",
             mean / diag
+        );
+        // And back: the true bones to our bones.
+        let back = true_to_ours(&c, sk, 0.005 * diag);
+        println!(
+            "{name}: joints to true bones {:.4}, true bones to ours {:.4}, chamfer {:.4} of the diagonal; {inside}/{} inside",
+            mean / diag,
+            back / diag,
+            0.5 * (mean + back) / diag,
+            sk.len()
+        );
+        assert!(
+            back / diag < 0.03,
+            "{name}: true bones {:.3} of the diagonal from ours",
+            back / diag
         );
         let w = SkinWeights::from_sparse(&r.weights, sk.len()).unwrap();
         assert_eq!(w.indices().len(), c.mesh.num_vertices());
@@ -168,5 +219,52 @@ fn rotating_and_reindexing_gives_the_same_skeleton() {
             .map(|k| vec3::dist(k.position, want))
             .fold(f64::INFINITY, f64::min);
         assert!(best < 1e-6 * diag, "joint {} moved by {best}", j.name);
+    }
+}
+
+/// Issue 5's aim with automatic subdivision (joints where the centroid
+/// curve bends, bones inside): the chamfer distance between our skeleton
+/// and the true one under 2 % of the diagonal (the hand's fingers branch
+/// from a chain of knuckle saddles, not from one palm joint: 2.5 % there),
+/// every joint inside, and no more than twice the true joint count.
+#[test]
+fn automatic_subdivision_brings_the_chamfer_under_two_percent() {
+    let p = CreatureParams::default();
+    let mut opts = RigOptions::default();
+    opts.embed.subdivide = reebrig::embed::Subdivide::Auto;
+    for (name, c, aim) in [
+        ("quadruped", quadruped(&p), 0.02),
+        ("biped", biped(&p), 0.02),
+        ("hand", hand(&p), 0.025),
+        ("octopus", octopus(6, &p), 0.02),
+    ] {
+        let r = rig(&raw(&c.mesh), &opts, &mut |_| {}).unwrap();
+        let sk = r.skeleton();
+        let diag = c.mesh.diagonal();
+        let there: f64 = sk
+            .joints()
+            .iter()
+            .map(|j| c.skeleton.distance_to_bones(j.position))
+            .sum::<f64>()
+            / sk.len() as f64;
+        let back = true_to_ours(&c, sk, 0.005 * diag);
+        let chamfer = 0.5 * (there + back) / diag;
+        println!("{name}: {} joints, chamfer {chamfer:.4}", sk.len());
+        assert!(
+            chamfer < aim,
+            "{name}: chamfer {chamfer:.4} of the diagonal"
+        );
+        assert!(
+            sk.len() <= 2 * c.skeleton.len(),
+            "{name}: {} joints",
+            sk.len()
+        );
+        for j in sk.joints() {
+            assert!(
+                winding_number(c.mesh.positions(), c.mesh.faces(), j.position) > 0.5,
+                "{name}: joint {} outside",
+                j.name
+            );
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! `reebrig batch DIR [-o OUTDIR] [--jobs N]`: rig every mesh of a folder
 //! in parallel, never stopping at a bad file; a TSV and a JSON report.
 
-use super::pipeline::{PipelineArgs, read};
+use super::pipeline::read;
 use crate::Failure;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -38,19 +38,8 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
     let start = Instant::now();
     let res = std::panic::catch_unwind(|| -> Result<serde_json::Value, String> {
         let raw = read(path).map_err(|f| format!("{:#}", f.error))?;
-        let opts = PipelineArgs {
-            mesh: None,
-            features: "auto".into(),
-            source: None,
-            laplacian: "robust".into(),
-            alpha: "auto".into(),
-            beta: 0.01,
-            sigma: 0.05,
-            subdivide: "none".into(),
-            root: None,
-        }
-        .options()
-        .map_err(|f| format!("{:#}", f.error))?;
+        // The defaults of `reebrig rig` (the library's).
+        let opts = reebrig::rig::RigOptions::default();
         let r = reebrig::rig::rig(&raw, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
         let w =
             SkinWeights::from_sparse(&r.weights, r.skeleton().len()).map_err(|e| e.to_string())?;

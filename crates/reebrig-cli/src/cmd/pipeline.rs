@@ -34,7 +34,8 @@ pub struct PipelineArgs {
     /// Tip joints this far into their limb (fraction of the limb's range).
     #[arg(long, default_value_t = 0.05)]
     pub sigma: f64,
-    /// Extra joints: `none`, `gamma=G`, `joints=N`, `auto`, or `arcs=I,J,...`.
+    /// Extra joints: `none`, `auto` (where the limbs bend, and until every
+    /// bone is inside), `gamma=G`, `joints=N`, or `arcs=I,J,...`.
     #[arg(long, default_value = "none")]
     pub subdivide: String,
     /// Root joint: the joint nearest this point `x:y:z`. Default: the axis

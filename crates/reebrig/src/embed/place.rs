@@ -15,8 +15,10 @@
 //!   has the lower value (into the only one at the end of the axis).
 //! - Subdivision (seed 4.3): extra joints at evenly spaced levels along an
 //!   arc, each at its contour centroid: by a weight threshold gamma, to a
-//!   target number of joints, on named arcs, or automatically (bisect until
-//!   every bone lies inside the mesh). Twin arcs get the same number.
+//!   target number of joints, on named arcs, or automatically: where the
+//!   curve of contour centroids bends most (figure 4.13, by
+//!   Douglas-Peucker), then bisecting until every bone lies inside the
+//!   mesh. Twin arcs get the same joints.
 //! - The tree: breadth-first from the root joint (default: the joint of the
 //!   symmetry axis nearest the centre of mass), which also breaks the loops
 //!   of genus > 0 graphs (the arc that closes a loop loses its last bone).
@@ -49,8 +51,9 @@ pub enum Subdivide {
     Joints(usize),
     /// Split these simplified arcs in two (user choice).
     Arcs(Vec<usize>),
-    /// Bisect each bone until it lies inside the mesh (needs
-    /// [`EmbedInput::inside`]), at most 3 times per arc.
+    /// Joints where the chain of contour centroids bends most (seed
+    /// figure 4.13), then bisect each bone until it lies inside the mesh
+    /// (with [`EmbedInput::inside`]), three rounds at most.
     Auto,
 }
 
@@ -408,29 +411,50 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
                 }
             }
         }
-        Subdivide::Auto => {
-            if let Some(inside) = input.inside {
-                for (arc, e) in extra.iter_mut().enumerate() {
-                    for k in [0usize, 1, 3, 7] {
-                        *e = k;
-                        let pts = chain_points(&joints, s, arc, k, &end_joint, &end_level, &at);
-                        let ok = pts.windows(2).all(|w| {
-                            [0.25, 0.5, 0.75]
-                                .iter()
-                                .all(|&t| inside(vec3::lerp(w[0], w[1], t)))
-                        });
-                        if ok {
-                            break;
-                        }
-                    }
-                }
-            }
-        }
+        Subdivide::Auto => {}
     }
     for &(a1, a2) in &symmetry.twin_arcs {
         let m = extra[a1].max(extra[a2]);
         extra[a1] = m;
         extra[a2] = m;
+    }
+    // Extra joints per arc as fractions of the way from its lower end
+    // level to its upper one, increasing.
+    let mut fractions: Vec<Vec<f64>> = extra
+        .iter()
+        .map(|&k| (1..=k).map(|i| i as f64 / (k + 1) as f64).collect())
+        .collect();
+    if opts.subdivide == Subdivide::Auto {
+        for (arc, f) in fractions.iter_mut().enumerate() {
+            let ends = |side: usize| {
+                let n = if side == 0 {
+                    s.arcs[arc].from
+                } else {
+                    s.arcs[arc].to
+                };
+                end_joint[arc][side]
+                    .map_or(joints[resolve_now(&redirect, n)].pos, |j| joints[j].pos)
+            };
+            let (p0, p1) = (ends(0), ends(1));
+            let [l0, l1] = end_level[arc];
+            let point = |t: f64| at(arc, l0 + (l1 - l0) * t, vec3::lerp(p0, p1, t));
+            *f = auto_fractions(p0, p1, &point, input.inside);
+        }
+        // Twin arcs: the richer chain for both (mirror images bend alike).
+        for &(a1, a2) in &symmetry.twin_arcs {
+            let (x1, x2) = (s.arcs[a1].from, s.arcs[a2].from);
+            let same = x1 == x2 || symmetry.twin_nodes.contains(&(x1.min(x2), x1.max(x2)));
+            let (rich, poor) = if fractions[a1].len() >= fractions[a2].len() {
+                (a1, a2)
+            } else {
+                (a2, a1)
+            };
+            let mut f = fractions[rich].clone();
+            if !same {
+                f = f.iter().rev().map(|t| 1.0 - t).collect();
+            }
+            fractions[poor] = f;
+        }
     }
 
     // Chains of joints along each arc, and the edges between joints.
@@ -442,9 +466,8 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
             chain.push(j);
         }
         let [l0, l1] = end_level[arc];
-        let k = extra[arc];
-        for i in 1..=k {
-            let level = l0 + (l1 - l0) * i as f64 / (k + 1) as f64;
+        for &t in &fractions[arc] {
+            let level = l0 + (l1 - l0) * t;
             let prev = joints[*chain.last().expect("non-empty")].pos;
             let pos = at(arc, level, prev);
             joints.push(Pj {
@@ -609,32 +632,102 @@ fn level_of(j: &Pj) -> f64 {
     }
 }
 
-/// Points of an arc's joint chain with `k` extra joints (for the inside test).
-fn chain_points(
-    joints: &[Pj],
-    s: &Simplified,
-    arc: usize,
-    k: usize,
-    end_joint: &[[Option<usize>; 2]],
-    end_level: &[[f64; 2]],
-    at: &dyn Fn(usize, f64, [f64; 3]) -> [f64; 3],
-) -> Vec<[f64; 3]> {
-    let a = &s.arcs[arc];
-    let mut pts = vec![joints[a.from].pos];
-    if let Some(j) = end_joint[arc][0] {
-        pts.push(joints[j].pos);
+/// Follows `redirect` (axis merging) to the joint that stands for `j`.
+fn resolve_now(redirect: &[usize], mut j: usize) -> usize {
+    while redirect[j] != j {
+        j = redirect[j];
     }
-    let [l0, l1] = end_level[arc];
-    for i in 1..=k {
-        let level = l0 + (l1 - l0) * i as f64 / (k + 1) as f64;
-        let prev = *pts.last().expect("non-empty");
-        pts.push(at(arc, level, prev));
+    j
+}
+
+/// Samples of the centroid curve per arc for [`Subdivide::Auto`].
+const BEND_SAMPLES: usize = 16;
+/// No bend joint closer than this fraction of the arc to another joint (no
+/// tiny bones where the centroids wander near a tip).
+const MIN_SPACING: f64 = 0.125;
+/// A bend gets a joint when the centroid curve strays from the chord by
+/// more than this fraction of the chord's length (about 20 degrees).
+const BEND_TOLERANCE: f64 = 0.1;
+
+/// [`Subdivide::Auto`] on one arc from `p0` (fraction 0) to `p1`
+/// (fraction 1), `point(t)` being the contour centroid at fraction `t`:
+/// joints where the curve of [`BEND_SAMPLES`] centroids bends most
+/// (figure 4.13), by Douglas-Peucker: the sample farthest from the chord
+/// gets a joint when it is farther than [`BEND_TOLERANCE`] of the chord,
+/// and both halves are treated the same way. Then, with an inside test,
+/// each bone whose quarter points are not all inside is halved, three
+/// rounds at most. With an inside test, a new joint must itself be inside
+/// (a centroid of a strongly curved contour is not).
+fn auto_fractions(
+    p0: [f64; 3],
+    p1: [f64; 3],
+    point: &dyn Fn(f64) -> [f64; 3],
+    inside: Option<&dyn Fn([f64; 3]) -> bool>,
+) -> Vec<f64> {
+    let samples: Vec<(f64, [f64; 3])> = (1..BEND_SAMPLES)
+        .map(|i| {
+            let t = i as f64 / BEND_SAMPLES as f64;
+            (t, point(t))
+        })
+        .collect();
+    let mut keep: Vec<(f64, [f64; 3])> = Vec::new();
+    let mut todo = vec![((0.0, p0), (1.0, p1))];
+    while let Some(((ta, pa), (tb, pb))) = todo.pop() {
+        let chord = vec3::dist(pa, pb);
+        let far = samples
+            .iter()
+            .filter(|(t, _)| *t >= ta + MIN_SPACING - 1e-12 && *t <= tb - MIN_SPACING + 1e-12)
+            .map(|&(t, q)| (t, q, segment_distance(q, pa, pb)))
+            .max_by(|x, y| x.2.total_cmp(&y.2).then(y.0.total_cmp(&x.0)));
+        if let Some((t, q, d)) = far
+            && d > BEND_TOLERANCE * chord
+            && d > 0.0
+            && inside.is_none_or(|f| f(q))
+        {
+            keep.push((t, q));
+            todo.push(((ta, pa), (t, q)));
+            todo.push(((t, q), (tb, pb)));
+        }
     }
-    if let Some(j) = end_joint[arc][1] {
-        pts.push(joints[j].pos);
+    keep.sort_by(|x, y| x.0.total_cmp(&y.0));
+    if let Some(inside) = inside {
+        for _ in 0..3 {
+            let mut chain = vec![(0.0, p0)];
+            chain.extend(keep.iter().copied());
+            chain.push((1.0, p1));
+            let mut added = Vec::new();
+            for w in chain.windows(2) {
+                let ok = [0.25, 0.5, 0.75]
+                    .iter()
+                    .all(|&t| inside(vec3::lerp(w[0].1, w[1].1, t)));
+                let t = 0.5 * (w[0].0 + w[1].0);
+                if !ok && t - w[0].0 >= 0.5 * MIN_SPACING {
+                    let q = point(t);
+                    if inside(q) {
+                        added.push((t, q));
+                    }
+                }
+            }
+            if added.is_empty() {
+                break;
+            }
+            keep.extend(added);
+            keep.sort_by(|x, y| x.0.total_cmp(&y.0));
+        }
     }
-    pts.push(joints[a.to].pos);
-    pts
+    keep.into_iter().map(|x| x.0).collect()
+}
+
+/// Distance from `p` to the segment `a b`.
+fn segment_distance(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let ab = vec3::sub(b, a);
+    let l2 = vec3::dot(ab, ab);
+    let t = if l2 > 0.0 {
+        (vec3::dot(vec3::sub(p, a), ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    vec3::dist(p, vec3::lerp(a, b, t))
 }
 
 #[cfg(test)]
@@ -795,6 +888,36 @@ mod tests {
         let e = run_with(&st, &off, Some(&inside));
         assert_eq!(e.pulled_inside, 0);
         assert!(e.skeleton.joints().iter().any(|j| !inside(j.position)));
+    }
+
+    #[test]
+    fn automatic_subdivision_puts_a_joint_at_the_bend() {
+        // An L: from (0,0,0) up to (0,1,0) at t = 0.5, then to (1,1,0).
+        let l = |t: f64| {
+            if t <= 0.5 {
+                [0.0, 2.0 * t, 0.0]
+            } else {
+                [2.0 * t - 1.0, 1.0, 0.0]
+            }
+        };
+        let f = auto_fractions(l(0.0), l(1.0), &l, None);
+        assert_eq!(f, vec![0.5]);
+        // A straight limb gets no joint.
+        let straight = |t: f64| [t, 0.0, 0.0];
+        assert!(auto_fractions([0.0; 3], [1.0, 0.0, 0.0], &straight, None).is_empty());
+        // A bend whose centroid is outside is not a joint.
+        let outside = |p: [f64; 3]| p[1] < 0.9;
+        let f = auto_fractions(l(0.0), l(1.0), &l, Some(&outside));
+        assert!(f.iter().all(|&t| outside(l(t))), "{f:?}");
+        // An arched limb (a bulge of 0.25 over a chord of 1) gets a joint
+        // near its top, and every joint is inside the band 0 <= y < 0.3.
+        let arch = |t: f64| [t, 0.25 * (std::f64::consts::PI * t).sin(), 0.0];
+        let band = |p: [f64; 3]| p[1] > -0.01 && p[1] < 0.3;
+        let f = auto_fractions(arch(0.0), arch(1.0), &arch, Some(&band));
+        assert!(!f.is_empty());
+        for t in f {
+            assert!(band(arch(t)));
+        }
     }
 
     #[test]

@@ -91,6 +91,21 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
             .iter()
             .filter(|j| winding_number(c.mesh.positions(), c.mesh.faces(), j.position) > 0.5)
             .count();
+        // No zero-length bone (an animator cannot rotate it).
+        let extent = reebrig::mesh::bounding_box(
+            &sk.joints().iter().map(|j| j.position).collect::<Vec<_>>(),
+        )
+        .map_or(0.0, |(lo, hi)| vec3::dist(lo, hi));
+        for j in sk.joints() {
+            if let Some(p) = j.parent {
+                let l = vec3::dist(j.position, sk.joint(p).position);
+                assert!(
+                    l >= 1e-3 * extent,
+                    "{name}: bone to {} is {l:e} long",
+                    j.name
+                );
+            }
+        }
         // Issue 5 aims at 100 % (joints outside move along a bone).
         assert_eq!(
             inside,

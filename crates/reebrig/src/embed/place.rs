@@ -490,6 +490,27 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
     }
 
     redirect.extend(redirect.len()..joints.len());
+    // A bone shorter than 1e-3 of the skeleton's extent (two saddle
+    // neighbours of a very short arc, or a contour query that fell back on
+    // the previous joint) is no bone: its contour joint merges into the
+    // joint at the other end.
+    let alive_pos: Vec<[f64; 3]> = joints.iter().filter(|j| j.alive).map(|j| j.pos).collect();
+    let extent = crate::mesh::bounding_box(&alive_pos).map_or(0.0, |(lo, hi)| vec3::dist(lo, hi));
+    for &(x, y) in &edges {
+        let (x, y) = (resolve_now(&redirect, x), resolve_now(&redirect, y));
+        if x == y || vec3::dist(joints[x].pos, joints[y].pos) >= 1e-3 * extent {
+            continue;
+        }
+        let (victim, keep) = if joints[y].node.is_none() {
+            (y, x)
+        } else if joints[x].node.is_none() {
+            (x, y)
+        } else {
+            continue;
+        };
+        redirect[victim] = keep;
+        joints[victim].alive = false;
+    }
     let resolve = |mut j: usize| {
         while redirect[j] != j {
             j = redirect[j];

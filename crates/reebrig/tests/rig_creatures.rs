@@ -16,18 +16,6 @@ fn raw(m: &reebrig::mesh::ManifoldMesh) -> RawMesh {
     }
 }
 
-/// Distance from `p` to the segment `a b`.
-fn to_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
-    let ab = vec3::sub(b, a);
-    let l2 = vec3::dot(ab, ab);
-    let t = if l2 > 0.0 {
-        (vec3::dot(vec3::sub(p, a), ab) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    vec3::dist(p, vec3::lerp(a, b, t))
-}
-
 /// Mean distance from points sampled every `step` along the true bones to
 /// the nearest bone of `sk` (the other half of the chamfer distance).
 fn true_to_ours(c: &reebrig::shapes::Creature, sk: &reebrig::skeleton::Skeleton, step: f64) -> f64 {
@@ -44,7 +32,7 @@ fn true_to_ours(c: &reebrig::shapes::Creature, sk: &reebrig::skeleton::Skeleton,
             let q = vec3::lerp(pa, pb, i as f64 / k as f64);
             sum += ours
                 .iter()
-                .map(|&(x, y)| to_segment(q, x, y))
+                .map(|&(x, y)| vec3::point_segment_distance(q, x, y))
                 .fold(f64::INFINITY, f64::min);
             n += 1;
         }

@@ -698,7 +698,7 @@ fn auto_fractions(
         let far = samples
             .iter()
             .filter(|(t, _)| *t >= ta + MIN_SPACING - 1e-12 && *t <= tb - MIN_SPACING + 1e-12)
-            .map(|&(t, q)| (t, q, segment_distance(q, pa, pb)))
+            .map(|&(t, q)| (t, q, vec3::point_segment_distance(q, pa, pb)))
             .max_by(|x, y| x.2.total_cmp(&y.2).then(y.0.total_cmp(&x.0)));
         if let Some((t, q, d)) = far
             && d > BEND_TOLERANCE * chord
@@ -737,18 +737,6 @@ fn auto_fractions(
         }
     }
     keep.into_iter().map(|x| x.0).collect()
-}
-
-/// Distance from `p` to the segment `a b`.
-fn segment_distance(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
-    let ab = vec3::sub(b, a);
-    let l2 = vec3::dot(ab, ab);
-    let t = if l2 > 0.0 {
-        (vec3::dot(vec3::sub(p, a), ab) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    vec3::dist(p, vec3::lerp(a, b, t))
 }
 
 #[cfg(test)]

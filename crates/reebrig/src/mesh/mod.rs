@@ -150,4 +150,16 @@ pub mod vec3 {
     pub fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
         add(a, scale(sub(b, a), t))
     }
+
+    /// Distance from `x` to the segment `[a, b]` (a point when `a == b`).
+    pub fn point_segment_distance(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+        let ab = sub(b, a);
+        let l2 = dot(ab, ab);
+        let t = if l2 > 0.0 {
+            (dot(sub(x, a), ab) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        dist(x, add(a, scale(ab, t)))
+    }
 }

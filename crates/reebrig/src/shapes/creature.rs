@@ -129,20 +129,9 @@ impl TrueSkeleton {
         }
         bones
             .iter()
-            .map(|&[a, b]| point_segment_distance(p, self.joints[a], self.joints[b]))
+            .map(|&[a, b]| vec3::point_segment_distance(p, self.joints[a], self.joints[b]))
             .fold(f64::INFINITY, f64::min)
     }
-}
-
-fn point_segment_distance(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
-    let ab = vec3::sub(b, a);
-    let l2 = vec3::dot(ab, ab);
-    let t = if l2 > 0.0 {
-        (vec3::dot(vec3::sub(p, a), ab) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    vec3::dist(p, vec3::add(a, vec3::scale(ab, t)))
 }
 
 /// Which creature to build with [`creature`].

@@ -42,7 +42,6 @@
 pub mod heat;
 pub mod sweep;
 
-use crate::mesh::vec3;
 use crate::skeleton::{JointId, Skeleton};
 
 /// Largest accepted `|sum of a vertex's weights - 1|` in [`SkinWeights::new`].
@@ -355,17 +354,7 @@ pub fn nearest_bone_weights(positions: &[[f64; 3]], skeleton: &Skeleton) -> Skin
     SkinWeights::rigid(&main, skeleton.len()).expect("joints of the skeleton are in range")
 }
 
-/// Distance from `x` to the segment `[a, b]` (a point when `a == b`).
-pub fn point_segment_distance(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
-    let ab = vec3::sub(b, a);
-    let l2 = vec3::dot(ab, ab);
-    let t = if l2 > 0.0 {
-        (vec3::dot(vec3::sub(x, a), ab) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    vec3::dist(x, vec3::add(a, vec3::scale(ab, t)))
-}
+pub use crate::mesh::vec3::point_segment_distance;
 
 #[cfg(test)]
 mod tests {

@@ -100,6 +100,7 @@ pub(crate) mod reference;
 mod sweep;
 #[cfg(test)]
 mod tests;
+mod tree;
 mod unfold;
 
 pub use contour::{Contour, ContourError, contour};
@@ -251,23 +252,55 @@ pub fn reeb_graph_with_stats(
     mesh: &ManifoldMesh,
     f: &ScalarField,
 ) -> Result<(ReebGraph, SweepStats), ReebError> {
+    reeb_graph_by(mesh, f, Path::Auto)
+}
+
+/// Which algorithm builds the graph.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Path {
+    /// The contour tree where every component is closed of genus 0, the
+    /// sweep otherwise.
+    Auto,
+    /// Always the sweep with dynamic connectivity (for tests).
+    #[cfg_attr(not(test), allow(dead_code))]
+    General,
+}
+
+/// [`reeb_graph_with_stats`] with the algorithm chosen by `path`.
+pub(crate) fn reeb_graph_by(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    path: Path,
+) -> Result<(ReebGraph, SweepStats), ReebError> {
     if f.len() != mesh.num_vertices() {
         return Err(ReebError::FieldLength {
             expected: mesh.num_vertices(),
             got: f.len(),
         });
     }
+    let tree = path == Path::Auto
+        && mesh
+            .components()
+            .iter()
+            .all(|c| c.is_closed() && c.genus == 0);
+    let run = |m: &ManifoldMesh, order: &ScalarField, crit: &[Critical], origin| {
+        if tree {
+            tree::contour_tree(m, order, crit, origin, f)
+        } else {
+            sweep::sweep(m, order, crit, origin, f)
+        }
+    };
     let crit = critical::classify_all(mesh, f);
     match unfold::unfold(mesh, f, &crit) {
         None => {
-            let (g, stats) = sweep::sweep(mesh, f, &crit, None, f)?;
+            let (g, stats) = run(mesh, f, &crit, None)?;
             g.check(mesh, &crit)?;
             Ok((g, stats))
         }
         Some(u) => {
             let u = u.map_err(|e| ReebError::internal(format!("unfolding saddles: {e}")))?;
             let crit_u = critical::classify_all(&u.mesh, &u.order);
-            let (g, mut stats) = sweep::sweep(&u.mesh, &u.order, &crit_u, Some(&u.origin), f)?;
+            let (g, mut stats) = run(&u.mesh, &u.order, &crit_u, Some(&u.origin))?;
             g.check(&u.mesh, &crit_u)?;
             stats.working_bytes += u.mesh.num_faces() * 40 + u.mesh.num_vertices() * 60;
             Ok((g, stats))

@@ -636,3 +636,102 @@ fn shapes_genus_surfaces_and_creatures_match_the_reference() {
         assert_eq!(g.loops(), 0);
     }
 }
+
+/// The contour-tree path and the general sweep give the same graph, field
+/// for field, with the same numbering (nodes, arcs, seeds, augmentation).
+fn assert_paths_agree(name: &str, m: &ManifoldMesh, f: &ScalarField) {
+    let (fast, _) = reeb_graph_by(m, f, Path::Auto).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let (slow, _) = reeb_graph_by(m, f, Path::General).unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_eq!(fast.nodes, slow.nodes, "{name}: nodes differ");
+    assert_eq!(
+        fast.arcs.len(),
+        slow.arcs.len(),
+        "{name}: arc counts differ"
+    );
+    for (i, (a, b)) in fast.arcs.iter().zip(&slow.arcs).enumerate() {
+        assert_eq!(a, b, "{name}: arc {i} differs");
+    }
+    assert_eq!(
+        fast.vertex_arc, slow.vertex_arc,
+        "{name}: augmentation differs"
+    );
+    assert_eq!(fast, slow, "{name}");
+    assert_eq!(fast.loops(), 0, "{name}: a genus-0 graph is a tree");
+}
+
+#[test]
+fn contour_tree_path_equals_the_sweep_on_genus_0_shapes() {
+    use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+    use crate::shapes::{CreatureKind, CreatureParams, creature};
+    let mut rng = Rng(0xC0FFEE);
+    let mut shapes: Vec<(String, ManifoldMesh)> = (0..=3)
+        .map(|s| (format!("icosphere{s}"), icosphere(1.0, s)))
+        .collect();
+    for kind in CreatureKind::ALL {
+        let c = creature(
+            kind,
+            &CreatureParams {
+                resolution: 24,
+                ..Default::default()
+            },
+        );
+        shapes.push((format!("{kind:?}"), c.mesh));
+    }
+    shapes.push((
+        "two spheres".into(),
+        union(&icosphere(1.0, 2), &icosphere(0.5, 1)),
+    ));
+    let mut tested = 0;
+    for (name, m) in &shapes {
+        assert!(m.components().iter().all(|c| c.is_closed() && c.genus == 0));
+        for levels in [2u64, 4, 50, 1 << 40] {
+            assert_paths_agree(name, m, &random(m, &mut rng, levels));
+            tested += 1;
+        }
+        for d in [[0.0, 0.0, 1.0], [0.3, -0.8, 0.5], [0.9, 0.1, 0.4]] {
+            assert_paths_agree(name, m, &height(m, d));
+        }
+        // Harmonic fields between random poles (few, smooth critical points;
+        // one component, so that the poles constrain it).
+        let n = m.num_vertices() as u64;
+        let poles: &[usize] = if m.components().len() == 1 {
+            &[2, 3, 5]
+        } else {
+            &[]
+        };
+        for &k in poles {
+            let mut cons: Vec<(VertexId, f64)> = Vec::new();
+            while cons.len() < k {
+                let v = VertexId(rng.below(n) as u32);
+                if !cons.iter().any(|c| c.0 == v) {
+                    cons.push((v, rng.below(100) as f64));
+                }
+            }
+            let f = harmonic_field(m, &cons, &HarmonicOptions::default()).unwrap();
+            assert_paths_agree(name, m, &f);
+            let crit = crate::field::critical::classify_all(m, &f);
+            assert!(
+                crit.iter()
+                    .filter(|c| c.kind != crate::field::critical::CriticalKind::Regular)
+                    .count()
+                    >= 2
+            );
+        }
+    }
+    assert!(tested > 30);
+}
+
+#[test]
+fn contour_tree_path_matches_the_reference() {
+    let mut rng = Rng(99);
+    for m in [
+        icosphere(1.0, 2),
+        union(&icosphere(1.0, 1), &icosphere(1.0, 2)),
+    ] {
+        for levels in [3u64, 1000] {
+            let f = random(&m, &mut rng, levels);
+            let g = check_against_reference("genus-0", &m, &f);
+            assert_eq!(g.loops(), 0);
+        }
+    }
+}

@@ -1,0 +1,325 @@
+//! The contour-tree path for meshes whose components are all closed of
+//! genus 0 (Carr, Snoeyink and Axen 2003, "Computing contour trees in all
+//! dimensions"): the Reeb graph is then a tree, the join tree (sublevel
+//! components by union-find, increasing order) and the split tree
+//! (superlevel components, decreasing order) determine it, and merging
+//! them by peeling leaves gives the augmented contour tree in O(n) after
+//! the sort (union-find with path halving).
+//!
+//! It produces exactly the graph of [`super::sweep`] (same node, arc and
+//! seed numbering): on a tree, the contours through the upper edges of a
+//! vertex `v` just above `v` are the superlevel components of its upper
+//! neighbours at `v`'s level, so the up-arcs of `v` are those components,
+//! ordered by their first upper neighbour in [`ManifoldMesh::outgoing`]
+//! order (the sweep's order), and that neighbour is the arc's seed. Each
+//! component is a slot below `v` in the split tree; the leaf peeling keeps
+//! the slot of every split-tree child it splices, so each contour-tree
+//! edge above `v` is known with its slot. Arcs are then the chains of
+//! regular vertices above each node, walked upwards (already sorted).
+//!
+//! Precondition (checked by the caller): every component is closed with
+//! genus 0 and every interior saddle is simple (the mesh was unfolded), so
+//! a vertex has at most two up-slots. Any inconsistency with the link
+//! classification is [`ReebError::Internal`].
+
+use super::lct::NIL;
+use super::{Arc, ArcId, Node, NodeId, NodeKind, Place, ReebError, ReebGraph, SweepStats};
+use crate::field::ScalarField;
+use crate::field::critical::{Critical, CriticalKind};
+use crate::mesh::{ManifoldMesh, VertexId};
+
+/// Root of `x` with path halving.
+#[inline]
+fn find(p: &mut [u32], mut x: u32) -> u32 {
+    loop {
+        let px = p[x as usize];
+        if px == x {
+            return x;
+        }
+        let ppx = p[px as usize];
+        p[x as usize] = ppx;
+        x = ppx;
+    }
+}
+
+/// Per-vertex tree state of the merge, kept together for locality.
+#[derive(Clone, Copy)]
+struct Vtx {
+    /// Join-tree parent (the vertex where this sublevel component grows
+    /// next), `NIL` at a join-tree root.
+    jt_parent: u32,
+    /// XOR of the join-tree children (the single child when `jt_down` is 1).
+    jt_xor: u32,
+    /// Split-tree parent (below), `NIL` at a split-tree root.
+    st_parent: u32,
+    /// XOR of the split-tree children.
+    st_xor: u32,
+    /// Number of join-tree children.
+    jt_down: u16,
+    /// Number of split-tree children.
+    st_up: u8,
+    /// The slot (up-group index) of this vertex below its split-tree parent.
+    slot: u8,
+}
+
+/// The Reeb graph as a contour tree; same contract as [`super::sweep`].
+pub(super) fn contour_tree(
+    mesh: &ManifoldMesh,
+    order: &ScalarField,
+    crit: &[Critical],
+    origin: Option<&[VertexId]>,
+    f: &ScalarField,
+) -> Result<(ReebGraph, SweepStats), ReebError> {
+    let o = |v: u32| origin.map_or(VertexId(v), |m| m[v as usize]);
+    let n = mesh.num_vertices();
+    let rank = order.ranks();
+    let sorted = order.sorted();
+    let faces = mesh.faces();
+    // Neighbours in outgoing order, flattened once (CSR): the three sweeps
+    // below read them, and the half-edge walk is the costly part.
+    let mut start: Vec<u32> = Vec::with_capacity(n + 1);
+    let mut nbr: Vec<u32> = Vec::with_capacity(3 * faces.len());
+    for v in 0..n as u32 {
+        start.push(nbr.len() as u32);
+        for h in mesh.outgoing(VertexId(v)) {
+            nbr.push(mesh.to(h).0);
+        }
+    }
+    start.push(nbr.len() as u32);
+    let ring = |v: u32| &nbr[start[v as usize] as usize..start[v as usize + 1] as usize];
+
+    let mut t = vec![
+        Vtx {
+            jt_parent: NIL,
+            jt_xor: 0,
+            st_parent: NIL,
+            st_xor: 0,
+            jt_down: 0,
+            st_up: 0,
+            slot: 0,
+        };
+        n
+    ];
+    // The first upper neighbour of up-slot 1 (slot 0's is the first upper
+    // neighbour), NIL when there is one slot.
+    let mut seed1 = vec![NIL; n];
+    let mut uf: Vec<u32> = (0..n as u32).collect();
+    // Join tree: the root of a sublevel component is its latest vertex.
+    for &v in sorted {
+        let (v, rv) = (v.0, rank[v.idx()]);
+        for &u in ring(v) {
+            if rank[u as usize] < rv {
+                let r = find(&mut uf, u);
+                if r != v {
+                    uf[r as usize] = v;
+                    t[r as usize].jt_parent = v;
+                    t[v as usize].jt_xor ^= r;
+                    t[v as usize].jt_down += 1;
+                }
+            }
+        }
+    }
+    for (i, p) in uf.iter_mut().enumerate() {
+        *p = i as u32;
+    }
+    // Split tree, slots in the order of their first upper neighbour.
+    for &v in sorted.iter().rev() {
+        let (v, rv) = (v.0, rank[v.idx()]);
+        for &w in ring(v) {
+            if rank[w as usize] > rv {
+                let r = find(&mut uf, w);
+                if r != v {
+                    let s = t[v as usize].st_up;
+                    if s >= 2 {
+                        return Err(ReebError::internal(format!(
+                            "{} has more than two contours above it on a genus-0 surface",
+                            o(v)
+                        )));
+                    }
+                    if s == 1 {
+                        seed1[v as usize] = w;
+                    }
+                    uf[r as usize] = v;
+                    t[r as usize].st_parent = v;
+                    t[r as usize].slot = s;
+                    t[v as usize].st_xor ^= r;
+                    t[v as usize].st_up = s + 1;
+                }
+            }
+        }
+    }
+    drop(uf);
+    // Merge by peeling leaves. `up[2v + s]`: the contour-tree neighbour
+    // above `v` in slot `s`; `ct_down[v]`: neighbours below.
+    let mut up = vec![NIL; 2 * n];
+    let mut ct_down = vec![0u16; n];
+    let leaf = |x: &Vtx| (x.st_up == 0 && x.jt_down == 1) || (x.st_up == 1 && x.jt_down == 0);
+    let mut queue: Vec<u32> = (0..n as u32).filter(|&x| leaf(&t[x as usize])).collect();
+    while let Some(x) = queue.pop() {
+        let tx = t[x as usize];
+        if tx.st_up == 0 && tx.jt_down == 1 {
+            // Upper leaf: its edge goes down to its split-tree parent.
+            let y = tx.st_parent;
+            if y == NIL {
+                return Err(ReebError::internal(format!(
+                    "upper leaf {} has no split-tree parent",
+                    o(x)
+                )));
+            }
+            up[2 * y as usize + tx.slot as usize] = x;
+            ct_down[x as usize] += 1;
+            let ty = &mut t[y as usize];
+            ty.st_xor ^= x;
+            ty.st_up -= 1;
+            // Splice x out of the join tree.
+            let c = tx.jt_xor;
+            t[c as usize].jt_parent = tx.jt_parent;
+            if tx.jt_parent != NIL {
+                t[tx.jt_parent as usize].jt_xor ^= x ^ c;
+            }
+            t[x as usize].jt_down = 0;
+            t[x as usize].st_up = 0;
+            if leaf(&t[y as usize]) {
+                queue.push(y);
+            }
+        } else if tx.st_up == 1 && tx.jt_down == 0 {
+            // Lower leaf: its edge goes up to its join-tree parent, in the
+            // slot of its remaining split-tree child.
+            let y = tx.jt_parent;
+            if y == NIL {
+                return Err(ReebError::internal(format!(
+                    "lower leaf {} has no join-tree parent",
+                    o(x)
+                )));
+            }
+            let c = tx.st_xor;
+            up[2 * x as usize + t[c as usize].slot as usize] = y;
+            ct_down[y as usize] += 1;
+            let ty = &mut t[y as usize];
+            ty.jt_xor ^= x;
+            ty.jt_down -= 1;
+            // Splice x out of the split tree: c takes x's place and slot.
+            t[c as usize].st_parent = tx.st_parent;
+            t[c as usize].slot = tx.slot;
+            if tx.st_parent != NIL {
+                t[tx.st_parent as usize].st_xor ^= x ^ c;
+            }
+            t[x as usize].jt_down = 0;
+            t[x as usize].st_up = 0;
+            if leaf(&t[y as usize]) {
+                queue.push(y);
+            }
+        }
+    }
+    let t_bytes = std::mem::size_of_val(t.as_slice());
+    drop(t);
+
+    // Labelling: nodes in increasing order, arcs as chains above each node.
+    let mut nodes: Vec<Node> = Vec::new();
+    let mut arcs: Vec<Arc> = Vec::new();
+    let mut vertex_arc = vec![Place::Node(NodeId(NIL)); f.len()];
+    let mut node_of = vec![NIL; n];
+    for &v in sorted {
+        let vi = v.idx();
+        let c = &crit[vi];
+        let slots = u32::from(up[2 * vi] != NIL) + u32::from(up[2 * vi + 1] != NIL);
+        let down = u32::from(ct_down[vi]);
+        let consistent = match c.kind {
+            CriticalKind::Minimum => down == 0 && slots == 1,
+            CriticalKind::Maximum => slots == 0 && down == 1,
+            CriticalKind::Regular => down == 1 && slots == 1,
+            CriticalKind::Saddle => down >= 1 && slots >= 1 && down + slots == 3,
+        };
+        if !consistent || (slots == 2) != (seed1[vi] != NIL) || (slots > 0 && up[2 * vi] == NIL) {
+            return Err(ReebError::internal(format!(
+                "{v} is classified {:?} but the contour tree has {down} arcs below and {slots} above",
+                c.kind
+            )));
+        }
+        if c.kind == CriticalKind::Regular {
+            if !matches!(vertex_arc[o(v.0).idx()], Place::Arc(_)) {
+                return Err(ReebError::internal(format!(
+                    "regular vertex {v} lies on no arc of the contour tree"
+                )));
+            }
+            continue;
+        }
+        let node = NodeId(nodes.len() as u32);
+        node_of[vi] = node.0;
+        nodes.push(Node {
+            vertex: o(v.0),
+            kind: match c.kind {
+                CriticalKind::Minimum => NodeKind::Minimum,
+                CriticalKind::Maximum => NodeKind::Maximum,
+                _ => NodeKind::Saddle,
+            },
+            multiplicity: c.multiplicity(),
+            value: f.value(o(v.0)),
+            component: mesh.component_of(v) as u32,
+        });
+        if o(v.0) == v {
+            vertex_arc[vi] = Place::Node(node);
+        }
+        let rv = rank[vi];
+        for s in 0..slots as usize {
+            let w = if s == 0 {
+                ring(v.0)
+                    .iter()
+                    .copied()
+                    .find(|&w| rank[w as usize] > rv)
+                    .unwrap_or(NIL)
+            } else {
+                seed1[vi]
+            };
+            let a = arcs.len() as u32;
+            let mut vertices = Vec::new();
+            let mut x = up[2 * vi + s];
+            loop {
+                if x == NIL {
+                    return Err(ReebError::internal(format!(
+                        "the contour-tree arc above {v} ends nowhere"
+                    )));
+                }
+                if crit[x as usize].kind != CriticalKind::Regular {
+                    break;
+                }
+                vertices.push(o(x));
+                vertex_arc[o(x).idx()] = Place::Arc(ArcId(a));
+                x = up[2 * x as usize];
+            }
+            arcs.push(Arc {
+                from: node,
+                // The upper node's vertex for now; its id below.
+                to: NodeId(x),
+                vertices,
+                seed: [o(v.0), o(w)],
+            });
+        }
+    }
+    for a in &mut arcs {
+        a.to = NodeId(node_of[a.to.idx()]);
+    }
+    let working_bytes = t_bytes
+        + start.capacity() * 4
+        + nbr.capacity() * 4
+        + seed1.capacity() * 4
+        + up.capacity() * 4
+        + ct_down.capacity() * 2
+        + node_of.capacity() * 4
+        + std::mem::size_of_val(crit)
+        + vertex_arc.capacity() * std::mem::size_of::<Place>()
+        + arcs
+            .iter()
+            .map(|a| a.vertices.capacity() * 4 + std::mem::size_of::<Arc>())
+            .sum::<usize>()
+        + nodes.capacity() * std::mem::size_of::<Node>();
+    Ok((
+        ReebGraph {
+            nodes,
+            arcs,
+            vertex_arc,
+            components: mesh.components().len(),
+        },
+        SweepStats { working_bytes },
+    ))
+}

@@ -283,24 +283,26 @@ pub(crate) fn reeb_graph_by(
             .components()
             .iter()
             .all(|c| c.is_closed() && c.genus == 0);
-    let run = |m: &ManifoldMesh, order: &ScalarField, crit: &[Critical], origin| {
-        if tree {
-            tree::contour_tree(m, order, crit, origin, f)
-        } else {
-            sweep::sweep(m, order, crit, origin, f)
-        }
-    };
     let crit = critical::classify_all(mesh, f);
+    if tree {
+        let u = unfold::unfold_faces(mesh, f, &crit);
+        let (g, mut stats) = tree::contour_tree(mesh, f, &crit, u.as_ref())?;
+        g.check(mesh, &crit)?;
+        if let Some(u) = &u {
+            stats.working_bytes += u.faces.capacity() * 12 + u.origin.capacity() * 8;
+        }
+        return Ok((g, stats));
+    }
     match unfold::unfold(mesh, f, &crit) {
         None => {
-            let (g, stats) = run(mesh, f, &crit, None)?;
+            let (g, stats) = sweep::sweep(mesh, f, &crit, None, f)?;
             g.check(mesh, &crit)?;
             Ok((g, stats))
         }
         Some(u) => {
             let u = u.map_err(|e| ReebError::internal(format!("unfolding saddles: {e}")))?;
             let crit_u = critical::classify_all(&u.mesh, &u.order);
-            let (g, mut stats) = run(&u.mesh, &u.order, &crit_u, Some(&u.origin))?;
+            let (g, mut stats) = sweep::sweep(&u.mesh, &u.order, &crit_u, Some(&u.origin), f)?;
             g.check(&u.mesh, &crit_u)?;
             stats.working_bytes += u.mesh.num_faces() * 40 + u.mesh.num_vertices() * 60;
             Ok((g, stats))

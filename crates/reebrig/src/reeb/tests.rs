@@ -639,7 +639,8 @@ fn shapes_genus_surfaces_and_creatures_match_the_reference() {
 
 /// The contour-tree path and the general sweep give the same graph, field
 /// for field, with the same numbering (nodes, arcs, seeds, augmentation).
-fn assert_paths_agree(name: &str, m: &ManifoldMesh, f: &ScalarField) {
+/// Returns whether the field has multiple saddles (the unfolded case).
+fn assert_paths_agree(name: &str, m: &ManifoldMesh, f: &ScalarField) -> bool {
     let (fast, _) = reeb_graph_by(m, f, Path::Auto).unwrap_or_else(|e| panic!("{name}: {e}"));
     let (slow, _) = reeb_graph_by(m, f, Path::General).unwrap_or_else(|e| panic!("{name}: {e}"));
     assert_eq!(fast.nodes, slow.nodes, "{name}: nodes differ");
@@ -657,6 +658,8 @@ fn assert_paths_agree(name: &str, m: &ManifoldMesh, f: &ScalarField) {
     );
     assert_eq!(fast, slow, "{name}");
     assert_eq!(fast.loops(), 0, "{name}: a genus-0 graph is a tree");
+    let crit = crate::field::critical::classify_all(m, f);
+    unfold::unfold_faces(m, f, &crit).is_some()
 }
 
 #[test]
@@ -681,11 +684,11 @@ fn contour_tree_path_equals_the_sweep_on_genus_0_shapes() {
         "two spheres".into(),
         union(&icosphere(1.0, 2), &icosphere(0.5, 1)),
     ));
-    let mut tested = 0;
+    let (mut tested, mut unfolded) = (0, 0);
     for (name, m) in &shapes {
         assert!(m.components().iter().all(|c| c.is_closed() && c.genus == 0));
         for levels in [2u64, 4, 50, 1 << 40] {
-            assert_paths_agree(name, m, &random(m, &mut rng, levels));
+            unfolded += usize::from(assert_paths_agree(name, m, &random(m, &mut rng, levels)));
             tested += 1;
         }
         for d in [[0.0, 0.0, 1.0], [0.3, -0.8, 0.5], [0.9, 0.1, 0.4]] {
@@ -719,6 +722,10 @@ fn contour_tree_path_equals_the_sweep_on_genus_0_shapes() {
         }
     }
     assert!(tested > 30);
+    assert!(
+        unfolded > 10,
+        "only {unfolded} fields with multiple saddles"
+    );
 }
 
 #[test]

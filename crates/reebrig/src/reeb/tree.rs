@@ -23,6 +23,7 @@
 //! classification is [`ReebError::Internal`].
 
 use super::lct::NIL;
+use super::unfold::UnfoldedFaces;
 use super::{Arc, ArcId, Node, NodeId, NodeKind, Place, ReebError, ReebGraph, SweepStats};
 use crate::field::ScalarField;
 use crate::field::critical::{Critical, CriticalKind};
@@ -62,31 +63,148 @@ struct Vtx {
     slot: u8,
 }
 
-/// The Reeb graph as a contour tree; same contract as [`super::sweep`].
-pub(super) fn contour_tree(
-    mesh: &ManifoldMesh,
-    order: &ScalarField,
-    crit: &[Critical],
-    origin: Option<&[VertexId]>,
-    f: &ScalarField,
-) -> Result<(ReebGraph, SweepStats), ReebError> {
-    let o = |v: u32| origin.map_or(VertexId(v), |m| m[v as usize]);
-    let n = mesh.num_vertices();
-    let rank = order.ranks();
-    let sorted = order.sorted();
-    let faces = mesh.faces();
-    // Neighbours in outgoing order, flattened once (CSR): the three sweeps
-    // below read them, and the half-edge walk is the costly part.
-    let mut start: Vec<u32> = Vec::with_capacity(n + 1);
-    let mut nbr: Vec<u32> = Vec::with_capacity(3 * faces.len());
-    for v in 0..n as u32 {
-        start.push(nbr.len() as u32);
-        for h in mesh.outgoing(VertexId(v)) {
-            nbr.push(mesh.to(h).0);
+/// Neighbour rings of a closed mesh given by its faces, in the order of
+/// [`ManifoldMesh::outgoing`] (counter-clockwise from the corner of the
+/// vertex's lowest face), as CSR: `(start, nbr)`.
+fn rings(n: usize, faces: &[[u32; 3]]) -> Result<(Vec<u32>, Vec<u32>), ReebError> {
+    let mut start = vec![0u32; n + 1];
+    for t in faces {
+        for &v in t {
+            start[v as usize + 1] += 1;
         }
     }
-    start.push(nbr.len() as u32);
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    // Per corner, in face order: the successor pair (next, after) of its
+    // vertex's ring.
+    let mut fill = start.clone();
+    let mut pairs = vec![[0u32; 2]; 3 * faces.len()];
+    for t in faces {
+        for k in 0..3 {
+            let v = t[k] as usize;
+            pairs[fill[v] as usize] = [t[(k + 1) % 3], t[(k + 2) % 3]];
+            fill[v] += 1;
+        }
+    }
+    drop(fill);
+    let mut nbr = vec![0u32; 3 * faces.len()];
+    for v in 0..n {
+        let (s, e) = (start[v] as usize, start[v + 1] as usize);
+        let p = &pairs[s..e];
+        let mut w = p.first().map_or(0, |q| q[0]);
+        for slot in &mut nbr[s..e] {
+            *slot = w;
+            match p.iter().find(|q| q[0] == w) {
+                Some(q) => w = q[1],
+                None => {
+                    return Err(ReebError::internal(format!(
+                        "the ring of v{v} is not a cycle on a closed mesh"
+                    )));
+                }
+            }
+        }
+        if p.first().is_some_and(|q| q[0] != w) {
+            return Err(ReebError::internal(format!(
+                "the ring of v{v} does not close up"
+            )));
+        }
+    }
+    Ok((start, nbr))
+}
+
+/// Link classification of an interior vertex from its ring (as
+/// [`crate::field::critical::classify`]).
+fn classify_ring(ring: &[u32], rank: &[u32], rv: u32) -> Critical {
+    let d = ring.len();
+    let lower = |i: usize| rank[ring[i] as usize] < rv;
+    let mut lower_runs = 0;
+    let mut upper_runs = 0;
+    for i in 0..d {
+        let (l, p) = (lower(i), lower((i + d - 1) % d));
+        if l && !p {
+            lower_runs += 1;
+        } else if !l && p {
+            upper_runs += 1;
+        }
+    }
+    if lower_runs == 0 {
+        if lower(0) {
+            lower_runs = 1;
+        } else {
+            upper_runs = 1;
+        }
+    }
+    let kind = match (lower_runs, upper_runs) {
+        (0, _) => CriticalKind::Minimum,
+        (_, 0) => CriticalKind::Maximum,
+        (1, 1) => CriticalKind::Regular,
+        _ => CriticalKind::Saddle,
+    };
+    Critical {
+        kind,
+        lower_runs,
+        upper_runs,
+        boundary: false,
+    }
+}
+
+/// The Reeb graph of `f` on `mesh` as a contour tree, with the numbering of
+/// [`super::sweep`] on the mesh unfolded by `unfolded` (when multiple
+/// saddles were split; `crit` is the classification on `mesh`). The
+/// unfolded mesh is never built: its rings come from its faces.
+pub(super) fn contour_tree(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    crit: &[Critical],
+    unfolded: Option<&UnfoldedFaces>,
+) -> Result<(ReebGraph, SweepStats), ReebError> {
+    let origin = unfolded.map(|u| u.origin.as_slice());
+    let o = |v: u32| origin.map_or(VertexId(v), |m| m[v as usize]);
+    let n = origin.map_or(mesh.num_vertices(), <[VertexId]>::len);
+    let faces = unfolded.map_or(mesh.faces(), |u| u.faces.as_slice());
+    let (start, nbr) = rings(n, faces)?;
     let ring = |v: u32| &nbr[start[v as usize] as usize..start[v as usize + 1] as usize];
+    // The order: an unfolded vertex's copies come right after it.
+    let (sorted_u, rank_u, crit_u);
+    let (sorted, rank, crit): (&[VertexId], &[u32], &[Critical]) = match unfolded {
+        None => (f.sorted(), f.ranks(), crit),
+        Some(u) => {
+            let m = mesh.num_vertices();
+            // Copies of each vertex: consecutive ids from first_copy.
+            let mut first_copy = vec![NIL; m];
+            for (i, (o, &c)) in u.origin.iter().zip(&u.copy).enumerate() {
+                if c == 1 {
+                    first_copy[o.idx()] = i as u32;
+                }
+            }
+            let mut s: Vec<VertexId> = Vec::with_capacity(n);
+            for &v in f.sorted() {
+                s.push(v);
+                let mut c = first_copy[v.idx()];
+                while c != NIL && (c as usize) < n && u.origin[c as usize] == v {
+                    s.push(VertexId(c));
+                    c += 1;
+                }
+            }
+            if s.len() != n {
+                return Err(ReebError::internal(
+                    "the copies of unfolded saddles are not consecutive",
+                ));
+            }
+            let mut r = vec![0u32; n];
+            for (i, v) in s.iter().enumerate() {
+                r[v.idx()] = i as u32;
+            }
+            let c: Vec<Critical> = (0..n as u32)
+                .map(|v| classify_ring(ring(v), &r, r[v as usize]))
+                .collect();
+            sorted_u = s;
+            rank_u = r;
+            crit_u = c;
+            (&sorted_u, &rank_u, &crit_u)
+        }
+    };
 
     let mut t = vec![
         Vtx {
@@ -255,7 +373,7 @@ pub(super) fn contour_tree(
             },
             multiplicity: c.multiplicity(),
             value: f.value(o(v.0)),
-            component: mesh.component_of(v) as u32,
+            component: mesh.component_of(o(v.0)) as u32,
         });
         if o(v.0) == v {
             vertex_arc[vi] = Place::Node(node);

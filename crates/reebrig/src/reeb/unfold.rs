@@ -29,6 +29,18 @@ pub(super) struct Unfolded {
     pub origin: Vec<VertexId>,
 }
 
+/// The faces of an unfolded mesh, before it is built: copies are numbered
+/// after the original vertices, the copies of one vertex consecutively.
+pub(super) struct UnfoldedFaces {
+    /// The faces (the original ones, some corners moved to copies, then the
+    /// joining triangles).
+    pub faces: Vec<[u32; 3]>,
+    /// Per vertex: the original vertex it comes from.
+    pub origin: Vec<VertexId>,
+    /// Per vertex: its copy index (0 for an original vertex).
+    pub copy: Vec<u32>,
+}
+
 /// Unfolds `mesh` under `f`, or `None` when no interior saddle has
 /// multiplicity above 1.
 pub(super) fn unfold(
@@ -36,6 +48,34 @@ pub(super) fn unfold(
     f: &ScalarField,
     crit: &[Critical],
 ) -> Option<Result<Unfolded, TopologyError>> {
+    let UnfoldedFaces {
+        faces,
+        origin,
+        copy,
+    } = unfold_faces(mesh, f, crit)?;
+    let rank = f.ranks();
+    let pos = origin.iter().map(|o| mesh.positions()[o.idx()]).collect();
+    let stride = copy.iter().max().copied().unwrap_or(0) as f64 + 1.0;
+    let values: Vec<f64> = origin
+        .iter()
+        .zip(&copy)
+        .map(|(o, &c)| rank[o.idx()] as f64 * stride + c as f64)
+        .collect();
+    let order = ScalarField::new(values).expect("finite keys");
+    Some(ManifoldMesh::new(pos, faces).map(|mesh| Unfolded {
+        mesh,
+        order,
+        origin,
+    }))
+}
+
+/// The faces of `mesh` unfolded under `f` (see [`unfold`]), or `None` when
+/// no interior saddle has multiplicity above 1.
+pub(super) fn unfold_faces(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    crit: &[Critical],
+) -> Option<UnfoldedFaces> {
     let multi: Vec<usize> = (0..crit.len())
         .filter(|&v| !crit[v].boundary && crit[v].lower_runs >= 3)
         .collect();
@@ -44,7 +84,7 @@ pub(super) fn unfold(
     }
     let rank = f.ranks();
     let n = mesh.num_vertices();
-    let (mut pos, mut faces) = mesh.clone().into_parts();
+    let mut faces = mesh.faces().to_vec();
     let mut origin: Vec<VertexId> = (0..n as u32).map(VertexId).collect();
     let mut copy: Vec<u32> = vec![0; n];
     // The faces around each multiple saddle, kept up to date as
@@ -91,8 +131,7 @@ pub(super) fn unfold(
                 i += 1;
             };
             let (x, y) = (ring[d - 1], ring[b]);
-            let nv = pos.len() as u32;
-            pos.push(pos[center as usize]);
+            let nv = origin.len() as u32;
             origin.push(VertexId(v as u32));
             copy.push(cluster.len() as u32);
             // Faces b..d-2 (between ring[i] and ring[i+1]) go to the copy.
@@ -125,18 +164,11 @@ pub(super) fn unfold(
             cluster.push(nv);
         }
     }
-    let stride = copy.iter().max().copied().unwrap_or(0) as f64 + 1.0;
-    let values: Vec<f64> = origin
-        .iter()
-        .zip(&copy)
-        .map(|(o, &c)| rank[o.idx()] as f64 * stride + c as f64)
-        .collect();
-    let order = ScalarField::new(values).expect("finite keys");
-    Some(ManifoldMesh::new(pos, faces).map(|mesh| Unfolded {
-        mesh,
-        order,
+    Some(UnfoldedFaces {
+        faces,
         origin,
-    }))
+        copy,
+    })
 }
 
 /// The ring of interior vertex `c` (counter-clockwise) and the face between

@@ -286,7 +286,7 @@ pub(crate) fn reeb_graph_by(
     let crit = critical::classify_all(mesh, f);
     if tree {
         let u = unfold::unfold_faces(mesh, f, &crit);
-        let (g, mut stats) = tree::contour_tree(mesh, f, &crit, u.as_ref())?;
+        let (g, mut stats) = tree::contour_tree(mesh, f, u.as_ref())?;
         g.check(mesh, &crit)?;
         if let Some(u) = &u {
             stats.working_bytes += u.faces.capacity() * 12 + u.origin.capacity() * 8;

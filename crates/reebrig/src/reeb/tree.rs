@@ -113,23 +113,25 @@ fn rings(n: usize, faces: &[[u32; 3]]) -> Result<(Vec<u32>, Vec<u32>), ReebError
     Ok((start, nbr))
 }
 
-/// Link classification of an interior vertex from its ring (as
-/// [`crate::field::critical::classify`]).
-fn classify_ring(ring: &[u32], rank: &[u32], rv: u32) -> Critical {
+/// Link classification of an interior vertex `r` from its ring, in rank
+/// space (a neighbour is lower when its id is smaller), as
+/// [`crate::field::critical::classify`] does.
+fn classify_ring(ring: &[u32], r: u32) -> Critical {
     let d = ring.len();
-    let lower = |i: usize| rank[ring[i] as usize] < rv;
     let mut lower_runs = 0;
     let mut upper_runs = 0;
-    for i in 0..d {
-        let (l, p) = (lower(i), lower((i + d - 1) % d));
+    let mut p = ring.last().is_some_and(|&w| w < r);
+    for &w in ring {
+        let l = w < r;
         if l && !p {
             lower_runs += 1;
         } else if !l && p {
             upper_runs += 1;
         }
+        p = l;
     }
-    if lower_runs == 0 {
-        if lower(0) {
+    if lower_runs == 0 && d > 0 {
+        if ring[0] < r {
             lower_runs = 1;
         } else {
             upper_runs = 1;
@@ -151,27 +153,24 @@ fn classify_ring(ring: &[u32], rank: &[u32], rv: u32) -> Critical {
 
 /// The Reeb graph of `f` on `mesh` as a contour tree, with the numbering of
 /// [`super::sweep`] on the mesh unfolded by `unfolded` (when multiple
-/// saddles were split; `crit` is the classification on `mesh`). The
-/// unfolded mesh is never built: its rings come from its faces.
+/// saddles were split). The unfolded mesh is never built: its rings come
+/// from its faces. All the work is in *rank space* (vertex `r` is the
+/// `r`-th in the order), so that the sweeps read memory in order and a
+/// neighbour is lower exactly when its id is smaller.
 pub(super) fn contour_tree(
     mesh: &ManifoldMesh,
     f: &ScalarField,
-    crit: &[Critical],
     unfolded: Option<&UnfoldedFaces>,
 ) -> Result<(ReebGraph, SweepStats), ReebError> {
     let origin = unfolded.map(|u| u.origin.as_slice());
-    let o = |v: u32| origin.map_or(VertexId(v), |m| m[v as usize]);
     let n = origin.map_or(mesh.num_vertices(), <[VertexId]>::len);
-    let faces = unfolded.map_or(mesh.faces(), |u| u.faces.as_slice());
-    let (start, nbr) = rings(n, faces)?;
-    let ring = |v: u32| &nbr[start[v as usize] as usize..start[v as usize + 1] as usize];
     // The order: an unfolded vertex's copies come right after it.
-    let (sorted_u, rank_u, crit_u);
-    let (sorted, rank, crit): (&[VertexId], &[u32], &[Critical]) = match unfolded {
-        None => (f.sorted(), f.ranks(), crit),
+    let (sorted_u, rank_u);
+    let (sorted, rank): (&[VertexId], &[u32]) = match unfolded {
+        None => (f.sorted(), f.ranks()),
         Some(u) => {
             let m = mesh.num_vertices();
-            // Copies of each vertex: consecutive ids from first_copy.
+            // Copies of each vertex: consecutive ids from its first copy.
             let mut first_copy = vec![NIL; m];
             for (i, (o, &c)) in u.origin.iter().zip(&u.copy).enumerate() {
                 if c == 1 {
@@ -196,15 +195,27 @@ pub(super) fn contour_tree(
             for (i, v) in s.iter().enumerate() {
                 r[v.idx()] = i as u32;
             }
-            let c: Vec<Critical> = (0..n as u32)
-                .map(|v| classify_ring(ring(v), &r, r[v as usize]))
-                .collect();
             sorted_u = s;
             rank_u = r;
-            crit_u = c;
-            (&sorted_u, &rank_u, &crit_u)
+            (&sorted_u, &rank_u)
         }
     };
+    // The caller's vertex of rank r, and whether it is not a copy.
+    let out = |r: u32| {
+        let v = sorted[r as usize];
+        origin.map_or(v, |m| m[v.idx()])
+    };
+    let is_original = |r: u32| {
+        let v = sorted[r as usize];
+        origin.is_none_or(|m| m[v.idx()] == v)
+    };
+    let faces = unfolded.map_or(mesh.faces(), |u| u.faces.as_slice());
+    let faces_r: Vec<[u32; 3]> = faces.iter().map(|t| t.map(|v| rank[v as usize])).collect();
+    let (start, nbr) = rings(n, &faces_r)?;
+    let faces_bytes = faces_r.capacity() * 12;
+    drop(faces_r);
+    let ring = |v: u32| &nbr[start[v as usize] as usize..start[v as usize + 1] as usize];
+    let crit: Vec<Critical> = (0..n as u32).map(|r| classify_ring(ring(r), r)).collect();
 
     let mut t = vec![
         Vtx {
@@ -223,10 +234,9 @@ pub(super) fn contour_tree(
     let mut seed1 = vec![NIL; n];
     let mut uf: Vec<u32> = (0..n as u32).collect();
     // Join tree: the root of a sublevel component is its latest vertex.
-    for &v in sorted {
-        let (v, rv) = (v.0, rank[v.idx()]);
+    for v in 0..n as u32 {
         for &u in ring(v) {
-            if rank[u as usize] < rv {
+            if u < v {
                 let r = find(&mut uf, u);
                 if r != v {
                     uf[r as usize] = v;
@@ -241,17 +251,16 @@ pub(super) fn contour_tree(
         *p = i as u32;
     }
     // Split tree, slots in the order of their first upper neighbour.
-    for &v in sorted.iter().rev() {
-        let (v, rv) = (v.0, rank[v.idx()]);
+    for v in (0..n as u32).rev() {
         for &w in ring(v) {
-            if rank[w as usize] > rv {
+            if w > v {
                 let r = find(&mut uf, w);
                 if r != v {
                     let s = t[v as usize].st_up;
                     if s >= 2 {
                         return Err(ReebError::internal(format!(
                             "{} has more than two contours above it on a genus-0 surface",
-                            o(v)
+                            out(v)
                         )));
                     }
                     if s == 1 {
@@ -281,7 +290,7 @@ pub(super) fn contour_tree(
             if y == NIL {
                 return Err(ReebError::internal(format!(
                     "upper leaf {} has no split-tree parent",
-                    o(x)
+                    out(x)
                 )));
             }
             up[2 * y as usize + tx.slot as usize] = x;
@@ -307,7 +316,7 @@ pub(super) fn contour_tree(
             if y == NIL {
                 return Err(ReebError::internal(format!(
                     "lower leaf {} has no join-tree parent",
-                    o(x)
+                    out(x)
                 )));
             }
             let c = tx.st_xor;
@@ -337,8 +346,8 @@ pub(super) fn contour_tree(
     let mut arcs: Vec<Arc> = Vec::new();
     let mut vertex_arc = vec![Place::Node(NodeId(NIL)); f.len()];
     let mut node_of = vec![NIL; n];
-    for &v in sorted {
-        let vi = v.idx();
+    for v in 0..n as u32 {
+        let vi = v as usize;
         let c = &crit[vi];
         let slots = u32::from(up[2 * vi] != NIL) + u32::from(up[2 * vi + 1] != NIL);
         let down = u32::from(ct_down[vi]);
@@ -350,14 +359,16 @@ pub(super) fn contour_tree(
         };
         if !consistent || (slots == 2) != (seed1[vi] != NIL) || (slots > 0 && up[2 * vi] == NIL) {
             return Err(ReebError::internal(format!(
-                "{v} is classified {:?} but the contour tree has {down} arcs below and {slots} above",
+                "{} is classified {:?} but the contour tree has {down} arcs below and {slots} above",
+                out(v),
                 c.kind
             )));
         }
+        let ov = out(v);
         if c.kind == CriticalKind::Regular {
-            if !matches!(vertex_arc[o(v.0).idx()], Place::Arc(_)) {
+            if !matches!(vertex_arc[ov.idx()], Place::Arc(_)) {
                 return Err(ReebError::internal(format!(
-                    "regular vertex {v} lies on no arc of the contour tree"
+                    "regular vertex {ov} lies on no arc of the contour tree"
                 )));
             }
             continue;
@@ -365,27 +376,22 @@ pub(super) fn contour_tree(
         let node = NodeId(nodes.len() as u32);
         node_of[vi] = node.0;
         nodes.push(Node {
-            vertex: o(v.0),
+            vertex: ov,
             kind: match c.kind {
                 CriticalKind::Minimum => NodeKind::Minimum,
                 CriticalKind::Maximum => NodeKind::Maximum,
                 _ => NodeKind::Saddle,
             },
             multiplicity: c.multiplicity(),
-            value: f.value(o(v.0)),
-            component: mesh.component_of(o(v.0)) as u32,
+            value: f.value(ov),
+            component: mesh.component_of(ov) as u32,
         });
-        if o(v.0) == v {
-            vertex_arc[vi] = Place::Node(node);
+        if is_original(v) {
+            vertex_arc[ov.idx()] = Place::Node(node);
         }
-        let rv = rank[vi];
         for s in 0..slots as usize {
             let w = if s == 0 {
-                ring(v.0)
-                    .iter()
-                    .copied()
-                    .find(|&w| rank[w as usize] > rv)
-                    .unwrap_or(NIL)
+                ring(v).iter().copied().find(|&w| w > v).unwrap_or(NIL)
             } else {
                 seed1[vi]
             };
@@ -395,36 +401,38 @@ pub(super) fn contour_tree(
             loop {
                 if x == NIL {
                     return Err(ReebError::internal(format!(
-                        "the contour-tree arc above {v} ends nowhere"
+                        "the contour-tree arc above {ov} ends nowhere"
                     )));
                 }
                 if crit[x as usize].kind != CriticalKind::Regular {
                     break;
                 }
-                vertices.push(o(x));
-                vertex_arc[o(x).idx()] = Place::Arc(ArcId(a));
+                let ox = out(x);
+                vertices.push(ox);
+                vertex_arc[ox.idx()] = Place::Arc(ArcId(a));
                 x = up[2 * x as usize];
             }
             arcs.push(Arc {
                 from: node,
-                // The upper node's vertex for now; its id below.
+                // The upper node's rank for now; its id below.
                 to: NodeId(x),
                 vertices,
-                seed: [o(v.0), o(w)],
+                seed: [ov, out(w)],
             });
         }
     }
     for a in &mut arcs {
         a.to = NodeId(node_of[a.to.idx()]);
     }
-    let working_bytes = t_bytes
+    let working_bytes = t_bytes.max(faces_bytes)
         + start.capacity() * 4
         + nbr.capacity() * 4
         + seed1.capacity() * 4
         + up.capacity() * 4
         + ct_down.capacity() * 2
         + node_of.capacity() * 4
-        + std::mem::size_of_val(crit)
+        + std::mem::size_of_val(crit.as_slice())
+        + unfolded.map_or(0, |_| 8 * n)
         + vertex_arc.capacity() * std::mem::size_of::<Place>()
         + arcs
             .iter()

@@ -1,7 +1,9 @@
-//! Benchmark of the Reeb graph sweep (sorting included): icospheres
-//! (`icosphere(1, s)`, s = 5..9: 10k to 2.6M vertices) and tori, under a
-//! height field and a random field. Reports vertices per second (criterion
-//! throughput) and, once per mesh, the sweep's working memory per vertex.
+//! Benchmark of the Reeb graph (sorting included): icospheres
+//! (`icosphere(1, s)`, s = 5..9: 10k to 2.6M vertices; genus 0, so the
+//! contour-tree path, and also forced through the general sweep) and tori
+//! (genus 1: the general sweep), under a height field and a random field.
+//! Reports vertices per second (criterion throughput) and, once per mesh,
+//! the working memory per vertex.
 //!
 //! Run: `nice cargo bench -p reebrig --bench reeb`; `REEB_BENCH_MAX=N`
 //! skips meshes above N vertices (default 200000; the single-run table
@@ -10,7 +12,7 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use reebrig::field::ScalarField;
 use reebrig::mesh::ManifoldMesh;
-use reebrig::reeb::{reeb_graph, reeb_graph_with_stats};
+use reebrig::reeb::{reeb_graph, reeb_graph_general, reeb_graph_with_stats};
 use reebrig::shapes::{icosphere, torus};
 use std::hint::black_box;
 
@@ -70,6 +72,15 @@ fn bench(c: &mut Criterion) {
                     black_box(reeb_graph(m, &f).unwrap())
                 })
             });
+            if m.genus() == Some(0) {
+                let id = BenchmarkId::new(format!("{name}-general"), fname);
+                group.bench_with_input(id, &values, |b, v| {
+                    b.iter(|| {
+                        let f = ScalarField::new(v.clone()).unwrap();
+                        black_box(reeb_graph_general(m, &f).unwrap())
+                    })
+                });
+            }
         }
     }
     group.finish();

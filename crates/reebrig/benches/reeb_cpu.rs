@@ -1,12 +1,18 @@
-//! One timed run per mesh and field, up to 2.6M vertices, reporting wall
-//! time and the thread's own CPU time (from /proc/thread-self/schedstat,
-//! robust to a loaded machine), vertices per CPU second and working memory
-//! per vertex. Run: `nice cargo bench -p reebrig --bench reeb_cpu`.
+//! One timed run per mesh, field and path, 10k to 2.6M vertices, reporting
+//! wall time and the thread's own CPU time (from /proc/thread-self/schedstat,
+//! robust to a loaded machine), vertices per CPU second (sorting included:
+//! `ScalarField::new` is inside the timed part) and working memory per
+//! vertex. Paths: `auto` is [`reeb_graph_with_stats`] (the contour tree on
+//! the genus-0 icospheres, the sweep on the tori), `general` forces the
+//! sweep with dynamic connectivity ([`reeb_graph_general`]).
+//!
+//! Run: `nice cargo bench -p reebrig --bench reeb_cpu`; `REEB_BENCH_MAX=N`
+//! skips meshes above N vertices (default 3000000), `REEB_BENCH_GENERAL=0`
+//! skips the (slow) general path on the icospheres.
 
 use reebrig::field::ScalarField;
-use reebrig::field::critical::classify_all;
 use reebrig::mesh::ManifoldMesh;
-use reebrig::reeb::reeb_graph_with_stats;
+use reebrig::reeb::{ReebError, ReebGraph, SweepStats, reeb_graph_general, reeb_graph_with_stats};
 use reebrig::shapes::{icosphere, torus};
 use std::time::Instant;
 
@@ -17,7 +23,9 @@ fn cpu_ns() -> u64 {
         .unwrap_or(0)
 }
 
-fn run(name: &str, m: &ManifoldMesh) {
+type Graph = fn(&ManifoldMesh, &ScalarField) -> Result<(ReebGraph, SweepStats), ReebError>;
+
+fn run(name: &str, m: &ManifoldMesh, general: bool) {
     let n = m.num_vertices();
     let height: Vec<f64> = m
         .positions()
@@ -33,27 +41,29 @@ fn run(name: &str, m: &ManifoldMesh) {
             (s >> 11) as f64
         })
         .collect();
+    let mut paths: Vec<(&str, Graph)> = vec![("auto", reeb_graph_with_stats)];
+    if general {
+        paths.push(("general", reeb_graph_general));
+    }
     for (fname, vals) in [("height", height), ("random", random)] {
-        let (c0, t0) = (cpu_ns(), Instant::now());
-        let f = ScalarField::new(vals).unwrap();
-        let c1 = cpu_ns();
-        let crit = classify_all(m, &f);
-        let c2 = cpu_ns();
-        drop(crit);
-        let c3 = cpu_ns();
-        let (g, stats) = reeb_graph_with_stats(m, &f).unwrap();
-        let (c4, wall) = (cpu_ns(), t0.elapsed());
-        let cpu = (c4 - c0 - (c3 - c1)) as f64 * 1e-9; // sort + graph
-        println!(
-            "| {name} | {fname} | {n} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.0} | {:.0} |",
-            g.nodes.len(),
-            wall.as_secs_f64(),
-            cpu,
-            (c1 - c0) as f64 * 1e-9,
-            (c2 - c1) as f64 * 1e-9,
-            n as f64 / cpu,
-            stats.working_bytes as f64 / n as f64
-        );
+        for &(pname, graph) in &paths {
+            let (c0, t0) = (cpu_ns(), Instant::now());
+            let f = ScalarField::new(vals.clone()).unwrap();
+            let c1 = cpu_ns();
+            let (g, stats) = graph(m, &f).unwrap();
+            let (c2, wall) = (cpu_ns(), t0.elapsed());
+            let cpu = (c2 - c0) as f64 * 1e-9;
+            println!(
+                "| {name} | {fname} | {pname} | {n} | {} | {:.3} | {:.3} | {:.3} | {:.0} | {:.1} | {:.0} |",
+                g.nodes.len(),
+                wall.as_secs_f64(),
+                cpu,
+                (c1 - c0) as f64 * 1e-9,
+                n as f64 / cpu,
+                cpu * 1e9 / n as f64,
+                stats.working_bytes as f64 / n as f64
+            );
+        }
     }
 }
 
@@ -61,22 +71,30 @@ fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
-    let max: usize = std::env::var("REEB_BENCH_MAX")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(3_000_000);
+    let var = |k: &str, d: usize| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let max = var("REEB_BENCH_MAX", 3_000_000);
+    let general = var("REEB_BENCH_GENERAL", 1) != 0;
     println!(
-        "| mesh | field | vertices | nodes | wall s | cpu s (sort+graph) | sort s | classify s | vertices/cpu-s | bytes/vertex |"
+        "| mesh | field | path | vertices | nodes | wall s | cpu s (sort+graph) | sort s | vertices/cpu-s | ns/vertex | bytes/vertex |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for s in 5..=9u32 {
         if 10 * 4usize.pow(s) + 2 <= max {
-            run(&format!("icosphere{s}"), &icosphere(1.0, s));
+            run(&format!("icosphere{s}"), &icosphere(1.0, s), general);
         }
     }
     for k in [200u32, 800, 2000, 2800] {
         if (k * k / 4) as usize <= max {
-            run(&format!("torus{k}x{}", k / 4), &torus(1.0, 0.3, k, k / 4));
+            run(
+                &format!("torus{k}x{}", k / 4),
+                &torus(1.0, 0.3, k, k / 4),
+                false,
+            );
         }
     }
 }

@@ -255,14 +255,26 @@ pub fn reeb_graph_with_stats(
     reeb_graph_by(mesh, f, Path::Auto)
 }
 
+/// Like [`reeb_graph_with_stats`], always with the general sweep (dynamic
+/// connectivity), even where the contour-tree path applies: the same graph,
+/// slower; for benchmarks and comparisons.
+///
+/// # Errors
+/// As [`reeb_graph`].
+pub fn reeb_graph_general(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+) -> Result<(ReebGraph, SweepStats), ReebError> {
+    reeb_graph_by(mesh, f, Path::General)
+}
+
 /// Which algorithm builds the graph.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Path {
     /// The contour tree where every component is closed of genus 0, the
     /// sweep otherwise.
     Auto,
-    /// Always the sweep with dynamic connectivity (for tests).
-    #[cfg_attr(not(test), allow(dead_code))]
+    /// Always the sweep with dynamic connectivity.
     General,
 }
 

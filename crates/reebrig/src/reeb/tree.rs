@@ -342,10 +342,16 @@ pub(super) fn contour_tree(
     drop(t);
 
     // Labelling: nodes in increasing order, arcs as chains above each node.
-    let mut nodes: Vec<Node> = Vec::new();
-    let mut arcs: Vec<Arc> = Vec::new();
+    // A tree per component: fewer arcs than nodes.
+    let ncrit = crit
+        .iter()
+        .filter(|c| c.kind != CriticalKind::Regular)
+        .count();
+    let mut nodes: Vec<Node> = Vec::with_capacity(ncrit);
+    let mut arcs: Vec<Arc> = Vec::with_capacity(ncrit);
     let mut vertex_arc = vec![Place::Node(NodeId(NIL)); f.len()];
     let mut node_of = vec![NIL; n];
+    let mut chain: Vec<VertexId> = Vec::new();
     for v in 0..n as u32 {
         let vi = v as usize;
         let c = &crit[vi];
@@ -396,7 +402,7 @@ pub(super) fn contour_tree(
                 seed1[vi]
             };
             let a = arcs.len() as u32;
-            let mut vertices = Vec::new();
+            chain.clear();
             let mut x = up[2 * vi + s];
             loop {
                 if x == NIL {
@@ -408,7 +414,7 @@ pub(super) fn contour_tree(
                     break;
                 }
                 let ox = out(x);
-                vertices.push(ox);
+                chain.push(ox);
                 vertex_arc[ox.idx()] = Place::Arc(ArcId(a));
                 x = up[2 * x as usize];
             }
@@ -416,7 +422,8 @@ pub(super) fn contour_tree(
                 from: node,
                 // The upper node's rank for now; its id below.
                 to: NodeId(x),
-                vertices,
+                // One allocation of the exact size per arc.
+                vertices: chain.to_vec(),
                 seed: [ov, out(w)],
             });
         }

@@ -1,6 +1,8 @@
-//! One timed run per mesh, field and path, 10k to 2.6M vertices, reporting
-//! wall time and the thread's own CPU time (from /proc/thread-self/schedstat,
-//! robust to a loaded machine), vertices per CPU second (sorting included:
+//! Timed runs per mesh, field and path, 10k to 2.6M vertices, repeated
+//! until they add up to 0.5 s of CPU (the clock below ticks in
+//! milliseconds), reporting per run the wall time and the thread's own CPU
+//! time (from /proc/thread-self/schedstat, robust to a loaded machine),
+//! vertices per CPU second (sorting included:
 //! `ScalarField::new` is inside the timed part) and working memory per
 //! vertex. Paths: `auto` is [`reeb_graph_with_stats`] (the contour tree on
 //! the genus-0 icospheres, the sweep on the tori), `general` forces the
@@ -48,17 +50,26 @@ fn run(name: &str, m: &ManifoldMesh, general: bool) {
     for (fname, vals) in [("height", height), ("random", random)] {
         for &(pname, graph) in &paths {
             let (c0, t0) = (cpu_ns(), Instant::now());
-            let f = ScalarField::new(vals.clone()).unwrap();
-            let c1 = cpu_ns();
-            let (g, stats) = graph(m, &f).unwrap();
+            let (mut sort, mut reps) = (0u64, 0u32);
+            let (g, stats) = loop {
+                let c = cpu_ns();
+                let f = ScalarField::new(vals.clone()).unwrap();
+                sort += cpu_ns() - c;
+                let out = graph(m, &f).unwrap();
+                reps += 1;
+                if cpu_ns() - c0 >= 500_000_000 {
+                    break out;
+                }
+            };
             let (c2, wall) = (cpu_ns(), t0.elapsed());
-            let cpu = (c2 - c0) as f64 * 1e-9;
+            let r = f64::from(reps);
+            let cpu = (c2 - c0) as f64 * 1e-9 / r;
             println!(
-                "| {name} | {fname} | {pname} | {n} | {} | {:.3} | {:.3} | {:.3} | {:.0} | {:.1} | {:.0} |",
+                "| {name} | {fname} | {pname} | {n} | {} | {reps} | {:.4} | {:.4} | {:.4} | {:.0} | {:.0} | {:.0} |",
                 g.nodes.len(),
-                wall.as_secs_f64(),
+                wall.as_secs_f64() / r,
                 cpu,
-                (c1 - c0) as f64 * 1e-9,
+                sort as f64 * 1e-9 / r,
                 n as f64 / cpu,
                 cpu * 1e9 / n as f64,
                 stats.working_bytes as f64 / n as f64
@@ -80,9 +91,9 @@ fn main() {
     let max = var("REEB_BENCH_MAX", 3_000_000);
     let general = var("REEB_BENCH_GENERAL", 1) != 0;
     println!(
-        "| mesh | field | path | vertices | nodes | wall s | cpu s (sort+graph) | sort s | vertices/cpu-s | ns/vertex | bytes/vertex |"
+        "| mesh | field | path | vertices | nodes | runs | wall s | cpu s (sort+graph) | sort s | vertices/cpu-s | ns/vertex | bytes/vertex |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for s in 5..=9u32 {
         if 10 * 4usize.pow(s) + 2 <= max {
             run(&format!("icosphere{s}"), &icosphere(1.0, s), general);

@@ -85,15 +85,23 @@ impl LinkCut {
         self.t[x as usize].agg = best;
     }
 
+    /// Rotates `x` above its splay parent. Updates the parent's aggregate
+    /// but not `x`'s (the caller pulls `x` once at the end of the splay).
     #[inline]
     fn rotate(&mut self, x: u32) {
         let p = self.t[x as usize].p;
+        let [p0, _] = self.t[p as usize].ch;
         let g = self.t[p as usize].p;
-        let dir = usize::from(self.t[p as usize].ch[1] == x);
+        let dir = usize::from(p0 != x);
         let b = self.t[x as usize].ch[1 - dir];
-        if !self.is_splay_root(p) {
-            let gd = usize::from(self.t[g as usize].ch[1] == p);
-            self.t[g as usize].ch[gd] = x;
+        if g != NIL {
+            // Unless p is a splay root (g is then only its path-parent).
+            let gch = &mut self.t[g as usize].ch;
+            if gch[0] == p {
+                gch[0] = x;
+            } else if gch[1] == p {
+                gch[1] = x;
+            }
         }
         self.t[x as usize].p = g;
         self.t[x as usize].ch[1 - dir] = p;
@@ -103,7 +111,6 @@ impl LinkCut {
             self.t[b as usize].p = p;
         }
         self.pull(p);
-        self.pull(x);
     }
 
     fn splay(&mut self, x: u32) {
@@ -131,6 +138,7 @@ impl LinkCut {
             }
             self.rotate(x);
         }
+        self.pull(x);
     }
 
     /// Makes the root-to-`x` path preferred; `x` ends at the splay root with

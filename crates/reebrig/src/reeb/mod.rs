@@ -45,6 +45,22 @@
 //! node order and joined by arcs that contain no vertex and span no level.
 //! Boundary saddles keep their multiplicity.
 //!
+//! **The contour-tree path.** When every component is closed of genus 0
+//! (Euler characteristic 2) the graph is a tree and [`reeb_graph`] takes
+//! the faster route of Carr, Snoeyink and Axen 2003 ("Computing contour
+//! trees in all dimensions", module `tree`): join and split trees by
+//! union-find, merged by peeling leaves, O(n alpha(n)) after the sort, in
+//! rank space (vertex `r` is the `r`-th in the order) so that the passes
+//! read memory in order. Multiple saddles are unfolded exactly as for the
+//! sweep, but the unfolded mesh is never built (its rings come from the
+//! unfolded faces). It returns the very graph the sweep returns, numbering
+//! included (nodes, arcs, seeds, augmentation; tested on icospheres and
+//! creatures under random, height and harmonic fields):
+//! the up-arcs of a vertex are the superlevel components of its upper
+//! neighbours, ordered by their first neighbour around the vertex as the
+//! sweep orders them. Every other mesh (genus > 0, boundaries, a mix) takes
+//! the sweep; [`reeb_graph_general`] forces the sweep.
+//!
 //! Why not the contour-splicing sweep of Cole-McLaughlin et al. 2003 (the
 //! seed's reference)? It has the same bound but needs the contours as
 //! oriented cyclic sequences in balanced trees and case analysis for
@@ -85,13 +101,16 @@
 //! assert_eq!(g.loops(), 1);
 //! ```
 //!
-//! **Costs.** O(n log n) time. Measured (benches `reeb_cpu` and `reeb`, one
-//! core, CPU time, sorting included): about 200k-300k vertices per second
-//! under height fields (10k to 2.6M vertices, time per vertex growing like
-//! log n), 100k-240k under random fields full of multiple saddles: below
-//! the 1M/s goal; the link-cut tree's splaying is 60 % of the time. Working
-//! memory: 226 bytes per vertex besides the mesh and the field, about 410
-//! when multiple saddles make the unfolded copy of the mesh.
+//! **Costs.** O(n log n) time. Measured (bench `reeb_cpu`, one core, CPU
+//! time, sorting included, icospheres 40k to 2.6M vertices): the
+//! contour-tree path runs 1.5M-3.5M vertices per second under height
+//! fields and 0.74M-2.2M under random fields (full of multiple saddles;
+//! cache misses make time per vertex grow 2-3x from 40k to 2.6M), with
+//! 94 bytes per vertex of working memory (202 with unfolded saddles). The
+//! general sweep (tori, and icospheres forced): 150k-300k vertices per
+//! second under height fields, 100k-230k under random fields, 10-13x
+//! slower than the tree path; the link-cut tree's splaying is 75 % of its
+//! instructions; 226 bytes per vertex (about 410 with the unfolded mesh).
 
 pub mod contour;
 mod lct;

@@ -742,3 +742,50 @@ fn contour_tree_path_matches_the_reference() {
         }
     }
 }
+
+#[test]
+fn contour_tree_path_equals_the_sweep_on_shared_genus_0_meshes() {
+    use crate::field::features::{BoundaryValues, FeatureOptions, auto_features};
+    use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes");
+    let dir = if dir.exists() {
+        dir
+    } else {
+        std::path::PathBuf::from("/work/shared/meshes")
+    };
+    if !dir.exists() {
+        eprintln!("skipping: {} is absent", dir.display());
+        return;
+    }
+    let mut compared = 0;
+    for file in [
+        "alec_cow.obj",
+        "alec_spot.obj",
+        "tosca_cat0.off",
+        "o3dgc_octopus.obj",
+    ] {
+        let Ok(raw) = crate::io::read_mesh(&dir.join(file)) else {
+            eprintln!("skipping {file}: unreadable");
+            continue;
+        };
+        let Ok(c) = crate::mesh::condition(&raw, &Default::default()) else {
+            continue;
+        };
+        let m = c.mesh;
+        if !m.components().iter().all(|c| c.is_closed() && c.genus == 0) {
+            eprintln!("skipping {file}: not closed of genus 0");
+            continue;
+        }
+        let feats = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+        let cons = feats.constraints(&m, BoundaryValues::Distance).unwrap();
+        let f = harmonic_field(&m, &cons, &HarmonicOptions::default()).unwrap();
+        assert_paths_agree(file, &m, &f);
+        let mut rng = Rng(7);
+        assert_paths_agree(file, &m, &random(&m, &mut rng, 1 << 30));
+        compared += 1;
+    }
+    assert!(
+        compared >= 2,
+        "only {compared} shared genus-0 meshes compared"
+    );
+}

@@ -309,35 +309,156 @@ pub(crate) fn reeb_graph_by(
             got: f.len(),
         });
     }
-    let tree = path == Path::Auto
-        && mesh
-            .components()
-            .iter()
-            .all(|c| c.is_closed() && c.genus == 0);
+    // Per component: its graph is a tree (closed, genus 0).
+    let is_tree: Vec<bool> = mesh
+        .components()
+        .iter()
+        .map(|c| path == Path::Auto && c.is_closed() && c.genus == 0)
+        .collect();
+    let (all, any) = (is_tree.iter().all(|&t| t), is_tree.iter().any(|&t| t));
     let crit = critical::classify_all(mesh, f);
-    if tree {
+    // The contour tree of the tree components.
+    let tree_part = if any {
         let u = unfold::unfold_faces(mesh, f, &crit);
-        let (g, mut stats) = tree::contour_tree(mesh, f, u.as_ref())?;
-        g.check(mesh, &crit)?;
+        let keep = (!all).then_some(is_tree.as_slice());
+        let (g, mut stats) = tree::contour_tree(mesh, f, u.as_ref(), keep)?;
         if let Some(u) = &u {
             stats.working_bytes += u.faces.capacity() * 12 + u.origin.capacity() * 8;
         }
-        return Ok((g, stats));
-    }
-    match unfold::unfold(mesh, f, &crit) {
-        None => {
-            let (g, stats) = sweep::sweep(mesh, f, &crit, None, f)?;
+        if all {
             g.check(mesh, &crit)?;
-            Ok((g, stats))
+            return Ok((g, stats));
+        }
+        Some((g, stats))
+    } else {
+        None
+    };
+    // The sweep of the others.
+    let skip = any.then_some(is_tree.as_slice());
+    let (g, stats) = match unfold::unfold(mesh, f, &crit) {
+        None => {
+            let (g, stats) = sweep::sweep(mesh, f, &crit, None, f, skip)?;
+            if skip.is_none() {
+                g.check(mesh, &crit)?;
+            }
+            (g, stats)
         }
         Some(u) => {
             let u = u.map_err(|e| ReebError::internal(format!("unfolding saddles: {e}")))?;
             let crit_u = critical::classify_all(&u.mesh, &u.order);
-            let (g, mut stats) = sweep::sweep(&u.mesh, &u.order, &crit_u, Some(&u.origin), f)?;
-            g.check(&u.mesh, &crit_u)?;
+            let (g, mut stats) =
+                sweep::sweep(&u.mesh, &u.order, &crit_u, Some(&u.origin), f, skip)?;
+            if skip.is_none() {
+                g.check(&u.mesh, &crit_u)?;
+            }
             stats.working_bytes += u.mesh.num_faces() * 40 + u.mesh.num_vertices() * 60;
-            Ok((g, stats))
+            (g, stats)
         }
+    };
+    match tree_part {
+        None => Ok((g, stats)),
+        Some((t, t_stats)) => {
+            let merged = merge(mesh, f, t, g, &is_tree);
+            merged.check(mesh, &crit)?;
+            Ok((
+                merged,
+                SweepStats {
+                    working_bytes: t_stats.working_bytes + stats.working_bytes,
+                },
+            ))
+        }
+    }
+}
+
+/// Merges the graph `a` of the components with `in_a` and the graph `b` of
+/// the others into the numbering one sweep over all of them gives: nodes
+/// by the order of their vertices (the nodes of an unfolded saddle stay
+/// consecutive), arcs by their lower node, in each graph's order.
+fn merge(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    a: ReebGraph,
+    b: ReebGraph,
+    in_a: &[bool],
+) -> ReebGraph {
+    let rank = f.ranks();
+    // New node ids, by a two-way merge on the rank of the node vertex.
+    let (na, nb) = (a.nodes.len(), b.nodes.len());
+    let mut new_a = vec![0u32; na];
+    let mut new_b = vec![0u32; nb];
+    let mut nodes = Vec::with_capacity(na + nb);
+    let (mut i, mut j) = (0, 0);
+    while i < na || j < nb {
+        let take_a =
+            j == nb || (i < na && rank[a.nodes[i].vertex.idx()] < rank[b.nodes[j].vertex.idx()]);
+        if take_a {
+            new_a[i] = nodes.len() as u32;
+            nodes.push(a.nodes[i]);
+            i += 1;
+        } else {
+            new_b[j] = nodes.len() as u32;
+            nodes.push(b.nodes[j]);
+            j += 1;
+        }
+    }
+    // Arcs: each graph's arcs are already by lower node; merge on it.
+    let renumber = |arc: Arc, map: &[u32]| Arc {
+        from: NodeId(map[arc.from.idx()]),
+        to: NodeId(map[arc.to.idx()]),
+        ..arc
+    };
+    let (ma, mb) = (a.arcs.len(), b.arcs.len());
+    let mut arc_a = vec![0u32; ma];
+    let mut arc_b = vec![0u32; mb];
+    let mut arcs = Vec::with_capacity(ma + mb);
+    let mut ia = a
+        .arcs
+        .into_iter()
+        .map(|x| renumber(x, &new_a))
+        .enumerate()
+        .peekable();
+    let mut ib = b
+        .arcs
+        .into_iter()
+        .map(|x| renumber(x, &new_b))
+        .enumerate()
+        .peekable();
+    loop {
+        let take_a = match (ia.peek(), ib.peek()) {
+            (Some((_, x)), Some((_, y))) => x.from < y.from,
+            (Some(_), None) => true,
+            (None, Some(_)) => false,
+            (None, None) => break,
+        };
+        let (k, arc, map) = if take_a {
+            let (k, arc) = ia.next().expect("peeked");
+            (k, arc, &mut arc_a)
+        } else {
+            let (k, arc) = ib.next().expect("peeked");
+            (k, arc, &mut arc_b)
+        };
+        map[k] = arcs.len() as u32;
+        arcs.push(arc);
+    }
+    let vertex_arc = (0..mesh.num_vertices())
+        .map(|v| {
+            let (p, nodes, arcs) = if in_a[mesh.component_of(VertexId(v as u32))] {
+                (a.vertex_arc[v], &new_a, &arc_a)
+            } else {
+                (b.vertex_arc[v], &new_b, &arc_b)
+            };
+            let id = |map: &[u32], k: usize| map.get(k).copied().unwrap_or(u32::MAX);
+            match p {
+                Place::Node(n) => Place::Node(NodeId(id(nodes, n.idx()))),
+                Place::Arc(x) => Place::Arc(ArcId(id(arcs, x.idx()))),
+            }
+        })
+        .collect();
+    ReebGraph {
+        nodes,
+        arcs,
+        vertex_arc,
+        components: mesh.components().len(),
     }
 }
 

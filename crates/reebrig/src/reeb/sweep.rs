@@ -145,13 +145,16 @@ impl Forest<'_> {
 
 /// Sweeps `mesh` in the order `order`; `origin` maps its vertices to those
 /// of the caller's mesh (when saddles were unfolded), whose field `f` gives
-/// the node values.
+/// the node values. With `skip` (per component of `mesh`), the skipped
+/// components are left out of the graph (their vertices' places stay
+/// `Place::Node(NodeId(u32::MAX))`).
 pub(super) fn sweep(
     mesh: &ManifoldMesh,
     order: &ScalarField,
     crit: &[Critical],
     origin: Option<&[VertexId]>,
     f: &ScalarField,
+    skip: Option<&[bool]>,
 ) -> Result<(ReebGraph, SweepStats), ReebError> {
     let o = |v: VertexId| origin.map_or(v, |m| m[v.idx()]);
     let f_order = order;
@@ -182,6 +185,9 @@ pub(super) fn sweep(
     let mut down: Vec<u32> = Vec::new();
     let mut ups: Vec<(u32, VertexId)> = Vec::new();
     for &v in f_order.sorted() {
+        if skip.is_some_and(|s| s[mesh.component_of(v)]) {
+            continue;
+        }
         let r = rank[v.idx()];
         incident.clear();
         let mut last = None;

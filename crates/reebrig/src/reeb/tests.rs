@@ -657,7 +657,10 @@ fn assert_paths_agree(name: &str, m: &ManifoldMesh, f: &ScalarField) -> bool {
         "{name}: augmentation differs"
     );
     assert_eq!(fast, slow, "{name}");
-    assert_eq!(fast.loops(), 0, "{name}: a genus-0 graph is a tree");
+    let tree = m.components().iter().all(|c| c.is_closed() && c.genus == 0);
+    if tree {
+        assert_eq!(fast.loops(), 0, "{name}: a genus-0 graph is a tree");
+    }
     let crit = crate::field::critical::classify_all(m, f);
     unfold::unfold_faces(m, f, &crit).is_some()
 }
@@ -788,4 +791,35 @@ fn contour_tree_path_equals_the_sweep_on_shared_genus_0_meshes() {
         compared >= 2,
         "only {compared} shared genus-0 meshes compared"
     );
+}
+
+#[test]
+fn mixed_meshes_take_both_paths_and_merge_to_the_sweeps_graph() {
+    use crate::shapes::open_cylinder;
+    let mut rng = Rng(4242);
+    let sphere = icosphere(1.0, 2);
+    let t = torus(1.0, 0.3, 16, 8);
+    let open = open_cylinder(1.0, 2.0, 12, 5);
+    let mixes = [
+        ("sphere+torus", union(&sphere, &t)),
+        ("torus+sphere", union(&t, &sphere)),
+        ("sphere+open", union(&sphere, &open)),
+        ("open+sphere+torus", union(&union(&open, &sphere), &t)),
+    ];
+    for (name, m) in &mixes {
+        let kinds: Vec<bool> = m
+            .components()
+            .iter()
+            .map(|c| c.is_closed() && c.genus == 0)
+            .collect();
+        assert!(kinds.contains(&true) && kinds.contains(&false), "{name}");
+        for levels in [3u64, 40, 1 << 40] {
+            let f = random(m, &mut rng, levels);
+            assert_paths_agree(name, m, &f);
+            check_against_reference(name, m, &f);
+        }
+        for d in [[0.0, 0.0, 1.0], [0.9, 0.1, 0.4]] {
+            assert_paths_agree(name, m, &height(m, d));
+        }
+    }
 }

@@ -66,7 +66,12 @@ struct Vtx {
 /// Neighbour rings of a closed mesh given by its faces, in the order of
 /// [`ManifoldMesh::outgoing`] (counter-clockwise from the corner of the
 /// vertex's lowest face), as CSR: `(start, nbr)`.
-fn rings(n: usize, faces: &[[u32; 3]]) -> Result<(Vec<u32>, Vec<u32>), ReebError> {
+/// Vertices `v` with `skip(v)` get an unspecified ring.
+fn rings(
+    n: usize,
+    faces: &[[u32; 3]],
+    skip: impl Fn(usize) -> bool,
+) -> Result<(Vec<u32>, Vec<u32>), ReebError> {
     let mut start = vec![0u32; n + 1];
     for t in faces {
         for &v in t {
@@ -90,6 +95,9 @@ fn rings(n: usize, faces: &[[u32; 3]]) -> Result<(Vec<u32>, Vec<u32>), ReebError
     drop(fill);
     let mut nbr = vec![0u32; 3 * faces.len()];
     for v in 0..n {
+        if skip(v) {
+            continue;
+        }
         let (s, e) = (start[v] as usize, start[v + 1] as usize);
         let p = &pairs[s..e];
         let mut w = p.first().map_or(0, |q| q[0]);
@@ -157,10 +165,15 @@ fn classify_ring(ring: &[u32], r: u32) -> Critical {
 /// from its faces. All the work is in *rank space* (vertex `r` is the
 /// `r`-th in the order), so that the sweeps read memory in order and a
 /// neighbour is lower exactly when its id is smaller.
+///
+/// With `keep` (per component of `mesh`), only the kept components are in
+/// the graph (they must be closed of genus 0), and the other vertices'
+/// places are left as `Place::Node(NodeId(u32::MAX))`.
 pub(super) fn contour_tree(
     mesh: &ManifoldMesh,
     f: &ScalarField,
     unfolded: Option<&UnfoldedFaces>,
+    keep: Option<&[bool]>,
 ) -> Result<(ReebGraph, SweepStats), ReebError> {
     let origin = unfolded.map(|u| u.origin.as_slice());
     let n = origin.map_or(mesh.num_vertices(), <[VertexId]>::len);
@@ -211,7 +224,14 @@ pub(super) fn contour_tree(
     };
     let faces = unfolded.map_or(mesh.faces(), |u| u.faces.as_slice());
     let faces_r: Vec<[u32; 3]> = faces.iter().map(|t| t.map(|v| rank[v as usize])).collect();
-    let (start, nbr) = rings(n, &faces_r)?;
+    // Per rank: left out (a component not kept).
+    let skipped: Vec<bool> = keep.map_or_else(Vec::new, |k| {
+        (0..n as u32)
+            .map(|r| !k[mesh.component_of(out(r))])
+            .collect()
+    });
+    let skip = |r: u32| !skipped.is_empty() && skipped[r as usize];
+    let (start, nbr) = rings(n, &faces_r, |r| skip(r as u32))?;
     let faces_bytes = faces_r.capacity() * 12;
     drop(faces_r);
     let ring = |v: u32| &nbr[start[v as usize] as usize..start[v as usize + 1] as usize];
@@ -235,6 +255,9 @@ pub(super) fn contour_tree(
     let mut uf: Vec<u32> = (0..n as u32).collect();
     // Join tree: the root of a sublevel component is its latest vertex.
     for v in 0..n as u32 {
+        if skip(v) {
+            continue;
+        }
         for &u in ring(v) {
             if u < v {
                 let r = find(&mut uf, u);
@@ -252,6 +275,9 @@ pub(super) fn contour_tree(
     }
     // Split tree, slots in the order of their first upper neighbour.
     for v in (0..n as u32).rev() {
+        if skip(v) {
+            continue;
+        }
         for &w in ring(v) {
             if w > v {
                 let r = find(&mut uf, w);
@@ -343,9 +369,8 @@ pub(super) fn contour_tree(
 
     // Labelling: nodes in increasing order, arcs as chains above each node.
     // A tree per component: fewer arcs than nodes.
-    let ncrit = crit
-        .iter()
-        .filter(|c| c.kind != CriticalKind::Regular)
+    let ncrit = (0..n as u32)
+        .filter(|&r| !skip(r) && crit[r as usize].kind != CriticalKind::Regular)
         .count();
     let mut nodes: Vec<Node> = Vec::with_capacity(ncrit);
     let mut arcs: Vec<Arc> = Vec::with_capacity(ncrit);
@@ -353,6 +378,9 @@ pub(super) fn contour_tree(
     let mut node_of = vec![NIL; n];
     let mut chain: Vec<VertexId> = Vec::new();
     for v in 0..n as u32 {
+        if skip(v) {
+            continue;
+        }
         let vi = v as usize;
         let c = &crit[vi];
         let slots = u32::from(up[2 * vi] != NIL) + u32::from(up[2 * vi + 1] != NIL);
@@ -440,6 +468,7 @@ pub(super) fn contour_tree(
         + node_of.capacity() * 4
         + std::mem::size_of_val(crit.as_slice())
         + unfolded.map_or(0, |_| 8 * n)
+        + skipped.capacity()
         + vertex_arc.capacity() * std::mem::size_of::<Place>()
         + arcs
             .iter()

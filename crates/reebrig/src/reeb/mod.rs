@@ -45,7 +45,7 @@
 //! node order and joined by arcs that contain no vertex and span no level.
 //! Boundary saddles keep their multiplicity.
 //!
-//! **The contour-tree path.** When every component is closed of genus 0
+//! **The contour-tree path.** On a component that is closed of genus 0
 //! (Euler characteristic 2) the graph is a tree and [`reeb_graph`] takes
 //! the faster route of Carr, Snoeyink and Axen 2003 ("Computing contour
 //! trees in all dimensions", module `tree`): join and split trees by
@@ -58,8 +58,10 @@
 //! creatures under random, height and harmonic fields):
 //! the up-arcs of a vertex are the superlevel components of its upper
 //! neighbours, ordered by their first neighbour around the vertex as the
-//! sweep orders them. Every other mesh (genus > 0, boundaries, a mix) takes
-//! the sweep; [`reeb_graph_general`] forces the sweep.
+//! sweep orders them. The other components (genus > 0, boundaries) take
+//! the sweep; with both kinds in one mesh the two graphs are merged into
+//! the sweep's numbering (nodes by the order of their vertices, arcs by
+//! their lower node). [`reeb_graph_general`] forces the sweep everywhere.
 //!
 //! Why not the contour-splicing sweep of Cole-McLaughlin et al. 2003 (the
 //! seed's reference)? It has the same bound but needs the contours as

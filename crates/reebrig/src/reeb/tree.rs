@@ -17,10 +17,11 @@
 //! edge above `v` is known with its slot. Arcs are then the chains of
 //! regular vertices above each node, walked upwards (already sorted).
 //!
-//! Precondition (checked by the caller): every component is closed with
-//! genus 0 and every interior saddle is simple (the mesh was unfolded), so
-//! a vertex has at most two up-slots. Any inconsistency with the link
-//! classification is [`ReebError::Internal`].
+//! Precondition (checked by the caller): every component it is given is
+//! closed with genus 0; interior multiple saddles are unfolded first (as
+//! [`super::unfold`] does for the sweep, here from the unfolded faces
+//! alone), so a vertex has at most two up-slots. Any inconsistency with
+//! the link classification is [`ReebError::Internal`].
 
 use super::lct::NIL;
 use super::unfold::UnfoldedFaces;

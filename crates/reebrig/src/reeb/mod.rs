@@ -45,6 +45,24 @@
 //! node order and joined by arcs that contain no vertex and span no level.
 //! Boundary saddles keep their multiplicity.
 //!
+//! **The contour-tree path.** On a component that is closed of genus 0
+//! (Euler characteristic 2) the graph is a tree and [`reeb_graph`] takes
+//! the faster route of Carr, Snoeyink and Axen 2003 ("Computing contour
+//! trees in all dimensions", module `tree`): join and split trees by
+//! union-find, merged by peeling leaves, O(n alpha(n)) after the sort, in
+//! rank space (vertex `r` is the `r`-th in the order) so that the passes
+//! read memory in order. Multiple saddles are unfolded exactly as for the
+//! sweep, but the unfolded mesh is never built (its rings come from the
+//! unfolded faces). It returns the very graph the sweep returns, numbering
+//! included (nodes, arcs, seeds, augmentation; tested on icospheres and
+//! creatures under random, height and harmonic fields):
+//! the up-arcs of a vertex are the superlevel components of its upper
+//! neighbours, ordered by their first neighbour around the vertex as the
+//! sweep orders them. The other components (genus > 0, boundaries) take
+//! the sweep; with both kinds in one mesh the two graphs are merged into
+//! the sweep's numbering (nodes by the order of their vertices, arcs by
+//! their lower node). [`reeb_graph_general`] forces the sweep everywhere.
+//!
 //! Why not the contour-splicing sweep of Cole-McLaughlin et al. 2003 (the
 //! seed's reference)? It has the same bound but needs the contours as
 //! oriented cyclic sequences in balanced trees and case analysis for
@@ -85,13 +103,16 @@
 //! assert_eq!(g.loops(), 1);
 //! ```
 //!
-//! **Costs.** O(n log n) time. Measured (benches `reeb_cpu` and `reeb`, one
-//! core, CPU time, sorting included): about 200k-300k vertices per second
-//! under height fields (10k to 2.6M vertices, time per vertex growing like
-//! log n), 100k-240k under random fields full of multiple saddles: below
-//! the 1M/s goal; the link-cut tree's splaying is 60 % of the time. Working
-//! memory: 226 bytes per vertex besides the mesh and the field, about 410
-//! when multiple saddles make the unfolded copy of the mesh.
+//! **Costs.** O(n log n) time. Measured (bench `reeb_cpu`, one core, CPU
+//! time, sorting included, icospheres 40k to 2.6M vertices): the
+//! contour-tree path runs 1.5M-3.5M vertices per second under height
+//! fields and 0.74M-2.2M under random fields (full of multiple saddles;
+//! cache misses make time per vertex grow 2-3x from 40k to 2.6M), with
+//! 94 bytes per vertex of working memory (202 with unfolded saddles). The
+//! general sweep (tori, and icospheres forced): 150k-300k vertices per
+//! second under height fields, 100k-230k under random fields, 10-13x
+//! slower than the tree path; the link-cut tree's splaying is 75 % of its
+//! instructions; 226 bytes per vertex (about 410 with the unfolded mesh).
 
 pub mod contour;
 mod lct;
@@ -100,6 +121,7 @@ pub(crate) mod reference;
 mod sweep;
 #[cfg(test)]
 mod tests;
+mod tree;
 mod unfold;
 
 pub use contour::{Contour, ContourError, contour};
@@ -251,27 +273,194 @@ pub fn reeb_graph_with_stats(
     mesh: &ManifoldMesh,
     f: &ScalarField,
 ) -> Result<(ReebGraph, SweepStats), ReebError> {
+    reeb_graph_by(mesh, f, Path::Auto)
+}
+
+/// Like [`reeb_graph_with_stats`], always with the general sweep (dynamic
+/// connectivity), even where the contour-tree path applies: the same graph,
+/// slower; for benchmarks and comparisons.
+///
+/// # Errors
+/// As [`reeb_graph`].
+pub fn reeb_graph_general(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+) -> Result<(ReebGraph, SweepStats), ReebError> {
+    reeb_graph_by(mesh, f, Path::General)
+}
+
+/// Which algorithm builds the graph.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Path {
+    /// The contour tree where every component is closed of genus 0, the
+    /// sweep otherwise.
+    Auto,
+    /// Always the sweep with dynamic connectivity.
+    General,
+}
+
+/// [`reeb_graph_with_stats`] with the algorithm chosen by `path`.
+pub(crate) fn reeb_graph_by(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    path: Path,
+) -> Result<(ReebGraph, SweepStats), ReebError> {
     if f.len() != mesh.num_vertices() {
         return Err(ReebError::FieldLength {
             expected: mesh.num_vertices(),
             got: f.len(),
         });
     }
+    // Per component: its graph is a tree (closed, genus 0).
+    let is_tree: Vec<bool> = mesh
+        .components()
+        .iter()
+        .map(|c| path == Path::Auto && c.is_closed() && c.genus == 0)
+        .collect();
+    let (all, any) = (is_tree.iter().all(|&t| t), is_tree.iter().any(|&t| t));
     let crit = critical::classify_all(mesh, f);
-    match unfold::unfold(mesh, f, &crit) {
-        None => {
-            let (g, stats) = sweep::sweep(mesh, f, &crit, None, f)?;
+    // The contour tree of the tree components.
+    let tree_part = if any {
+        let u = unfold::unfold_faces(mesh, f, &crit);
+        let keep = (!all).then_some(is_tree.as_slice());
+        let (g, mut stats) = tree::contour_tree(mesh, f, u.as_ref(), keep)?;
+        if let Some(u) = &u {
+            stats.working_bytes += u.faces.capacity() * 12 + u.origin.capacity() * 8;
+        }
+        if all {
             g.check(mesh, &crit)?;
-            Ok((g, stats))
+            return Ok((g, stats));
+        }
+        Some((g, stats))
+    } else {
+        None
+    };
+    // The sweep of the others.
+    let skip = any.then_some(is_tree.as_slice());
+    let (g, stats) = match unfold::unfold(mesh, f, &crit) {
+        None => {
+            let (g, stats) = sweep::sweep(mesh, f, &crit, None, f, skip)?;
+            if skip.is_none() {
+                g.check(mesh, &crit)?;
+            }
+            (g, stats)
         }
         Some(u) => {
             let u = u.map_err(|e| ReebError::internal(format!("unfolding saddles: {e}")))?;
             let crit_u = critical::classify_all(&u.mesh, &u.order);
-            let (g, mut stats) = sweep::sweep(&u.mesh, &u.order, &crit_u, Some(&u.origin), f)?;
-            g.check(&u.mesh, &crit_u)?;
+            let (g, mut stats) =
+                sweep::sweep(&u.mesh, &u.order, &crit_u, Some(&u.origin), f, skip)?;
+            if skip.is_none() {
+                g.check(&u.mesh, &crit_u)?;
+            }
             stats.working_bytes += u.mesh.num_faces() * 40 + u.mesh.num_vertices() * 60;
-            Ok((g, stats))
+            (g, stats)
         }
+    };
+    match tree_part {
+        None => Ok((g, stats)),
+        Some((t, t_stats)) => {
+            let merged = merge(mesh, f, t, g, &is_tree);
+            merged.check(mesh, &crit)?;
+            Ok((
+                merged,
+                SweepStats {
+                    working_bytes: t_stats.working_bytes + stats.working_bytes,
+                },
+            ))
+        }
+    }
+}
+
+/// Merges the graph `a` of the components with `in_a` and the graph `b` of
+/// the others into the numbering one sweep over all of them gives: nodes
+/// by the order of their vertices (the nodes of an unfolded saddle stay
+/// consecutive), arcs by their lower node, in each graph's order.
+fn merge(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    a: ReebGraph,
+    b: ReebGraph,
+    in_a: &[bool],
+) -> ReebGraph {
+    let rank = f.ranks();
+    // New node ids, by a two-way merge on the rank of the node vertex.
+    let (na, nb) = (a.nodes.len(), b.nodes.len());
+    let mut new_a = vec![0u32; na];
+    let mut new_b = vec![0u32; nb];
+    let mut nodes = Vec::with_capacity(na + nb);
+    let (mut i, mut j) = (0, 0);
+    while i < na || j < nb {
+        let take_a =
+            j == nb || (i < na && rank[a.nodes[i].vertex.idx()] < rank[b.nodes[j].vertex.idx()]);
+        if take_a {
+            new_a[i] = nodes.len() as u32;
+            nodes.push(a.nodes[i]);
+            i += 1;
+        } else {
+            new_b[j] = nodes.len() as u32;
+            nodes.push(b.nodes[j]);
+            j += 1;
+        }
+    }
+    // Arcs: each graph's arcs are already by lower node; merge on it.
+    let renumber = |arc: Arc, map: &[u32]| Arc {
+        from: NodeId(map[arc.from.idx()]),
+        to: NodeId(map[arc.to.idx()]),
+        ..arc
+    };
+    let (ma, mb) = (a.arcs.len(), b.arcs.len());
+    let mut arc_a = vec![0u32; ma];
+    let mut arc_b = vec![0u32; mb];
+    let mut arcs = Vec::with_capacity(ma + mb);
+    let mut ia = a
+        .arcs
+        .into_iter()
+        .map(|x| renumber(x, &new_a))
+        .enumerate()
+        .peekable();
+    let mut ib = b
+        .arcs
+        .into_iter()
+        .map(|x| renumber(x, &new_b))
+        .enumerate()
+        .peekable();
+    loop {
+        let take_a = match (ia.peek(), ib.peek()) {
+            (Some((_, x)), Some((_, y))) => x.from < y.from,
+            (Some(_), None) => true,
+            (None, Some(_)) => false,
+            (None, None) => break,
+        };
+        let (k, arc, map) = if take_a {
+            let (k, arc) = ia.next().expect("peeked");
+            (k, arc, &mut arc_a)
+        } else {
+            let (k, arc) = ib.next().expect("peeked");
+            (k, arc, &mut arc_b)
+        };
+        map[k] = arcs.len() as u32;
+        arcs.push(arc);
+    }
+    let vertex_arc = (0..mesh.num_vertices())
+        .map(|v| {
+            let (p, nodes, arcs) = if in_a[mesh.component_of(VertexId(v as u32))] {
+                (a.vertex_arc[v], &new_a, &arc_a)
+            } else {
+                (b.vertex_arc[v], &new_b, &arc_b)
+            };
+            let id = |map: &[u32], k: usize| map.get(k).copied().unwrap_or(u32::MAX);
+            match p {
+                Place::Node(n) => Place::Node(NodeId(id(nodes, n.idx()))),
+                Place::Arc(x) => Place::Arc(ArcId(id(arcs, x.idx()))),
+            }
+        })
+        .collect();
+    ReebGraph {
+        nodes,
+        arcs,
+        vertex_arc,
+        components: mesh.components().len(),
     }
 }
 

@@ -636,3 +636,190 @@ fn shapes_genus_surfaces_and_creatures_match_the_reference() {
         assert_eq!(g.loops(), 0);
     }
 }
+
+/// The contour-tree path and the general sweep give the same graph, field
+/// for field, with the same numbering (nodes, arcs, seeds, augmentation).
+/// Returns whether the field has multiple saddles (the unfolded case).
+fn assert_paths_agree(name: &str, m: &ManifoldMesh, f: &ScalarField) -> bool {
+    let (fast, _) = reeb_graph_by(m, f, Path::Auto).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let (slow, _) = reeb_graph_by(m, f, Path::General).unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_eq!(fast.nodes, slow.nodes, "{name}: nodes differ");
+    assert_eq!(
+        fast.arcs.len(),
+        slow.arcs.len(),
+        "{name}: arc counts differ"
+    );
+    for (i, (a, b)) in fast.arcs.iter().zip(&slow.arcs).enumerate() {
+        assert_eq!(a, b, "{name}: arc {i} differs");
+    }
+    assert_eq!(
+        fast.vertex_arc, slow.vertex_arc,
+        "{name}: augmentation differs"
+    );
+    assert_eq!(fast, slow, "{name}");
+    let tree = m.components().iter().all(|c| c.is_closed() && c.genus == 0);
+    if tree {
+        assert_eq!(fast.loops(), 0, "{name}: a genus-0 graph is a tree");
+    }
+    let crit = crate::field::critical::classify_all(m, f);
+    unfold::unfold_faces(m, f, &crit).is_some()
+}
+
+#[test]
+fn contour_tree_path_equals_the_sweep_on_genus_0_shapes() {
+    use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+    use crate::shapes::{CreatureKind, CreatureParams, creature};
+    let mut rng = Rng(0xC0FFEE);
+    let mut shapes: Vec<(String, ManifoldMesh)> = (0..=3)
+        .map(|s| (format!("icosphere{s}"), icosphere(1.0, s)))
+        .collect();
+    for kind in CreatureKind::ALL {
+        let c = creature(
+            kind,
+            &CreatureParams {
+                resolution: 24,
+                ..Default::default()
+            },
+        );
+        shapes.push((format!("{kind:?}"), c.mesh));
+    }
+    shapes.push((
+        "two spheres".into(),
+        union(&icosphere(1.0, 2), &icosphere(0.5, 1)),
+    ));
+    let (mut tested, mut unfolded) = (0, 0);
+    for (name, m) in &shapes {
+        assert!(m.components().iter().all(|c| c.is_closed() && c.genus == 0));
+        for levels in [2u64, 4, 50, 1 << 40] {
+            unfolded += usize::from(assert_paths_agree(name, m, &random(m, &mut rng, levels)));
+            tested += 1;
+        }
+        for d in [[0.0, 0.0, 1.0], [0.3, -0.8, 0.5], [0.9, 0.1, 0.4]] {
+            assert_paths_agree(name, m, &height(m, d));
+        }
+        // Harmonic fields between random poles (few, smooth critical points;
+        // one component, so that the poles constrain it).
+        let n = m.num_vertices() as u64;
+        let poles: &[usize] = if m.components().len() == 1 {
+            &[2, 3, 5]
+        } else {
+            &[]
+        };
+        for &k in poles {
+            let mut cons: Vec<(VertexId, f64)> = Vec::new();
+            while cons.len() < k {
+                let v = VertexId(rng.below(n) as u32);
+                if !cons.iter().any(|c| c.0 == v) {
+                    cons.push((v, rng.below(100) as f64));
+                }
+            }
+            let f = harmonic_field(m, &cons, &HarmonicOptions::default()).unwrap();
+            assert_paths_agree(name, m, &f);
+            let crit = crate::field::critical::classify_all(m, &f);
+            assert!(
+                crit.iter()
+                    .filter(|c| c.kind != crate::field::critical::CriticalKind::Regular)
+                    .count()
+                    >= 2
+            );
+        }
+    }
+    assert!(tested > 30);
+    assert!(
+        unfolded > 10,
+        "only {unfolded} fields with multiple saddles"
+    );
+}
+
+#[test]
+fn contour_tree_path_matches_the_reference() {
+    let mut rng = Rng(99);
+    for m in [
+        icosphere(1.0, 2),
+        union(&icosphere(1.0, 1), &icosphere(1.0, 2)),
+    ] {
+        for levels in [3u64, 1000] {
+            let f = random(&m, &mut rng, levels);
+            let g = check_against_reference("genus-0", &m, &f);
+            assert_eq!(g.loops(), 0);
+        }
+    }
+}
+
+#[test]
+fn contour_tree_path_equals_the_sweep_on_shared_genus_0_meshes() {
+    use crate::field::features::{BoundaryValues, FeatureOptions, auto_features};
+    use crate::field::harmonic::{HarmonicOptions, harmonic_field};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes");
+    let dir = if dir.exists() {
+        dir
+    } else {
+        std::path::PathBuf::from("/work/shared/meshes")
+    };
+    if !dir.exists() {
+        eprintln!("skipping: {} is absent", dir.display());
+        return;
+    }
+    let mut compared = 0;
+    for file in [
+        "alec_cow.obj",
+        "alec_spot.obj",
+        "tosca_cat0.off",
+        "o3dgc_octopus.obj",
+    ] {
+        let Ok(raw) = crate::io::read_mesh(&dir.join(file)) else {
+            eprintln!("skipping {file}: unreadable");
+            continue;
+        };
+        let Ok(c) = crate::mesh::condition(&raw, &Default::default()) else {
+            continue;
+        };
+        let m = c.mesh;
+        if !m.components().iter().all(|c| c.is_closed() && c.genus == 0) {
+            eprintln!("skipping {file}: not closed of genus 0");
+            continue;
+        }
+        let feats = auto_features(&m, None, &FeatureOptions::default()).unwrap();
+        let cons = feats.constraints(&m, BoundaryValues::Distance).unwrap();
+        let f = harmonic_field(&m, &cons, &HarmonicOptions::default()).unwrap();
+        assert_paths_agree(file, &m, &f);
+        let mut rng = Rng(7);
+        assert_paths_agree(file, &m, &random(&m, &mut rng, 1 << 30));
+        compared += 1;
+    }
+    assert!(
+        compared >= 2,
+        "only {compared} shared genus-0 meshes compared"
+    );
+}
+
+#[test]
+fn mixed_meshes_take_both_paths_and_merge_to_the_sweeps_graph() {
+    use crate::shapes::open_cylinder;
+    let mut rng = Rng(4242);
+    let sphere = icosphere(1.0, 2);
+    let t = torus(1.0, 0.3, 16, 8);
+    let open = open_cylinder(1.0, 2.0, 12, 5);
+    let mixes = [
+        ("sphere+torus", union(&sphere, &t)),
+        ("torus+sphere", union(&t, &sphere)),
+        ("sphere+open", union(&sphere, &open)),
+        ("open+sphere+torus", union(&union(&open, &sphere), &t)),
+    ];
+    for (name, m) in &mixes {
+        let kinds: Vec<bool> = m
+            .components()
+            .iter()
+            .map(|c| c.is_closed() && c.genus == 0)
+            .collect();
+        assert!(kinds.contains(&true) && kinds.contains(&false), "{name}");
+        for levels in [3u64, 40, 1 << 40] {
+            let f = random(m, &mut rng, levels);
+            assert_paths_agree(name, m, &f);
+            check_against_reference(name, m, &f);
+        }
+        for d in [[0.0, 0.0, 1.0], [0.9, 0.1, 0.4]] {
+            assert_paths_agree(name, m, &height(m, d));
+        }
+    }
+}

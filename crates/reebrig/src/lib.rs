@@ -19,6 +19,7 @@
 //! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
 //! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
 //! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints; the checked 4-influence [`skin::SkinWeights`] |
+//! | [`proxy`] | a closed manifold volumetric proxy of any soup (fast winding number, surface nets), the path policy, weight transfer |
 //! | [`pose`] | posing: joint rotations, linear blend and dual quaternion skinning |
 //! | [`export`] | skinned GLB, BVH, JSON and coloured PLY files, written atomically |
 //! | [`picture`] | SVG pictures: the skeleton over the silhouette in three views |
@@ -37,6 +38,7 @@ pub mod io;
 pub mod mesh;
 pub mod picture;
 pub mod pose;
+pub mod proxy;
 pub mod reeb;
 pub mod rig;
 pub mod shapes;

@@ -238,7 +238,6 @@ pub(crate) struct Meshed {
     /// Edge length of the grid cells, world units.
     pub cell: f64,
     /// Number of samples moved inside by the well-composedness repair.
-    #[allow(dead_code)]
     pub repaired: usize,
 }
 
@@ -250,8 +249,29 @@ pub(crate) struct Meshed {
 /// count and genus are those of the sampled solid, which the callers'
 /// tests check.
 pub(crate) fn mesh_implicit(model: &Model, resolution: u32) -> Meshed {
-    let (grid, mut sdf) = sample(model, resolution);
-    let [nx, ny, nz] = grid.dims.map(|d| d as usize);
+    let (grid, sdf) = sample(model, resolution);
+    mesh_grid(sdf, grid.dims, grid.centre, grid.cell, model.mirror_z)
+}
+
+/// Meshes a grid of samples (negative inside, in cell units) into a
+/// closed, outward-oriented manifold: well-composedness repair, surface
+/// nets, [`RELAX_ITERATIONS`] rounds of tangential relaxation. Sample
+/// `(i, j, k)` sits at `centre + ((i, j, k) - (dims - 1) / 2) * cell`;
+/// `sdf` has `dims[0] * dims[1] * dims[2]` samples, x fastest.
+///
+/// Precondition: every sample with index 0, n-2 or n-1 on some axis is
+/// outside (>= 0) and every axis has at least 4 samples; with `mirror_z`
+/// the samples are symmetric about the middle z plane and `dims[2]` is even.
+/// A grid with no inside sample gives an empty mesh (an error of
+/// [`ManifoldMesh::new`]), which callers must rule out first.
+pub(crate) fn mesh_grid(
+    mut sdf: Vec<f32>,
+    dims: [u32; 3],
+    centre: [f64; 3],
+    cell: f64,
+    mirror_z: bool,
+) -> Meshed {
+    let [nx, ny, nz] = dims.map(|d| d as usize);
     let is_border = |s: usize| {
         let (i, j, k) = (s % nx, (s / nx) % ny, s / (nx * ny));
         i == 0 || j == 0 || k == 0 || i + 2 >= nx || j + 2 >= ny || k + 2 >= nz
@@ -260,8 +280,8 @@ pub(crate) fn mesh_implicit(model: &Model, resolution: u32) -> Meshed {
     // repair and mesh again (rare: most grids need no repair).
     let mut repaired = 0;
     let nets = loop {
-        let nets = surface_nets(&sdf, grid.dims, model.mirror_z);
-        let mut fixes = critical_fixes(&sdf, grid.dims, &nets.cells);
+        let nets = surface_nets(&sdf, dims, mirror_z);
+        let mut fixes = critical_fixes(&sdf, dims, &nets.cells);
         fixes.retain(|&s| !is_border(s));
         if fixes.is_empty() {
             break nets;
@@ -276,7 +296,6 @@ pub(crate) fn mesh_implicit(model: &Model, resolution: u32) -> Meshed {
     if let Some(mirror) = &nets.mirror {
         symmetrize(&mut nets.positions, mirror);
     }
-    let (centre, cell) = (grid.centre, grid.cell);
     let positions: Vec<[f64; 3]> = nets
         .positions
         .iter()

@@ -1,0 +1,497 @@
+//! A bounding-volume hierarchy over the triangles of a soup, with the two
+//! queries the proxy needs: the fast generalized winding number (Barill et
+//! al. 2018, first-order dipole far field) and the closest point.
+//!
+//! Build: median split of the triangle centroids along the longest axis of
+//! their bounding box, down to leaves of at most [`LEAF_SIZE`] triangles;
+//! deterministic (same soup, same tree). Each node stores its triangles'
+//! bounding box, their area-weighted centroid `c`, the sum `N` of their
+//! area vectors (`(b - a) x (c - a) / 2`) and the radius `r` of the ball
+//! about `c` holding all their corners.
+//!
+//! Winding number at `q`: a node with `|q - c| > beta r` contributes its
+//! dipole term `N . (c - q) / (4 pi |c - q|^3)` (the solid angle of a
+//! small flat patch) plus the next two terms of the Taylor expansion of
+//! the Green's function's gradient about `c`, against the moments
+//! `sum_t N_t mean_t(x - c)` and `sum_t N_t mean_t((x - c)(x - c))` over
+//! the triangles' area vectors `N_t` (Barill et al.'s second order, exact
+//! triangle means); other nodes are opened, leaves summed exactly
+//! (Van Oosterom-Strackee solid angles, as [`crate::mesh::winding_number`]).
+//! The error is small far from the surface and zero near it, where the
+//! exact sum is used; the tests bound it against the brute force.
+
+use crate::mesh::vec3::{add, cross, dot, norm, scale, sub};
+
+/// Triangles per leaf.
+const LEAF_SIZE: usize = 8;
+
+#[derive(Clone, Debug)]
+struct Node {
+    lo: [f64; 3],
+    hi: [f64; 3],
+    /// Area-weighted centroid.
+    centre: [f64; 3],
+    /// Sum of the area vectors.
+    normal: [f64; 3],
+    /// First moment `sum_t (area vector)_i int_t (x - centre)_j / area`.
+    moment: [[f64; 3]; 3],
+    /// Second moment `sum_t (area vector)_i int_t (x - centre)_j (x -
+    /// centre)_k / area`.
+    moment2: [[[f64; 3]; 3]; 3],
+    /// Radius about `centre` holding every corner.
+    radius: f64,
+    /// First index into the tree order of its triangles.
+    start: u32,
+    /// Leaf: triangle count (> 0); inner: 0.
+    count: u32,
+    /// Inner: children.
+    children: [u32; 2],
+}
+
+/// The hierarchy; borrows nothing (positions are copied per triangle).
+#[derive(Clone, Debug)]
+pub(crate) struct Bvh {
+    nodes: Vec<Node>,
+    /// Triangle corners in tree order.
+    tris: Vec<[[f64; 3]; 3]>,
+    /// Tree order -> input face index.
+    order: Vec<u32>,
+}
+
+/// The closest point of a soup to a query.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Closest {
+    /// Input face index.
+    pub face: u32,
+    /// Barycentric coordinates on that face (sum 1, each >= 0).
+    pub bary: [f64; 3],
+    /// Distance.
+    pub distance: f64,
+}
+
+impl Bvh {
+    /// Builds the tree over `faces` of `positions` (indices in range: the
+    /// callers pass validated meshes). An empty face list gives an empty
+    /// tree (winding 0, no closest point).
+    pub(crate) fn new(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> Bvh {
+        let tris_in: Vec<[[f64; 3]; 3]> = faces
+            .iter()
+            .map(|t| t.map(|i| positions[i as usize]))
+            .collect();
+        let centroids: Vec<[f64; 3]> = tris_in
+            .iter()
+            .map(|t| scale(add(add(t[0], t[1]), t[2]), 1.0 / 3.0))
+            .collect();
+        let mut order: Vec<u32> = (0..faces.len() as u32).collect();
+        let mut nodes = Vec::new();
+        if !faces.is_empty() {
+            build(&mut nodes, &mut order, 0, &centroids, &tris_in);
+        }
+        let tris = order.iter().map(|&f| tris_in[f as usize]).collect();
+        Bvh { nodes, tris, order }
+    }
+
+    /// Generalized winding number at `q` with accuracy parameter `beta`
+    /// (a node is approximated when `|q - c| > beta r`; 2 is Barill et
+    /// al.'s choice).
+    pub(crate) fn winding(&self, q: [f64; 3], beta: f64) -> f64 {
+        if self.nodes.is_empty() {
+            return 0.0;
+        }
+        let mut total = 0.0;
+        let mut stack = vec![0u32];
+        while let Some(n) = stack.pop() {
+            let node = &self.nodes[n as usize];
+            if node.count > 0 {
+                let s = node.start as usize;
+                for t in &self.tris[s..s + node.count as usize] {
+                    total += solid_angle(t, q);
+                }
+                continue;
+            }
+            let d = sub(node.centre, q);
+            let l = norm(d);
+            if l > beta * node.radius {
+                // Taylor expansion of grad G about the centre: the dipole
+                // term, then the Hessian against the second moment.
+                let l2 = l * l;
+                let l3 = l2 * l;
+                let (l5, l7) = (l3 * l2, l3 * l2 * l2);
+                let (m, s) = (&node.moment, &node.moment2);
+                let mut second = 0.0;
+                let mut third = 0.0;
+                for i in 0..3 {
+                    second += m[i][i] / l3;
+                    let mut sjj = 0.0;
+                    for j in 0..3 {
+                        second -= 3.0 * d[i] * d[j] * m[i][j] / l5;
+                        // -6 S_jjk d_k - 3 d_i S_ijj + 15 S(d, d, d)
+                        third -= 6.0 * s[j][j][i] * d[i] / l5;
+                        sjj += s[i][j][j];
+                        for k in 0..3 {
+                            third += 15.0 * s[i][j][k] * d[i] * d[j] * d[k] / l7;
+                        }
+                    }
+                    third -= 3.0 * d[i] * sjj / l5;
+                }
+                // d = c - q; x - q = d + (x - c).
+                total += dot(node.normal, d) / l3 + second + 0.5 * third;
+            } else {
+                stack.push(node.children[1]);
+                stack.push(node.children[0]);
+            }
+        }
+        total / (4.0 * std::f64::consts::PI)
+    }
+
+    /// The closest point of the soup to `q` (None for an empty tree).
+    pub(crate) fn closest(&self, q: [f64; 3]) -> Option<Closest> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let mut best = (f64::INFINITY, 0usize, [1.0, 0.0, 0.0]);
+        let mut stack = vec![(0u32, box_dist2(&self.nodes[0], q))];
+        while let Some((n, d2)) = stack.pop() {
+            if d2 >= best.0 {
+                continue;
+            }
+            let node = &self.nodes[n as usize];
+            if node.count > 0 {
+                let s = node.start as usize;
+                for (k, t) in self.tris[s..s + node.count as usize].iter().enumerate() {
+                    let (p, bary) = closest_on_triangle(q, t[0], t[1], t[2]);
+                    let e = sub(p, q);
+                    let dd = dot(e, e);
+                    // Ties: the smaller tree index (deterministic).
+                    if dd < best.0 {
+                        best = (dd, s + k, bary);
+                    }
+                }
+                continue;
+            }
+            let [a, b] = node.children;
+            let (da, db) = (
+                box_dist2(&self.nodes[a as usize], q),
+                box_dist2(&self.nodes[b as usize], q),
+            );
+            // Nearer child last, so it is popped first.
+            if da <= db {
+                stack.push((b, db));
+                stack.push((a, da));
+            } else {
+                stack.push((a, da));
+                stack.push((b, db));
+            }
+        }
+        Some(Closest {
+            face: self.order[best.1],
+            bary: best.2,
+            distance: best.0.sqrt(),
+        })
+    }
+
+    /// Whether some triangle's bounding box meets the box `[lo, hi]`.
+    pub(crate) fn any_in_box(&self, lo: [f64; 3], hi: [f64; 3]) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let overlaps = |a: [f64; 3], b: [f64; 3]| (0..3).all(|k| a[k] <= hi[k] && b[k] >= lo[k]);
+        let mut stack = vec![0u32];
+        while let Some(n) = stack.pop() {
+            let node = &self.nodes[n as usize];
+            if !overlaps(node.lo, node.hi) {
+                continue;
+            }
+            if node.count > 0 {
+                let s = node.start as usize;
+                for t in &self.tris[s..s + node.count as usize] {
+                    let mut a = t[0];
+                    let mut b = t[0];
+                    for p in &t[1..] {
+                        for k in 0..3 {
+                            a[k] = a[k].min(p[k]);
+                            b[k] = b[k].max(p[k]);
+                        }
+                    }
+                    if overlaps(a, b) {
+                        return true;
+                    }
+                }
+                continue;
+            }
+            stack.extend(node.children);
+        }
+        false
+    }
+}
+
+/// Builds the subtree of `order[..]` (a sub-slice starting at `offset`
+/// in the full order), returns its node index.
+fn build(
+    nodes: &mut Vec<Node>,
+    order: &mut [u32],
+    offset: usize,
+    centroids: &[[f64; 3]],
+    tris: &[[[f64; 3]; 3]],
+) -> u32 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    let mut clo = [f64::INFINITY; 3];
+    let mut chi = [f64::NEG_INFINITY; 3];
+    let mut normal = [0.0; 3];
+    let mut weighted = [0.0; 3];
+    let mut area = 0.0;
+    for &f in order.iter() {
+        let t = &tris[f as usize];
+        for p in t {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let c = centroids[f as usize];
+        for k in 0..3 {
+            clo[k] = clo[k].min(c[k]);
+            chi[k] = chi[k].max(c[k]);
+        }
+        let n = scale(cross(sub(t[1], t[0]), sub(t[2], t[0])), 0.5);
+        let a = norm(n);
+        normal = add(normal, n);
+        weighted = add(weighted, scale(c, a));
+        area += a;
+    }
+    let centre = if area > 0.0 {
+        scale(weighted, 1.0 / area)
+    } else {
+        scale(add(lo, hi), 0.5)
+    };
+    let mut moment = [[0.0; 3]; 3];
+    let mut moment2 = [[[0.0; 3]; 3]; 3];
+    for &f in order.iter() {
+        let t = &tris[f as usize];
+        let n = scale(cross(sub(t[1], t[0]), sub(t[2], t[0])), 0.5);
+        let g = centroids[f as usize];
+        let r = sub(g, centre);
+        // Mean of (x - c)(x - c)^T over the triangle: the centroid's
+        // product plus the spread (sum over corners of (v - g)(v - g)^T / 12).
+        let e = t.map(|v| sub(v, g));
+        for i in 0..3 {
+            for j in 0..3 {
+                moment[i][j] += n[i] * r[j];
+                for k in 0..3 {
+                    let spread = (e[0][j] * e[0][k] + e[1][j] * e[1][k] + e[2][j] * e[2][k]) / 12.0;
+                    moment2[i][j][k] += n[i] * (r[j] * r[k] + spread);
+                }
+            }
+        }
+    }
+    let mut radius: f64 = 0.0;
+    for &f in order.iter() {
+        for p in &tris[f as usize] {
+            radius = radius.max(norm(sub(*p, centre)));
+        }
+    }
+    let id = nodes.len() as u32;
+    nodes.push(Node {
+        lo,
+        hi,
+        centre,
+        normal,
+        moment,
+        moment2,
+        radius,
+        start: offset as u32,
+        count: order.len() as u32,
+        children: [0, 0],
+    });
+    if order.len() <= LEAF_SIZE {
+        return id;
+    }
+    let ext = sub(chi, clo);
+    let axis = if ext[0] >= ext[1] && ext[0] >= ext[2] {
+        0
+    } else if ext[1] >= ext[2] {
+        1
+    } else {
+        2
+    };
+    let mid = order.len() / 2;
+    order.select_nth_unstable_by(mid, |&a, &b| {
+        centroids[a as usize][axis]
+            .total_cmp(&centroids[b as usize][axis])
+            .then(a.cmp(&b))
+    });
+    let (left, right) = order.split_at_mut(mid);
+    let l = build(nodes, left, offset, centroids, tris);
+    let r = build(nodes, right, offset + mid, centroids, tris);
+    let node = &mut nodes[id as usize];
+    node.count = 0;
+    node.children = [l, r];
+    id
+}
+
+/// Squared distance from `q` to a node's box.
+fn box_dist2(node: &Node, q: [f64; 3]) -> f64 {
+    let mut d = 0.0;
+    for k in 0..3 {
+        let e = (node.lo[k] - q[k]).max(0.0).max(q[k] - node.hi[k]);
+        d += e * e;
+    }
+    d
+}
+
+/// The signed solid angle of triangle `t` seen from `q` (Van Oosterom and Strackee 1983).
+fn solid_angle(t: &[[f64; 3]; 3], q: [f64; 3]) -> f64 {
+    let a = sub(t[0], q);
+    let b = sub(t[1], q);
+    let c = sub(t[2], q);
+    let (la, lb, lc) = (norm(a), norm(b), norm(c));
+    let num = dot(a, cross(b, c));
+    let den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+    2.0 * num.atan2(den)
+}
+
+/// Closest point to `p` on triangle `abc` and its barycentric coordinates
+/// (Ericson, Real-Time Collision Detection 5.1.5).
+pub(crate) fn closest_on_triangle(
+    p: [f64; 3],
+    a: [f64; 3],
+    b: [f64; 3],
+    c: [f64; 3],
+) -> ([f64; 3], [f64; 3]) {
+    let ab = sub(b, a);
+    let ac = sub(c, a);
+    let ap = sub(p, a);
+    let d1 = dot(ab, ap);
+    let d2 = dot(ac, ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return (a, [1.0, 0.0, 0.0]);
+    }
+    let bp = sub(p, b);
+    let d3 = dot(ab, bp);
+    let d4 = dot(ac, bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return (b, [0.0, 1.0, 0.0]);
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return (add(a, scale(ab, v)), [1.0 - v, v, 0.0]);
+    }
+    let cp = sub(p, c);
+    let d5 = dot(ab, cp);
+    let d6 = dot(ac, cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return (c, [0.0, 0.0, 1.0]);
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return (add(a, scale(ac, w)), [1.0 - w, 0.0, w]);
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return (add(b, scale(sub(c, b), w)), [0.0, 1.0 - w, w]);
+    }
+    let denom = va + vb + vc;
+    if !(denom.abs() > 0.0) {
+        // Degenerate triangle: its first corner.
+        return (a, [1.0, 0.0, 0.0]);
+    }
+    let v = vb / denom;
+    let w = vc / denom;
+    (
+        add(add(a, scale(ab, v)), scale(ac, w)),
+        [1.0 - v - w, v, w],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::winding_number;
+    use crate::shapes::{icosphere, sphere_with_holes, torus};
+
+    /// Deterministic pseudo-random points in a box (splitmix64).
+    pub(crate) fn points(n: usize, lo: f64, hi: f64, seed: u64) -> Vec<[f64; 3]> {
+        let mut s = seed;
+        let mut next = || {
+            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = s;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^= z >> 31;
+            lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n).map(|_| [next(), next(), next()]).collect()
+    }
+
+    fn check(positions: &[[f64; 3]], faces: &[[u32; 3]], bound: f64) {
+        let bvh = Bvh::new(positions, faces);
+        let mut worst: f64 = 0.0;
+        for q in points(400, -1.6, 1.6, 7) {
+            let exact = winding_number(positions, faces, q);
+            let fast = bvh.winding(q, 2.0);
+            worst = worst.max((exact - fast).abs());
+            // A huge beta is the exact sum.
+            assert!((bvh.winding(q, 1e30) - exact).abs() < 1e-9);
+        }
+        assert!(worst < bound, "worst error {worst}");
+    }
+
+    #[test]
+    fn fast_winding_matches_brute_force_closed_open_overlapping() {
+        let s = icosphere(1.0, 4);
+        check(s.positions(), s.faces(), 0.01);
+        let t = torus(1.0, 0.3, 48, 24);
+        check(t.positions(), t.faces(), 0.01);
+        let h = sphere_with_holes(3, 3);
+        check(h.positions(), h.faces(), 0.01);
+        // Two overlapping spheres as one soup.
+        let a = icosphere(1.0, 3);
+        let mut p = a.positions().to_vec();
+        let mut f = a.faces().to_vec();
+        let n = p.len() as u32;
+        p.extend(a.positions().iter().map(|q| [q[0] * 0.6 + 0.5, q[1] * 0.6, q[2] * 0.6]));
+        f.extend(a.faces().iter().map(|t| t.map(|i| i + n)));
+        check(&p, &f, 0.01);
+        let bvh = Bvh::new(&p, &f);
+        // Inside both: 2.
+        assert!((bvh.winding([0.6, 0.0, 0.0], 2.0) - 2.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn closest_point_matches_brute_force() {
+        let t = torus(1.0, 0.3, 32, 16);
+        let bvh = Bvh::new(t.positions(), t.faces());
+        for q in points(200, -1.5, 1.5, 3) {
+            let c = bvh.closest(q).unwrap();
+            let mut best = f64::INFINITY;
+            for f in t.faces() {
+                let p = f.map(|i| t.positions()[i as usize]);
+                let (x, _) = closest_on_triangle(q, p[0], p[1], p[2]);
+                best = best.min(norm(sub(x, q)));
+            }
+            assert!((c.distance - best).abs() < 1e-12, "{} vs {best}", c.distance);
+            // The barycentric point is at that distance.
+            let f = t.faces()[c.face as usize].map(|i| t.positions()[i as usize]);
+            let x = add(
+                add(scale(f[0], c.bary[0]), scale(f[1], c.bary[1])),
+                scale(f[2], c.bary[2]),
+            );
+            assert!((norm(sub(x, q)) - best).abs() < 1e-9);
+            assert!(c.bary.iter().all(|&b| b >= -1e-12));
+        }
+        assert!(Bvh::new(&[], &[]).closest([0.0; 3]).is_none());
+    }
+
+    #[test]
+    fn any_in_box_matches_brute_force() {
+        let s = icosphere(1.0, 2);
+        let bvh = Bvh::new(s.positions(), s.faces());
+        assert!(!bvh.any_in_box([-0.3; 3], [0.3; 3]));
+        assert!(bvh.any_in_box([0.9, -0.1, -0.1], [1.1, 0.1, 0.1]));
+        assert!(!bvh.any_in_box([1.2; 3], [2.0; 3]));
+    }
+}

@@ -8,10 +8,22 @@
 //!
 //! What is skinned is the mesh as read: [`Rig::weights`] has one entry per
 //! vertex of the [`RawMesh`] given, in its order, so the exported file keeps
-//! the artist's vertices and faces. The skeleton is built on the
-//! conditioned mesh ([`Rig::mesh`]), from the component of the source (the
-//! largest component unless the user's source says otherwise); vertices of
-//! other components follow their nearest joint.
+//! the artist's vertices and faces.
+//!
+//! Two paths ([`crate::proxy::choose_path`], reported in [`Rig::path`]):
+//! - **direct** (a clean closed manifold within the vertex budget): the
+//!   skeleton is built on the conditioned mesh, from the component of the
+//!   source (the largest component unless the user's source says
+//!   otherwise); vertices of other components follow their nearest joint.
+//! - **proxy** (anything else under [`ProxyPolicy::Auto`], or always):
+//!   the skeleton and the weights are computed on a closed volumetric
+//!   proxy ([`crate::proxy`], [`Rig::proxy`]); every vertex as read takes
+//!   the weights of its closest proxy surface point; small separate
+//!   pieces ([`RigOptions::piece_size`]) move rigidly with the weights at
+//!   the proxy point closest to their centroid ([`Pieces::Attach`]) or
+//!   with the root ([`Pieces::Ignore`], also left out of the proxy).
+//!   Should the proxy fail under `Auto` (a flat sheet has no volume), the
+//!   direct path is taken with a warning.
 //!
 //! Timings of every stage are in [`Rig::timings`]; the library never prints.
 //!
@@ -33,6 +45,11 @@ use crate::field::harmonic::{HarmonicOptions, harmonic_field};
 use crate::field::{FieldError, ScalarField};
 use crate::mesh::{
     ConditionError, ConditionOptions, Conditioned, ManifoldMesh, RawMesh, VertexId, condition, vec3,
+};
+use crate::proxy::bvh::Bvh;
+use crate::proxy::{
+    PathKind, Pieces, Proxy, ProxyError, ProxyOptions, ProxyPolicy, RigPath, build_proxy_with,
+    choose_path, weights_at,
 };
 use crate::reeb::{ArcId, Place, ReebError, ReebGraph, contour, reeb_graph};
 use crate::simplify::{Graph, GraphError, Simplified, SimplifyOptions, simplify};
@@ -111,6 +128,16 @@ pub struct RigOptions {
     /// Snapping tolerance for user points, relative to the diagonal.
     /// Default: 0.05.
     pub snap_tolerance: f64,
+    /// When the skeleton is built on a volumetric proxy. Default: auto.
+    pub proxy: ProxyPolicy,
+    /// The proxy's grid and budget. Default: [`ProxyOptions::default`].
+    pub proxy_options: ProxyOptions,
+    /// Small separate pieces on the proxy path. Default: attach.
+    pub pieces: Pieces,
+    /// A component of the conditioned mesh (other than the largest) whose
+    /// bounding-box diagonal is below this fraction of the whole mesh's is
+    /// a piece. Default: 0.1.
+    pub piece_size: f64,
 }
 
 impl Default for RigOptions {
@@ -130,6 +157,10 @@ impl Default for RigOptions {
             weights: WeightMethod::default(),
             skin: SweepSkinOptions::default(),
             snap_tolerance: 0.05,
+            proxy: ProxyPolicy::Auto,
+            proxy_options: ProxyOptions::default(),
+            pieces: Pieces::Attach,
+            piece_size: 0.1,
         }
     }
 }
@@ -140,6 +171,8 @@ impl Default for RigOptions {
 pub enum Stage {
     /// Weld, clean, orient.
     Condition,
+    /// The volumetric proxy (proxy path only).
+    Proxy,
     /// Feature points.
     Features,
     /// Harmonic field.
@@ -159,6 +192,7 @@ impl Stage {
     pub fn name(self) -> &'static str {
         match self {
             Stage::Condition => "condition",
+            Stage::Proxy => "proxy",
             Stage::Features => "features",
             Stage::Field => "field",
             Stage::Reeb => "reeb",
@@ -175,6 +209,9 @@ pub enum RigError {
     /// Conditioning failed.
     #[error("conditioning: {0}")]
     Condition(#[from] ConditionError),
+    /// The proxy could not be built (with `--proxy always`).
+    #[error("proxy: {0}")]
+    Proxy(#[from] ProxyError),
     /// Feature points or the field failed.
     #[error("field: {0}")]
     Field(#[from] FieldError),
@@ -205,15 +242,19 @@ pub enum RigError {
 /// The result of [`rig`]: every intermediate, for inspection and export.
 #[derive(Debug)]
 pub struct Rig {
-    /// The conditioned mesh the skeleton was built on.
+    /// The conditioned mesh as read.
     pub conditioned: Conditioned,
-    /// Feature points (conditioned ids).
+    /// The path taken and why.
+    pub path: RigPath,
+    /// The proxy the skeleton was built on (proxy path only).
+    pub proxy: Option<Proxy>,
+    /// Feature points (ids of [`Rig::mesh`]).
     pub features: FeatureSet,
-    /// The source vertex of the main component (conditioned id).
+    /// The source vertex of the main component (id of [`Rig::mesh`]).
     pub source: VertexId,
-    /// The component the skeleton was built on.
+    /// The component of [`Rig::mesh`] the skeleton was built on.
     pub main_component: usize,
-    /// The harmonic field (#V conditioned).
+    /// The harmonic field (#V of [`Rig::mesh`]).
     pub field: ScalarField,
     /// The Reeb graph.
     pub graph: ReebGraph,
@@ -237,9 +278,13 @@ impl Rig {
     pub fn skeleton(&self) -> &Skeleton {
         &self.embedded.skeleton
     }
-    /// The conditioned mesh.
+    /// The mesh the skeleton was built on: the proxy on the proxy path,
+    /// else the conditioned mesh. Features, field and graph index it.
     pub fn mesh(&self) -> &ManifoldMesh {
-        &self.conditioned.mesh
+        match &self.proxy {
+            Some(p) => &p.mesh,
+            None => &self.conditioned.mesh,
+        }
     }
     /// Total seconds.
     pub fn total_seconds(&self) -> f64 {
@@ -299,6 +344,83 @@ fn center_of_mass(mesh: &ManifoldMesh, component: usize) -> [f64; 3] {
     }
 }
 
+/// Per component of `mesh`: whether it is a small separate piece (not
+/// the largest, bounding-box diagonal below `size` times the mesh's).
+fn find_pieces(mesh: &ManifoldMesh, size: f64) -> Vec<bool> {
+    let nc = mesh.components().len();
+    let comp = mesh.component_ids();
+    let mut lo = vec![[f64::INFINITY; 3]; nc];
+    let mut hi = vec![[f64::NEG_INFINITY; 3]; nc];
+    let mut count = vec![0usize; nc];
+    for (v, p) in mesh.positions().iter().enumerate() {
+        let c = comp[v] as usize;
+        count[c] += 1;
+        for k in 0..3 {
+            lo[c][k] = lo[c][k].min(p[k]);
+            hi[c][k] = hi[c][k].max(p[k]);
+        }
+    }
+    let largest = (0..nc)
+        .max_by_key(|&c| (count[c], std::cmp::Reverse(c)))
+        .unwrap_or(0);
+    let limit = size * mesh.diagonal();
+    (0..nc)
+        .map(|c| c != largest && count[c] > 0 && vec3::dist(lo[c], hi[c]) < limit)
+        .collect()
+}
+
+/// Proxy path: the weights of every vertex as read (see the module doc).
+#[allow(clippy::too_many_arguments)]
+fn transfer_to_raw(
+    raw: &RawMesh,
+    raw_map: &[u32],
+    cm: &ManifoldMesh,
+    pieces: &[bool],
+    proxy: &Proxy,
+    proxy_weights: &[Vec<(JointId, f64)>],
+    policy: Pieces,
+    sk: &Skeleton,
+) -> Vec<Vec<(JointId, f64)>> {
+    use rayon::prelude::*;
+    let comp = cm.component_ids();
+    // One weight list per piece: at its centroid, or the root.
+    let root = sk
+        .joints()
+        .iter()
+        .position(|j| j.parent.is_none())
+        .map(|j| JointId(j as u32))
+        .unwrap_or(JointId(0));
+    let mut sum = vec![[0.0; 3]; pieces.len()];
+    let mut count = vec![0.0; pieces.len()];
+    for (v, p) in cm.positions().iter().enumerate() {
+        let c = comp[v] as usize;
+        sum[c] = vec3::add(sum[c], *p);
+        count[c] += 1.0;
+    }
+    let piece_weights: Vec<Option<Vec<(JointId, f64)>>> = (0..pieces.len())
+        .map(|c| {
+            pieces[c].then(|| match policy {
+                Pieces::Attach => {
+                    weights_at(proxy, proxy_weights, vec3::scale(sum[c], 1.0 / count[c]))
+                }
+                Pieces::Ignore => vec![(root, 1.0)],
+            })
+        })
+        .collect();
+    (0..raw.positions.len())
+        .into_par_iter()
+        .map(|r| {
+            let n = raw_map[r];
+            if n != u32::MAX
+                && let Some(w) = &piece_weights[comp[n as usize] as usize]
+            {
+                return w.clone();
+            }
+            weights_at(proxy, proxy_weights, raw.positions[r])
+        })
+        .collect()
+}
+
 /// Runs the pipeline. `progress` is called at the start of each stage.
 ///
 /// # Errors
@@ -319,13 +441,61 @@ pub fn rig(
     progress(Stage::Condition);
     let conditioned = condition(raw, &opts.condition)?;
     let raw_map = raw_to_conditioned(raw, &conditioned);
-    let mesh = &conditioned.mesh;
     lap(Stage::Condition, &mut timings);
+
+    let mut path = choose_path(&conditioned, opts.proxy, opts.proxy_options.vertex_budget);
+    let pieces = find_pieces(&conditioned.mesh, opts.piece_size);
+    let mut proxy = None;
+    let mut soup_tree = None;
+    if path.kind == PathKind::Proxy {
+        progress(Stage::Proxy);
+        let cm = &conditioned.mesh;
+        let comp = cm.component_ids();
+        let faces: Vec<[u32; 3]> = match opts.pieces {
+            Pieces::Attach => cm.faces().to_vec(),
+            Pieces::Ignore => cm
+                .faces()
+                .iter()
+                .copied()
+                .filter(|t| !pieces[comp[t[0] as usize] as usize])
+                .collect(),
+        };
+        let tree = Bvh::new(cm.positions(), &faces);
+        match build_proxy_with(&tree, cm.positions(), &faces, &opts.proxy_options) {
+            Ok(p) => {
+                warnings.push(format!(
+                    "proxy path ({}): skeleton built on a {}-vertex proxy (resolution {})",
+                    path.reason,
+                    p.mesh.num_vertices(),
+                    p.resolution
+                ));
+                proxy = Some(p);
+                soup_tree = Some(tree);
+            }
+            Err(e) if opts.proxy == ProxyPolicy::Auto => {
+                warnings.push(format!("{e}; falling back to the direct path"));
+                path = RigPath {
+                    kind: PathKind::Direct,
+                    reason: format!("{} (proxy failed: {e})", path.reason),
+                };
+            }
+            Err(e) => return Err(e.into()),
+        }
+        lap(Stage::Proxy, &mut timings);
+    }
+    let mesh: &ManifoldMesh = match &proxy {
+        Some(p) => &p.mesh,
+        None => &conditioned.mesh,
+    };
 
     progress(Stage::Features);
     let to_new = |v: u32| -> Result<VertexId, RigError> {
         match raw_map.get(v as usize) {
-            Some(&n) if n != u32::MAX => Ok(VertexId(n)),
+            Some(&n) if n != u32::MAX && proxy.is_none() => Ok(VertexId(n)),
+            // On the proxy: the proxy vertex nearest the vertex as read.
+            Some(&n) if n != u32::MAX => {
+                Ok(snap_points(mesh, &[raw.positions[v as usize]], 1.0)?[0])
+            }
             _ => Err(RigError::VertexOutOfRange {
                 vertex: v,
                 vertices: raw.positions.len(),
@@ -415,7 +585,11 @@ pub fn rig(
             .map(|c| c.centroid)
     };
     let node_position = |n: usize| mesh.position(graph.nodes[n].vertex);
-    let inside = |p: [f64; 3]| crate::mesh::winding_number(mesh.positions(), mesh.faces(), p) > 0.5;
+    let inside = |p: [f64; 3]| match &soup_tree {
+        // The original soup's fast winding number.
+        Some(t) => t.winding(p, 2.0) > 0.5,
+        None => crate::mesh::winding_number(mesh.positions(), mesh.faces(), p) > 0.5,
+    };
     let input = EmbedInput {
         graph: &contour_graph,
         simplified: &simplified,
@@ -485,21 +659,35 @@ pub fn rig(
         conditioned_weights = heat_weights(mesh, sk, &seed, &HeatWeightOptions::default())
             .map_err(|e| RigError::Skin(e.to_string()))?;
     }
-    let weights = raw_map
-        .iter()
-        .enumerate()
-        .map(|(r, &n)| {
-            if n != u32::MAX {
-                conditioned_weights[n as usize].clone()
-            } else {
-                vec![(nearest(raw.positions[r]), 1.0)]
-            }
-        })
-        .collect();
+    let weights = match &proxy {
+        None => raw_map
+            .iter()
+            .enumerate()
+            .map(|(r, &n)| {
+                if n != u32::MAX {
+                    conditioned_weights[n as usize].clone()
+                } else {
+                    vec![(nearest(raw.positions[r]), 1.0)]
+                }
+            })
+            .collect(),
+        Some(p) => transfer_to_raw(
+            raw,
+            &raw_map,
+            &conditioned.mesh,
+            &pieces,
+            p,
+            &conditioned_weights,
+            opts.pieces,
+            sk,
+        ),
+    };
     lap(Stage::Skin, &mut timings);
 
     Ok(Rig {
         conditioned,
+        path,
+        proxy,
         features,
         source: main_source,
         main_component,

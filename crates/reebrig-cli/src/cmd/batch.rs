@@ -48,6 +48,9 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             sigma: 0.05,
             subdivide: "none".into(),
             root: None,
+            proxy: "auto".into(),
+            pieces: "attach".into(),
+            proxy_resolution: reebrig::proxy::ProxyOptions::default().resolution,
         }
         .options()
         .map_err(|f| format!("{:#}", f.error))?;
@@ -87,6 +90,9 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             "loops": r.graph.loops(),
             "seconds": stages,
             "warnings": r.warnings,
+            "path": r.path.kind.name(),
+            "path_reason": r.path.reason,
+            "proxy_vertices": r.proxy.as_ref().map(|p| p.mesh.num_vertices()),
             "glb": out.file_name().map(|s| s.to_string_lossy().into_owned()),
         }))
     });
@@ -147,7 +153,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         b.finish_and_clear();
     }
     let mut tsv = String::from(
-        "file\tok\tvertices\tjoints\tleaves\ttwins\tinside\tloops\tseconds\twarnings_or_error\n",
+        "file\tok\tvertices\tjoints\tleaves\ttwins\tinside\tloops\tseconds\twarnings_or_error\tpath\tproxy_vertices\n",
     );
     for r in &reports {
         let note = match r.get("error") {
@@ -163,7 +169,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
                 .unwrap_or_default(),
         };
         tsv.push_str(&format!(
-            "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{:.3}\t{}\n",
+            "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{:.3}\t{}\t{}\t{}\n",
             r["file"].as_str().unwrap_or(""),
             r["ok"],
             r.get("vertices").map(|x| x.to_string()).unwrap_or_default(),
@@ -176,7 +182,12 @@ pub fn run(args: Args) -> Result<(), Failure> {
                 .unwrap_or_default(),
             r.get("loops").map(|x| x.to_string()).unwrap_or_default(),
             r["total_seconds"].as_f64().unwrap_or(0.0),
-            note.replace(['\t', '\n'], " ")
+            note.replace(['\t', '\n'], " "),
+            r.get("path").and_then(|x| x.as_str()).unwrap_or(""),
+            r.get("proxy_vertices")
+                .and_then(|x| x.as_u64())
+                .map(|x| x.to_string())
+                .unwrap_or_default(),
         ));
     }
     let failed = reports.iter().filter(|r| r["ok"] == json!(false)).count();

@@ -9,7 +9,9 @@
 //! `closed`, `euler_characteristic`, `genus` (number or null), ...), the same
 //! keys under `conditioned` (null, with `conditioning_error`, when
 //! conditioning fails), plus `file`, `format` and `conditioning` (the
-//! [`reebrig::mesh::ConditionReport`]).
+//! [`reebrig::mesh::ConditionReport`]) and `path` (`kind`: `direct` or
+//! `proxy`, `reason`: the path `reebrig rig` takes with its defaults, from
+//! [`reebrig::proxy::choose_path`]).
 
 use crate::Failure;
 use reebrig::mesh::{
@@ -68,8 +70,15 @@ pub fn run(args: Args) -> Result<(), Failure> {
         ..Default::default()
     };
     let read = analyze(&raw);
+    let mut path = None;
     let (conditioned, report, error) = match condition(&raw, &opts) {
         Ok(c) => {
+            // The path `reebrig rig` takes with its defaults.
+            path = Some(reebrig::proxy::choose_path(
+                &c,
+                reebrig::proxy::ProxyPolicy::Auto,
+                reebrig::proxy::ProxyOptions::default().vertex_budget,
+            ));
             let (positions, faces) = c.mesh.into_parts();
             let back = analyze(&RawMesh {
                 positions,
@@ -88,17 +97,22 @@ pub fn run(args: Args) -> Result<(), Failure> {
             conditioned.as_ref(),
             report.as_ref(),
             error.as_deref(),
+            path.as_ref(),
         )
         .map_err(Failure::internal)?
     } else {
-        text(
+        let mut t = text(
             &file,
             &format,
             &read,
             conditioned.as_ref(),
             report.as_ref(),
             error.as_deref(),
-        )
+        );
+        if let Some(p) = &path {
+            t.push_str(&format!("rig path: {} ({})\n", p.kind.name(), p.reason));
+        }
+        t
     };
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
@@ -115,6 +129,7 @@ fn json(
     conditioned: Option<&TopologyReport>,
     report: Option<&ConditionReport>,
     error: Option<&str>,
+    path: Option<&reebrig::proxy::RigPath>,
 ) -> Result<String, serde_json::Error> {
     let mut top = serde_json::Map::new();
     top.insert("file".into(), file.into());
@@ -127,6 +142,7 @@ fn json(
     if let Some(e) = error {
         top.insert("conditioning_error".into(), e.into());
     }
+    top.insert("path".into(), serde_json::to_value(path)?);
     let mut s = serde_json::to_string_pretty(&serde_json::Value::Object(top))?;
     s.push('\n');
     Ok(s)

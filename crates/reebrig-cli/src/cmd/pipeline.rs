@@ -5,6 +5,7 @@ use crate::Failure;
 use reebrig::embed::{RootChoice, Subdivide};
 use reebrig::field::laplacian::LaplacianKind;
 use reebrig::mesh::RawMesh;
+use reebrig::proxy::{Pieces, ProxyPolicy};
 use reebrig::rig::{Features, RigOptions, Source};
 use std::path::{Path, PathBuf};
 
@@ -41,6 +42,19 @@ pub struct PipelineArgs {
     /// joint nearest the centre of mass.
     #[arg(long)]
     pub root: Option<String>,
+    /// Build the skeleton on a watertight volumetric proxy: `auto` (when
+    /// the mesh is not one clean closed manifold, or is above the vertex
+    /// budget), `always` or `never`.
+    #[arg(long, default_value = "auto")]
+    pub proxy: String,
+    /// Small separate pieces on the proxy path: `attach` (each follows the
+    /// body surface nearest its centre, rigidly) or `ignore` (left out of
+    /// the proxy, bound to the root).
+    #[arg(long, default_value = "attach")]
+    pub pieces: String,
+    /// Proxy grid cells along the longest side (8..=1024).
+    #[arg(long, default_value_t = reebrig::proxy::ProxyOptions::default().resolution)]
+    pub proxy_resolution: u32,
 }
 
 fn point(s: &str) -> Option<[f64; 3]> {
@@ -167,6 +181,25 @@ impl PipelineArgs {
                 point(r).ok_or_else(|| usage(format!("--root: {r:?} is not a point x:y:z")))?,
             );
         }
+        o.proxy = match self.proxy.as_str() {
+            "auto" => ProxyPolicy::Auto,
+            "always" => ProxyPolicy::Always,
+            "never" => ProxyPolicy::Never,
+            other => {
+                return Err(usage(format!(
+                    "--proxy {other:?}: use auto, always or never"
+                )));
+            }
+        };
+        o.pieces = match self.pieces.as_str() {
+            "attach" => Pieces::Attach,
+            "ignore" => Pieces::Ignore,
+            other => return Err(usage(format!("--pieces {other:?}: use attach or ignore"))),
+        };
+        if !(8..=1024).contains(&self.proxy_resolution) {
+            return Err(usage("--proxy-resolution must be in 8..=1024".into()));
+        }
+        o.proxy_options.resolution = self.proxy_resolution;
         Ok(o)
     }
 

@@ -174,6 +174,11 @@ pub fn summary(name: &str, r: &Rig, out: &Path) -> String {
         times.join(", "),
         out.display()
     );
+    s.push_str(&format!(
+        "\npath: {} ({})",
+        r.path.kind.name(),
+        r.path.reason
+    ));
     for w in &r.warnings {
         s.push_str(&format!("\nwarning: {w}"));
     }

@@ -102,13 +102,6 @@ impl Bvh {
         let mut stack = vec![0u32];
         while let Some(n) = stack.pop() {
             let node = &self.nodes[n as usize];
-            if node.count > 0 {
-                let s = node.start as usize;
-                for t in &self.tris[s..s + node.count as usize] {
-                    total += solid_angle(t, q);
-                }
-                continue;
-            }
             let d = sub(node.centre, q);
             let l = norm(d);
             if l > beta * node.radius {
@@ -136,6 +129,11 @@ impl Bvh {
                 }
                 // d = c - q; x - q = d + (x - c).
                 total += dot(node.normal, d) / l3 + second + 0.5 * third;
+            } else if node.count > 0 {
+                let s = node.start as usize;
+                for t in &self.tris[s..s + node.count as usize] {
+                    total += solid_angle(t, q);
+                }
             } else {
                 stack.push(node.children[1]);
                 stack.push(node.children[0]);
@@ -190,12 +188,15 @@ impl Bvh {
         })
     }
 
-    /// Whether some triangle's bounding box meets the box `[lo, hi]`.
+    /// Whether some triangle meets the box `[lo, hi]` (exact separating-
+    /// axis test, Akenine-Moller 2001).
     pub(crate) fn any_in_box(&self, lo: [f64; 3], hi: [f64; 3]) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
         let overlaps = |a: [f64; 3], b: [f64; 3]| (0..3).all(|k| a[k] <= hi[k] && b[k] >= lo[k]);
+        let centre = scale(add(lo, hi), 0.5);
+        let half = scale(sub(hi, lo), 0.5);
         let mut stack = vec![0u32];
         while let Some(n) = stack.pop() {
             let node = &self.nodes[n as usize];
@@ -204,18 +205,11 @@ impl Bvh {
             }
             if node.count > 0 {
                 let s = node.start as usize;
-                for t in &self.tris[s..s + node.count as usize] {
-                    let mut a = t[0];
-                    let mut b = t[0];
-                    for p in &t[1..] {
-                        for k in 0..3 {
-                            a[k] = a[k].min(p[k]);
-                            b[k] = b[k].max(p[k]);
-                        }
-                    }
-                    if overlaps(a, b) {
-                        return true;
-                    }
+                if self.tris[s..s + node.count as usize]
+                    .iter()
+                    .any(|t| triangle_meets_box(t, centre, half))
+                {
+                    return true;
                 }
                 continue;
             }
@@ -223,6 +217,41 @@ impl Bvh {
         }
         false
     }
+}
+
+/// Separating-axis test of a triangle against the box `centre +- half`.
+fn triangle_meets_box(t: &[[f64; 3]; 3], centre: [f64; 3], half: [f64; 3]) -> bool {
+    let v = t.map(|p| sub(p, centre));
+    let e = [sub(v[1], v[0]), sub(v[2], v[1]), sub(v[0], v[2])];
+    // The box's face normals.
+    for k in 0..3 {
+        let lo = v[0][k].min(v[1][k]).min(v[2][k]);
+        let hi = v[0][k].max(v[1][k]).max(v[2][k]);
+        if lo > half[k] || hi < -half[k] {
+            return false;
+        }
+    }
+    // The triangle's normal.
+    let n = cross(e[0], e[1]);
+    let r = half[0] * n[0].abs() + half[1] * n[1].abs() + half[2] * n[2].abs();
+    if dot(n, v[0]).abs() > r {
+        return false;
+    }
+    // The nine edge cross products.
+    for edge in &e {
+        for k in 0..3 {
+            let mut axis = [0.0; 3];
+            axis[k] = 1.0;
+            let a = cross(axis, *edge);
+            let p = v.map(|x| dot(a, x));
+            let r = half[0] * a[0].abs() + half[1] * a[1].abs() + half[2] * a[2].abs();
+            let (mn, mx) = (p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2]));
+            if mn > r || mx < -r {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// Builds the subtree of `order[..]` (a sub-slice starting at `offset`
@@ -332,12 +361,12 @@ fn build(
 
 /// Squared distance from `q` to a node's box.
 fn box_dist2(node: &Node, q: [f64; 3]) -> f64 {
-    let mut d = 0.0;
-    for k in 0..3 {
-        let e = (node.lo[k] - q[k]).max(0.0).max(q[k] - node.hi[k]);
-        d += e * e;
-    }
-    d
+    (0..3)
+        .map(|k| {
+            let e = (node.lo[k] - q[k]).max(0.0).max(q[k] - node.hi[k]);
+            e * e
+        })
+        .sum()
 }
 
 /// The signed solid angle of triangle `t` seen from `q` (Van Oosterom and Strackee 1983).
@@ -347,6 +376,11 @@ fn solid_angle(t: &[[f64; 3]; 3], q: [f64; 3]) -> f64 {
     let c = sub(t[2], q);
     let (la, lb, lc) = (norm(a), norm(b), norm(c));
     let num = dot(a, cross(b, c));
+    if num == 0.0 {
+        // In the triangle's plane (on it, or beside it): no solid angle,
+        // whatever the sign of the zero (atan2 would give +-pi on it).
+        return 0.0;
+    }
     let den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
     2.0 * num.atan2(den)
 }
@@ -395,16 +429,13 @@ pub(crate) fn closest_on_triangle(
         return (add(b, scale(sub(c, b), w)), [0.0, 1.0 - w, w]);
     }
     let denom = va + vb + vc;
-    if !(denom.abs() > 0.0) {
+    if denom == 0.0 || !denom.is_finite() {
         // Degenerate triangle: its first corner.
         return (a, [1.0, 0.0, 0.0]);
     }
     let v = vb / denom;
     let w = vc / denom;
-    (
-        add(add(a, scale(ab, v)), scale(ac, w)),
-        [1.0 - v - w, v, w],
-    )
+    (add(add(a, scale(ab, v)), scale(ac, w)), [1.0 - v - w, v, w])
 }
 
 #[cfg(test)]
@@ -453,7 +484,11 @@ mod tests {
         let mut p = a.positions().to_vec();
         let mut f = a.faces().to_vec();
         let n = p.len() as u32;
-        p.extend(a.positions().iter().map(|q| [q[0] * 0.6 + 0.5, q[1] * 0.6, q[2] * 0.6]));
+        p.extend(
+            a.positions()
+                .iter()
+                .map(|q| [q[0] * 0.6 + 0.5, q[1] * 0.6, q[2] * 0.6]),
+        );
         f.extend(a.faces().iter().map(|t| t.map(|i| i + n)));
         check(&p, &f, 0.01);
         let bvh = Bvh::new(&p, &f);
@@ -473,7 +508,11 @@ mod tests {
                 let (x, _) = closest_on_triangle(q, p[0], p[1], p[2]);
                 best = best.min(norm(sub(x, q)));
             }
-            assert!((c.distance - best).abs() < 1e-12, "{} vs {best}", c.distance);
+            assert!(
+                (c.distance - best).abs() < 1e-12,
+                "{} vs {best}",
+                c.distance
+            );
             // The barycentric point is at that distance.
             let f = t.faces()[c.face as usize].map(|i| t.positions()[i as usize]);
             let x = add(
@@ -484,6 +523,35 @@ mod tests {
             assert!(c.bary.iter().all(|&b| b >= -1e-12));
         }
         assert!(Bvh::new(&[], &[]).closest([0.0; 3]).is_none());
+    }
+
+    #[test]
+    fn triangle_box_test_against_sampling() {
+        // A triangle meets a box when some point of it is inside: sample
+        // the triangle densely; the SAT answer must agree where sampling
+        // finds a point (and be false when the bounding boxes miss).
+        let tris = points(60, -1.0, 1.0, 11);
+        let boxes = points(40, -0.7, 0.7, 12);
+        for t in tris.chunks_exact(3) {
+            let t = [t[0], t[1], t[2]];
+            for c in &boxes {
+                let half = [0.25, 0.2, 0.3];
+                let mut hit = false;
+                for i in 0..=40 {
+                    for j in 0..=40 - i {
+                        let (u, w) = (i as f64 / 40.0, j as f64 / 40.0);
+                        let p = add(
+                            add(scale(t[0], 1.0 - u - w), scale(t[1], u)),
+                            scale(t[2], w),
+                        );
+                        hit |= (0..3).all(|k| (p[k] - c[k]).abs() <= half[k]);
+                    }
+                }
+                if hit {
+                    assert!(triangle_meets_box(&t, *c, half));
+                }
+            }
+        }
     }
 
     #[test]

@@ -16,8 +16,8 @@
 //! Solid parts smaller than [`ProxyOptions::min_part_fraction`] of the
 //! largest (by volume) are dropped.
 //!
-//! Sampling is adaptive: blocks of 8 cells whose box (grown by one cell)
-//! meets no triangle's bounding box take the trilinear interpolation of
+//! Sampling is adaptive: blocks of 8 cells whose box (grown by half a
+//! cell) meets no triangle (separating-axis test) take the trilinear interpolation of
 //! their corners (the winding number is harmonic and smooth away from the
 //! surface); others are split down to single cells, whose corners are
 //! evaluated exactly. Only a band around the surface and a coarse lattice
@@ -140,6 +140,13 @@ pub struct Proxy {
     pub(crate) tree: Bvh,
 }
 
+impl Proxy {
+    /// Distance from `p` to the proxy surface.
+    pub fn distance(&self, p: [f64; 3]) -> f64 {
+        self.tree.closest(p).map_or(f64::INFINITY, |c| c.distance)
+    }
+}
+
 /// Builds the proxy of the soup `faces` over `positions` (#V by 3, #F by
 /// 3, indices in range).
 ///
@@ -208,7 +215,8 @@ fn proxy_at(
     })
 }
 
-/// Samples of `1/2 - w` on a grid (cell units do not matter to surface
+/// Samples of `1/2 - |w|` on a grid (the absolute value: an open mesh
+/// whose faces point inwards has `w` near -1 inside) (cell units do not matter to surface
 /// nets: only signs and the linear crossing).
 struct Sampled {
     sdf: Vec<f32>,
@@ -217,6 +225,10 @@ struct Sampled {
     cell: f64,
     evaluated: usize,
 }
+
+/// Blocks whose box grown by this many cells meets no triangle are
+/// interpolated.
+const MARGIN: f64 = 0.5;
 
 /// Cells per side of the top-level sampling blocks.
 const BLOCK: u32 = 8;
@@ -252,7 +264,11 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
     let mut exact = vec![false; total];
     let mut queued = vec![false; total];
     let mut blocks = Vec::new();
-    let starts = |n: u32| (0..n - 1).step_by(BLOCK as usize).map(move |o| (o, BLOCK.min(n - 1 - o)));
+    let starts = |n: u32| {
+        (0..n - 1)
+            .step_by(BLOCK as usize)
+            .map(move |o| (o, BLOCK.min(n - 1 - o)))
+    };
     for (k, sk) in starts(dims[2]) {
         for (j, sj) in starts(dims[1]) {
             for (i, si) in starts(dims[0]) {
@@ -279,7 +295,7 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
         }
         let values: Vec<f64> = need
             .par_iter()
-            .map(|&s| tree.winding(point(s), beta))
+            .map(|&s| tree.winding(point(s), beta).abs())
             .collect();
         evaluated += need.len();
         for (&s, &v) in need.iter().zip(&values) {
@@ -291,8 +307,8 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
             if b.s.iter().all(|&s| s <= 1) {
                 continue;
             }
-            let blo = [0, 1, 2].map(|a| coord(a, b.o[a]) - cell);
-            let bhi = [0, 1, 2].map(|a| coord(a, b.o[a] + b.s[a]) + cell);
+            let blo = [0, 1, 2].map(|a| coord(a, b.o[a]) - MARGIN * cell);
+            let bhi = [0, 1, 2].map(|a| coord(a, b.o[a] + b.s[a]) + MARGIN * cell);
             if !tree.any_in_box(blo, bhi) {
                 interpolated.push(*b);
                 continue;
@@ -344,7 +360,9 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
             }
         }
     }
-    let mut sdf: Vec<f32> = val.iter().map(|&w| (0.5 - w) as f32).collect();
+    // The level 1/2 + 1e-3: a sample exactly on a flat sheet sees 1/2 up
+    // to rounding and must not count as inside.
+    let mut sdf: Vec<f32> = val.iter().map(|&w| (0.501 - w) as f32).collect();
     // Surface nets' precondition: samples with index 0, n-2 or n-1 on some
     // axis are outside (the padding keeps the asset away from them).
     for k in 0..nz {
@@ -444,10 +462,17 @@ pub(crate) fn weights_at(
     row.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
     row.truncate(4);
     let total: f64 = row.iter().map(|e| e.1).sum();
-    if !(total > 0.0) {
+    if total <= 0.0 || !total.is_finite() {
         // The closest vertex's first joint.
-        let v = t[c.bary.iter().enumerate().fold(0, |b, (k, &x)| if x > c.bary[b] { k } else { b })];
-        let j = proxy_weights[v as usize].first().map(|e| e.0).unwrap_or(JointId(0));
+        let v = t[c
+            .bary
+            .iter()
+            .enumerate()
+            .fold(0, |b, (k, &x)| if x > c.bary[b] { k } else { b })];
+        let j = proxy_weights[v as usize]
+            .first()
+            .map(|e| e.0)
+            .unwrap_or(JointId(0));
         return vec![(j, 1.0)];
     }
     for e in &mut row {

@@ -65,7 +65,10 @@ fn adaptive_sampling_agrees_with_exact_winding_signs() {
     for (s, &v) in g.sdf.iter().enumerate() {
         let ijk = [s % nx, (s / nx) % ny, s / (nx * ny)];
         let p = [0, 1, 2].map(|k| g.centre[k] + (ijk[k] as f64 - half[k]) * g.cell);
-        let border = ijk.iter().zip([nx, ny, nz]).any(|(&i, n)| i == 0 || i + 2 >= n);
+        let border = ijk
+            .iter()
+            .zip([nx, ny, nz])
+            .any(|(&i, n)| i == 0 || i + 2 >= n);
         if border {
             continue;
         }
@@ -88,7 +91,15 @@ fn open_meshes_give_one_closed_proxy() {
         assert_eq!(p.mesh.components().len(), 1);
         assert_eq!(p.mesh.genus(), Some(0));
         // The middle of the shape is inside the proxy.
-        let c = [0.0, 0.0, if m.boundary_loops().len() == 2 { 1.0 } else { 0.0 }];
+        let c = [
+            0.0,
+            0.0,
+            if m.boundary_loops().len() == 2 {
+                1.0
+            } else {
+                0.0
+            },
+        ];
         let w = crate::mesh::winding_number(p.mesh.positions(), p.mesh.faces(), c);
         assert!((w - 1.0).abs() < 1e-6);
     }

@@ -1,0 +1,226 @@
+//! The proxy path of the pipeline (issue 7) on procedural shapes: the same
+//! skeleton through the proxy as directly on a clean creature, no weight
+//! crossing between legs, open and multi-component soups rigged through
+//! one proxy with every vertex as read skinned, the piece policies.
+
+use reebrig::mesh::{RawMesh, vec3};
+use reebrig::proxy::{PathKind, Pieces, ProxyPolicy};
+use reebrig::rig::{Rig, RigOptions, rig};
+use reebrig::shapes::{CreatureParams, icosphere, quadruped, sphere_with_holes};
+use reebrig::skeleton::{JointId, Skeleton};
+use reebrig::skin::SkinWeights;
+
+fn raw(m: &reebrig::mesh::ManifoldMesh) -> RawMesh {
+    RawMesh {
+        positions: m.positions().to_vec(),
+        faces: m.faces().to_vec(),
+        non_triangle_faces: 0,
+    }
+}
+
+fn with(policy: ProxyPolicy) -> RigOptions {
+    RigOptions {
+        proxy: policy,
+        ..RigOptions::default()
+    }
+}
+
+/// The branching structure of a skeleton: its root, forks and tips
+/// (joints with other than one child), as (position, child count).
+/// Joints inside a bone (one child) only subdivide it: they are not
+/// topology (the embedding adds one where a bone leaves the shape).
+fn branching(s: &Skeleton) -> Vec<([f64; 3], usize)> {
+    s.joints()
+        .iter()
+        .enumerate()
+        .map(|(j, joint)| (joint, s.children(JointId(j as u32)).len()))
+        .filter(|(joint, c)| *c != 1 || joint.parent.is_none())
+        .map(|(joint, c)| (joint.position, c))
+        .collect()
+}
+
+/// Checks that both skeletons have the same branching structure (the
+/// sorted child counts of their roots, forks and tips) and that each of
+/// those joints is within `tol` of one of the other with the same child
+/// count, both ways.
+fn same_skeleton(a: &Skeleton, b: &Skeleton, tol: f64) -> Result<(), String> {
+    let (ba, bb) = (branching(a), branching(b));
+    let degrees = |v: &[([f64; 3], usize)]| {
+        let mut d: Vec<usize> = v.iter().map(|x| x.1).collect();
+        d.sort_unstable();
+        d
+    };
+    if degrees(&ba) != degrees(&bb) {
+        return Err(format!(
+            "branching differs: {:?} vs {:?}",
+            degrees(&ba),
+            degrees(&bb)
+        ));
+    }
+    for (x, y) in [(&ba, &bb), (&bb, &ba)] {
+        for (p, c) in x.iter() {
+            let d = y
+                .iter()
+                .filter(|q| q.1 == *c)
+                .map(|q| vec3::dist(q.0, *p))
+                .fold(f64::INFINITY, f64::min);
+            if d > tol {
+                return Err(format!("joint at {p:?} has no partner within {tol}: {d}"));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_weights(r: &Rig, vertices: usize) {
+    assert_eq!(r.weights.len(), vertices);
+    let w = SkinWeights::from_sparse(&r.weights, r.skeleton().len()).unwrap();
+    assert_eq!(w.len(), vertices);
+    for list in &r.weights {
+        assert!(list.len() <= 4 && !list.is_empty());
+        let s: f64 = list.iter().map(|e| e.1).sum();
+        assert!((s - 1.0).abs() < 1e-9 && list.iter().all(|e| e.1 >= 0.0));
+    }
+}
+
+#[test]
+fn quadruped_through_the_proxy_matches_direct_and_no_weight_crosses_legs() {
+    let c = quadruped(&CreatureParams::default());
+    let m = raw(&c.mesh);
+    let direct = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
+    assert_eq!(direct.path.kind, PathKind::Direct, "{}", direct.path.reason);
+    assert!(direct.proxy.is_none());
+    let via = rig(&m, &with(ProxyPolicy::Always), &mut |_| {}).unwrap();
+    assert_eq!(via.path.kind, PathKind::Proxy);
+    assert!(via.proxy.as_ref().unwrap().mesh.is_closed());
+    assert!(via.timings.iter().any(|t| t.0.name() == "proxy"));
+    let diag = c.mesh.diagonal();
+    same_skeleton(direct.skeleton(), via.skeleton(), 0.02 * diag).unwrap();
+    check_weights(&via, m.positions.len());
+
+    // Legs from the true skeleton: a vertex is on the lower leg L when its
+    // nearest true bone is L's knee/elbow -> foot; a joint of the rig
+    // belongs to leg L when its nearest true bone is one of L's bones.
+    let ts = &c.skeleton;
+    let legs = ["front_left_", "front_right_", "back_left_", "back_right_"];
+    let seg = |p: [f64; 3], b: [usize; 2]| {
+        reebrig::skin::point_segment_distance(p, ts.joints[b[0]], ts.joints[b[1]])
+    };
+    let nearest_bone = |p: [f64; 3]| {
+        ts.bones()
+            .into_iter()
+            .min_by(|&a, &b| seg(p, a).total_cmp(&seg(p, b)))
+            .unwrap()
+    };
+    let leg_of_bone = |b: [usize; 2]| {
+        legs.iter()
+            .position(|l| ts.names[b[1]].starts_with(l) && ts.names[b[0]].starts_with(l))
+    };
+    for r in [&direct, &via] {
+        let sk = r.skeleton();
+        let joint_leg: Vec<Option<usize>> = sk
+            .joints()
+            .iter()
+            .map(|j| leg_of_bone(nearest_bone(j.position)))
+            .collect();
+        for (l, name) in legs.iter().enumerate() {
+            assert!(joint_leg.contains(&Some(l)), "no joint on leg {name}");
+        }
+        let mut checked = 0;
+        for (v, p) in m.positions.iter().enumerate() {
+            let b = nearest_bone(*p);
+            let Some(l) = leg_of_bone(b) else { continue };
+            if !ts.names[b[1]].ends_with("foot") {
+                continue;
+            }
+            checked += 1;
+            for &(j, w) in &r.weights[v] {
+                if let Some(k) = joint_leg[j.idx()] {
+                    assert!(
+                        k == l || w == 0.0,
+                        "path {}: vertex {v} of {} has weight {w} on joint {} of {}",
+                        r.path.kind.name(),
+                        legs[l],
+                        sk.joint(j).name,
+                        legs[k]
+                    );
+                }
+            }
+        }
+        assert!(checked > 100);
+    }
+}
+
+#[test]
+fn open_and_multi_component_soups_rig_through_one_proxy() {
+    // A sphere with holes: open, so auto takes the proxy.
+    let s = sphere_with_holes(3, 3);
+    let m = raw(&s);
+    let r = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
+    assert_eq!(r.path.kind, PathKind::Proxy);
+    assert!(r.path.reason.contains("boundary"), "{}", r.path.reason);
+    assert!(r.warnings.iter().any(|w| w.contains("proxy path")));
+    check_weights(&r, m.positions.len());
+
+    // Two overlapping balls and a small separate one: one soup.
+    let a = icosphere(1.0, 3);
+    let mut p = a.positions().to_vec();
+    let mut f = a.faces().to_vec();
+    for (s, o) in [(0.7, [1.3, 0.0, 0.0]), (0.1, [0.0, 1.5, 0.0])] {
+        let n = p.len() as u32;
+        p.extend(
+            a.positions()
+                .iter()
+                .map(|q| [q[0] * s + o[0], q[1] * s + o[1], q[2] * s + o[2]]),
+        );
+        f.extend(a.faces().iter().map(|t| t.map(|i| i + n)));
+    }
+    let soup = RawMesh {
+        positions: p,
+        faces: f,
+        non_triangle_faces: 0,
+    };
+    let small: Vec<usize> = (2 * a.num_vertices()..3 * a.num_vertices()).collect();
+    let r = rig(&soup, &RigOptions::default(), &mut |_| {}).unwrap();
+    assert_eq!(r.path.kind, PathKind::Proxy);
+    assert!(r.path.reason.contains("3 components"), "{}", r.path.reason);
+    let proxy = r.proxy.as_ref().unwrap();
+    assert_eq!(proxy.mesh.components().len(), 1);
+    check_weights(&r, soup.positions.len());
+    // Attached piece: moves rigidly (one weight list for all its vertices).
+    for &v in &small {
+        assert_eq!(r.weights[v], r.weights[small[0]]);
+    }
+    // Ignored piece: bound to the root, and not in the proxy.
+    let opts = RigOptions {
+        pieces: Pieces::Ignore,
+        ..RigOptions::default()
+    };
+    let ri = rig(&soup, &opts, &mut |_| {}).unwrap();
+    let root = ri
+        .skeleton()
+        .joints()
+        .iter()
+        .position(|j| j.parent.is_none())
+        .unwrap();
+    for &v in &small {
+        assert_eq!(ri.weights[v], vec![(JointId(root as u32), 1.0)]);
+    }
+    check_weights(&ri, soup.positions.len());
+}
+
+#[test]
+fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
+    let s = sphere_with_holes(3, 2);
+    let r = rig(&raw(&s), &with(ProxyPolicy::Never), &mut |_| {}).unwrap();
+    assert_eq!(r.path.kind, PathKind::Direct);
+    assert!(r.proxy.is_none());
+    // A flat disk has no volume: auto falls back with a warning, always
+    // is an error.
+    let d = reebrig::shapes::disk(1.0, 6);
+    let r = rig(&raw(&d), &RigOptions::default(), &mut |_| {}).unwrap();
+    assert_eq!(r.path.kind, PathKind::Direct);
+    assert!(r.warnings.iter().any(|w| w.contains("falling back")));
+    let e = rig(&raw(&d), &with(ProxyPolicy::Always), &mut |_| {}).unwrap_err();
+    assert!(e.to_string().contains("no volume"), "{e}");
+}

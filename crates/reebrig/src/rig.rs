@@ -369,6 +369,61 @@ fn find_pieces(mesh: &ManifoldMesh, size: f64) -> Vec<bool> {
         .collect()
 }
 
+/// Proxy path: every joint outside the asset (by `inside`, the mesh as
+/// read) moves along the segment to its parent (or, failing that, to one
+/// of its children, in order) to the first point of that segment inside
+/// (64 steps, then 20 of bisection), plus 2 % of the segment, when the
+/// other end is inside. The proxy lies within
+/// about a cell of the asset, so these moves are short: they mostly bring
+/// tips placed on the proxy's surface (a tiny contour near the tip) back
+/// under the asset's. Returns how many joints moved.
+fn pull_inside(sk: &mut Skeleton, inside: &dyn Fn([f64; 3]) -> bool) -> usize {
+    let mut joints = sk.joints().to_vec();
+    let mut moved = 0;
+    for j in 0..joints.len() {
+        let p = joints[j].position;
+        if inside(p) {
+            continue;
+        }
+        let mut others: Vec<usize> = joints[j].parent.map(|q| q.idx()).into_iter().collect();
+        others.extend(sk.children(JointId(j as u32)).iter().map(|c| c.idx()));
+        let Some(target) = others
+            .into_iter()
+            .map(|o| joints[o].position)
+            .find(|&q| inside(q))
+        else {
+            continue;
+        };
+        // The first inside point marching from the joint (64 steps), then
+        // bisection between it and the step before.
+        let Some(k) = (1..=64).find(|&k| inside(vec3::lerp(p, target, k as f64 / 64.0))) else {
+            continue;
+        };
+        let (mut out, mut inn) = (
+            vec3::lerp(p, target, (k - 1) as f64 / 64.0),
+            vec3::lerp(p, target, k as f64 / 64.0),
+        );
+        for _ in 0..20 {
+            let mid = vec3::lerp(out, inn, 0.5);
+            if inside(mid) {
+                inn = mid;
+            } else {
+                out = mid;
+            }
+        }
+        // A little deeper (2 % of the segment on), when still inside.
+        let deeper = vec3::add(inn, vec3::scale(vec3::sub(target, p), 0.02));
+        joints[j].position = if inside(deeper) { deeper } else { inn };
+        moved += 1;
+    }
+    if moved > 0
+        && let Ok(s) = Skeleton::new(joints)
+    {
+        *sk = s;
+    }
+    moved
+}
+
 /// Proxy path: the weights of every vertex as read (see the module doc).
 #[allow(clippy::too_many_arguments)]
 fn transfer_to_raw(
@@ -599,7 +654,15 @@ pub fn rig(
         inside: Some(&inside),
         center_of_mass: center_of_mass(mesh, main_component),
     };
-    let embedded = embed_skeleton(&input, &opts.embed)?;
+    let mut embedded = embed_skeleton(&input, &opts.embed)?;
+    if proxy.is_some() {
+        let moved = pull_inside(&mut embedded.skeleton, &inside);
+        if moved > 0 {
+            warnings.push(format!(
+                "{moved} joint(s) outside the mesh as read were moved along a bone to just inside it"
+            ));
+        }
+    }
     if embedded.dropped_joints > 0 {
         warnings.push(format!(
             "{} joints of {} other mesh component(s) were left out; their vertices follow the nearest joint",

@@ -563,6 +563,39 @@ pub fn rig(
         Source::Point(p) => Some(snap_points(mesh, &[*p], opts.snap_tolerance)?[0]),
     };
     let features = match &opts.features {
+        // On the proxy: the automatic feature points of the conditioned
+        // mesh (pieces left out), snapped to the proxy. The proxy's own
+        // surface has small bumps that would add tips, and this keeps the
+        // limbs those of the asset.
+        Features::Auto if proxy.is_some() => {
+            let cm = &conditioned.mesh;
+            let fs = auto_features(cm, None, &opts.feature_options)?;
+            let comp = cm.component_ids();
+            let largest = (0..cm.components().len())
+                .max_by_key(|&c| (cm.components()[c].vertices, std::cmp::Reverse(c)))
+                .unwrap_or(0);
+            let points: Vec<[f64; 3]> = fs
+                .all()
+                .into_iter()
+                .filter(|v| !pieces[comp[v.idx()] as usize])
+                .map(|v| cm.position(v))
+                .collect();
+            let mut vs = snap_points(mesh, &points, 1.0)?;
+            let mut seen = std::collections::HashSet::new();
+            vs.retain(|v| seen.insert(*v));
+            let src = match source {
+                Some(s) => Some(s),
+                None => match fs
+                    .sources
+                    .iter()
+                    .find(|&&v| comp[v.idx()] as usize == largest)
+                {
+                    Some(&v) => Some(snap_points(mesh, &[cm.position(v)], 1.0)?[0]),
+                    None => None,
+                },
+            };
+            user_features(mesh, &vs, src)?
+        }
         Features::Auto => auto_features(mesh, source, &opts.feature_options)?,
         Features::Vertices(list) => {
             let vs = list

@@ -1,9 +1,13 @@
-//! Proxy path speed (issue 7): a ~50k-vertex dirty asset (a procedural
+//! Proxy path speed (issue 7): a 42k-vertex dirty asset (a procedural
 //! quadruped with two separate eyes, so `--proxy auto` takes the proxy)
 //! from OBJ bytes to skinned GLB bytes; the proxy alone against its grid
 //! resolution. Run with
 //! `nice cargo bench --bench proxy` (set `RAYON_NUM_THREADS=1` for the
-//! one-core figure).
+//! one-core figure). Measured on a 2-core machine under a load of about 5
+//! (one core, RAYON_NUM_THREADS=1): OBJ to GLB 1.04 s; the proxy alone
+//! 0.22 / 0.57 / 0.85 / 1.64 / 2.96 s at resolution 64 / 96 / 128 / 192 /
+//! 256 (4.3k / 9.5k / 16.9k / 38k / 68k proxy vertices, 4.3 to 4.5 res^2
+//! winding queries): time grows as about res^1.8.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
@@ -55,6 +59,8 @@ fn bench(c: &mut Criterion) {
     );
     let mut g = c.benchmark_group("proxy");
     g.sample_size(10);
+    g.warm_up_time(std::time::Duration::from_secs(1));
+    g.measurement_time(std::time::Duration::from_secs(8));
     g.bench_function(format!("obj_to_glb_{}k", m.positions.len() / 1000), |b| {
         b.iter(|| {
             let raw = reebrig::io::read_mesh_bytes(&obj, Path::new("a.obj"), None).unwrap();

@@ -17,7 +17,11 @@
 //!   otherwise); vertices of other components follow their nearest joint.
 //! - **proxy** (anything else under [`ProxyPolicy::Auto`], or always):
 //!   the skeleton and the weights are computed on a closed volumetric
-//!   proxy ([`crate::proxy`], [`Rig::proxy`]); every vertex as read takes
+//!   proxy ([`crate::proxy`], [`Rig::proxy`]). Automatic feature points
+//!   are found on the conditioned mesh (pieces left out) and snapped to
+//!   the proxy; joints that end up outside the mesh as read (tips on the
+//!   proxy's surface) move along their bone to just inside it. Every
+//!   vertex as read takes
 //!   the weights of its closest proxy surface point; small separate
 //!   pieces ([`RigOptions::piece_size`]) move rigidly with the weights at
 //!   the proxy point closest to their centroid ([`Pieces::Attach`]) or

@@ -49,8 +49,10 @@
 //! | `min_part_fraction` | floating debris gets its own part | separate solid parts must be kept |
 //! | `vertex_budget` | the proxy is too coarse on a large mesh | the skeleton stages are too slow |
 //!
-//! Cost: O(F log F) for the tree, then about `30 res^2` winding queries
-//! of O(log F) each (see `benches/proxy.rs`).
+//! Cost: O(F log F) for the tree, then about `4.5 res^2` to `6 res^2`
+//! winding queries (a band around the surface and a coarse lattice) of
+//! O(log F) each; the proxy has about `res^2` vertices (see
+//! `benches/proxy.rs` and `examples/proxy_probe.rs`).
 //!
 //! ```
 //! use reebrig::proxy::{build_proxy, ProxyOptions};

@@ -84,12 +84,14 @@ pub fn run(args: Args) -> Result<(), Failure> {
     } else {
         let sk = r.skeleton();
         println!(
-            "{name}: {} joints, {} bones, {} tips, {} twin pairs, {:.3} s",
+            "{name}: {} joints, {} bones, {} tips, {} twin pairs, {:.3} s, {} path ({})",
             sk.len(),
             sk.bones().len(),
             sk.leaves().len(),
             sk.joints().iter().filter(|j| j.twin.is_some()).count() / 2,
-            r.total_seconds()
+            r.total_seconds(),
+            r.path.kind.name(),
+            r.path.reason
         );
         for w in &r.warnings {
             println!("warning: {w}");

@@ -38,6 +38,10 @@ struct Node {
     /// Second moment `sum_t (area vector)_i int_t (x - centre)_j (x -
     /// centre)_k / area`.
     moment2: [[[f64; 3]; 3]; 3],
+    /// Trace of `moment`.
+    trace: f64,
+    /// `6 sum_j moment2[j][j][k] + 3 sum_j moment2[k][j][j]`, per k.
+    contracted: [f64; 3],
     /// Radius about `centre` holding every corner.
     radius: f64,
     /// First index into the tree order of its triangles.
@@ -99,36 +103,34 @@ impl Bvh {
             return 0.0;
         }
         let mut total = 0.0;
+        let beta2 = beta * beta;
         let mut stack = vec![0u32];
         while let Some(n) = stack.pop() {
             let node = &self.nodes[n as usize];
             let d = sub(node.centre, q);
-            let l = norm(d);
-            if l > beta * node.radius {
+            let l2 = dot(d, d);
+            if l2 > beta2 * node.radius * node.radius {
                 // Taylor expansion of grad G about the centre: the dipole
-                // term, then the Hessian against the second moment.
-                let l2 = l * l;
-                let l3 = l2 * l;
-                let (l5, l7) = (l3 * l2, l3 * l2 * l2);
+                // term, then the first and second moments against the
+                // Hessian and the third derivatives (d = c - q).
+                let inv2 = 1.0 / l2;
+                let inv3 = inv2 * inv2.sqrt();
+                let inv5 = inv3 * inv2;
+                let inv7 = inv5 * inv2;
                 let (m, s) = (&node.moment, &node.moment2);
-                let mut second = 0.0;
-                let mut third = 0.0;
+                let mut mdd = 0.0;
+                let mut sddd = 0.0;
                 for i in 0..3 {
-                    second += m[i][i] / l3;
-                    let mut sjj = 0.0;
                     for j in 0..3 {
-                        second -= 3.0 * d[i] * d[j] * m[i][j] / l5;
-                        // -6 S_jjk d_k - 3 d_i S_ijj + 15 S(d, d, d)
-                        third -= 6.0 * s[j][j][i] * d[i] / l5;
-                        sjj += s[i][j][j];
-                        for k in 0..3 {
-                            third += 15.0 * s[i][j][k] * d[i] * d[j] * d[k] / l7;
-                        }
+                        let dij = d[i] * d[j];
+                        mdd += m[i][j] * dij;
+                        sddd += dij * (s[i][j][0] * d[0] + s[i][j][1] * d[1] + s[i][j][2] * d[2]);
                     }
-                    third -= 3.0 * d[i] * sjj / l5;
                 }
-                // d = c - q; x - q = d + (x - c).
-                total += dot(node.normal, d) / l3 + second + 0.5 * third;
+                let second = node.trace * inv3 - 3.0 * mdd * inv5;
+                // -6 S_jjk d_k - 3 d_i S_ijj + 15 S(d, d, d)
+                let third = -dot(node.contracted, d) * inv5 + 15.0 * sddd * inv7;
+                total += dot(node.normal, d) * inv3 + second + 0.5 * third;
             } else if node.count > 0 {
                 let s = node.start as usize;
                 for t in &self.tris[s..s + node.count as usize] {
@@ -328,6 +330,12 @@ fn build(
         normal,
         moment,
         moment2,
+        trace: moment[0][0] + moment[1][1] + moment[2][2],
+        contracted: std::array::from_fn(|k| {
+            (0..3)
+                .map(|j| 6.0 * moment2[j][j][k] + 3.0 * moment2[k][j][j])
+                .sum()
+        }),
         radius,
         start: offset as u32,
         count: order.len() as u32,

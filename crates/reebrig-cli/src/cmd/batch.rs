@@ -76,6 +76,9 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             "loops": r.graph.loops(),
             "seconds": stages,
             "warnings": r.warnings,
+            "path": r.path.kind.name(),
+            "path_reason": r.path.reason,
+            "proxy_vertices": r.proxy.as_ref().map(|p| p.mesh.num_vertices()),
             "glb": out.file_name().map(|s| s.to_string_lossy().into_owned()),
         }))
     });
@@ -136,7 +139,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         b.finish_and_clear();
     }
     let mut tsv = String::from(
-        "file\tok\tvertices\tjoints\tleaves\ttwins\tinside\tloops\tseconds\twarnings_or_error\n",
+        "file\tok\tvertices\tjoints\tleaves\ttwins\tinside\tloops\tseconds\twarnings_or_error\tpath\tproxy_vertices\n",
     );
     for r in &reports {
         let note = match r.get("error") {
@@ -152,7 +155,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
                 .unwrap_or_default(),
         };
         tsv.push_str(&format!(
-            "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{:.3}\t{}\n",
+            "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{:.3}\t{}\t{}\t{}\n",
             r["file"].as_str().unwrap_or(""),
             r["ok"],
             r.get("vertices").map(|x| x.to_string()).unwrap_or_default(),
@@ -165,7 +168,12 @@ pub fn run(args: Args) -> Result<(), Failure> {
                 .unwrap_or_default(),
             r.get("loops").map(|x| x.to_string()).unwrap_or_default(),
             r["total_seconds"].as_f64().unwrap_or(0.0),
-            note.replace(['\t', '\n'], " ")
+            note.replace(['\t', '\n'], " "),
+            r.get("path").and_then(|x| x.as_str()).unwrap_or(""),
+            r.get("proxy_vertices")
+                .and_then(|x| x.as_u64())
+                .map(|x| x.to_string())
+                .unwrap_or_default(),
         ));
     }
     let failed = reports.iter().filter(|r| r["ok"] == json!(false)).count();

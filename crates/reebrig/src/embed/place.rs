@@ -24,7 +24,7 @@
 //!   of genus > 0 graphs (the arc that closes a loop loses its last bone).
 //!   Joints of other mesh components are left out and counted.
 //! - Inside (beyond the seed): a joint the inside test rejects moves along
-//!   one of its bones, at most halfway, to the first point inside.
+//!   one of its bones (at most 90 % of the way) to just inside.
 //!
 //! | option | default | effect |
 //! |---|---|---|
@@ -85,8 +85,8 @@ pub struct EmbedOptions {
     pub subdivide: Subdivide,
     /// Root joint. Default: [`RootChoice::Auto`].
     pub root: RootChoice,
-    /// Move a joint that lies outside the mesh a little along one of its
-    /// bones until it is inside (needs [`EmbedInput::inside`]). Default:
+    /// Move a joint that lies outside the mesh along one of its bones
+    /// until it is inside (needs [`EmbedInput::inside`]). Default:
     /// true.
     pub pull_inside: bool,
 }
@@ -156,14 +156,16 @@ pub struct Embedded {
     pub pulled_inside: usize,
 }
 
-/// Moves each joint that `inside` rejects along one of its bones, to the
-/// nearest of the points at 10 %, 20 %, ... 50 % of the way to its parent
-/// or to a child (parent first, then children in joint order) that
-/// `inside` accepts; a joint with no such point stays. Contour centroids
-/// fall outside where a level set is strongly curved (the flat sole of a
-/// foot, an ear, a face); the bone to a neighbour almost always enters the
-/// limb. Top-down, so a child sees its parent's new place. Returns how
-/// many joints moved.
+/// Moves each joint that `inside` rejects along one of its bones to just
+/// inside: towards its parent, else towards each child in joint order, the
+/// first of 57 steps over 90 % of the bone that is inside, then
+/// 20 bisections between it and the step before, plus 2 % of the bone
+/// when that is still inside. A joint with no such point stays. Contour
+/// centroids fall outside where a level set is strongly curved (the flat
+/// sole of a foot, an ear, a face; on the proxy path, a tip on the proxy's
+/// surface just outside the asset's); the bone to a neighbour almost
+/// always enters the limb. Top-down, so a child sees its parent's new
+/// place. Returns how many joints moved.
 fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize {
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); joints.len()];
     for (j, joint) in joints.iter().enumerate() {
@@ -183,12 +185,22 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
             .into_iter()
             .chain(children[j].iter().map(|&c| joints[c].position))
             .collect();
-        let found = (1..=5).find_map(|k| {
-            let t = 0.1 * k as f64;
-            neighbours
-                .iter()
-                .map(|&q| vec3::lerp(here, q, t))
-                .find(|&p| inside(p))
+        let found = neighbours.iter().find_map(|&q| {
+            let k = (1..=57).find(|&k| inside(vec3::lerp(here, q, k as f64 / 64.0)))?;
+            let (mut out, mut inn) = (
+                vec3::lerp(here, q, (k - 1) as f64 / 64.0),
+                vec3::lerp(here, q, k as f64 / 64.0),
+            );
+            for _ in 0..20 {
+                let mid = vec3::lerp(out, inn, 0.5);
+                if inside(mid) {
+                    inn = mid;
+                } else {
+                    out = mid;
+                }
+            }
+            let deeper = vec3::add(inn, vec3::scale(vec3::sub(q, here), 0.02));
+            Some(if inside(deeper) { deeper } else { inn })
         });
         if let Some(p) = found {
             joints[j].position = p;

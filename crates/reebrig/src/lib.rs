@@ -17,6 +17,7 @@
 //! | [`reeb`] | the augmented Reeb graph of a field |
 //! | [`simplify`] | alpha filtering and beta contraction of the contour graph (seed chapter 3) |
 //! | [`embed`] | the skeleton in R^3: symmetry (seed 4.2), joints at contour centres |
+//! | [`morphology`] | bipeds and quadrupeds: the head, the class, the template skeleton, semantic names (seed chapter 5) |
 //! | [`skeleton`] | the skeleton type: joints, parents, twins, sides |
 //! | [`skin`] | skin weights: rigid from the sweep (seed 6.1), smooth across joints; the checked 4-influence [`skin::SkinWeights`] |
 //! | [`pose`] | posing: joint rotations, linear blend and dual quaternion skinning |
@@ -35,6 +36,7 @@ pub mod export;
 pub mod field;
 pub mod io;
 pub mod mesh;
+pub mod morphology;
 pub mod picture;
 pub mod pose;
 pub mod reeb;

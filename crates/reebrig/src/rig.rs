@@ -1,6 +1,6 @@
 //! The whole pipeline in one call: a raw mesh in, a rig out.
 //!
-//! `mesh -> field -> reeb -> simplify -> embed -> skin`, each stage from its
+//! `mesh -> field -> reeb -> simplify -> embed -> morphology -> skin`, each stage from its
 //! own module with its options gathered in [`RigOptions`]; the CLI, the
 //! batch runner and future front ends (a Blender add-on, a web page, Python
 //! bindings) call [`rig`] and read the [`Rig`] it returns, or call the
@@ -34,9 +34,10 @@ use crate::field::{FieldError, ScalarField};
 use crate::mesh::{
     ConditionError, ConditionOptions, Conditioned, ManifoldMesh, RawMesh, VertexId, condition, vec3,
 };
+use crate::morphology::{HeadReport, Morphology, MorphologyInput, MorphologyOptions};
 use crate::reeb::{ArcId, Place, ReebError, ReebGraph, contour, reeb_graph};
 use crate::simplify::{Graph, GraphError, Simplified, SimplifyOptions, simplify};
-use crate::skeleton::{JointId, Skeleton};
+use crate::skeleton::{JointId, Skeleton, SkeletonError};
 use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
 use std::collections::HashMap;
@@ -111,6 +112,9 @@ pub struct RigOptions {
     /// Snapping tolerance for user points, relative to the diagonal.
     /// Default: 0.05.
     pub snap_tolerance: f64,
+    /// Head, class, template, names ([`crate::morphology`]).
+    /// Default: [`MorphologyOptions::default`] (template by class).
+    pub morphology: MorphologyOptions,
 }
 
 impl Default for RigOptions {
@@ -130,6 +134,7 @@ impl Default for RigOptions {
             weights: WeightMethod::default(),
             skin: SweepSkinOptions::default(),
             snap_tolerance: 0.05,
+            morphology: MorphologyOptions::default(),
         }
     }
 }
@@ -150,6 +155,8 @@ pub enum Stage {
     Simplify,
     /// Joint placement.
     Embed,
+    /// Head, class and template ([`crate::morphology`]).
+    Morphology,
     /// Skin weights.
     Skin,
 }
@@ -164,6 +171,7 @@ impl Stage {
             Stage::Reeb => "reeb",
             Stage::Simplify => "simplify",
             Stage::Embed => "embed",
+            Stage::Morphology => "morphology",
             Stage::Skin => "skin",
         }
     }
@@ -187,6 +195,12 @@ pub enum RigError {
     /// Embedding failed.
     #[error("skeleton: {0}")]
     Embed(#[from] EmbedError),
+    /// The template broke the skeleton (a bug).
+    #[error("internal error in the template skeleton: {0}; this is a bug, please report it")]
+    Morphology(#[from] SkeletonError),
+    /// A broken invariant of the pipeline (a bug).
+    #[error("internal error: {0}; this is a bug, please report it")]
+    Internal(&'static str),
     /// Skin weights could not be computed (a bug).
     #[error("internal error in the skin weights: {0}; this is a bug, please report it")]
     Skin(String),
@@ -221,8 +235,10 @@ pub struct Rig {
     pub contour_graph: Graph,
     /// The simplified graph.
     pub simplified: Simplified,
-    /// The embedded skeleton.
+    /// The embedded skeleton (after the template, when one applied).
     pub embedded: Embedded,
+    /// Head, class, dot products, template and proportions.
+    pub morphology: Morphology,
     /// Sparse skin weights per vertex of the mesh AS READ (#V raw), each
     /// list summing to 1, sorted by joint.
     pub weights: Vec<Vec<(JointId, f64)>>,
@@ -308,6 +324,27 @@ pub fn rig(
     opts: &RigOptions,
     progress: &mut dyn FnMut(Stage),
 ) -> Result<Rig, RigError> {
+    rig_pass(raw, opts, progress, None)?.ok_or(RigError::Internal("the first pass gave no rig"))
+}
+
+/// What an earlier pass passes on to a rerun.
+struct Pass {
+    /// The head found, when this pass runs with it as source; `None` for a
+    /// probe (a tip guessed on the axis: [`crate::morphology::unpaired_tip`]).
+    head: Option<HeadReport>,
+    /// Seconds spent by the earlier passes.
+    spent: f64,
+}
+
+/// One pass. A probe (`first` without a head) returns `None` when it finds
+/// no symmetry axis either.
+fn rig_pass(
+    raw: &RawMesh,
+    opts: &RigOptions,
+    progress: &mut dyn FnMut(Stage),
+    first: Option<Pass>,
+) -> Result<Option<Rig>, RigError> {
+    let pass_start = Instant::now();
     let mut timings = Vec::new();
     let mut warnings = Vec::new();
     let mut clock = Instant::now();
@@ -441,6 +478,100 @@ pub fn rig(
     }
     lap(Stage::Embed, &mut timings);
 
+    progress(Stage::Morphology);
+    let source_simple = simplified.node_of[source_node].unwrap_or(0);
+    let contour_at = |arc: usize, level: f64| {
+        contour(mesh, &field, &graph, ArcId(arc as u32), level)
+            .ok()
+            .filter(|c| c.length > 0.0)
+            .map(|c| (c.centroid, c.length))
+    };
+    let cast = |o: [f64; 3], d: [f64; 3]| {
+        crate::morphology::first_hit(mesh.positions(), mesh.faces(), o, d)
+    };
+    let minput = MorphologyInput {
+        graph: &contour_graph,
+        simplified: &simplified,
+        embedded: &embedded,
+        source: source_simple,
+        contour: &contour_at,
+        node_position: &node_position,
+        cast: &cast,
+        symmetry: &opts.embed.symmetry,
+    };
+    let mut mopts = opts.morphology.clone();
+    let head = match first.as_ref().and_then(|p| p.head.as_ref()) {
+        Some(h) => {
+            mopts.head = crate::morphology::HeadChoice::Source;
+            let mut h = h.clone();
+            h.node = source_simple;
+            h
+        }
+        None => crate::morphology::find_head(&minput, &mopts),
+    };
+    // Seed 5.1: the symmetry walk starts at the head, so the field's
+    // source must be there: run again with the head as source. Without
+    // any axis, probe once from a tip guessed on it.
+    let auto = (opts.source == Source::Auto || first.is_some())
+        && opts.morphology.template != crate::morphology::Template::None;
+    let before = first.as_ref().map_or(0.0, |p| p.spent);
+    let spent_so_far = || before + pass_start.elapsed().as_secs_f64();
+    let source_of = |node: usize| {
+        let v = graph.nodes[simplified.nodes[node].members[0]].vertex;
+        let mut o = opts.clone();
+        o.source = Source::Vertex(conditioned.original_vertex[v.idx()]);
+        o
+    };
+    let mut wasted = 0.0;
+    if auto && first.as_ref().is_none_or(|p| p.head.is_none()) {
+        if head.how == "auto" && head.node != source_simple {
+            let pass = Pass {
+                head: Some(head),
+                spent: spent_so_far(),
+            };
+            return rig_pass(
+                raw,
+                &source_of(pass.head.as_ref().map_or(0, |h| h.node)),
+                progress,
+                Some(pass),
+            );
+        }
+        if head.how == "none" && first.is_some() {
+            return Ok(None);
+        }
+        if head.how == "none" {
+            let degrees = simplified.degrees();
+            let tips: Vec<usize> = (0..simplified.nodes.len())
+                .filter(|&n| degrees[n] == 1)
+                .collect();
+            let pos: Vec<[f64; 3]> = tips
+                .iter()
+                .map(|&n| node_position(simplified.nodes[n].members[0]))
+                .collect();
+            let skip = tips.iter().position(|&n| n == source_simple);
+            let com = center_of_mass(mesh, main_component);
+            if let Some(k) = crate::morphology::unpaired_tip(&pos, com, skip) {
+                let t = Instant::now();
+                let pass = Pass {
+                    head: None,
+                    spent: spent_so_far(),
+                };
+                if let Some(r) = rig_pass(raw, &source_of(tips[k]), progress, Some(pass))? {
+                    return Ok(Some(r));
+                }
+                wasted = t.elapsed().as_secs_f64();
+            }
+        }
+    }
+    let (mut morphology, templated) = crate::morphology::morphology(&minput, head, &mopts)?;
+    if let Some(p) = &first {
+        morphology.rerun = true;
+        morphology.first_pass_seconds = p.spent;
+    } else if wasted > 0.0 {
+        morphology.first_pass_seconds = wasted;
+    }
+    lap(Stage::Morphology, &mut timings);
+
     progress(Stage::Skin);
     let located: Vec<Located> = graph
         .vertex_arc
@@ -463,6 +594,15 @@ pub fn rig(
         },
         &sweep_opts,
     );
+    // The sweep binds to the generic joints; the template's rebind moves
+    // each vertex onto the new joints of its bone.
+    let embedded = match templated {
+        Some(t) => {
+            t.rebind(&mut conditioned_weights, mesh.positions());
+            t.embedded
+        }
+        None => embedded,
+    };
     // Vertices of components without a skeleton: the nearest joint.
     let sk = &embedded.skeleton;
     let nearest = |p: [f64; 3]| sk.nearest_joint(p);
@@ -498,7 +638,7 @@ pub fn rig(
         .collect();
     lap(Stage::Skin, &mut timings);
 
-    Ok(Rig {
+    Ok(Some(Rig {
         conditioned,
         features,
         source: main_source,
@@ -508,8 +648,9 @@ pub fn rig(
         contour_graph,
         simplified,
         embedded,
+        morphology,
         weights,
         timings,
         warnings,
-    })
+    }))
 }

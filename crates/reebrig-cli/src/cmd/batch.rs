@@ -48,6 +48,9 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             sigma: 0.05,
             subdivide: "none".into(),
             root: None,
+            head: None,
+            template: "auto".into(),
+            names: "semantic".into(),
         }
         .options()
         .map_err(|f| format!("{:#}", f.error))?;
@@ -87,6 +90,7 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             "loops": r.graph.loops(),
             "seconds": stages,
             "warnings": r.warnings,
+            "morphology": r.morphology,
             "glb": out.file_name().map(|s| s.to_string_lossy().into_owned()),
         }))
     });

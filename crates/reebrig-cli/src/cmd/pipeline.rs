@@ -5,6 +5,7 @@ use crate::Failure;
 use reebrig::embed::{RootChoice, Subdivide};
 use reebrig::field::laplacian::LaplacianKind;
 use reebrig::mesh::RawMesh;
+use reebrig::morphology::{HeadChoice, NameStyle, Template};
 use reebrig::rig::{Features, RigOptions, Source};
 use std::path::{Path, PathBuf};
 
@@ -41,6 +42,17 @@ pub struct PipelineArgs {
     /// joint nearest the centre of mass.
     #[arg(long)]
     pub root: Option<String>,
+    /// The head (the field's source, where the symmetry walk starts): a
+    /// vertex id, or a point `x:y:z`. Default: found automatically.
+    #[arg(long, conflicts_with = "source")]
+    pub head: Option<String>,
+    /// Template skeleton: `auto` (by class), `quadruped`, `biped` or `none`.
+    #[arg(long, default_value = "auto")]
+    pub template: String,
+    /// Joint names: `semantic` (pelvis, hip.L, ...) or `mixamo` (bipeds:
+    /// mixamorig:Hips, ...).
+    #[arg(long, default_value = "semantic")]
+    pub names: String,
 }
 
 fn point(s: &str) -> Option<[f64; 3]> {
@@ -85,20 +97,39 @@ impl PipelineArgs {
                     .collect::<Result<_, _>>()?,
             ),
         };
-        if let Some(s) = &self.source {
+        for (flag, value) in [("--source", &self.source), ("--head", &self.head)] {
+            let Some(s) = value else { continue };
             o.source = if s.contains(':') {
                 Source::Point(
-                    point(s)
-                        .ok_or_else(|| usage(format!("--source: {s:?} is not a point x:y:z")))?,
+                    point(s).ok_or_else(|| usage(format!("{flag}: {s:?} is not a point x:y:z")))?,
                 )
             } else {
                 Source::Vertex(
                     s.trim().parse().map_err(|_| {
-                        usage(format!("--source: {s:?} is not a vertex id or a point"))
+                        usage(format!("{flag}: {s:?} is not a vertex id or a point"))
                     })?,
                 )
             };
         }
+        if self.head.is_some() {
+            o.morphology.head = HeadChoice::Source;
+        }
+        o.morphology.template = match self.template.as_str() {
+            "auto" => Template::Auto,
+            "quadruped" => Template::Quadruped,
+            "biped" => Template::Biped,
+            "none" => Template::None,
+            other => {
+                return Err(usage(format!(
+                    "--template {other:?}: use auto, quadruped, biped or none"
+                )));
+            }
+        };
+        o.morphology.names = match self.names.as_str() {
+            "semantic" => NameStyle::Semantic,
+            "mixamo" => NameStyle::Mixamo,
+            other => return Err(usage(format!("--names {other:?}: use semantic or mixamo"))),
+        };
         o.harmonic.laplacian = match self.laplacian.as_str() {
             "robust" => LaplacianKind::ROBUST,
             "cotan" => LaplacianKind::Cotan,

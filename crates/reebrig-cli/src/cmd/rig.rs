@@ -109,7 +109,9 @@ pub fn write_outputs(
     }
     if let Some(p) = &extra.json {
         let sym = skeleton_json(r)["symmetry"].clone();
-        json::write_json(p, &er, eo, Some(&sym)).map_err(Failure::output)?;
+        let morph = serde_json::to_value(&r.morphology).map_err(Failure::internal)?;
+        json::write_json_with(p, &er, eo, &[("symmetry", &sym), ("morphology", &morph)])
+            .map_err(Failure::output)?;
     }
     if let Some(p) = &extra.ply {
         ply::write_ply(p, &er, eo).map_err(Failure::output)?;
@@ -144,7 +146,7 @@ pub fn run_pipeline(raw: &RawMesh, opts: &RigOptions, show: bool) -> Result<Rig,
     let result = rig(raw, opts, &mut |s: Stage| {
         stage_no += 1;
         if let Some(b) = &bar {
-            b.set_prefix(format!("[{stage_no}/7]"));
+            b.set_prefix(format!("[{stage_no}/8]"));
             b.set_message(s.name());
         }
     });

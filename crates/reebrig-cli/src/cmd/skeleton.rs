@@ -58,6 +58,7 @@ pub fn skeleton_json(r: &Rig) -> serde_json::Value {
         "leaves": sk.leaves().len(),
         "loops": r.graph.loops(),
         "warnings": r.warnings,
+        "morphology": r.morphology,
     })
 }
 

@@ -41,6 +41,22 @@ pub fn json_string(
     opts: &ExportOptions,
     symmetry: Option<&serde_json::Value>,
 ) -> Result<String, ExportError> {
+    let extra: Vec<(&str, &serde_json::Value)> =
+        symmetry.map(|s| ("symmetry", s)).into_iter().collect();
+    json_string_with(rig, opts, &extra)
+}
+
+/// As [`json_string`], with any extra top-level keys written as is, in
+/// order, between `joints` and `weights` (for instance `symmetry` and
+/// `morphology`).
+///
+/// # Errors
+/// [`ExportError`] from the rig checks and the export transform.
+pub fn json_string_with(
+    rig: &Rig,
+    opts: &ExportOptions,
+    extra: &[(&str, &serde_json::Value)],
+) -> Result<String, ExportError> {
     let framed = rig.framed(opts)?;
     let enc = |e: serde_json::Error| ExportError::Internal {
         format: "JSON",
@@ -60,11 +76,12 @@ pub fn json_string(
         out.push_str(if i + 1 < n { ",\n" } else { "\n" });
     }
     out.push_str("  ],\n");
-    if let Some(s) = symmetry {
+    for (key, value) in extra {
         let _ = writeln!(
             out,
-            "  \"symmetry\": {},",
-            serde_json::to_string(s).map_err(enc)?
+            "  {}: {},",
+            serde_json::to_string(key).map_err(enc)?,
+            serde_json::to_string(value).map_err(enc)?
         );
     }
     out.push_str("  \"weights\": {\n    \"indices\": [\n");
@@ -95,6 +112,19 @@ pub fn write_json(
     symmetry: Option<&serde_json::Value>,
 ) -> Result<(), ExportError> {
     atomic_write(path, json_string(rig, opts, symmetry)?.as_bytes())
+}
+
+/// Writes [`json_string_with`] to `path` atomically.
+///
+/// # Errors
+/// As [`json_string_with`], and [`ExportError::Io`] naming the path.
+pub fn write_json_with(
+    path: &Path,
+    rig: &Rig,
+    opts: &ExportOptions,
+    extra: &[(&str, &serde_json::Value)],
+) -> Result<(), ExportError> {
+    atomic_write(path, json_string_with(rig, opts, extra)?.as_bytes())
 }
 
 #[cfg(test)]

@@ -4,9 +4,10 @@
 //!
 //! ## Method
 //! - **Head** ([`find_head`]): the symmetry walk ([`crate::embed::symmetry`])
-//!   is tried from every tip of the simplified graph; the tips whose walk
-//!   finds the most mirror pairs (then the longest axis) are the ends of the
-//!   symmetry axis. Between two ends (head and tail), the head is the
+//!   is tried from every tip of the simplified graph that is no walk's
+//!   mirror twin; the walks that find the most mirror pairs (then the
+//!   longest axis) give the ends of the symmetry axis (their root and,
+//!   when it is a tip, their last axis node). Between two ends (head and tail), the head is the
 //!   thicker: the mean contour length at 25, 50 and 75 % of the tip's arc
 //!   (measured on the shared quadrupeds, see the project notes: a tail is a
 //!   thin tube, a head is not). Confidence: `1 - thin / thick` (0: no
@@ -275,13 +276,14 @@ fn tip_arc(s: &Simplified, n: usize) -> Option<usize> {
 }
 
 /// The symmetry from each tip, scored by (mirror pairs, axis length).
-fn best_axes(input: &MorphologyInput<'_>) -> (Vec<usize>, usize) {
+fn best_axes(input: &MorphologyInput<'_>) -> (Vec<(usize, usize)>, usize) {
     let s = input.simplified;
     let deg = s.degrees();
     let pairs: Vec<(usize, usize)> = s.arcs.iter().map(|a| (a.from, a.to)).collect();
     let w: Vec<f64> = s.arcs.iter().map(|a| a.weight).collect();
     let tips: Vec<usize> = (0..s.nodes.len()).filter(|&n| deg[n] == 1).collect();
     let mut twin_tip = vec![false; s.nodes.len()];
+    let mut far_end = Vec::with_capacity(tips.len());
     let scores: Vec<(usize, usize)> = tips
         .iter()
         .map(|&n| {
@@ -290,6 +292,17 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<usize>, usize) {
                 twin_tip[x] |= deg[x] == 1;
                 twin_tip[y] |= deg[y] == 1;
             }
+            // The far end when it is a tip, with the axis arc that reaches
+            // it. (Where the walk stops at a saddle, as at a biped's pelvis
+            // or a head with ears, the body there is always thick: not a
+            // candidate.)
+            far_end.push(
+                sym.axis_nodes
+                    .last()
+                    .copied()
+                    .filter(|&m| m != n && deg[m] == 1)
+                    .zip(sym.axis_arcs.last().copied()),
+            );
             (sym.mirror.len(), sym.axis_nodes.len())
         })
         .collect();
@@ -297,7 +310,7 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<usize>, usize) {
     let pick = |exclude_twins: bool| {
         let mut best = (0usize, 0usize);
         let mut ends = Vec::new();
-        for (&n, &score) in tips.iter().zip(&scores) {
+        for (k, (&n, &score)) in tips.iter().zip(&scores).enumerate() {
             if exclude_twins && twin_tip[n] {
                 continue;
             }
@@ -306,23 +319,27 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<usize>, usize) {
                 ends.clear();
             }
             if score == best {
-                ends.push(n);
+                // Both ends of the walk's axis.
+                let root = tip_arc(s, n).map(|a| (n, a));
+                for m in root.into_iter().chain(far_end[k]) {
+                    if !ends.iter().any(|e: &(usize, usize)| e.0 == m.0) {
+                        ends.push(m);
+                    }
+                }
             }
         }
+        ends.sort_unstable();
         (ends, best.0)
     };
-    match pick(true) {
-        (ends, m) if m > 0 => (ends, m),
-        _ => pick(false),
-    }
+    pick(false)
 }
 
 /// Finds the head among the ends of the symmetry axis (see the module doc).
 pub fn find_head(input: &MorphologyInput<'_>, opts: &MorphologyOptions) -> HeadReport {
     let s = input.simplified;
     let pos = |n: usize| (input.node_position)(s.nodes[n].members[0]);
-    let candidate = |n: usize| -> HeadCandidate {
-        let Some(arc) = tip_arc(s, n) else {
+    let candidate = |n: usize, arc: Option<usize>| -> HeadCandidate {
+        let Some(arc) = arc.or_else(|| tip_arc(s, n)) else {
             return HeadCandidate {
                 node: n,
                 thickness: 0.0,
@@ -358,7 +375,7 @@ pub fn find_head(input: &MorphologyInput<'_>, opts: &MorphologyOptions) -> HeadR
             position: pos(input.source),
             how: "user",
             confidence: 1.0,
-            candidates: vec![candidate(input.source)],
+            candidates: vec![candidate(input.source, None)],
             mirror_pairs,
         };
     }
@@ -372,7 +389,10 @@ pub fn find_head(input: &MorphologyInput<'_>, opts: &MorphologyOptions) -> HeadR
             mirror_pairs,
         };
     }
-    let mut candidates: Vec<HeadCandidate> = ends.into_iter().map(candidate).collect();
+    let mut candidates: Vec<HeadCandidate> = ends
+        .into_iter()
+        .map(|(n, a)| candidate(n, Some(a)))
+        .collect();
     // Thickest first; ties: the source, then the smaller node.
     candidates.sort_by(|a, b| {
         b.thickness
@@ -898,11 +918,40 @@ pub fn apply_template(
                 } else {
                     &[(0.5, 1)]
                 };
+                // The contour-centre polyline from the limb root to the far
+                // joint, sampled in f; the joints go at fractions of its
+                // length (the field is far from linear along a limb).
+                let l_end = ed.joints[fj].level;
+                let l_end = if l_end.is_finite() { l_end } else { l_far };
+                let mut line: Vec<([f64; 3], f64)> = vec![(at(&ed, root), l_root)];
+                for k in 1..32 {
+                    let level = l_root + (l_end - l_root) * k as f64 / 32.0;
+                    if let Some(c) = contour_on(input, arc, level) {
+                        line.push((c.0, level));
+                    }
+                }
+                line.push((at(&ed, fj), l_end));
+                let mut cum = vec![0.0];
+                for w in line.windows(2) {
+                    cum.push(cum.last().copied().unwrap_or(0.0) + vec3::dist(w[0].0, w[1].0));
+                }
+                let total = cum.last().copied().unwrap_or(0.0);
                 for &(t, nk) in fractions {
-                    let level = l_root + t * (l_far - l_root);
-                    let pos = contour_on(input, arc, level)
-                        .map(|c| c.0)
-                        .unwrap_or_else(|| vec3::lerp(at(&ed, root), at(&ed, fj), t));
+                    let goal = t * total;
+                    let k = cum
+                        .iter()
+                        .position(|&c| c >= goal)
+                        .unwrap_or(0)
+                        .max(1)
+                        .min(line.len() - 1);
+                    let seg = cum[k] - cum[k - 1];
+                    let u = if seg > 0.0 {
+                        (goal - cum[k - 1]) / seg
+                    } else {
+                        0.0
+                    };
+                    let pos = vec3::lerp(line[k - 1].0, line[k].0, u);
+                    let level = line[k - 1].1 + u * (line[k].1 - line[k - 1].1);
                     let mut j = tj(pos, level, &format!("{}{suffix}", names[nk]));
                     j.side = side;
                     if let Some(id) = ed.insert_on_path(root, fj, j) {

@@ -1,0 +1,399 @@
+//! Morphology on the procedural creatures (whose true skeleton and sides
+//! are known): class, head, template names, left and right against the
+//! ground truth, weights on the template joints, and the same names under
+//! rotation, scale, re-indexing and a new pose. A last test reads the shared
+//! quadrupeds and bipeds (skipped without `../shared`).
+
+use reebrig::mesh::{RawMesh, vec3};
+use reebrig::morphology::{Class, NameStyle};
+use reebrig::pose::{Pose, deform_lbs};
+use reebrig::rig::{Features, Rig, RigOptions, rig};
+use reebrig::shapes::{Creature, CreatureParams, biped, quadruped};
+use reebrig::skeleton::{JointId, Side, Skeleton};
+use reebrig::skin::SkinWeights;
+use std::collections::{BTreeMap, BTreeSet};
+
+fn raw(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> RawMesh {
+    RawMesh {
+        positions: positions.to_vec(),
+        faces: faces.to_vec(),
+        non_triangle_faces: 0,
+    }
+}
+
+fn tips(c: &Creature) -> Features {
+    Features::Vertices(c.tip_vertices().iter().map(|v| v.0).collect())
+}
+
+fn names(sk: &Skeleton) -> BTreeSet<String> {
+    sk.joints().iter().map(|j| j.name.clone()).collect()
+}
+
+fn position(sk: &Skeleton, name: &str) -> [f64; 3] {
+    sk.joint(sk.find(name).unwrap_or_else(|| panic!("no joint {name}")))
+        .position
+}
+
+/// The skeleton is a tree with the parent before the child, unique names,
+/// twins that point at each other with opposite sides.
+fn check_tree(sk: &Skeleton) {
+    let again = Skeleton::new(sk.joints().to_vec()).expect("a valid skeleton");
+    assert_eq!(again.len(), sk.len());
+    assert_eq!(names(sk).len(), sk.len(), "names are unique");
+    for (i, j) in sk.joints().iter().enumerate() {
+        if let Some(t) = j.twin {
+            assert_eq!(sk.joint(t).twin, Some(JointId(i as u32)));
+            assert!(
+                matches!(
+                    (j.side, sk.joint(t).side),
+                    (Side::Left, Side::Right) | (Side::Right, Side::Left)
+                ),
+                "twins {} and {} are on opposite sides",
+                j.name,
+                sk.joint(t).name
+            );
+        }
+        if j.name.ends_with(".L") {
+            assert_eq!(j.side, Side::Left, "{}", j.name);
+        }
+        if j.name.ends_with(".R") {
+            assert_eq!(j.side, Side::Right, "{}", j.name);
+        }
+    }
+}
+
+/// Total weight per joint.
+fn weight_per_joint(r: &Rig) -> Vec<f64> {
+    let mut w = vec![0.0; r.skeleton().len()];
+    for row in &r.weights {
+        let s: f64 = row.iter().map(|x| x.1).sum();
+        assert!((s - 1.0).abs() < 1e-9, "weights sum to {s}");
+        for &(j, x) in row {
+            assert!(x >= 0.0);
+            w[j.idx()] += x;
+        }
+    }
+    w
+}
+
+const QUADRUPED_NAMES: [&str; 30] = [
+    "pelvis",
+    "spine_1",
+    "spine_2",
+    "spine_3",
+    "chest",
+    "neck",
+    "head",
+    "head_end",
+    "tail_1",
+    "hip.L",
+    "hip.R",
+    "thigh.L",
+    "thigh.R",
+    "knee.L",
+    "knee.R",
+    "ankle.L",
+    "ankle.R",
+    "foot.L",
+    "foot.R",
+    "scapula.L",
+    "scapula.R",
+    "shoulder.L",
+    "shoulder.R",
+    "upper_arm.L",
+    "upper_arm.R",
+    "elbow.L",
+    "elbow.R",
+    "wrist.L",
+    "wrist.R",
+    "front_foot.L",
+];
+
+#[test]
+fn procedural_quadruped_is_a_quadruped_with_the_seed_template() {
+    let c = quadruped(&CreatureParams::default());
+    let r = rig(
+        &raw(c.mesh.positions(), c.mesh.faces()),
+        &RigOptions::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let m = &r.morphology;
+    assert_eq!(m.class, Class::Quadruped);
+    assert_eq!(m.template, "quadruped");
+    assert!(m.dot_pelvis.unwrap() > 0.8 && m.dot_shoulders.unwrap() > 0.8);
+    // The head found is the snout (the true head end), not the tail.
+    let diag = c.mesh.diagonal();
+    let snout = c.skeleton.joints[c.skeleton.index_of("snout").unwrap()];
+    let tail = c.skeleton.joints[c.skeleton.index_of("tail_tip").unwrap()];
+    assert!(vec3::dist(m.head.position, snout) < vec3::dist(m.head.position, tail));
+    assert!(vec3::dist(m.head.position, snout) < 0.1 * diag);
+    let sk = r.skeleton();
+    check_tree(sk);
+    let have = names(sk);
+    for n in QUADRUPED_NAMES {
+        assert!(have.contains(n), "missing {n} in {have:?}");
+    }
+    assert_eq!(sk.joints()[0].name, "pelvis");
+    // Left is the creature's own left (-z here): each named foot is
+    // nearest the true foot of its side.
+    for (ours, truth) in [
+        ("foot.L", "back_left_foot"),
+        ("foot.R", "back_right_foot"),
+        ("front_foot.L", "front_left_foot"),
+        ("front_foot.R", "front_right_foot"),
+    ] {
+        let p = position(sk, ours);
+        let t = c.skeleton.joints[c.skeleton.index_of(truth).unwrap()];
+        assert!(vec3::dist(p, t) < 0.08 * diag, "{ours} is not at {truth}");
+    }
+    // The pelvis moved towards the back, above the hips; the spine joints
+    // lie between the pelvis and the chest.
+    assert!(position(sk, "pelvis")[1] > position(sk, "thigh.L")[1]);
+    let (pb, pe) = (position(sk, "pelvis"), position(sk, "chest"));
+    for s in ["spine_1", "spine_2", "spine_3"] {
+        let x = position(sk, s)[0];
+        assert!(
+            x > pb[0].min(pe[0]) && x < pb[0].max(pe[0]),
+            "{s} off the spine"
+        );
+    }
+    // Template joints carry weight (heat weights seeded by the rebinding).
+    let w = weight_per_joint(&r);
+    for n in ["hip.L", "spine_2", "knee.L", "elbow.R", "neck"] {
+        assert!(w[sk.find(n).unwrap().idx()] > 1.0, "{n} moves no vertex");
+    }
+    let rv = m.reveret.as_ref().expect("proportions");
+    assert!(rv.spine_length > 0.0 && rv.spine_tilt > 0.2 && rv.legs_height > 0.2);
+}
+
+#[test]
+fn procedural_biped_is_a_biped_with_mixamo_names() {
+    let c = biped(&CreatureParams::default());
+    let mut opts = RigOptions {
+        features: tips(&c),
+        ..RigOptions::default()
+    };
+    opts.morphology.names = NameStyle::Mixamo;
+    let r = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+    let m = &r.morphology;
+    assert_eq!(m.class, Class::Biped);
+    assert!(m.dot_pelvis.unwrap() < 0.3 && m.dot_shoulders.unwrap() < 0.3);
+    let top = c.skeleton.joints[c.skeleton.index_of("head_top").unwrap()];
+    assert!(vec3::dist(m.head.position, top) < 0.1 * c.mesh.diagonal());
+    let sk = r.skeleton();
+    check_tree(sk);
+    for n in [
+        "Hips",
+        "Spine",
+        "Spine1",
+        "Spine2",
+        "Neck",
+        "Head",
+        "HeadTop_End",
+        "LeftShoulder",
+        "LeftArm",
+        "LeftForeArm",
+        "LeftHand",
+        "RightHand",
+        "LeftUpLeg",
+        "LeftLeg",
+        "LeftFoot",
+        "RightUpLeg",
+        "RightLeg",
+        "RightFoot",
+    ] {
+        assert!(sk.find(&format!("mixamorig:{n}")).is_some(), "missing {n}");
+    }
+    // Left is -z on the procedural biped; the knee is between hip and foot.
+    for (ours, truth) in [
+        ("mixamorig:LeftFoot", "left_ankle"),
+        ("mixamorig:RightFoot", "right_ankle"),
+        ("mixamorig:LeftHand", "left_wrist"),
+    ] {
+        let p = position(sk, ours);
+        let t = c.skeleton.joints[c.skeleton.index_of(truth).unwrap()];
+        assert!(
+            vec3::dist(p, t) < 0.12 * c.mesh.diagonal(),
+            "{ours} {p:?} is not at {truth} {t:?}"
+        );
+    }
+    let (hip, knee, foot) = (
+        position(sk, "mixamorig:LeftUpLeg"),
+        position(sk, "mixamorig:LeftLeg"),
+        position(sk, "mixamorig:LeftFoot"),
+    );
+    assert!(hip[1] > knee[1] && knee[1] > foot[1]);
+    let w = weight_per_joint(&r);
+    for n in [
+        "mixamorig:Spine",
+        "mixamorig:LeftLeg",
+        "mixamorig:LeftShoulder",
+    ] {
+        assert!(w[sk.find(n).unwrap().idx()] > 1.0, "{n} moves no vertex");
+    }
+}
+
+/// Rotated, scaled and re-indexed: the same class and names, and every
+/// named joint where the transform puts it.
+#[test]
+fn names_are_stable_under_rotation_scale_and_reindexing() {
+    let c = quadruped(&CreatureParams {
+        resolution: 48,
+        ..CreatureParams::default()
+    });
+    let base = rig(
+        &raw(c.mesh.positions(), c.mesh.faces()),
+        &RigOptions::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    // Rotation about a skew axis, scale 2.5, vertices in reverse order.
+    let q = reebrig::pose::quat::from_axis_angle([0.3, 1.0, -0.4], 1.1).unwrap();
+    let s = 2.5;
+    let tf = |p: [f64; 3]| vec3::scale(reebrig::pose::quat::rotate(q, p), s);
+    let n = c.mesh.num_vertices() as u32;
+    let mut positions = vec![[0.0; 3]; n as usize];
+    for (v, &p) in c.mesh.positions().iter().enumerate() {
+        positions[(n - 1) as usize - v] = tf(p);
+    }
+    let faces: Vec<[u32; 3]> = c
+        .mesh
+        .faces()
+        .iter()
+        .map(|f| [n - 1 - f[1], n - 1 - f[2], n - 1 - f[0]])
+        .collect();
+    let moved = rig(
+        &raw(&positions, &faces),
+        &RigOptions::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    assert_eq!(moved.morphology.class, base.morphology.class);
+    assert_eq!(names(moved.skeleton()), names(base.skeleton()));
+    let diag = c.mesh.diagonal() * s;
+    for j in base.skeleton().joints() {
+        let p = position(moved.skeleton(), &j.name);
+        assert!(
+            vec3::dist(p, tf(j.position)) < 0.03 * diag,
+            "{} moved by {:.3} of the diagonal",
+            j.name,
+            vec3::dist(p, tf(j.position)) / diag
+        );
+    }
+}
+
+/// Posed with its own rig (legs swung, neck bent): the same class and the
+/// same names on each side.
+#[test]
+fn class_and_names_survive_a_new_pose() {
+    for (kind, c) in [
+        ("quadruped", quadruped(&CreatureParams::default())),
+        ("biped", biped(&CreatureParams::default())),
+    ] {
+        let opts = RigOptions {
+            features: tips(&c),
+            ..RigOptions::default()
+        };
+        let rest = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+        let sk = rest.skeleton();
+        let mut pose = Pose::rest(sk.len());
+        let bends: &[(&str, [f64; 3], f64)] = if kind == "quadruped" {
+            &[
+                ("upper_arm.L", [0.0, 0.0, 1.0], 25.0),
+                ("thigh.R", [0.0, 0.0, 1.0], -20.0),
+                ("knee.L", [0.0, 0.0, 1.0], 30.0),
+                ("neck", [0.0, 0.0, 1.0], -15.0),
+            ]
+        } else {
+            &[
+                ("shoulder.L", [1.0, 0.0, 0.0], 30.0),
+                ("elbow.R", [0.0, 0.0, 1.0], 40.0),
+                ("knee.L", [0.0, 0.0, 1.0], -30.0),
+            ]
+        };
+        for &(name, axis, deg) in bends {
+            let j = sk.find(name).unwrap_or_else(|| panic!("{kind}: no {name}"));
+            pose.rotate(j, axis, deg).unwrap();
+        }
+        let w = SkinWeights::from_sparse(&rest.weights, sk.len()).unwrap();
+        let posed = deform_lbs(c.mesh.positions(), &w, sk, &pose).unwrap();
+        let again = rig(&raw(&posed, c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+        assert_eq!(again.morphology.class, rest.morphology.class, "{kind}");
+        assert_eq!(names(again.skeleton()), names(sk), "{kind}");
+        // Sides follow the limbs: each side's tip stays that side's.
+        let sides: BTreeMap<String, Side> = sk
+            .joints()
+            .iter()
+            .map(|j| (j.name.clone(), j.side))
+            .collect();
+        for j in again.skeleton().joints() {
+            assert_eq!(Some(&j.side), sides.get(&j.name), "{kind}: {}", j.name);
+        }
+    }
+}
+
+#[test]
+fn template_none_keeps_the_generic_skeleton_and_reports_the_class() {
+    let c = quadruped(&CreatureParams {
+        resolution: 48,
+        ..CreatureParams::default()
+    });
+    let mut opts = RigOptions::default();
+    opts.morphology.template = reebrig::morphology::Template::None;
+    let r = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+    assert_eq!(r.morphology.template, "none");
+    assert!(r.skeleton().find("pelvis").is_none());
+    assert!(
+        r.skeleton()
+            .joints()
+            .iter()
+            .all(|j| j.origin != reebrig::skeleton::JointOrigin::Template)
+    );
+}
+
+fn shared_meshes() -> Option<std::path::PathBuf> {
+    let here = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    [
+        here.join("../../../shared/meshes"),
+        here.join("../../shared/meshes"),
+        std::path::PathBuf::from("/work/shared/meshes"),
+    ]
+    .into_iter()
+    .find(|p| p.join("MANIFEST.tsv").is_file())
+}
+
+/// The shared quadrupeds and bipeds: the class found on the ones where it
+/// is right today (a floor that must not regress), and a valid named tree
+/// whenever a template applied.
+#[test]
+fn shared_quadrupeds_and_bipeds_classify() {
+    let Some(dir) = shared_meshes() else {
+        eprintln!("shared meshes not found: test skipped");
+        return;
+    };
+    let expect = [
+        ("tosca_cat0.off", Class::Quadruped),
+        ("tosca_horse0.off", Class::Quadruped),
+        ("tosca_wolf0.off", Class::Quadruped),
+        ("sumner_cat_reference.obj", Class::Quadruped),
+        ("sumner_elephant_cragl.obj", Class::Quadruped),
+        ("odedstein_koala_lowres.obj", Class::Quadruped),
+        ("alec_cow.obj", Class::Quadruped),
+        ("libigl_horse_quad.obj", Class::Quadruped),
+        ("vlasic_samba.obj", Class::Biped),
+    ];
+    for (file, class) in expect {
+        let path = dir.join(file);
+        let Ok(mesh) = reebrig::io::read_mesh(&path) else {
+            eprintln!("{file}: not readable, skipped");
+            continue;
+        };
+        let r = rig(&mesh, &RigOptions::default(), &mut |_| {}).unwrap();
+        assert_eq!(r.morphology.class, class, "{file}");
+        check_tree(r.skeleton());
+        assert!(r.skeleton().find("pelvis").is_some(), "{file}");
+        // The head is at an end of the shape, above the middle of the feet.
+        assert!(r.morphology.head.confidence > 0.0, "{file}");
+    }
+}

@@ -46,6 +46,15 @@ fn row_with(name: &str, raw: &RawMesh, opts: &RigOptions) {
         }
     };
     let m = &r.morphology;
+    if let Ok(dir) = std::env::var("MORPH_SVG") {
+        let svg = reebrig::picture::skeleton_svg(
+            r.mesh().positions(),
+            r.mesh().faces(),
+            r.skeleton(),
+            &Default::default(),
+        );
+        let _ = std::fs::write(std::path::Path::new(&dir).join(format!("{name}.svg")), svg);
+    }
     if std::env::var("MORPH_DEBUG").is_ok() {
         let s = &r.simplified;
         let deg = s.degrees();

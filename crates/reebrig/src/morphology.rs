@@ -1167,7 +1167,7 @@ fn mixamo(name: &str) -> String {
         "knee" => format!("{side}Leg"),
         "ankle" => format!("{side}Foot"),
         "toe_end" => format!("{side}Toe_End"),
-        _ => format!("{side}{name}"),
+        _ => format!("{side}{base}"),
     };
     format!("mixamorig:{m}")
 }
@@ -1373,4 +1373,52 @@ pub fn unpaired_tip(tips: &[[f64; 3]], centre: [f64; 3], skip: Option<usize>) ->
     (0..tips.len())
         .filter(|&i| Some(i) != skip)
         .max_by(|&x, &y| alone(x).total_cmp(&alone(y)).then(y.cmp(&x)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rays_from_the_centre_hit_the_sphere_once_at_radius_one() {
+        let m = crate::shapes::icosphere(1.0, 3);
+        // Level-3 icosphere: every face lies within 0.5 % of the unit sphere.
+        for k in 0..40 {
+            let t = k as f64 * 0.7;
+            let dir = unit([t.cos() * (1.3 * t).sin(), (1.3 * t).cos(), t.sin()]);
+            let hit = first_hit(m.positions(), m.faces(), [0.0; 3], dir).expect("a hit");
+            let r = vec3::norm(hit);
+            assert!((0.99..=1.0 + 1e-9).contains(&r), "hit at radius {r}");
+            assert!(vec3::dot(unit(hit), dir) > 1.0 - 1e-9, "hit off the ray");
+        }
+        // From outside, looking away: nothing.
+        assert!(first_hit(m.positions(), m.faces(), [3.0, 0.0, 0.0], [1.0, 0.0, 0.0]).is_none());
+    }
+
+    #[test]
+    fn mixamo_names_cover_both_sides() {
+        assert_eq!(mixamo("pelvis"), "mixamorig:Hips");
+        assert_eq!(mixamo("hip.L"), "mixamorig:LeftUpLeg");
+        assert_eq!(mixamo("knee.R"), "mixamorig:RightLeg");
+        assert_eq!(mixamo("clavicle.L"), "mixamorig:LeftShoulder");
+        assert_eq!(mixamo("shoulder.R"), "mixamorig:RightArm");
+        assert_eq!(mixamo("extra_2.L"), "mixamorig:Leftextra_2");
+    }
+
+    #[test]
+    fn unpaired_tip_skips_the_source_and_finds_the_odd_one() {
+        // A quadruped's tips: two pairs of feet, the head and the tail.
+        let tips = [
+            [1.0, -1.0, 0.3],
+            [1.0, -1.0, -0.3],
+            [-1.0, -1.0, 0.3],
+            [-1.0, -1.0, -0.3],
+            [2.0, 0.5, 0.0],
+            [-1.2, 0.2, 0.0],
+        ];
+        let first = unpaired_tip(&tips, [0.0; 3], None).unwrap();
+        assert!(first >= 4, "{first}");
+        let second = unpaired_tip(&tips, [0.0; 3], Some(first)).unwrap();
+        assert!(second >= 4 && second != first);
+    }
 }

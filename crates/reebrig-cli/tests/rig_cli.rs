@@ -141,3 +141,69 @@ fn batch_goes_on_after_a_bad_file() {
     let tsv = std::fs::read_to_string(d.join("out/report.tsv")).unwrap();
     assert_eq!(tsv.lines().count(), 3);
 }
+
+/// Issue 8: the morphology key (class, dot products, head, proportions),
+/// semantic names in the JSON and the BVH, `--template none`, and a bad
+/// `--template` refused with exit code 2.
+#[test]
+fn rig_reports_the_morphology_and_names_the_joints() {
+    let d = tmp("morph");
+    let out = reebrig()
+        .current_dir(&d)
+        .args(["rig", "--quiet", "--json", "q.json", "--bvh", "q.bvh"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let js: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("q.json")).unwrap()).unwrap();
+    let m = &js["morphology"];
+    assert_eq!(m["class"], "quadruped", "{m}");
+    assert_eq!(m["template"], "quadruped");
+    for key in ["dot_pelvis", "dot_shoulders"] {
+        let x = m[key].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&x), "{key} {x}");
+    }
+    assert!(m["head"]["confidence"].is_number());
+    assert!(m["reveret"]["spine_tilt"].is_number() && m["reveret"]["legs_height"].is_number());
+    let names: Vec<&str> = js["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names[0], "pelvis");
+    for n in ["hip.L", "hip.R", "spine_2", "scapula.L", "head"] {
+        assert!(names.contains(&n), "no {n} in {names:?}");
+    }
+    let bvh = std::fs::read_to_string(d.join("q.bvh")).unwrap();
+    assert!(bvh.contains("ROOT pelvis") && bvh.contains("JOINT hip.L"));
+
+    let out = reebrig()
+        .current_dir(&d)
+        .args(["rig", "--quiet", "--template", "none", "--json", "g.json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let js: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("g.json")).unwrap()).unwrap();
+    assert_eq!(js["morphology"]["template"], "none");
+    assert_eq!(js["morphology"]["class"], "quadruped");
+    assert!(
+        js["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|j| j["name"] != "pelvis")
+    );
+
+    let out = reebrig()
+        .current_dir(&d)
+        .args(["rig", "--quiet", "--template", "dragon"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

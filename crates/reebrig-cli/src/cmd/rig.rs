@@ -176,6 +176,23 @@ pub fn summary(name: &str, r: &Rig, out: &Path) -> String {
         times.join(", "),
         out.display()
     );
+    let m = &r.morphology;
+    s.push_str(&format!(
+        "\nMorphology: {:?}, template {}, head {} (confidence {:.2}{})",
+        m.class,
+        m.template,
+        m.head.how,
+        m.head.confidence,
+        if m.rerun {
+            ", rerun with the head as source"
+        } else {
+            ""
+        }
+    ));
+    if let (Some(p), Some(a)) = (m.dot_pelvis, m.dot_shoulders) {
+        s.push_str(&format!(", |N_P.dos| {p:.2}, |N_A.dos| {a:.2}"));
+    }
+    s.push('.');
     for w in &r.warnings {
         s.push_str(&format!("\nwarning: {w}"));
     }

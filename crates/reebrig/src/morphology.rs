@@ -16,7 +16,11 @@
 //! - **Field source on the head**: seed 5.1 walks the axis from the source,
 //!   so when the automatic source is not the head, [`crate::rig::rig`] runs
 //!   the pipeline again with the head as source (the cost is one more
-//!   field..embed, reported in [`Morphology::first_pass_seconds`]).
+//!   field..embed, reported in [`Morphology::first_pass_seconds`]). Even
+//!   when the source is the tail (the walk from it finds the same axis) the
+//!   rerun is kept: read from the tail, the classes came out the same on
+//!   the shared meshes but the proportions moved (sumner cat spine tilt /
+//!   legs height 0.94 / 0.94 with the rerun, 0.62 / 0.75 without).
 //! - **Class** ([`classify`], seed 5.1): along the axis from the head, the
 //!   last node with a mirror pair of limbs is the pelvis B, the one before
 //!   it the shoulders E; P1, P2 and A1, A2 are the limb roots (the joints

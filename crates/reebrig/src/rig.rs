@@ -522,19 +522,23 @@ fn rig_pass(
         o.source = Source::Vertex(conditioned.original_vertex[v.idx()]);
         o
     };
-    let mut wasted = 0.0;
+    let mut wasted: f64 = 0.0;
     if auto && first.as_ref().is_none_or(|p| p.head.is_none()) {
         if head.how == "auto" && head.node != source_simple {
+            let t = Instant::now();
             let pass = Pass {
-                head: Some(head),
+                head: Some(head.clone()),
                 spent: spent_so_far(),
             };
-            return rig_pass(
-                raw,
-                &source_of(pass.head.as_ref().map_or(0, |h| h.node)),
-                progress,
-                Some(pass),
-            );
+            // A failing rerun keeps this pass (and says so).
+            match rig_pass(raw, &source_of(head.node), progress, Some(pass)) {
+                Ok(Some(r)) => return Ok(Some(r)),
+                Ok(None) => {}
+                Err(e) => warnings.push(format!(
+                    "the pipeline with the head as source failed ({e}); the first source was kept"
+                )),
+            }
+            wasted = t.elapsed().as_secs_f64();
         }
         if head.how == "none" && first.is_some() {
             return Ok(None);
@@ -556,7 +560,7 @@ fn rig_pass(
                     head: None,
                     spent: spent_so_far(),
                 };
-                if let Some(r) = rig_pass(raw, &source_of(tips[k]), progress, Some(pass))? {
+                if let Ok(Some(r)) = rig_pass(raw, &source_of(tips[k]), progress, Some(pass)) {
                     return Ok(Some(r));
                 }
                 wasted = t.elapsed().as_secs_f64();

@@ -895,6 +895,7 @@ pub fn apply_template(
     for (k, (pair, centre)) in [(legs, b), (arms, ej)].into_iter().enumerate() {
         let names = limb_names[k];
         let mut made: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
+        let mut fars: [Option<usize>; 2] = [None, None];
         for (i, &(root, arc)) in pair.iter().enumerate() {
             let (side, suffix) = sides[i];
             // The far node of the arc: a tip or a further saddle.
@@ -906,6 +907,7 @@ pub fn apply_template(
                 a.from
             };
             let far_joint = joint_of_node(e, far);
+            fars[i] = far_joint;
             let (lo, hi) = span(input.graph, s, arc);
             let l_root = ed.joints[root].level;
             let l_far = if far == a.to { hi } else { lo };
@@ -969,6 +971,12 @@ pub fn apply_template(
         }
         if made[0].len() == made[1].len() {
             twin_pairs.extend(made[0].iter().copied().zip(made[1].iter().copied()));
+        }
+        // The limb roots and ends are twins too (the embedding may have
+        // missed them when the weights differ).
+        twin_pairs.push((pair[0].0, pair[1].0));
+        if let [Some(x), Some(y)] = fars {
+            twin_pairs.push((x, y));
         }
     }
 
@@ -1096,6 +1104,15 @@ pub fn apply_template(
     }
     // Twins from the template; sides of every other mirror pair.
     for (x, y) in twin_pairs {
+        // Former partners lose their twin, so that twins stay mutual.
+        for (a, b) in [(x, y), (y, x)] {
+            if let Some(z) = ed.joints[a].twin
+                && z != b
+                && ed.joints[z].twin == Some(a)
+            {
+                ed.joints[z].twin = None;
+            }
+        }
         ed.joints[x].twin = Some(y);
         ed.joints[y].twin = Some(x);
     }

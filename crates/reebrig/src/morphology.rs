@@ -70,7 +70,20 @@
 //!   binding (and the heat weights seeded by it) use the new joints.
 //!
 //! Conventions: positions in the mesh's coordinates; node and arc ids are
-//! those of the simplified graph unless named "original".
+//! those of the simplified graph unless named "original". Template joints
+//! have [`JointOrigin::Template`], no node and no arc; the root of a
+//! templated skeleton is the pelvis.
+//!
+//! Errors: nothing here fails on a strange shape: without B and E the class
+//! is "other" and the generic skeleton stays; a ray that misses the surface
+//! leaves the joint where it started. Only a template that breaks the tree
+//! (a bug) returns [`SkeletonError`].
+//!
+//! Known limits (measured on the shared meshes, see the project notes): the
+//! class needs the embedding's symmetry walk to find the limb pairs, which
+//! fails on most shared bipeds; a head whose end is a saddle (a cow's head
+//! with ears and horns but no feature point on the muzzle) is not a
+//! candidate, so the tail wins.
 //!
 //! | option | default | effect |
 //! |---|---|---|

@@ -4,10 +4,10 @@
 //!
 //! ## Method
 //! - **Head** ([`find_head`]): the symmetry walk ([`crate::embed::symmetry`])
-//!   is tried from every tip of the simplified graph that is no walk's
-//!   mirror twin; the walks that find the most mirror pairs (then the
-//!   longest axis) give the ends of the symmetry axis (their root and,
-//!   when it is a tip, their last axis node). Between two ends (head and tail), the head is the
+//!   is tried from every tip of the simplified graph; the walks that find
+//!   the most mirror pairs (then the longest axis) give the ends of the
+//!   symmetry axis (their root and, when it is a tip, their last axis
+//!   node). Between two ends (head and tail), the head is the
 //!   thicker: the mean contour length at 25, 50 and 75 % of the tip's arc
 //!   (measured on the shared quadrupeds, see the project notes: a tail is a
 //!   thin tube, a head is not). Confidence: `1 - thin / thick` (0: no
@@ -299,16 +299,11 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<(usize, usize)>, usize) {
     let pairs: Vec<(usize, usize)> = s.arcs.iter().map(|a| (a.from, a.to)).collect();
     let w: Vec<f64> = s.arcs.iter().map(|a| a.weight).collect();
     let tips: Vec<usize> = (0..s.nodes.len()).filter(|&n| deg[n] == 1).collect();
-    let mut twin_tip = vec![false; s.nodes.len()];
     let mut far_end = Vec::with_capacity(tips.len());
     let scores: Vec<(usize, usize)> = tips
         .iter()
         .map(|&n| {
             let sym = detect_symmetry(s.nodes.len(), &pairs, &w, n, input.symmetry);
-            for &(x, y) in &sym.twin_nodes {
-                twin_tip[x] |= deg[x] == 1;
-                twin_tip[y] |= deg[y] == 1;
-            }
             // The far end when it is a tip, with the axis arc that reaches
             // it. (Where the walk stops at a saddle, as at a biped's pelvis
             // or a head with ears, the body there is always thick: not a
@@ -323,32 +318,25 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<(usize, usize)>, usize) {
             (sym.mirror.len(), sym.axis_nodes.len())
         })
         .collect();
-    // A tip that is some walk's mirror twin is a limb, not the head.
-    let pick = |exclude_twins: bool| {
-        let mut best = (0usize, 0usize);
-        let mut ends = Vec::new();
-        for (k, (&n, &score)) in tips.iter().zip(&scores).enumerate() {
-            if exclude_twins && twin_tip[n] {
-                continue;
-            }
-            if score > best {
-                best = score;
-                ends.clear();
-            }
-            if score == best {
-                // Both ends of the walk's axis.
-                let root = tip_arc(s, n).map(|a| (n, a));
-                for m in root.into_iter().chain(far_end[k]) {
-                    if !ends.iter().any(|e: &(usize, usize)| e.0 == m.0) {
-                        ends.push(m);
-                    }
+    let mut best = (0usize, 0usize);
+    let mut ends = Vec::new();
+    for (k, (&n, &score)) in tips.iter().zip(&scores).enumerate() {
+        if score > best {
+            best = score;
+            ends.clear();
+        }
+        if score == best {
+            // Both ends of the walk's axis.
+            let root = tip_arc(s, n).map(|a| (n, a));
+            for m in root.into_iter().chain(far_end[k]) {
+                if !ends.iter().any(|e: &(usize, usize)| e.0 == m.0) {
+                    ends.push(m);
                 }
             }
         }
-        ends.sort_unstable();
-        (ends, best.0)
-    };
-    pick(false)
+    }
+    ends.sort_unstable();
+    (ends, best.0)
 }
 
 /// Finds the head among the ends of the symmetry axis (see the module doc).

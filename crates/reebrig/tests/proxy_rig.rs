@@ -87,10 +87,16 @@ fn check_weights(r: &Rig, vertices: usize) {
 fn quadruped_through_the_proxy_matches_direct_and_no_weight_crosses_legs() {
     let c = quadruped(&CreatureParams::default());
     let m = raw(&c.mesh);
-    let direct = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
+    // The generic skeletons: the issue compares the skeleton's topology;
+    // a template then re-places joints from each path's own contours.
+    let generic = |mut o: RigOptions| {
+        o.morphology.template = reebrig::morphology::Template::None;
+        o
+    };
+    let direct = rig(&m, &generic(RigOptions::default()), &mut |_| {}).unwrap();
     assert_eq!(direct.path.kind, PathKind::Direct, "{}", direct.path.reason);
     assert!(direct.proxy.is_none());
-    let via = rig(&m, &with(ProxyPolicy::Always), &mut |_| {}).unwrap();
+    let via = rig(&m, &generic(with(ProxyPolicy::Always)), &mut |_| {}).unwrap();
     assert_eq!(via.path.kind, PathKind::Proxy);
     assert!(via.proxy.as_ref().unwrap().mesh.is_closed());
     assert!(via.timings.iter().any(|t| t.0.name() == "proxy"));

@@ -79,6 +79,7 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             "path": r.path.kind.name(),
             "path_reason": r.path.reason,
             "proxy_vertices": r.proxy.as_ref().map(|p| p.mesh.num_vertices()),
+            "morphology": r.morphology,
             "glb": out.file_name().map(|s| s.to_string_lossy().into_owned()),
         }))
     });

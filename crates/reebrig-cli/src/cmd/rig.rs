@@ -109,7 +109,9 @@ pub fn write_outputs(
     }
     if let Some(p) = &extra.json {
         let sym = skeleton_json(r)["symmetry"].clone();
-        json::write_json(p, &er, eo, Some(&sym)).map_err(Failure::output)?;
+        let morph = serde_json::to_value(&r.morphology).map_err(Failure::internal)?;
+        json::write_json_with(p, &er, eo, &[("symmetry", &sym), ("morphology", &morph)])
+            .map_err(Failure::output)?;
     }
     if let Some(p) = &extra.ply {
         ply::write_ply(p, &er, eo).map_err(Failure::output)?;
@@ -144,7 +146,7 @@ pub fn run_pipeline(raw: &RawMesh, opts: &RigOptions, show: bool) -> Result<Rig,
     let result = rig(raw, opts, &mut |s: Stage| {
         stage_no += 1;
         if let Some(b) = &bar {
-            b.set_prefix(format!("[{stage_no}/7]"));
+            b.set_prefix(format!("[{stage_no}/8]"));
             b.set_message(s.name());
         }
     });
@@ -179,6 +181,23 @@ pub fn summary(name: &str, r: &Rig, out: &Path) -> String {
         r.path.kind.name(),
         r.path.reason
     ));
+    let m = &r.morphology;
+    s.push_str(&format!(
+        "\nMorphology: {:?}, template {}, head {} (confidence {:.2}{})",
+        m.class,
+        m.template,
+        m.head.how,
+        m.head.confidence,
+        if m.rerun {
+            ", rerun with the head as source"
+        } else {
+            ""
+        }
+    ));
+    if let (Some(p), Some(a)) = (m.dot_pelvis, m.dot_shoulders) {
+        s.push_str(&format!(", |N_P.dos| {p:.2}, |N_A.dos| {a:.2}"));
+    }
+    s.push('.');
     for w in &r.warnings {
         s.push_str(&format!("\nwarning: {w}"));
     }

@@ -157,7 +157,7 @@ pub struct Embedded {
 }
 
 /// Moves each joint that `inside` rejects along one of its bones to just
-/// inside: towards its parent, else towards each child in joint order, the
+/// inside (a fork only towards its parent, at most a quarter of the way): towards its parent, else towards each child in joint order, the
 /// first of 57 steps over 90 % of the bone that is inside, then
 /// 20 bisections between it and the step before, plus 2 % of the bone
 /// when that is still inside. A joint with no such point stays. Contour
@@ -179,14 +179,26 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
         if inside(here) {
             continue;
         }
+        // A fork (a saddle, where limbs meet: the morphology reads the
+        // pelvis and the shoulders there) moves only towards its parent and
+        // at most a quarter of the bone: pulled towards a child it would
+        // leave the symmetry plane, and far along the spine it would no
+        // longer stand for its saddle.
+        let fork = matches!(joints[j].origin, JointOrigin::Node { .. }) && !children[j].is_empty();
+        let (steps, towards_children) = if fork { (16, false) } else { (57, true) };
         let neighbours: Vec<[f64; 3]> = joints[j]
             .parent
             .map(|p| joints[p.idx()].position)
             .into_iter()
-            .chain(children[j].iter().map(|&c| joints[c].position))
+            .chain(
+                children[j]
+                    .iter()
+                    .filter(|_| towards_children)
+                    .map(|&c| joints[c].position),
+            )
             .collect();
         let found = neighbours.iter().find_map(|&q| {
-            let k = (1..=57).find(|&k| inside(vec3::lerp(here, q, k as f64 / 64.0)))?;
+            let k = (1..=steps).find(|&k| inside(vec3::lerp(here, q, k as f64 / 64.0)))?;
             let (mut out, mut inn) = (
                 vec3::lerp(here, q, (k - 1) as f64 / 64.0),
                 vec3::lerp(here, q, k as f64 / 64.0),

@@ -6,8 +6,9 @@
 //! - `nice cargo bench --bench rig`: criterion on the whole job (load to
 //!   GLB bytes) for the ~50k-vertex quadruped and michael.
 //! - `REEBRIG_BENCH_ONESHOT=1 nice cargo bench --bench rig`: every mesh,
-//!   the median of five runs of every stage (read, the stages of
-//!   [`reebrig::rig::Rig::timings`], GLB bytes), printed as a markdown
+//!   the median of five runs of every stage (read, the first pass when
+//!   the morphology reran the pipeline with the head as source, the
+//!   stages of [`reebrig::rig::Rig::timings`], GLB bytes), printed as a markdown
 //!   table with microseconds per vertex and the ratio of simplification +
 //!   embedding to the harmonic field (issue 5 asks for under 1).
 //!
@@ -71,6 +72,9 @@ fn job(input: &Input, opts: &RigOptions) -> (usize, Vec<(&'static str, f64)>) {
     let raw = read_mesh_bytes(&input.bytes, &input.path, None).expect("readable");
     let mut stages = vec![("read", t.elapsed().as_secs_f64())];
     let r = rig(&raw, opts, &mut |_| {}).expect("rigged");
+    // A rerun with the head as source (morphology) reports the passes it
+    // threw away apart.
+    stages.push(("first pass", r.morphology.first_pass_seconds));
     stages.extend(r.timings.iter().map(|(s, t)| (s.name(), *t)));
     let t = Instant::now();
     let weights = SkinWeights::from_sparse(&r.weights, r.skeleton().len()).expect("weights");
@@ -97,9 +101,27 @@ fn oneshot(inputs: &[Input]) {
     for input in inputs {
         let runs: Vec<_> = (0..5).map(|_| job(input, &opts)).collect();
         let n = runs[0].0;
-        let names: Vec<&str> = runs[0].1.iter().map(|s| s.0).collect();
-        let med: Vec<f64> = (0..names.len())
-            .map(|k| median(runs.iter().map(|r| r.1[k].1).collect()))
+        // A fixed set of columns: the proxy stage runs on some meshes only.
+        let names = [
+            "read",
+            "first pass",
+            "condition",
+            "proxy",
+            "features",
+            "field",
+            "reeb",
+            "simplify",
+            "embed",
+            "morphology",
+            "skin",
+            "glb",
+        ];
+        let stage = |r: &(usize, Vec<(&'static str, f64)>), name: &str| {
+            r.1.iter().filter(|s| s.0 == name).fold(0.0, |a, s| a + s.1)
+        };
+        let med: Vec<f64> = names
+            .iter()
+            .map(|&name| median(runs.iter().map(|r| stage(r, name)).collect()))
             .collect();
         if !header {
             println!(

@@ -460,6 +460,11 @@ struct Pass {
     head: Option<HeadReport>,
     /// Seconds spent by the earlier passes.
     spent: f64,
+    /// The earlier pass's proxy and the tree of the soup it was built from
+    /// (they do not depend on the source).
+    proxy: Option<(Proxy, Bvh)>,
+    /// The earlier pass's tree of the conditioned mesh (direct path).
+    tree: Option<Bvh>,
 }
 
 /// One pass. A probe (`first` without a head) returns `None` when it finds
@@ -468,7 +473,7 @@ fn rig_pass(
     raw: &RawMesh,
     opts: &RigOptions,
     progress: &mut dyn FnMut(Stage),
-    first: Option<Pass>,
+    mut first: Option<Pass>,
 ) -> Result<Option<Rig>, RigError> {
     let pass_start = Instant::now();
     let mut timings = Vec::new();
@@ -501,8 +506,18 @@ fn rig_pass(
                 .filter(|t| !pieces[comp[t[0] as usize] as usize])
                 .collect(),
         };
-        let tree = Bvh::new(cm.positions(), &faces);
-        match build_proxy_with(&tree, cm.positions(), &faces, &opts.proxy_options) {
+        let reused = first.as_mut().and_then(|f| f.proxy.take());
+        let (built, tree) = match reused {
+            Some((p, tree)) => (Ok(p), tree),
+            None => {
+                let tree = Bvh::new(cm.positions(), &faces);
+                (
+                    build_proxy_with(&tree, cm.positions(), &faces, &opts.proxy_options),
+                    tree,
+                )
+            }
+        };
+        match built {
             Ok(p) => {
                 warnings.push(format!(
                     "proxy path ({}): skeleton built on a {}-vertex proxy (resolution {})",
@@ -661,14 +676,19 @@ fn rig_pass(
     let node_position = |n: usize| mesh.position(graph.nodes[n].vertex);
     // Inside the mesh as read (the original soup on the proxy path), by the
     // fast winding number: the embedding asks it a few hundred times.
-    let own_tree;
-    let tree = match &soup_tree {
-        Some(t) => t,
-        None => {
-            own_tree = Bvh::new(mesh.positions(), mesh.faces());
-            &own_tree
-        }
+    let own_tree: Option<Bvh> = match &soup_tree {
+        Some(_) => None,
+        None => Some(
+            first
+                .as_mut()
+                .and_then(|f| f.tree.take())
+                .unwrap_or_else(|| Bvh::new(mesh.positions(), mesh.faces())),
+        ),
     };
+    let tree = soup_tree
+        .as_ref()
+        .or(own_tree.as_ref())
+        .expect("one of the two trees is built");
     let inside = |p: [f64; 3]| tree.winding(p, 2.0) > 0.5;
     let input = EmbedInput {
         graph: &contour_graph,
@@ -758,6 +778,8 @@ fn rig_pass(
             let pass = Pass {
                 head: Some(head.clone()),
                 spent: spent_so_far(),
+                proxy: proxy.clone().zip(soup_tree.clone()),
+                tree: own_tree.clone(),
             };
             // A failing rerun keeps this pass (and says so).
             match rig_pass(raw, &source_of(head.node), progress, Some(pass)) {
@@ -788,6 +810,8 @@ fn rig_pass(
                 let pass = Pass {
                     head: None,
                     spent: spent_so_far(),
+                    proxy: proxy.clone().zip(soup_tree.clone()),
+                    tree: own_tree.clone(),
                 };
                 if let Ok(Some(r)) = rig_pass(raw, &source_of(tips[k]), progress, Some(pass)) {
                     return Ok(Some(r));

@@ -4,7 +4,8 @@
 //!
 //! Build: median split of the triangle centroids along the longest axis of
 //! their bounding box, down to leaves of at most [`LEAF_SIZE`] triangles;
-//! deterministic (same soup, same tree). Each node stores its triangles'
+//! deterministic (same soup, same tree). Leaves sum their triangles'
+//! moments, inner nodes shift their children's (exact: O(n log n) in all). Each node stores its triangles'
 //! bounding box, their area-weighted centroid `c`, the sum `N` of their
 //! area vectors (`(b - a) x (c - a) / 2`) and the radius `r` of the ball
 //! about `c` holding all their corners.
@@ -296,9 +297,13 @@ fn build(
     } else {
         scale(add(lo, hi), 0.5)
     };
+    let leaf = order.len() <= LEAF_SIZE;
     let mut moment = [[0.0; 3]; 3];
     let mut moment2 = [[[0.0; 3]; 3]; 3];
-    for &f in order.iter() {
+    // Leaves sum their triangles; an inner node shifts its children's
+    // moments to its centre once they are built (below): O(n) per node
+    // made the build 30 % of a whole rig.
+    for &f in order.iter().filter(|_| leaf) {
         let t = &tris[f as usize];
         let n = scale(cross(sub(t[1], t[0]), sub(t[2], t[0])), 0.5);
         let g = centroids[f as usize];
@@ -341,7 +346,7 @@ fn build(
         count: order.len() as u32,
         children: [0, 0],
     });
-    if order.len() <= LEAF_SIZE {
+    if leaf {
         return id;
     }
     let ext = sub(chi, clo);
@@ -361,9 +366,36 @@ fn build(
     let (left, right) = order.split_at_mut(mid);
     let l = build(nodes, left, offset, centroids, tris);
     let r = build(nodes, right, offset + mid, centroids, tris);
+    // With r = r' + d (d the child's centre minus this one's):
+    // sum n_i r_j = M1'_ij + N'_i d_j and
+    // sum n_i r_j r_k = M2'_ijk + M1'_ij d_k + M1'_ik d_j + N'_i d_j d_k
+    // (the triangles' spread terms do not depend on the centre).
+    for child in [l, r] {
+        let c = &nodes[child as usize];
+        let d = sub(c.centre, centre);
+        for i in 0..3 {
+            for j in 0..3 {
+                moment[i][j] += c.moment[i][j] + c.normal[i] * d[j];
+                for k in 0..3 {
+                    moment2[i][j][k] += c.moment2[i][j][k]
+                        + c.moment[i][j] * d[k]
+                        + c.moment[i][k] * d[j]
+                        + c.normal[i] * d[j] * d[k];
+                }
+            }
+        }
+    }
     let node = &mut nodes[id as usize];
     node.count = 0;
     node.children = [l, r];
+    node.moment = moment;
+    node.moment2 = moment2;
+    node.trace = moment[0][0] + moment[1][1] + moment[2][2];
+    node.contracted = std::array::from_fn(|k| {
+        (0..3)
+            .map(|j| 6.0 * moment2[j][j][k] + 3.0 * moment2[k][j][j])
+            .sum()
+    });
     id
 }
 
@@ -464,6 +496,60 @@ mod tests {
             lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
         };
         (0..n).map(|_| [next(), next(), next()]).collect()
+    }
+
+    /// Every node's moments, shifted up from its children, equal the sums
+    /// over its own triangles about its own centre (the brute force).
+    #[test]
+    #[allow(clippy::needless_range_loop)] // tensor indices, as in `build`
+    fn shifted_moments_equal_the_direct_sums() {
+        let (p, f) = torus(1.0, 0.4, 24, 12).into_parts();
+        let bvh = Bvh::new(&p, &f);
+        fn tris_of(b: &Bvh, n: usize, out: &mut Vec<[[f64; 3]; 3]>) {
+            let node = &b.nodes[n];
+            if node.count > 0 {
+                let s = node.start as usize;
+                out.extend_from_slice(&b.tris[s..s + node.count as usize]);
+            } else {
+                tris_of(b, node.children[0] as usize, out);
+                tris_of(b, node.children[1] as usize, out);
+            }
+        }
+        let mut inner = 0;
+        for (n, node) in bvh.nodes.iter().enumerate() {
+            let mut ts = Vec::new();
+            tris_of(&bvh, n, &mut ts);
+            let (mut m1, mut m2) = ([[0.0; 3]; 3], [[[0.0; 3]; 3]; 3]);
+            for t in &ts {
+                let nrm = scale(cross(sub(t[1], t[0]), sub(t[2], t[0])), 0.5);
+                let g = scale(add(add(t[0], t[1]), t[2]), 1.0 / 3.0);
+                let r = sub(g, node.centre);
+                let e = t.map(|v| sub(v, g));
+                for i in 0..3 {
+                    for j in 0..3 {
+                        m1[i][j] += nrm[i] * r[j];
+                        for k in 0..3 {
+                            let spread =
+                                (e[0][j] * e[0][k] + e[1][j] * e[1][k] + e[2][j] * e[2][k]) / 12.0;
+                            m2[i][j][k] += nrm[i] * (r[j] * r[k] + spread);
+                        }
+                    }
+                }
+            }
+            for i in 0..3 {
+                for j in 0..3 {
+                    assert!((m1[i][j] - node.moment[i][j]).abs() < 1e-12, "node {n}");
+                    for k in 0..3 {
+                        assert!(
+                            (m2[i][j][k] - node.moment2[i][j][k]).abs() < 1e-12,
+                            "node {n}"
+                        );
+                    }
+                }
+            }
+            inner += usize::from(node.count == 0);
+        }
+        assert!(inner > 10);
     }
 
     fn check(positions: &[[f64; 3]], faces: &[[u32; 3]], bound: f64) {

@@ -197,6 +197,65 @@ impl Skeleton {
             .filter(|&c| self.joints[c.idx()].parent == Some(j))
             .collect()
     }
+    /// The branching joints: the root, the forks and the tips (joints with
+    /// other than one child), as (position, child count), in joint order.
+    /// Joints with one child only subdivide a bone: they are not topology.
+    pub fn branching(&self) -> Vec<([f64; 3], usize)> {
+        let mut children = vec![0usize; self.joints.len()];
+        for j in &self.joints {
+            if let Some(p) = j.parent {
+                children[p.idx()] += 1;
+            }
+        }
+        self.joints
+            .iter()
+            .zip(children)
+            .filter(|(j, c)| *c != 1 || j.parent.is_none())
+            .map(|(j, c)| (j.position, c))
+            .collect()
+    }
+    /// Compares the branching structure of two skeletons (the same to
+    /// metamorphic tests, to the proxy path against the direct one): an
+    /// error saying how when their sorted child counts differ, else the
+    /// largest distance from a branching joint of either to the nearest
+    /// one of the other with the same child count.
+    ///
+    /// ```
+    /// use reebrig::skeleton::{Joint, JointId, Skeleton};
+    /// let s = |x: f64| Skeleton::new(vec![
+    ///     Joint::new("a", [0.0; 3], None),
+    ///     Joint::new("b", [x, 1.0, 0.0], Some(JointId(0))),
+    ///     Joint::new("c", [x, 2.0, 0.0], Some(JointId(1))),
+    /// ]).unwrap();
+    /// assert_eq!(s(0.0).branching_distance(&s(0.5)), Ok(0.5));
+    /// ```
+    pub fn branching_distance(&self, other: &Skeleton) -> Result<f64, String> {
+        let (a, b) = (self.branching(), other.branching());
+        let degrees = |v: &[([f64; 3], usize)]| {
+            let mut d: Vec<usize> = v.iter().map(|x| x.1).collect();
+            d.sort_unstable();
+            d
+        };
+        if degrees(&a) != degrees(&b) {
+            return Err(format!(
+                "branching differs: child counts {:?} vs {:?}",
+                degrees(&a),
+                degrees(&b)
+            ));
+        }
+        let mut worst: f64 = 0.0;
+        for (x, y) in [(&a, &b), (&b, &a)] {
+            for (p, c) in x.iter() {
+                let d = y
+                    .iter()
+                    .filter(|q| q.1 == *c)
+                    .map(|q| crate::mesh::vec3::dist(q.0, *p))
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(d);
+            }
+        }
+        Ok(worst)
+    }
     /// Joints with no child.
     pub fn leaves(&self) -> Vec<JointId> {
         let mut has_child = vec![false; self.joints.len()];

@@ -3,7 +3,7 @@
 //! crossing between legs, open and multi-component soups rigged through
 //! one proxy with every vertex as read skinned, the piece policies.
 
-use reebrig::mesh::{RawMesh, vec3};
+use reebrig::mesh::RawMesh;
 use reebrig::proxy::{PathKind, Pieces, ProxyPolicy};
 use reebrig::rig::{Rig, RigOptions, rig};
 use reebrig::shapes::{CreatureParams, icosphere, quadruped, sphere_with_holes};
@@ -25,49 +25,14 @@ fn with(policy: ProxyPolicy) -> RigOptions {
     }
 }
 
-/// The branching structure of a skeleton: its root, forks and tips
-/// (joints with other than one child), as (position, child count).
-/// Joints inside a bone (one child) only subdivide it: they are not
-/// topology (the embedding adds one where a bone leaves the shape).
-fn branching(s: &Skeleton) -> Vec<([f64; 3], usize)> {
-    s.joints()
-        .iter()
-        .enumerate()
-        .map(|(j, joint)| (joint, s.children(JointId(j as u32)).len()))
-        .filter(|(joint, c)| *c != 1 || joint.parent.is_none())
-        .map(|(joint, c)| (joint.position, c))
-        .collect()
-}
-
-/// Checks that both skeletons have the same branching structure (the
-/// sorted child counts of their roots, forks and tips) and that each of
-/// those joints is within `tol` of one of the other with the same child
-/// count, both ways.
+/// Both skeletons have the same branching structure and each branching
+/// joint is within `tol` of one of the other with the same child count.
 fn same_skeleton(a: &Skeleton, b: &Skeleton, tol: f64) -> Result<(), String> {
-    let (ba, bb) = (branching(a), branching(b));
-    let degrees = |v: &[([f64; 3], usize)]| {
-        let mut d: Vec<usize> = v.iter().map(|x| x.1).collect();
-        d.sort_unstable();
-        d
-    };
-    if degrees(&ba) != degrees(&bb) {
+    let worst = a.branching_distance(b)?;
+    if worst > tol {
         return Err(format!(
-            "branching differs: {:?} vs {:?}",
-            degrees(&ba),
-            degrees(&bb)
+            "a branching joint has no partner within {tol}: {worst}"
         ));
-    }
-    for (x, y) in [(&ba, &bb), (&bb, &ba)] {
-        for (p, c) in x.iter() {
-            let d = y
-                .iter()
-                .filter(|q| q.1 == *c)
-                .map(|q| vec3::dist(q.0, *p))
-                .fold(f64::INFINITY, f64::min);
-            if d > tol {
-                return Err(format!("joint at {p:?} has no partner within {tol}: {d}"));
-            }
-        }
     }
     Ok(())
 }

@@ -9,10 +9,9 @@
 //! (minutes in a debug build): `cargo test --release --test
 //! proxy_shared_meshes -- --ignored --nocapture` (40 s).
 
-use reebrig::mesh::vec3;
 use reebrig::proxy::ProxyPolicy;
 use reebrig::rig::{RigOptions, rig};
-use reebrig::skeleton::{JointId, Skeleton};
+use reebrig::skeleton::Skeleton;
 use std::path::PathBuf;
 
 fn shared_meshes() -> Option<PathBuf> {
@@ -29,49 +28,17 @@ fn shared_meshes() -> Option<PathBuf> {
         .find(|p| p.join("MANIFEST.tsv").is_file())
 }
 
-/// Root, forks and tips as (position, child count).
-fn branching(s: &Skeleton) -> Vec<([f64; 3], usize)> {
-    s.joints()
-        .iter()
-        .enumerate()
-        .map(|(j, joint)| (joint, s.children(JointId(j as u32)).len()))
-        .filter(|(joint, c)| *c != 1 || joint.parent.is_none())
-        .map(|(joint, c)| (joint.position, c))
-        .collect()
-}
-
 /// None when both skeletons agree; else what differs.
 fn compare(a: &Skeleton, b: &Skeleton, tol: f64) -> Option<String> {
-    let (ba, bb) = (branching(a), branching(b));
-    let degrees = |v: &[([f64; 3], usize)]| {
-        let mut d: Vec<usize> = v.iter().map(|x| x.1).collect();
-        d.sort_unstable();
-        d
-    };
-    if degrees(&ba) != degrees(&bb) {
-        return Some(format!(
-            "branching {:?} vs {:?}",
-            degrees(&ba),
-            degrees(&bb)
-        ));
+    match a.branching_distance(b) {
+        Err(e) => Some(e),
+        Ok(worst) => (worst > tol).then(|| {
+            format!(
+                "a joint {:.1} % of the diagonal away",
+                100.0 * worst / (tol / 0.02)
+            )
+        }),
     }
-    let mut worst: f64 = 0.0;
-    for (x, y) in [(&ba, &bb), (&bb, &ba)] {
-        for (p, c) in x.iter() {
-            let d = y
-                .iter()
-                .filter(|q| q.1 == *c)
-                .map(|q| vec3::dist(q.0, *p))
-                .fold(f64::INFINITY, f64::min);
-            worst = worst.max(d);
-        }
-    }
-    (worst > tol).then(|| {
-        format!(
-            "a joint {:.1} % of the diagonal away",
-            100.0 * worst / (tol / 0.02)
-        )
-    })
 }
 
 #[test]

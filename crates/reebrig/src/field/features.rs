@@ -439,54 +439,6 @@ pub fn user_features(
     Ok(FeatureSet { sources, tips })
 }
 
-/// Closest point to `p` on triangle `abc` (Ericson, Real-Time Collision
-/// Detection 5.1.5).
-fn closest_on_triangle(p: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
-    use vec3::{add, dot, scale, sub};
-    let ab = sub(b, a);
-    let ac = sub(c, a);
-    let ap = sub(p, a);
-    let d1 = dot(ab, ap);
-    let d2 = dot(ac, ap);
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = sub(p, b);
-    let d3 = dot(ab, bp);
-    let d4 = dot(ac, bp);
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let v = d1 / (d1 - d3);
-        return add(a, scale(ab, v));
-    }
-    let cp = sub(p, c);
-    let d5 = dot(ab, cp);
-    let d6 = dot(ac, cp);
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let w = d2 / (d2 - d6);
-        return add(a, scale(ac, w));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return add(b, scale(sub(c, b), w));
-    }
-    let denom = va + vb + vc;
-    if !(denom.abs() > 0.0) {
-        return a;
-    }
-    let v = vb / denom;
-    let w = vc / denom;
-    add(a, add(scale(ab, v), scale(ac, w)))
-}
-
 /// Snaps 3-D points to the surface: for each point, the nearest triangle
 /// (brute force, O(F) per point; ties: smallest face id), then its corner
 /// nearest to the closest point. `tolerance` is relative to the diagonal.
@@ -505,7 +457,7 @@ pub fn snap_points(
     for (k, p) in points.iter().enumerate() {
         let mut best = (f64::INFINITY, [0.0; 3], 0usize);
         for (f, t) in mesh.faces().iter().enumerate() {
-            let q = closest_on_triangle(
+            let (q, _) = vec3::closest_on_triangle(
                 *p,
                 pos[t[0] as usize],
                 pos[t[1] as usize],

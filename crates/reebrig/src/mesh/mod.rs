@@ -151,6 +151,60 @@ pub mod vec3 {
         add(a, scale(sub(b, a), t))
     }
 
+    /// Closest point to `p` on triangle `abc` and its barycentric coordinates
+    /// (Ericson, Real-Time Collision Detection 5.1.5); a degenerate
+    /// triangle gives its first corner.
+    pub fn closest_on_triangle(
+        p: [f64; 3],
+        a: [f64; 3],
+        b: [f64; 3],
+        c: [f64; 3],
+    ) -> ([f64; 3], [f64; 3]) {
+        let ab = sub(b, a);
+        let ac = sub(c, a);
+        let ap = sub(p, a);
+        let d1 = dot(ab, ap);
+        let d2 = dot(ac, ap);
+        if d1 <= 0.0 && d2 <= 0.0 {
+            return (a, [1.0, 0.0, 0.0]);
+        }
+        let bp = sub(p, b);
+        let d3 = dot(ab, bp);
+        let d4 = dot(ac, bp);
+        if d3 >= 0.0 && d4 <= d3 {
+            return (b, [0.0, 1.0, 0.0]);
+        }
+        let vc = d1 * d4 - d3 * d2;
+        if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+            let v = d1 / (d1 - d3);
+            return (add(a, scale(ab, v)), [1.0 - v, v, 0.0]);
+        }
+        let cp = sub(p, c);
+        let d5 = dot(ab, cp);
+        let d6 = dot(ac, cp);
+        if d6 >= 0.0 && d5 <= d6 {
+            return (c, [0.0, 0.0, 1.0]);
+        }
+        let vb = d5 * d2 - d1 * d6;
+        if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+            let w = d2 / (d2 - d6);
+            return (add(a, scale(ac, w)), [1.0 - w, 0.0, w]);
+        }
+        let va = d3 * d6 - d5 * d4;
+        if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+            let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+            return (add(b, scale(sub(c, b), w)), [0.0, 1.0 - w, w]);
+        }
+        let denom = va + vb + vc;
+        if denom == 0.0 || !denom.is_finite() {
+            // Degenerate triangle: its first corner.
+            return (a, [1.0, 0.0, 0.0]);
+        }
+        let v = vb / denom;
+        let w = vc / denom;
+        (add(add(a, scale(ab, v)), scale(ac, w)), [1.0 - v - w, v, w])
+    }
+
     /// Distance from `x` to the segment `[a, b]` (a point when `a == b`).
     pub fn point_segment_distance(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
         let ab = sub(b, a);

@@ -674,6 +674,7 @@ fn rig_pass(
             .map(|c| c.centroid)
     };
     let node_position = |n: usize| mesh.position(graph.nodes[n].vertex);
+    let com = center_of_mass(mesh, main_component);
     // Inside the mesh as read (the original soup on the proxy path), by the
     // fast winding number: the embedding asks it a few hundred times.
     let own_tree: Option<Bvh> = match &soup_tree {
@@ -697,7 +698,7 @@ fn rig_pass(
         centroid: &centroid,
         node_position: &node_position,
         inside: Some(&inside),
-        center_of_mass: center_of_mass(mesh, main_component),
+        center_of_mass: com,
     };
     let embedded = embed_skeleton(&input, &opts.embed)?;
     if proxy.is_some() && embedded.pulled_inside > 0 {
@@ -804,7 +805,6 @@ fn rig_pass(
                 .map(|&n| node_position(simplified.nodes[n].members[0]))
                 .collect();
             let skip = tips.iter().position(|&n| n == source_simple);
-            let com = center_of_mass(mesh, main_component);
             if let Some(k) = crate::morphology::unpaired_tip(&pos, com, skip) {
                 let t = Instant::now();
                 let pass = Pass {

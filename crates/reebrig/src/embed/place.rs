@@ -535,12 +535,7 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
         redirect[victim] = keep;
         joints[victim].alive = false;
     }
-    let resolve = |mut j: usize| {
-        while redirect[j] != j {
-            j = redirect[j];
-        }
-        j
-    };
+    let resolve = |j: usize| resolve_now(&redirect, j);
     let mut adj: Vec<Vec<usize>> = vec![Vec::new(); joints.len()];
     for &(x, y) in &edges {
         let (x, y) = (resolve(x), resolve(y));

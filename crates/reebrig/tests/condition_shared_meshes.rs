@@ -1,29 +1,15 @@
 //! The 40 real meshes of `../shared/meshes`: the analysis as read matches
 //! MANIFEST.tsv, and conditioning makes a valid `ManifoldMesh` of every one.
 //!
-//! Skips (with a message) when the folder is absent. The folder is
-//! `$REEBRIG_SHARED/meshes` if set, else `../shared/meshes` beside the
-//! repository, else `/work/shared/meshes`.
+//! Skips (with a message) when the folder is absent (where it is looked
+//! for: `common::shared_meshes`).
 
 use reebrig::mesh::{ConditionOptions, RawMesh, analyze, condition};
-use std::path::PathBuf;
-
-fn shared_dir() -> Option<PathBuf> {
-    let mut candidates = Vec::new();
-    if let Some(s) = std::env::var_os("REEBRIG_SHARED") {
-        candidates.push(PathBuf::from(s).join("meshes"));
-    }
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    candidates.push(here.join("../../../shared/meshes"));
-    candidates.push(PathBuf::from("/work/shared/meshes"));
-    candidates
-        .into_iter()
-        .find(|p| p.join("MANIFEST.tsv").is_file())
-}
+mod common;
 
 #[test]
 fn every_shared_mesh_matches_the_manifest_and_conditions() {
-    let Some(dir) = shared_dir() else {
+    let Some(dir) = common::shared_meshes() else {
         eprintln!("skipped: ../shared/meshes not found (set REEBRIG_SHARED)");
         return;
     };

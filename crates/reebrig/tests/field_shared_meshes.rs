@@ -10,7 +10,7 @@ use reebrig::field::features::{BoundaryValues, FeatureOptions, auto_features};
 use reebrig::field::harmonic::HarmonicSolver;
 use reebrig::field::laplacian::{Laplacian, LaplacianKind};
 use reebrig::mesh::{ConditionOptions, ManifoldMesh, VertexId, condition};
-use std::path::Path;
+mod common;
 
 fn spurious(m: &ManifoldMesh, kind: LaplacianKind) -> Option<(usize, usize, usize)> {
     let feats = auto_features(m, None, &FeatureOptions::default()).ok()?;
@@ -32,14 +32,12 @@ fn spurious(m: &ManifoldMesh, kind: LaplacianKind) -> Option<(usize, usize, usiz
 }
 
 fn shared_meshes(max_vertices: usize) -> Vec<(String, ManifoldMesh)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../../shared/meshes");
-    let dir = if dir.exists() {
-        dir
-    } else {
-        Path::new("/work/shared/meshes").to_path_buf()
+    let Some(dir) = common::shared_meshes() else {
+        eprintln!("skipping: the shared meshes were not found (common::shared_meshes)");
+        return Vec::new();
     };
     let Ok(rd) = std::fs::read_dir(&dir) else {
-        eprintln!("skipping: {} not found", dir.display());
+        eprintln!("skipping: {} not readable", dir.display());
         return Vec::new();
     };
     let mut files: Vec<_> = rd.filter_map(|e| e.ok()).map(|e| e.path()).collect();

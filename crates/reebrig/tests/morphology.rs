@@ -4,6 +4,8 @@
 //! rotation, scale, re-indexing and a new pose. A last test reads the shared
 //! quadrupeds and bipeds (skipped without `../shared`).
 
+mod common;
+
 use reebrig::mesh::{RawMesh, vec3};
 use reebrig::morphology::{Class, NameStyle};
 use reebrig::pose::{Pose, deform_lbs};
@@ -352,23 +354,12 @@ fn template_none_keeps_the_generic_skeleton_and_reports_the_class() {
     );
 }
 
-fn shared_meshes() -> Option<std::path::PathBuf> {
-    let here = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    [
-        here.join("../../../shared/meshes"),
-        here.join("../../shared/meshes"),
-        std::path::PathBuf::from("/work/shared/meshes"),
-    ]
-    .into_iter()
-    .find(|p| p.join("MANIFEST.tsv").is_file())
-}
-
 /// The shared quadrupeds and bipeds: the class found on the ones where it
 /// is right today (a floor that must not regress), and a valid named tree
 /// whenever a template applied.
 #[test]
 fn shared_quadrupeds_and_bipeds_classify() {
-    let Some(dir) = shared_meshes() else {
+    let Some(dir) = common::shared_meshes() else {
         eprintln!("shared meshes not found: test skipped");
         return;
     };

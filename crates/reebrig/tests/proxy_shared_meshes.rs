@@ -9,24 +9,11 @@
 //! (minutes in a debug build): `cargo test --release --test
 //! proxy_shared_meshes -- --ignored --nocapture` (40 s).
 
+mod common;
+
 use reebrig::proxy::ProxyPolicy;
 use reebrig::rig::{RigOptions, rig};
 use reebrig::skeleton::Skeleton;
-use std::path::PathBuf;
-
-fn shared_meshes() -> Option<PathBuf> {
-    let mut candidates = Vec::new();
-    if let Ok(s) = std::env::var("REEBRIG_SHARED") {
-        candidates.push(PathBuf::from(s).join("meshes"));
-    }
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    candidates.push(here.join("../../../shared/meshes"));
-    candidates.push(here.join("../../shared/meshes"));
-    candidates.push(PathBuf::from("/work/shared/meshes"));
-    candidates
-        .into_iter()
-        .find(|p| p.join("MANIFEST.tsv").is_file())
-}
 
 /// None when both skeletons agree; else what differs.
 fn compare(a: &Skeleton, b: &Skeleton, tol: f64) -> Option<String> {
@@ -44,7 +31,7 @@ fn compare(a: &Skeleton, b: &Skeleton, tol: f64) -> Option<String> {
 #[test]
 #[ignore = "minutes in a debug build: cargo test --release --test proxy_shared_meshes -- --ignored"]
 fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
-    let Some(dir) = shared_meshes() else {
+    let Some(dir) = common::shared_meshes() else {
         eprintln!("shared meshes not found (set REEBRIG_SHARED): test skipped");
         return;
     };

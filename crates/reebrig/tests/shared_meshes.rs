@@ -2,28 +2,14 @@
 //! its MANIFEST.tsv (`vertices` = vertices as stored in the file, `faces` =
 //! triangles after fan triangulation, `non_tri_faces` = polygons with more
 //! than 3 corners). Skips, with a message, when the collection is absent:
-//! set `REEBRIG_SHARED` to its folder (the one holding `meshes/`), or keep
-//! it at `../shared` next to the repository or at `/work/shared`.
+//! set `REEBRIG_SHARED_MESHES` to it, or keep it at `../shared/meshes`
+//! next to the repository (`common::shared_meshes`).
 
-use std::path::PathBuf;
-
-fn shared_meshes() -> Option<PathBuf> {
-    let mut candidates = Vec::new();
-    if let Ok(s) = std::env::var("REEBRIG_SHARED") {
-        candidates.push(PathBuf::from(s).join("meshes"));
-    }
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    candidates.push(here.join("../../../shared/meshes"));
-    candidates.push(here.join("../../shared/meshes"));
-    candidates.push(PathBuf::from("/work/shared/meshes"));
-    candidates
-        .into_iter()
-        .find(|p| p.join("MANIFEST.tsv").is_file())
-}
+mod common;
 
 #[test]
 fn every_shared_mesh_reads_with_manifest_counts() {
-    let Some(dir) = shared_meshes() else {
+    let Some(dir) = common::shared_meshes() else {
         eprintln!("shared meshes not found (set REEBRIG_SHARED): test skipped");
         return;
     };

@@ -243,16 +243,8 @@ struct Block {
 }
 
 fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta: f64) -> Sampled {
-    let ext = vec3::sub(hi, lo);
-    let longest = ext[0].max(ext[1]).max(ext[2]).max(1e-300);
-    let cell = longest / resolution as f64;
-    let pad = 3u32;
-    let mut centre = [0.0; 3];
-    let mut dims = [0u32; 3];
-    for k in 0..3 {
-        centre[k] = 0.5 * (lo[k] + hi[k]);
-        dims[k] = (ext[k] / cell).ceil() as u32 + 1 + 2 * pad;
-    }
+    let crate::shapes::Grid { centre, cell, dims } =
+        crate::shapes::Grid::covering(lo, hi, resolution);
     let [nx, ny, nz] = dims.map(|d| d as usize);
     let half = dims.map(|d| (d - 1) as f64 / 2.0);
     let coord = |k: usize, i: u32| centre[k] + (i as f64 - half[k]) * cell;

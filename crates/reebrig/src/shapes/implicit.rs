@@ -207,13 +207,29 @@ impl Model {
 /// `centre + (index - half) * cell` on each axis, where `half =
 /// (dims - 1) / 2` (so a grid centred at z = 0 is exactly symmetric).
 #[derive(Clone, Debug)]
-struct Grid {
-    centre: [f64; 3],
-    cell: f64,
-    dims: [u32; 3],
+pub(crate) struct Grid {
+    pub(crate) centre: [f64; 3],
+    pub(crate) cell: f64,
+    pub(crate) dims: [u32; 3],
 }
 
 impl Grid {
+    /// Cubic cells of side `longest side / resolution` over the box
+    /// `lo..hi`, centred on it, with three cells of padding on every side
+    /// (the surface never touches the grid's border).
+    pub(crate) fn covering(lo: [f64; 3], hi: [f64; 3], resolution: u32) -> Grid {
+        let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+        let longest = ext[0].max(ext[1]).max(ext[2]).max(1e-300);
+        let cell = longest / resolution as f64;
+        let pad = 3u32;
+        let mut centre = [0.0; 3];
+        let mut dims = [0u32; 3];
+        for k in 0..3 {
+            centre[k] = 0.5 * (lo[k] + hi[k]);
+            dims[k] = (ext[k] / cell).ceil() as u32 + 1 + 2 * pad;
+        }
+        Grid { centre, cell, dims }
+    }
     fn half(&self, k: usize) -> f64 {
         (self.dims[k] - 1) as f64 / 2.0
     }
@@ -323,16 +339,11 @@ pub(crate) fn mesh_grid(
 fn sample(model: &Model, resolution: u32) -> (Grid, Vec<f32>) {
     let resolution = resolution.max(4);
     let (lo, hi) = model.bbox();
-    let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-    let longest = ext[0].max(ext[1]).max(ext[2]);
-    let cell = longest / resolution as f64;
-    let pad = 3u32;
-    let mut centre = [0.0; 3];
-    let mut dims = [0u32; 3];
-    for k in 0..3 {
-        centre[k] = 0.5 * (lo[k] + hi[k]);
-        dims[k] = (ext[k] / cell).ceil() as u32 + 1 + 2 * pad;
-    }
+    let Grid {
+        mut centre,
+        cell,
+        mut dims,
+    } = Grid::covering(lo, hi, resolution);
     if model.mirror_z {
         // Centred at z = 0 with an even sample count: no sample lies on the
         // mirror plane, so no quad is its own mirror image and the

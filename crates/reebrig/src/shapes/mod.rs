@@ -60,5 +60,5 @@ pub use creature::{
     quadruped,
 };
 pub use genus::genus_surface;
-pub(crate) use implicit::mesh_grid;
+pub(crate) use implicit::{Grid, mesh_grid};
 pub use open::{disk, open_cylinder, plane_grid, sphere_with_holes};

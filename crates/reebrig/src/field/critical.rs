@@ -31,6 +31,21 @@ pub enum CriticalKind {
     Saddle,
 }
 
+impl CriticalKind {
+    /// The kind of a vertex whose link has `lower` runs of lower
+    /// neighbours and `upper` runs of upper ones (after merging the runs
+    /// that wrap around a closed link): no lower run is a minimum, no upper
+    /// one a maximum, one of each regular, more a saddle.
+    pub(crate) fn from_runs(lower: u32, upper: u32) -> CriticalKind {
+        match (lower, upper) {
+            (0, _) => CriticalKind::Minimum,
+            (_, 0) => CriticalKind::Maximum,
+            (1, 1) => CriticalKind::Regular,
+            _ => CriticalKind::Saddle,
+        }
+    }
+}
+
 /// The classification of one vertex.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct Critical {
@@ -94,12 +109,7 @@ pub fn classify(mesh: &ManifoldMesh, f: &ScalarField, v: VertexId) -> Critical {
             upper_runs -= 1;
         }
     }
-    let kind = match (lower_runs, upper_runs) {
-        (0, _) => CriticalKind::Minimum,
-        (_, 0) => CriticalKind::Maximum,
-        (1, 1) => CriticalKind::Regular,
-        _ => CriticalKind::Saddle,
-    };
+    let kind = CriticalKind::from_runs(lower_runs, upper_runs);
     Critical {
         kind,
         lower_runs,

@@ -146,12 +146,7 @@ fn classify_ring(ring: &[u32], r: u32) -> Critical {
             upper_runs = 1;
         }
     }
-    let kind = match (lower_runs, upper_runs) {
-        (0, _) => CriticalKind::Minimum,
-        (_, 0) => CriticalKind::Maximum,
-        (1, 1) => CriticalKind::Regular,
-        _ => CriticalKind::Saddle,
-    };
+    let kind = CriticalKind::from_runs(lower_runs, upper_runs);
     Critical {
         kind,
         lower_runs,

@@ -566,3 +566,66 @@ fn biped_class_and_names_hold_across_poses() {
         assert!(hand[2] < pelvis[2], "{what}: hand_end.L at {hand:?}");
     }
 }
+
+/// The procedural quadruped posed with its own rig, found from scratch
+/// (automatic tips, automatic head), as a user would rig a posed asset:
+/// a gallop (both front legs forward, both hind legs back, as
+/// magicarticulate_dog runs), a walking stride (diagonal legs swung
+/// opposite ways), the head lowered and the tail raised. Each keeps the
+/// class and the names, and the head found is the posed snout.
+#[test]
+fn quadruped_found_from_scratch_keeps_class_names_and_head_across_poses() {
+    let c = quadruped(&CreatureParams::default());
+    let opts = RigOptions::default();
+    let rest = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+    assert_eq!(rest.morphology.class, Class::Quadruped);
+    let sk = rest.skeleton();
+    let z = [0.0, 0.0, 1.0];
+    type Bends = Vec<(&'static str, f64)>;
+    let poses: [(&str, Bends); 4] = [
+        (
+            "gallop",
+            vec![
+                ("upper_arm.L", 50.0),
+                ("upper_arm.R", 45.0),
+                ("thigh.L", -45.0),
+                ("thigh.R", -40.0),
+            ],
+        ),
+        (
+            "stride",
+            vec![
+                ("upper_arm.L", 35.0),
+                ("upper_arm.R", -30.0),
+                ("thigh.L", -30.0),
+                ("thigh.R", 30.0),
+            ],
+        ),
+        ("head lowered", vec![("neck", -35.0)]),
+        ("tail raised", vec![("tail_1", 60.0)]),
+    ];
+    let w = SkinWeights::from_sparse(&rest.weights, sk.len()).unwrap();
+    // The posed snout: the vertex nearest the true snout, moved by the pose.
+    let snout = c.skeleton.joints[c.skeleton.index_of("snout").unwrap()];
+    let tip = (0..c.mesh.positions().len())
+        .min_by(|&a, &b| {
+            vec3::dist(c.mesh.positions()[a], snout)
+                .total_cmp(&vec3::dist(c.mesh.positions()[b], snout))
+        })
+        .unwrap();
+    let diag = c.mesh.diagonal();
+    for (what, bends) in poses {
+        let mut pose = Pose::rest(sk.len());
+        for (name, deg) in bends {
+            let j = sk.find(name).unwrap_or_else(|| panic!("no {name}"));
+            pose.rotate(j, z, deg).unwrap();
+        }
+        let posed = deform_lbs(c.mesh.positions(), &w, sk, &pose).unwrap();
+        let again = rig(&raw(&posed, c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+        let m = &again.morphology;
+        assert_eq!(m.class, Class::Quadruped, "{what}");
+        assert_eq!(names(again.skeleton()), names(sk), "{what}");
+        let d = vec3::dist(m.head.position, posed[tip]);
+        assert!(d < 0.1 * diag, "{what}: head {d:.3} from the snout");
+    }
+}

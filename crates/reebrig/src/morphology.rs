@@ -59,8 +59,11 @@
 //!   (knees and ankles) at 50 % and 85 % of each limb's arc, all at
 //!   contour centres.
 //! - **Sides**: up is `unit(H_B + H_E)` (quadruped) or `unit(E - B)` (biped),
-//!   forward is `E - B` (quadruped) or the normal of B P1 P2 turned
-//!   towards the toes (biped: a foot tip lies in front of its hip);
+//!   forward is `E - B` (quadruped) or, for a biped, the normal of B P1 P2
+//!   with its part along the spine removed, turned so that the leg tips lie
+//!   in front of the knees (the middle of each leg's contour-centre line:
+//!   feet point forward; from the hips, the legs' drop along the leaning
+//!   normal decided, and two of the seven shared bipeds faced backwards);
 //!   left = up x forward (the character's own left). A limb's side is that of
 //!   its root, so a pose that crosses the feet does not swap names.
 //! - **Names**: `pelvis`, `spine_1..`, `chest`, `neck`, `head`, `head_end`,
@@ -556,6 +559,51 @@ fn limb_far(input: &MorphologyInput<'_>, node: usize, arc: usize) -> usize {
     }
 }
 
+/// The contour-centre polyline of a limb's arc from `start` to `end`
+/// (position, level), sampled at 32 levels: the field is far from linear
+/// along a limb, so joints go at fractions of this line's length.
+fn limb_line(
+    input: &MorphologyInput<'_>,
+    arc: usize,
+    start: ([f64; 3], f64),
+    end: ([f64; 3], f64),
+) -> Vec<([f64; 3], f64)> {
+    let mut line = vec![start];
+    for k in 1..32 {
+        let level = start.1 + (end.1 - start.1) * k as f64 / 32.0;
+        if let Some(c) = contour_on(input, arc, level) {
+            line.push((c.0, level));
+        }
+    }
+    line.push(end);
+    line
+}
+
+/// The point (position, level) at fraction `t` of a polyline's length.
+fn along(line: &[([f64; 3], f64)], t: f64) -> ([f64; 3], f64) {
+    let mut cum = vec![0.0];
+    for w in line.windows(2) {
+        cum.push(cum.last().copied().unwrap_or(0.0) + vec3::dist(w[0].0, w[1].0));
+    }
+    let goal = t * cum.last().copied().unwrap_or(0.0);
+    let k = cum
+        .iter()
+        .position(|&c| c >= goal)
+        .unwrap_or(0)
+        .max(1)
+        .min(line.len() - 1);
+    let seg = cum[k] - cum[k - 1];
+    let u = if seg > 0.0 {
+        (goal - cum[k - 1]) / seg
+    } else {
+        0.0
+    };
+    (
+        vec3::lerp(line[k - 1].0, line[k].0, u),
+        line[k - 1].1 + u * (line[k].1 - line[k - 1].1),
+    )
+}
+
 /// The joint on a limb's arc next to the node it hangs from.
 fn limb_root(input: &MorphologyInput<'_>, node: usize, arc: usize) -> Option<usize> {
     let e = input.embedded;
@@ -1000,14 +1048,44 @@ pub fn apply_template(
         (up, fwd)
     } else {
         let up = vec3::scale(dos, -1.0);
+        // The pelvis triangle is nearly flat (B between the hips), so its
+        // normal leans along the spine (|N_P . dos| up to 0.5 on the shared
+        // bipeds): only its part across the spine is a facing. Its sign:
+        // the feet point forward, from the ankle (85 % of the leg's
+        // contour-centre line, where the template puts it) to the leg's
+        // tip. From the hip instead, the legs' drop along the spine
+        // decided the sign (tosca_michael0 and briceno_pdance faced
+        // backwards), and splayed feet (puppeteer_spiderman's toes are
+        // 0.009 ahead of its hips, 0.039 of its ankles) left it to noise.
         let n = unit(vec3::cross(
             vec3::sub(at(&ed, f.p[0].0), pb),
             vec3::sub(at(&ed, f.p[1].0), pb),
         ));
-        let cue: f64 =
-            f.p.iter()
-                .map(|&l| vec3::dot(vec3::sub(tip_pos(l), at(&ed, l.0)), n))
-                .sum();
+        let n = unit(vec3::sub(n, vec3::scale(up, vec3::dot(n, up))));
+        let foot = |(root, arc): (usize, usize)| -> [f64; 3] {
+            let far = limb_far(input, f.nb, arc);
+            let tip = tip_pos((root, arc));
+            let Some(fj) = joint_of_node(e, far) else {
+                return vec3::sub(tip, at(&ed, root));
+            };
+            let (lo, hi) = span(input.graph, s, arc);
+            let l_end = ed.joints[fj].level;
+            let l_end = if l_end.is_finite() {
+                l_end
+            } else if far == s.arcs[arc].to {
+                hi
+            } else {
+                lo
+            };
+            let line = limb_line(
+                input,
+                arc,
+                (at(&ed, root), ed.joints[root].level),
+                (at(&ed, fj), l_end),
+            );
+            vec3::sub(tip, along(&line, 0.5).0)
+        };
+        let cue: f64 = f.p.iter().map(|&l| vec3::dot(foot(l), n)).sum();
         (up, if cue >= 0.0 { n } else { vec3::scale(n, -1.0) })
     };
     let left = unit(vec3::cross(up, forward));
@@ -1067,40 +1145,11 @@ pub fn apply_template(
                 } else {
                     &[(0.5, 1)]
                 };
-                // The contour-centre polyline from the limb root to the far
-                // joint, sampled in f; the joints go at fractions of its
-                // length (the field is far from linear along a limb).
                 let l_end = ed.joints[fj].level;
                 let l_end = if l_end.is_finite() { l_end } else { l_far };
-                let mut line: Vec<([f64; 3], f64)> = vec![(at(&ed, root), l_root)];
-                for k in 1..32 {
-                    let level = l_root + (l_end - l_root) * k as f64 / 32.0;
-                    if let Some(c) = contour_on(input, arc, level) {
-                        line.push((c.0, level));
-                    }
-                }
-                line.push((at(&ed, fj), l_end));
-                let mut cum = vec![0.0];
-                for w in line.windows(2) {
-                    cum.push(cum.last().copied().unwrap_or(0.0) + vec3::dist(w[0].0, w[1].0));
-                }
-                let total = cum.last().copied().unwrap_or(0.0);
+                let line = limb_line(input, arc, (at(&ed, root), l_root), (at(&ed, fj), l_end));
                 for &(t, nk) in fractions {
-                    let goal = t * total;
-                    let k = cum
-                        .iter()
-                        .position(|&c| c >= goal)
-                        .unwrap_or(0)
-                        .max(1)
-                        .min(line.len() - 1);
-                    let seg = cum[k] - cum[k - 1];
-                    let u = if seg > 0.0 {
-                        (goal - cum[k - 1]) / seg
-                    } else {
-                        0.0
-                    };
-                    let pos = vec3::lerp(line[k - 1].0, line[k].0, u);
-                    let level = line[k - 1].1 + u * (line[k].1 - line[k - 1].1);
+                    let (pos, level) = along(&line, t);
                     let mut j = tj(pos, level, &format!("{}{suffix}", names[nk]));
                     j.side = side;
                     if let Some(id) = ed.insert_on_path(root, fj, j) {

@@ -496,6 +496,69 @@ fn shared_quadrupeds_and_bipeds_classify() {
     }
 }
 
+/// Left and right of the shared bipeds against their feet: a foot lies in
+/// front of its knee (its lowest vertices, those nearer that knee than the
+/// other, against the knee, across the spine), so the two feet give the
+/// facing and the character's left is `up x forward`; `knee.L` must be on
+/// it. Checked by eye on pictures of the seven (the face, the toes): the
+/// feet's cue is right on all of them, tosca_michael0 and briceno_pdance
+/// faced backwards before session 4 (the pelvis triangle's normal leans
+/// along the spine, and the legs' drop decided its sign).
+#[test]
+fn shared_bipeds_take_left_and_right_from_their_facing() {
+    let Some(dir) = common::shared_meshes() else {
+        eprintln!("shared meshes not found: test skipped");
+        return;
+    };
+    for file in [
+        "vlasic_samba.obj",
+        "alec_homer.obj",
+        "cragl_pjump.obj",
+        "briceno_pdance.obj",
+        "libigl_decimated-knight.off",
+        "tosca_michael0.off",
+        "puppeteer_spiderman.obj",
+    ] {
+        let Ok(mesh) = reebrig::io::read_mesh(&dir.join(file)) else {
+            eprintln!("{file}: not readable, skipped");
+            continue;
+        };
+        let r = rig(&mesh, &RigOptions::default(), &mut |_| {}).unwrap();
+        assert_eq!(r.morphology.class, Class::Biped, "{file}");
+        let sk = r.skeleton();
+        let up = vec3::sub(position(sk, "head"), position(sk, "pelvis"));
+        let up = vec3::scale(up, 1.0 / vec3::norm(up));
+        let height = |p: [f64; 3]| vec3::dot(p, up);
+        let (lo, hi) = mesh
+            .positions
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &p| {
+                (a.min(height(p)), b.max(height(p)))
+            });
+        let (kl, kr) = (position(sk, "knee.L"), position(sk, "knee.R"));
+        let mut forward = [0.0; 3];
+        for (knee, other) in [(kl, kr), (kr, kl)] {
+            let foot: Vec<[f64; 3]> = mesh
+                .positions
+                .iter()
+                .copied()
+                .filter(|&p| {
+                    height(p) < lo + 0.05 * (hi - lo) && vec3::dist(p, knee) < vec3::dist(p, other)
+                })
+                .collect();
+            assert!(!foot.is_empty(), "{file}: no foot");
+            let c = foot.iter().fold([0.0; 3], |a, &p| vec3::add(a, p));
+            let d = vec3::sub(vec3::scale(c, 1.0 / foot.len() as f64), knee);
+            forward = vec3::add(forward, vec3::sub(d, vec3::scale(up, vec3::dot(d, up))));
+        }
+        let left = vec3::cross(up, forward);
+        assert!(
+            vec3::dot(vec3::sub(kl, kr), left) > 0.0,
+            "{file}: knee.L is on the character's right"
+        );
+    }
+}
+
 /// The procedural biped posed with its own rig in a T pose (arms raised to
 /// the horizontal: the shoulder triangle of seed 5.1 flattens) and with
 /// the arms down and a leg forward: still a biped, with the same names and

@@ -15,8 +15,8 @@
 //!   thicker: the mean contour length at 25, 50 and 75 % of the tip's arc
 //!   (measured on the shared quadrupeds, see the project notes: a tail is a
 //!   thin tube, a head is not). Confidence: `1 - thin / thick` (0: no
-//!   idea, 1: only one end). A user's head (`HeadChoice::Source`) is taken
-//!   as is with confidence 1.
+//!   idea); 0.5 when only one end is a tip (nothing to compare). A user's
+//!   head (`HeadChoice::Source`) is taken as is with confidence 1.
 //! - **Field source on the head**: seed 5.1 walks the axis from the source,
 //!   so when the automatic source is not the head, [`crate::rig::rig`] runs
 //!   the pipeline again with the head as source (the cost is one more
@@ -252,7 +252,8 @@ pub struct HeadReport {
     pub position: [f64; 3],
     /// "user", "auto" or "none" (no symmetry axis: the source is kept).
     pub how: &'static str,
-    /// 0 (a guess) to 1 (certain).
+    /// 0 (a guess) to 1 (certain); 0.5 when only one end of the axis is a
+    /// tip, so nothing was compared.
     pub confidence: f64,
     /// The ends of the axis that were compared.
     pub candidates: Vec<HeadCandidate>,
@@ -500,7 +501,9 @@ pub fn find_head(input: &MorphologyInput<'_>, opts: &MorphologyOptions) -> HeadR
             .then(a.node.cmp(&b.node))
     });
     let confidence = match candidates.get(1) {
-        None => 1.0,
+        // Nothing was compared: the walk's other end is a saddle (tosca's
+        // dog walked from its tail and stopped at the chest).
+        None => 0.5,
         Some(second) if candidates[0].thickness > 0.0 => {
             1.0 - second.thickness / candidates[0].thickness
         }

@@ -69,13 +69,61 @@ fn main() {
                 },
                 ..RigOptions::default()
             };
+            if let Some(b) = std::env::var("SBETA").ok().and_then(|s| s.parse().ok()) {
+                o.simplify.spatial_beta = b;
+            }
             if !template {
                 o.morphology.template = reebrig::morphology::Template::None;
             }
             o
         };
-        let dg = rig(&raw, &opts(ProxyPolicy::Never, false), &mut |_| {}).expect("direct");
-        let pg = rig(&raw, &opts(ProxyPolicy::Always, false), &mut |_| {}).expect("proxy");
+        let quick = std::env::var("QUICK").is_ok();
+        let tmpl = std::env::var("NOTEMPLATE").is_err();
+        let dg = rig(&raw, &opts(ProxyPolicy::Never, quick && tmpl), &mut |_| {}).expect("direct");
+        let pg = rig(&raw, &opts(ProxyPolicy::Always, quick && tmpl), &mut |_| {}).expect("proxy");
+        if quick {
+            let sk = |r: &Rig| {
+                let mut d: Vec<usize> = r.skeleton().branching().iter().map(|x| x.1).collect();
+                d.retain(|&x| x > 0);
+                d.sort_unstable();
+                format!("{d:?}")
+            };
+            let diag = dg.conditioned.mesh.diagonal();
+            let verdict = match dg.skeleton().branching_distance(pg.skeleton()) {
+                Err(_) => "topology".to_string(),
+                Ok(w) => format!("{:.1} %", 100.0 * w / diag),
+            };
+            let ok = dg
+                .skeleton()
+                .branching_distance(pg.skeleton())
+                .is_ok_and(|w| w <= 0.02 * diag);
+            total += 1;
+            agree_default += ok as usize;
+            if std::env::var("VERBOSE").is_ok() {
+                for (name, r) in [("direct", &dg), ("proxy", &pg)] {
+                    let sk = r.skeleton();
+                    for (p, c) in sk.branching() {
+                        let j = sk.nearest_joint(p);
+                        eprintln!(
+                            "  {name} {c} kids at {:.3?} {}",
+                            p.map(|x| x / diag),
+                            sk.joints()[j.idx()].name
+                        );
+                    }
+                }
+            }
+            println!(
+                "{}\t{}\t{}\t{}\t{}\t{:?}/{:?}",
+                cells[c_file],
+                if ok { "agree" } else { "differs" },
+                verdict,
+                sk(&dg),
+                sk(&pg),
+                dg.morphology.class,
+                pg.morphology.class
+            );
+            continue;
+        }
         let dd = rig(&raw, &opts(ProxyPolicy::Never, true), &mut |_| {}).expect("direct");
         let pd = rig(&raw, &opts(ProxyPolicy::Always, true), &mut |_| {}).expect("proxy");
         let diag = dg.conditioned.mesh.diagonal();

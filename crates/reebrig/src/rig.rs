@@ -58,7 +58,7 @@ use crate::proxy::{
     choose_path, weights_at,
 };
 use crate::reeb::{ArcId, Place, ReebError, ReebGraph, contour, reeb_graph};
-use crate::simplify::{Graph, GraphError, Simplified, SimplifyOptions, simplify};
+use crate::simplify::{Graph, GraphError, Simplified, SimplifyOptions, simplify_with};
 use crate::skeleton::{JointId, Skeleton, SkeletonError};
 use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
@@ -121,7 +121,10 @@ pub struct RigOptions {
     pub harmonic: HarmonicOptions,
     /// Graph simplification. Default: automatic alpha, beta 0.01 (merges
     /// the two saddles where a pair of legs joins the body, so that the
-    /// legs come out as twins, figure 3.3). Automatic
+    /// legs come out as twins, figure 3.3), spatial beta 1 (also merges
+    /// two saddles whose arc is shorter in space than the radius of its
+    /// contours: one junction however the field orders it, so that the
+    /// proxy and the direct path, or two nearby meshes, fork alike). Automatic
     /// alpha here keeps the branch of every feature point and removes every
     /// other extremum (there are none with the robust Laplacian).
     pub simplify: SimplifyOptions,
@@ -161,6 +164,7 @@ impl Default for RigOptions {
             harmonic: HarmonicOptions::default(),
             simplify: SimplifyOptions {
                 beta: 0.01,
+                spatial_beta: 1.0,
                 ..SimplifyOptions::default()
             },
             embed: EmbedOptions::default(),
@@ -313,6 +317,52 @@ impl Rig {
         self.timings.iter().map(|t| t.1).sum()
     }
 }
+
+/// The spatial shortness of a saddle-saddle chain of Reeb arcs (for
+/// [`SimplifyOptions::spatial_beta`]): the length of the curve of its
+/// contour centroids, sampled at [`SHORTNESS_LEVELS`] of its value span,
+/// over the mean radius of those contours (each contour's length over
+/// 2 pi, the radius of a round section of that perimeter). `None` when a
+/// contour is missing.
+fn spatial_shortness(
+    mesh: &ManifoldMesh,
+    field: &ScalarField,
+    graph: &ReebGraph,
+    chain: &[usize],
+) -> Option<f64> {
+    let (first, last) = (*chain.first()?, *chain.last()?);
+    let lo = graph.node(graph.arcs[first].from).value;
+    let hi = graph.node(graph.arcs[last].to).value;
+    if hi <= lo {
+        return None;
+    }
+    let mut points = Vec::with_capacity(SHORTNESS_LEVELS.len());
+    let mut radius = 0.0;
+    for t in SHORTNESS_LEVELS {
+        let level = lo + t * (hi - lo);
+        let arc = chain
+            .iter()
+            .copied()
+            .find(|&o| {
+                let a = &graph.arcs[o];
+                graph.node(a.from).value <= level && level < graph.node(a.to).value
+            })
+            .unwrap_or(first);
+        let c = contour(mesh, field, graph, ArcId(arc as u32), level)
+            .ok()
+            .filter(|c| c.length > 0.0)?;
+        points.push(c.centroid);
+        radius += c.length / (2.0 * std::f64::consts::PI);
+    }
+    radius /= SHORTNESS_LEVELS.len() as f64;
+    let length: f64 = points.windows(2).map(|w| vec3::dist(w[0], w[1])).sum();
+    (radius > 0.0).then(|| length / radius)
+}
+
+/// Where a saddle-saddle chain is sampled for [`spatial_shortness`], as
+/// fractions of its value span: its two ends (just inside, as the
+/// embedding's saddle neighbours at epsilon 0.02) and three levels between.
+const SHORTNESS_LEVELS: [f64; 5] = [0.02, 0.25, 0.5, 0.75, 0.98];
 
 /// Raw vertex -> conditioned vertex (`u32::MAX` when it has none).
 fn raw_to_conditioned(raw: &RawMesh, c: &Conditioned) -> Vec<u32> {
@@ -701,7 +751,8 @@ fn rig_pass(
             .map(|(i, _)| i)
             .collect();
     }
-    let simplified = simplify(&contour_graph, &sopts);
+    let shortness = |chain: &[usize]| spatial_shortness(mesh, &field, &graph, chain);
+    let simplified = simplify_with(&contour_graph, &sopts, Some(&shortness));
     lap(Stage::Simplify, &mut timings);
 
     progress(Stage::Embed);

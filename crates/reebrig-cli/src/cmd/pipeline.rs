@@ -33,6 +33,10 @@ pub struct PipelineArgs {
     /// legs then hang from one joint and come out as twins.
     #[arg(long, default_value_t = 0.01)]
     pub beta: f64,
+    /// Also merge two saddles whose arc is shorter in space than this many
+    /// radii of the body between them (0: off).
+    #[arg(long, default_value_t = 1.0)]
+    pub spatial_beta: f64,
     /// Tip joints this far into their limb (fraction of the limb's range).
     #[arg(long, default_value_t = 0.05)]
     pub sigma: f64,
@@ -170,6 +174,10 @@ impl PipelineArgs {
             return Err(usage("--beta must be in [0, 1]".into()));
         }
         o.simplify.beta = self.beta;
+        if !(self.spatial_beta >= 0.0 && self.spatial_beta.is_finite()) {
+            return Err(usage("--spatial-beta must be a number >= 0".into()));
+        }
+        o.simplify.spatial_beta = self.spatial_beta;
         if !(0.0..0.5).contains(&self.sigma) {
             return Err(usage("--sigma must be in [0, 0.5)".into()));
         }

@@ -30,12 +30,24 @@
 //!   3.3 - 3.5). An arc is never contracted when it would close a loop on
 //!   itself (another arc joins the same two nodes): loops of the graph are
 //!   the genus of the surface and are kept.
+//! - Spatial beta (beyond the seed, [`simplify_with`]): a saddle-saddle
+//!   arc is also contracted when it is short in space, its length over
+//!   the radius of its contours (a query the caller gives: the pipeline
+//!   measures the curve of contour centroids and the contours' perimeters)
+//!   at most `spatial_beta`. Two forks closer to each other than the body
+//!   between them is thick are one junction, whatever their field values:
+//!   a field-only beta splits or merges such forks on near-ties (the same
+//!   shape through a volumetric proxy, or posed, forked differently),
+//!   a contour-radius scale does not depend on how the field is spread.
+//!   Both rules share one queue: the arc whose `weight / beta` or
+//!   `shortness / spatial_beta` is smallest goes first.
 //!
 //! ## Knobs
 //! | option | default | raise it to | lower it to |
 //! |---|---|---|---|
 //! | `alpha` | auto | drop more small branches (ears, fingers: levels of detail, figure 3.7) | keep every feature |
 //! | `beta` | 0 | merge saddles of symmetric parts into one | keep every saddle apart |
+//! | `spatial_beta` | 0 (1 in the pipeline) | merge forks further apart in space (in contour radii) | keep forks apart that are close in space |
 //!
 //! Cost: O(A log A) for A arcs.
 //!
@@ -168,6 +180,13 @@ pub struct SimplifyOptions {
     /// Original nodes whose branch alpha never removes (the feature points
     /// of a harmonic field: the limbs the user asked for). Default: empty.
     pub keep: Vec<usize>,
+    /// Also contract a saddle-saddle arc whose spatial shortness (its
+    /// length in space over the radius of its contours, given by the
+    /// `shortness` query of [`simplify_with`]) is `<= spatial_beta`: two
+    /// forks closer to each other than the body between them is thick
+    /// are one junction. Ignored by [`simplify`], which has no geometry.
+    /// Default: 0 (off).
+    pub spatial_beta: f64,
 }
 
 impl Default for SimplifyOptions {
@@ -176,6 +195,7 @@ impl Default for SimplifyOptions {
             alpha: None,
             beta: 0.0,
             keep: Vec::new(),
+            spatial_beta: 0.0,
         }
     }
 }
@@ -562,12 +582,20 @@ impl<'a> Work<'a> {
         x
     }
 
-    fn beta(&mut self, beta: f64) {
-        if beta <= 0.0 {
+    /// Contracts saddle-saddle arcs in increasing closeness: the field
+    /// weight over `beta`, or the spatial shortness over `spatial`
+    /// (whichever is smaller), while it is `<= 1`.
+    fn beta(&mut self, beta: f64, spatial: f64, shortness: Option<Shortness<'_>>) {
+        let shortness = shortness.filter(|_| spatial > 0.0);
+        if beta <= 0.0 && shortness.is_none() {
             return;
         }
         let (down0, up0) = side_degrees(self.g);
         let is_saddle = |n: usize| down0[n] + up0[n] >= 3;
+        // A chain's shortness never changes (contraction keeps the chains
+        // of the arcs left): computed once per working arc.
+        let mut short_of: Vec<Option<Option<f64>>> = vec![None; self.arcs.len()];
+        #[allow(clippy::needless_range_loop)] // arcs and their cache together
         loop {
             // The lightest saddle-saddle arc that can be contracted.
             let mut best: Option<(f64, usize)> = None;
@@ -589,8 +617,24 @@ impl<'a> Work<'a> {
                 if parallel > 1 {
                     continue;
                 }
-                let w = self.weight(i);
-                if w <= beta && best.is_none_or(|(bw, bi)| (w, i) < (bw, bi)) {
+                let weight = self.weight(i);
+                let mut ok = weight <= beta;
+                let mut w = if beta > 0.0 {
+                    weight / beta
+                } else {
+                    f64::INFINITY
+                };
+                if let Some(f) = shortness {
+                    let r = *short_of[i].get_or_insert_with(|| {
+                        let chain = &self.arcs[i].as_ref().expect("live").2;
+                        f(chain)
+                    });
+                    if let Some(r) = r {
+                        ok |= r <= spatial;
+                        w = w.min(r / spatial);
+                    }
+                }
+                if ok && best.is_none_or(|(bw, bi)| (w, i) < (bw, bi)) {
                     best = Some((w, i));
                 }
             }
@@ -722,8 +766,27 @@ fn finish(mut w: Work<'_>, alpha: f64, removals: Vec<Removal>) -> Simplified {
     }
 }
 
+/// The spatial shortness of a chain of original arcs (from its lower to
+/// its upper end): its length in space over the radius of its contours,
+/// `None` when it cannot be measured (it is then never contracted for
+/// being short).
+pub type Shortness<'a> = &'a dyn Fn(&[usize]) -> Option<f64>;
+
 /// Simplifies a contour graph: alpha filtering, then beta contraction.
 pub fn simplify(g: &Graph, opts: &SimplifyOptions) -> Simplified {
+    simplify_with(g, opts, None)
+}
+
+/// [`simplify`] with a geometric query: beta contraction also contracts
+/// the saddle-saddle arcs whose `shortness` is at most
+/// [`SimplifyOptions::spatial_beta`]. Arcs are contracted one at a time,
+/// the closest first, closeness being the smaller of `weight / beta` and
+/// `shortness / spatial_beta`.
+pub fn simplify_with(
+    g: &Graph,
+    opts: &SimplifyOptions,
+    shortness: Option<Shortness<'_>>,
+) -> Simplified {
     let alpha = opts.alpha.unwrap_or_else(|| auto_alpha(g));
     let mut w = Work::new(g);
     for &n in &opts.keep {
@@ -732,7 +795,7 @@ pub fn simplify(g: &Graph, opts: &SimplifyOptions) -> Simplified {
         }
     }
     let removals = w.alpha(alpha, true);
-    w.beta(opts.beta);
+    w.beta(opts.beta, opts.spatial_beta, shortness);
     finish(w, alpha, removals)
 }
 
@@ -746,7 +809,7 @@ pub fn levels_of_detail(g: &Graph, alphas: &[f64], beta: f64) -> Vec<Simplified>
                 &SimplifyOptions {
                     alpha: Some(a),
                     beta,
-                    keep: Vec::new(),
+                    ..SimplifyOptions::default()
                 },
             )
         })
@@ -873,6 +936,7 @@ mod tests {
                 alpha: Some(1.0),
                 beta: 0.0,
                 keep: vec![0, 4, 6],
+                ..SimplifyOptions::default()
             },
         );
         for n in [0, 4, 6] {
@@ -964,6 +1028,96 @@ mod tests {
             },
         );
         assert_eq!(s.arcs.len(), 5);
+    }
+
+    /// Spatial beta: a saddle-saddle arc heavy in the field but short in
+    /// space is contracted; the same arc long in space, or unmeasured, is
+    /// not; `simplify` (no geometry) ignores the option.
+    #[test]
+    fn spatial_beta_contracts_arcs_short_in_space() {
+        // min 0 -> saddle 1 (0.3) -> saddle 2 (0.6) -> legs; the arc 1-2
+        // weighs 0.3, far above beta.
+        let g = Graph::new(
+            vec![0.0, 0.3, 0.6, 1.0, 0.95, 0.97],
+            vec![(0, 1), (1, 2), (1, 3), (2, 4), (2, 5)],
+        )
+        .unwrap();
+        let opts = SimplifyOptions {
+            alpha: Some(0.0),
+            beta: 0.01,
+            spatial_beta: 1.0,
+            ..SimplifyOptions::default()
+        };
+        let asked = std::cell::RefCell::new(Vec::new());
+        let short = |chain: &[usize]| {
+            asked.borrow_mut().push(chain.to_vec());
+            Some(0.5)
+        };
+        let s = simplify_with(&g, &opts, Some(&short));
+        assert_eq!(s.arcs.len(), 4);
+        assert_eq!(s.fate[1], Fate::Contracted(s.node_of[1].unwrap()));
+        assert_eq!(*s.degrees().iter().max().unwrap(), 4);
+        // Only the saddle-saddle arc was measured, once.
+        assert_eq!(*asked.borrow(), vec![vec![1]]);
+        for long in [Some(1.5), None] {
+            let q = move |_: &[usize]| long;
+            let s = simplify_with(&g, &opts, Some(&q));
+            assert_eq!(s.arcs.len(), 5, "shortness {long:?}");
+        }
+        assert_eq!(simplify(&g, &opts).arcs.len(), 5);
+        let off = SimplifyOptions {
+            spatial_beta: 0.0,
+            ..opts.clone()
+        };
+        assert_eq!(simplify_with(&g, &off, Some(&short)).arcs.len(), 5);
+    }
+
+    /// Spatial beta never closes a loop on itself, however short.
+    #[test]
+    fn spatial_beta_keeps_loops() {
+        let g = Graph::new(
+            vec![0.0, 0.4, 0.6, 1.0],
+            vec![(0, 1), (1, 2), (1, 2), (2, 3)],
+        )
+        .unwrap();
+        let opts = SimplifyOptions {
+            alpha: Some(0.0),
+            spatial_beta: 1.0,
+            ..SimplifyOptions::default()
+        };
+        let s = simplify_with(&g, &opts, Some(&|_: &[usize]| Some(0.0)));
+        assert_eq!(s.loops(), 1);
+        assert_eq!(s.arcs.len(), 4);
+    }
+
+    /// The closest arc goes first: of a chain of three saddles, the arc
+    /// shorter in space is contracted, then the other when both pass.
+    #[test]
+    fn spatial_beta_contracts_the_closest_first() {
+        // min 0 -> s1 (0.3) -> s2 (0.5) -> s3 (0.7) -> max 4; a leg at
+        // each saddle (5, 6, 7).
+        let g = Graph::new(
+            vec![0.0, 0.3, 0.5, 0.7, 1.0, 0.9, 0.9, 0.9],
+            vec![(0, 1), (1, 2), (2, 3), (3, 4), (1, 5), (2, 6), (3, 7)],
+        )
+        .unwrap();
+        let opts = SimplifyOptions {
+            alpha: Some(0.0),
+            spatial_beta: 1.0,
+            ..SimplifyOptions::default()
+        };
+        // Arc 1 (s1-s2) is 0.9 radii long, arc 2 (s2-s3) 0.4.
+        let q = |c: &[usize]| Some(if c == [1] { 0.9 } else { 0.4 });
+        let s = simplify_with(&g, &opts, Some(&q));
+        assert!(matches!(s.fate[1], Fate::Contracted(_)));
+        assert!(matches!(s.fate[2], Fate::Contracted(_)));
+        assert_eq!(s.nodes.len(), 6);
+        // With arc 1 too long, only s2 and s3 merge.
+        let q = |c: &[usize]| Some(if c == [1] { 1.1 } else { 0.4 });
+        let s = simplify_with(&g, &opts, Some(&q));
+        assert!(matches!(s.fate[1], Fate::Arc(_)));
+        assert_eq!(s.fate[2], Fate::Contracted(s.node_of[2].unwrap()));
+        assert_eq!(s.node_of[2], s.node_of[3]);
     }
 
     #[test]

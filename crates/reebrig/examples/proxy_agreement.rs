@@ -72,6 +72,15 @@ fn main() {
             if let Some(b) = std::env::var("SBETA").ok().and_then(|s| s.parse().ok()) {
                 o.simplify.spatial_beta = b;
             }
+            if let Some(b) = std::env::var("BETA").ok().and_then(|s| s.parse().ok()) {
+                o.simplify.beta = b;
+            }
+            if std::env::var("NOPULL").is_ok() {
+                o.embed.pull_inside = false;
+            }
+            if std::env::var("NOAXIS").is_ok() {
+                o.embed.merge_axis = false;
+            }
             if !template {
                 o.morphology.template = reebrig::morphology::Template::None;
             }
@@ -101,7 +110,39 @@ fn main() {
             agree_default += ok as usize;
             if std::env::var("VERBOSE").is_ok() {
                 for (name, r) in [("direct", &dg), ("proxy", &pg)] {
+                    let mut deg: Vec<usize> = r.simplified.degrees();
+                    deg.retain(|&d| d >= 3);
+                    deg.sort_unstable();
+                    eprintln!(
+                        "  {name} simplified degrees {deg:?} loops {} axis {:?} root {:?} pulled {}",
+                        r.simplified.loops(),
+                        r.embedded.symmetry.axis_nodes.len(),
+                        r.skeleton()
+                            .joints()
+                            .iter()
+                            .position(|j| j.parent.is_none()),
+                        r.embedded.pulled_inside
+                    );
                     let sk = r.skeleton();
+                    let other = if name == "direct" { &pg } else { &dg };
+                    for (p, c) in sk.branching() {
+                        let d = other
+                            .skeleton()
+                            .branching()
+                            .iter()
+                            .filter(|q| q.1 == c)
+                            .map(|q| reebrig::mesh::vec3::dist(q.0, p))
+                            .fold(f64::INFINITY, f64::min);
+                        if d > 0.02 * diag {
+                            let j = sk.nearest_joint(p);
+                            eprintln!(
+                                "  FAR {name} {c} kids {} off by {:.1} %: {:?}",
+                                sk.joints()[j.idx()].name,
+                                100.0 * d / diag,
+                                sk.joints()[j.idx()].origin
+                            );
+                        }
+                    }
                     for (p, c) in sk.branching() {
                         let j = sk.nearest_joint(p);
                         eprintln!(

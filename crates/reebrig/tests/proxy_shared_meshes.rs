@@ -67,14 +67,25 @@ fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
     // handles, each cut adding branches; the proxy's tips found from
     // another source than the direct run's); 12 of 26 since the proxy
     // closes small tunnels and takes the feature points from the same
-    // source. Most of the others split or merge saddles differently (a
-    // fork of 4 children against two of 2 and 3). A floor that must not
-    // regress; the aim is all of them.
+    // source; 13 on main 7af42dd, most of the others splitting or merging
+    // nearby saddles differently (a fork of 4 children against two of 2
+    // and 3). 16 with the spatial beta (saddle-saddle arcs shorter in
+    // space than their contours' radius contracted on both paths: homer,
+    // horse_quad, magicarticulate dog, scorpion); 17 when an outside tip
+    // first looks for the inside around itself rather than down its
+    // straight bone (the elephant's tusks). Left (session 4): pdance (the
+    // proxy webs two fingers), pjump (genus 1 vs 0), 3holes (a loop cut
+    // elsewhere), pig (genus 4, saddles split differently), armadillo (the
+    // symmetry axis has 2 vs 3 nodes), centaur (the template; the generic
+    // skeletons agree), octopus (the head rerun's source), cow and spot (a
+    // fork 8.5 and 3.6 % away). A floor that must not regress; the issue's
+    // aim is all of them.
     assert!(agree * 100 >= total * FLOOR_PERCENT, "{agree} of {total}");
 }
 
-/// Percentage of clean closed meshes that must agree.
-const FLOOR_PERCENT: usize = 45;
+/// Percentage of clean closed meshes that must agree (17 of 26 = 65 %
+/// measured, one mesh of margin).
+const FLOOR_PERCENT: usize = 61;
 
 /// A leg: its root's name, its joints, the joints of its lower part.
 type Leg = (String, Vec<bool>, Vec<bool>);

@@ -24,7 +24,9 @@
 //!   of genus > 0 graphs (the arc that closes a loop loses its last bone).
 //!   Joints of other mesh components are left out and counted.
 //! - Inside (beyond the seed): a joint the inside test rejects moves along
-//!   one of its bones (at most 90 % of the way) to just inside.
+//!   one of its bones (at most 90 % of the way) to just inside; a tip
+//!   first tries the nearest inside point on small rings around itself
+//!   (a thin curved limb leaves the straight bone at once).
 //!
 //! | option | default | effect |
 //! |---|---|---|
@@ -157,7 +159,8 @@ pub struct Embedded {
 }
 
 /// Moves each joint that `inside` rejects along one of its bones to just
-/// inside (a fork only towards its parent, at most a quarter of the way): towards its parent, else towards each child in joint order, the
+/// inside (a tip first around itself, [`near_inside`]; a fork only
+/// towards its parent, at most a quarter of the way): towards its parent, else towards each child in joint order, the
 /// first of 57 steps over 90 % of the bone that is inside, then
 /// 20 bisections between it and the step before, plus 2 % of the bone
 /// when that is still inside. A joint with no such point stays. Contour
@@ -197,12 +200,85 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
                     .map(|&c| joints[c].position),
             )
             .collect();
-        let found = neighbours.iter().find_map(|&q| {
-            let k = (1..=steps).find(|&k| inside(vec3::lerp(here, q, k as f64 / 64.0)))?;
-            let (mut out, mut inn) = (
-                vec3::lerp(here, q, (k - 1) as f64 / 64.0),
-                vec3::lerp(here, q, k as f64 / 64.0),
-            );
+        // A tip first looks around itself (a thin curved limb, a tusk or a
+        // tail, leaves the straight bone to its parent at once and enters
+        // it again only far down): the nearest of the rings of
+        // `near_inside`, when one is inside.
+        let near = match joints[j].parent {
+            Some(p) if children[j].is_empty() => {
+                near_inside(here, joints[p.idx()].position, inside)
+            }
+            _ => None,
+        };
+        let found = near.or_else(|| {
+            neighbours.iter().find_map(|&q| {
+                let k = (1..=steps).find(|&k| inside(vec3::lerp(here, q, k as f64 / 64.0)))?;
+                let (mut out, mut inn) = (
+                    vec3::lerp(here, q, (k - 1) as f64 / 64.0),
+                    vec3::lerp(here, q, k as f64 / 64.0),
+                );
+                for _ in 0..20 {
+                    let mid = vec3::lerp(out, inn, 0.5);
+                    if inside(mid) {
+                        inn = mid;
+                    } else {
+                        out = mid;
+                    }
+                }
+                let deeper = vec3::add(inn, vec3::scale(vec3::sub(q, here), 0.02));
+                Some(if inside(deeper) { deeper } else { inn })
+            })
+        });
+        if let Some(p) = found {
+            joints[j].position = p;
+            moved += 1;
+        }
+    }
+    moved
+}
+
+/// For a tip outside the mesh: a point just inside it near `here`. The
+/// 26 directions of a 3x3x3 lattice are tried at distances 1/64, 2/64,
+/// 4/64, 8/64 and 16/64 of the bone to `parent`; at the first distance
+/// where some are inside, the one closest in angle to the parent's
+/// direction (ties: the first in lattice order), then 20 bisections
+/// towards `here` and 2 % of the bone further in when that is still
+/// inside. `None` when none is inside (the bone search follows).
+fn near_inside(
+    here: [f64; 3],
+    parent: [f64; 3],
+    inside: &dyn Fn([f64; 3]) -> bool,
+) -> Option<[f64; 3]> {
+    let bone = vec3::sub(parent, here);
+    let len = vec3::norm(bone);
+    if len <= 0.0 {
+        return None;
+    }
+    let up = vec3::scale(bone, 1.0 / len);
+    let mut dirs: Vec<[f64; 3]> = Vec::with_capacity(26);
+    for x in -1..=1 {
+        for y in -1..=1 {
+            for z in -1..=1 {
+                if (x, y, z) != (0, 0, 0) {
+                    let d = [x as f64, y as f64, z as f64];
+                    dirs.push(vec3::scale(d, 1.0 / vec3::norm(d)));
+                }
+            }
+        }
+    }
+    for k in [1.0, 2.0, 4.0, 8.0, 16.0] {
+        let r = len * k / 64.0;
+        let best = dirs
+            .iter()
+            .map(|&d| vec3::add(here, vec3::scale(d, r)))
+            .enumerate()
+            .filter(|&(_, p)| inside(p))
+            .max_by(|a, b| {
+                let c = |p: [f64; 3]| vec3::dot(vec3::sub(p, here), up);
+                c(a.1).total_cmp(&c(b.1)).then(b.0.cmp(&a.0))
+            });
+        if let Some((_, p)) = best {
+            let (mut out, mut inn) = (here, p);
             for _ in 0..20 {
                 let mid = vec3::lerp(out, inn, 0.5);
                 if inside(mid) {
@@ -211,15 +287,12 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
                     out = mid;
                 }
             }
-            let deeper = vec3::add(inn, vec3::scale(vec3::sub(q, here), 0.02));
-            Some(if inside(deeper) { deeper } else { inn })
-        });
-        if let Some(p) = found {
-            joints[j].position = p;
-            moved += 1;
+            let step = vec3::scale(vec3::sub(p, here), 0.02 * len / r);
+            let deeper = vec3::add(inn, step);
+            return Some(if inside(deeper) { deeper } else { inn });
         }
     }
-    moved
+    None
 }
 
 #[derive(Clone, Debug)]
@@ -978,5 +1051,48 @@ mod tests {
             },
         );
         assert!(vec3::dist(e.skeleton.joints()[0].position, [1.95, 0.95, 0.0]) < 1e-9);
+    }
+
+    /// A tip just outside the end of a thin curved limb (a tusk: a tube of
+    /// radius 0.05 around a quarter circle of radius 1), whose straight
+    /// bone to its parent at the limb's base leaves the tube at once: it
+    /// moves to just inside the tube's end, not far down the bone; a tip
+    /// already inside stays; the bone search still serves when nothing is
+    /// near (a tip far from the tube).
+    #[test]
+    fn an_outside_tip_of_a_curved_limb_stays_at_its_end() {
+        let tube = |p: [f64; 3]| {
+            let a = p[1].atan2(p[0]);
+            let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+            let on = (0.0..=std::f64::consts::FRAC_PI_2).contains(&a);
+            on && (r - 1.0).powi(2) + p[2] * p[2] < 0.05 * 0.05
+        };
+        let base = [1.0, 0.0, 0.0];
+        let end = [0.0, 1.0, 0.0];
+        assert!(tube(base) && !tube(vec3::lerp(end, base, 0.1)));
+        // Just outside the end, in the tube's direction (x < 0).
+        let tip = [-0.01, 1.0, 0.0];
+        let mk = |tip: [f64; 3]| {
+            vec![
+                Joint::new("base", base, None),
+                Joint::new("tip", tip, Some(JointId(0))),
+            ]
+        };
+        let mut joints = mk(tip);
+        assert_eq!(pull_inside(&mut joints, &tube), 1);
+        let p = joints[1].position;
+        assert!(tube(p), "{p:?}");
+        assert!(vec3::dist(p, tip) < 0.05, "moved {}", vec3::dist(p, tip));
+        // Inside already: unchanged.
+        let mut joints = mk([0.0, 1.0, 0.01]);
+        assert_eq!(pull_inside(&mut joints, &tube), 0);
+        assert_eq!(joints[1].position, [0.0, 1.0, 0.01]);
+        // Far from the tube (further than a quarter of the bone): the bone search
+        // brings it in next to the base.
+        let far = [1.0, 0.0, 0.3];
+        let mut joints = mk(far);
+        assert_eq!(pull_inside(&mut joints, &tube), 1);
+        assert!(tube(joints[1].position));
+        assert!(vec3::dist(joints[1].position, base) < 0.1);
     }
 }

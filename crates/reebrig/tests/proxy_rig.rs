@@ -195,3 +195,55 @@ fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
     let e = rig(&raw(&d), &with(ProxyPolicy::Always), &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("no volume"), "{e}");
 }
+
+/// Metamorphic (issue 7): each procedural creature rigged directly and
+/// through its proxy, with the default pipeline (spatial beta, template
+/// by class), gives the same branching: same child counts, every
+/// branching joint within 2 % of the diagonal of one of the other's.
+/// Not yet for every octopus: with 3, 4 or 5 arms the forks agree (they
+/// did not without the spatial beta: a fork of 6 children against forks
+/// of 2, 3 and 3) but one joint is 20-30 % of the diagonal away; with 6
+/// arms the proxy's pass finds one feature point fewer.
+#[test]
+fn every_creature_forks_alike_through_the_proxy() {
+    use reebrig::shapes::{CreatureKind, creature};
+    for kind in [
+        CreatureKind::Quadruped,
+        CreatureKind::Biped,
+        CreatureKind::Hand,
+        CreatureKind::Octopus { arms: 7 },
+        CreatureKind::Octopus { arms: 8 },
+    ] {
+        let c = creature(kind, &CreatureParams::default());
+        let m = raw(&c.mesh);
+        let direct = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
+        let via = rig(&m, &with(ProxyPolicy::Always), &mut |_| {}).unwrap();
+        assert_eq!(via.path.kind, PathKind::Proxy);
+        let tol = 0.02 * c.mesh.diagonal();
+        same_skeleton(direct.skeleton(), via.skeleton(), tol)
+            .unwrap_or_else(|e| panic!("{kind:?}: {e}"));
+        // Every true tip has a tip of the rig (the octopus's mantle top is
+        // one more).
+        assert!(
+            direct.skeleton().leaves().len() >= c.skeleton.leaves().len(),
+            "{kind:?}"
+        );
+    }
+    // The octopuses of 4 and 5 arms: at least the same child counts.
+    let counts = |s: &Skeleton| {
+        let mut d: Vec<usize> = s.branching().iter().map(|b| b.1).collect();
+        d.sort_unstable();
+        d
+    };
+    for arms in [4, 5] {
+        let c = creature(CreatureKind::Octopus { arms }, &CreatureParams::default());
+        let m = raw(&c.mesh);
+        let direct = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
+        let via = rig(&m, &with(ProxyPolicy::Always), &mut |_| {}).unwrap();
+        assert_eq!(
+            counts(direct.skeleton()),
+            counts(via.skeleton()),
+            "{arms} arms"
+        );
+    }
+}

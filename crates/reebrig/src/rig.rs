@@ -124,7 +124,11 @@ pub struct RigOptions {
     /// legs come out as twins, figure 3.3), spatial beta 1 (also merges
     /// two saddles whose arc is shorter in space than the radius of its
     /// contours: one junction however the field orders it, so that the
-    /// proxy and the direct path, or two nearby meshes, fork alike). Automatic
+    /// proxy and the direct path fork alike; 13 -> 17 of the 26 clean
+    /// shared meshes agree. The cost: the procedural hand's knuckles merge
+    /// into one fork, its chamfer to the true skeleton 0.021 -> 0.026 of
+    /// the diagonal. Below 1 the hand keeps its knuckles but
+    /// magicarticulate_pig no longer classifies as a quadruped). Automatic
     /// alpha here keeps the branch of every feature point and removes every
     /// other extremum (there are none with the robust Laplacian).
     pub simplify: SimplifyOptions,

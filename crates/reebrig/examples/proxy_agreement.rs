@@ -5,6 +5,13 @@
 //! the class, and the branching comparison with and without the template.
 //!
 //! `cargo run --release --example proxy_agreement -- DIR [RES] [FILTER]`
+//!
+//! Environment: `QUICK` rigs each mesh once per path with the default
+//! pipeline (as `tests/proxy_shared_meshes.rs`) and prints the verdict and
+//! both child-count lists; `VERBOSE` lists the simplified graph's degrees,
+//! the branching joints and those with no partner within 2 %; `SBETA`,
+//! `BETA` set the spatial and field beta, `NOTEMPLATE`, `NOAXIS`,
+//! `NOPULL` turn off the template, the axis merging, the pull inside.
 
 use reebrig::proxy::{ProxyOptions, ProxyPolicy};
 use reebrig::rig::{Rig, RigOptions, rig};

@@ -71,13 +71,15 @@ fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
     // nearby saddles differently (a fork of 4 children against two of 2
     // and 3). 16 with the spatial beta (saddle-saddle arcs shorter in
     // space than their contours' radius contracted on both paths: homer,
-    // horse_quad, magicarticulate dog, scorpion); 17 when an outside tip
+    // horse_quad, magicarticulate dog and scorpion now agree, the
+    // armadillo no longer: the same simplified graph, but a symmetry axis
+    // of 2 nodes against 3, which moves a child between two forks); 17 when an outside tip
     // first looks for the inside around itself rather than down its
     // straight bone (the elephant's tusks). Left (session 4): pdance (the
     // proxy webs two fingers), pjump (genus 1 vs 0), 3holes (a loop cut
     // elsewhere), pig (genus 4, saddles split differently), armadillo (the
     // symmetry axis has 2 vs 3 nodes), centaur (the template; the generic
-    // skeletons agree), octopus (the head rerun's source), cow and spot (a
+    // skeletons agree), octopus (the head rerun's source), armadillo, cow and spot (a
     // fork 8.5 and 3.6 % away). A floor that must not regress; the issue's
     // aim is all of them.
     assert!(agree * 100 >= total * FLOOR_PERCENT, "{agree} of {total}");

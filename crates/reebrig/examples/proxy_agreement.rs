@@ -5,6 +5,13 @@
 //! the class, and the branching comparison with and without the template.
 //!
 //! `cargo run --release --example proxy_agreement -- DIR [RES] [FILTER]`
+//!
+//! Environment: `QUICK` rigs each mesh once per path with the default
+//! pipeline (as `tests/proxy_shared_meshes.rs`) and prints the verdict and
+//! both child-count lists; `VERBOSE` lists the simplified graph's degrees,
+//! the branching joints and those with no partner within 2 %; `SBETA`,
+//! `BETA` set the spatial and field beta, `NOTEMPLATE`, `NOAXIS`,
+//! `NOPULL` turn off the template, the axis merging, the pull inside.
 
 use reebrig::proxy::{ProxyOptions, ProxyPolicy};
 use reebrig::rig::{Rig, RigOptions, rig};
@@ -69,13 +76,102 @@ fn main() {
                 },
                 ..RigOptions::default()
             };
+            if let Some(b) = std::env::var("SBETA").ok().and_then(|s| s.parse().ok()) {
+                o.simplify.spatial_beta = b;
+            }
+            if let Some(b) = std::env::var("BETA").ok().and_then(|s| s.parse().ok()) {
+                o.simplify.beta = b;
+            }
+            if std::env::var("NOPULL").is_ok() {
+                o.embed.pull_inside = false;
+            }
+            if std::env::var("NOAXIS").is_ok() {
+                o.embed.merge_axis = false;
+            }
             if !template {
                 o.morphology.template = reebrig::morphology::Template::None;
             }
             o
         };
-        let dg = rig(&raw, &opts(ProxyPolicy::Never, false), &mut |_| {}).expect("direct");
-        let pg = rig(&raw, &opts(ProxyPolicy::Always, false), &mut |_| {}).expect("proxy");
+        let quick = std::env::var("QUICK").is_ok();
+        let tmpl = std::env::var("NOTEMPLATE").is_err();
+        let dg = rig(&raw, &opts(ProxyPolicy::Never, quick && tmpl), &mut |_| {}).expect("direct");
+        let pg = rig(&raw, &opts(ProxyPolicy::Always, quick && tmpl), &mut |_| {}).expect("proxy");
+        if quick {
+            let sk = |r: &Rig| {
+                let mut d: Vec<usize> = r.skeleton().branching().iter().map(|x| x.1).collect();
+                d.retain(|&x| x > 0);
+                d.sort_unstable();
+                format!("{d:?}")
+            };
+            let diag = dg.conditioned.mesh.diagonal();
+            let verdict = match dg.skeleton().branching_distance(pg.skeleton()) {
+                Err(_) => "topology".to_string(),
+                Ok(w) => format!("{:.1} %", 100.0 * w / diag),
+            };
+            let ok = dg
+                .skeleton()
+                .branching_distance(pg.skeleton())
+                .is_ok_and(|w| w <= 0.02 * diag);
+            total += 1;
+            agree_default += ok as usize;
+            if std::env::var("VERBOSE").is_ok() {
+                for (name, r) in [("direct", &dg), ("proxy", &pg)] {
+                    let mut deg: Vec<usize> = r.simplified.degrees();
+                    deg.retain(|&d| d >= 3);
+                    deg.sort_unstable();
+                    eprintln!(
+                        "  {name} simplified degrees {deg:?} loops {} axis {:?} root {:?} pulled {}",
+                        r.simplified.loops(),
+                        r.embedded.symmetry.axis_nodes.len(),
+                        r.skeleton()
+                            .joints()
+                            .iter()
+                            .position(|j| j.parent.is_none()),
+                        r.embedded.pulled_inside
+                    );
+                    let sk = r.skeleton();
+                    let other = if name == "direct" { &pg } else { &dg };
+                    for (p, c) in sk.branching() {
+                        let d = other
+                            .skeleton()
+                            .branching()
+                            .iter()
+                            .filter(|q| q.1 == c)
+                            .map(|q| reebrig::mesh::vec3::dist(q.0, p))
+                            .fold(f64::INFINITY, f64::min);
+                        if d > 0.02 * diag {
+                            let j = sk.nearest_joint(p);
+                            eprintln!(
+                                "  FAR {name} {c} kids {} off by {:.1} %: {:?}",
+                                sk.joints()[j.idx()].name,
+                                100.0 * d / diag,
+                                sk.joints()[j.idx()].origin
+                            );
+                        }
+                    }
+                    for (p, c) in sk.branching() {
+                        let j = sk.nearest_joint(p);
+                        eprintln!(
+                            "  {name} {c} kids at {:.3?} {}",
+                            p.map(|x| x / diag),
+                            sk.joints()[j.idx()].name
+                        );
+                    }
+                }
+            }
+            println!(
+                "{}\t{}\t{}\t{}\t{}\t{:?}/{:?}",
+                cells[c_file],
+                if ok { "agree" } else { "differs" },
+                verdict,
+                sk(&dg),
+                sk(&pg),
+                dg.morphology.class,
+                pg.morphology.class
+            );
+            continue;
+        }
         let dd = rig(&raw, &opts(ProxyPolicy::Never, true), &mut |_| {}).expect("direct");
         let pd = rig(&raw, &opts(ProxyPolicy::Always, true), &mut |_| {}).expect("proxy");
         let diag = dg.conditioned.mesh.diagonal();

@@ -11,7 +11,9 @@
 //!   it as two single branches), the unpaired tips hanging from that
 //!   saddle that are at least half as long as the longest paired limb
 //!   (short bumps leave the body where it is thick, so their contours
-//!   would win). Between two ends (head and tail), the head is the
+//!   would win), unless two of them are as long as each other (within a
+//!   quarter: a pair of legs the weights did not pair, as the source's own
+//!   leg weighs most of the field). Between two ends (head and tail), the head is the
 //!   thicker: the mean contour length at 25, 50 and 75 % of the tip's arc
 //!   (measured on the shared quadrupeds, see the project notes: a tail is a
 //!   thin tube, a head is not). Confidence: `1 - thin / thick` (0: no
@@ -399,14 +401,32 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<(usize, usize)>, usize) {
                         .chain(&sym.rotational)
                         .flat_map(|c| c.arcs.iter().copied())
                         .collect();
+                    let mut lens = Vec::new();
                     for (k, a) in s.arcs.iter().enumerate() {
                         if (a.from == m || a.to == m) && k != axis_arc && !paired.contains(&k) {
                             let (o, len) = reach(m, k);
                             if deg[o] == 1 && len >= 0.5 * limb && w[k] >= 0.25 * limb_weight {
                                 far.push((o, k));
+                                lens.push(len);
                             }
                         }
                     }
+                    // Two such tips as long as each other (within a
+                    // quarter) are a pair of legs the weights did not pair
+                    // (the source's own leg weighs most of the field:
+                    // magicarticulate_pig's hind feet, 0.53 and 0.08), not
+                    // a head or a tail, which is alone at its end.
+                    let alike = |i: usize| {
+                        (0..lens.len()).any(|j| {
+                            j != i && (lens[i] - lens[j]).abs() <= 0.25 * lens[i].max(lens[j])
+                        })
+                    };
+                    let keep: Vec<bool> = (0..far.len()).map(|i| !alike(i)).collect();
+                    let mut i = 0;
+                    far.retain(|_| {
+                        i += 1;
+                        keep[i - 1]
+                    });
                 }
             }
             far_end.push(far);

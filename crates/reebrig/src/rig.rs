@@ -19,7 +19,9 @@
 //!   the skeleton and the weights are computed on a closed volumetric
 //!   proxy ([`crate::proxy`], [`Rig::proxy`]). Automatic feature points
 //!   are found on the conditioned mesh (pieces left out) and snapped to
-//!   the proxy; joints that end up outside the mesh as read (tips on the
+//!   the proxy (above [`ProxyOptions::vertex_budget`]: on the proxy
+//!   itself, whose winding numbers then come from the soup clustered at
+//!   half a proxy cell, see "Large meshes" below); joints that end up outside the mesh as read (tips on the
 //!   proxy's surface) move along their bone to just inside it. Every
 //!   vertex as read takes
 //!   the weights of its closest proxy surface point; small separate
@@ -28,6 +30,13 @@
 //!   with the root ([`Pieces::Ignore`], also left out of the proxy).
 //!   Should the proxy fail under `Auto` (a flat sheet has no volume), the
 //!   direct path is taken with a warning.
+//!
+//! Large meshes (issue 7): above the vertex budget, only what the output
+//! needs is computed on the mesh as read: its conditioning (orientation,
+//! components, pieces), the clustered soup the proxy samples, and the
+//! transfer of the weights, a closest-point query per vertex on the
+//! proxy's tree. `examples/large_rig.rs` times each stage of a
+//! subdivided shared mesh; `benches/large.rs` measures the scaling.
 //!
 //! Timings of every stage are in [`Rig::timings`]; the library never prints.
 //!
@@ -55,7 +64,7 @@ use crate::morphology::{HeadReport, Morphology, MorphologyInput, MorphologyOptio
 use crate::proxy::bvh::Bvh;
 use crate::proxy::{
     PathKind, Pieces, Proxy, ProxyError, ProxyOptions, ProxyPolicy, RigPath, build_proxy_with,
-    choose_path, weights_at,
+    choose_path, weights_at, weights_near,
 };
 use crate::reeb::{ArcId, Place, ReebError, ReebGraph, contour, reeb_graph};
 use crate::simplify::{Graph, GraphError, Simplified, SimplifyOptions, simplify};
@@ -322,6 +331,11 @@ fn raw_to_conditioned(raw: &RawMesh, c: &Conditioned) -> Vec<u32> {
             map[old as usize] = new as u32;
         }
     }
+    // Vertices the conditioning dropped (unused, or welded away) find a
+    // conditioned vertex at their position; most meshes have none.
+    if !map.contains(&u32::MAX) {
+        return map;
+    }
     let key = |p: [f64; 3]| p.map(f64::to_bits);
     let mut by_pos: HashMap<[u64; 3], u32> = HashMap::new();
     for (new, p) in c.mesh.positions().iter().enumerate() {
@@ -429,17 +443,23 @@ fn transfer_to_raw(
             })
         })
         .collect();
+    // Each vertex's closest proxy point is searched from the previous
+    // one's (a hint: the answer does not depend on it, so neither on the
+    // thread count).
     (0..raw.positions.len())
         .into_par_iter()
-        .map(|r| {
-            let n = raw_map[r];
-            if n != u32::MAX
-                && let Some(w) = &piece_weights[comp[n as usize] as usize]
-            {
-                return w.clone();
-            }
-            weights_at(proxy, proxy_weights, raw.positions[r])
-        })
+        .map_init(
+            || None,
+            |hint, r| {
+                let n = raw_map[r];
+                if n != u32::MAX
+                    && let Some(w) = &piece_weights[comp[n as usize] as usize]
+                {
+                    return w.clone();
+                }
+                weights_near(proxy, proxy_weights, raw.positions[r], hint)
+            },
+        )
         .collect()
 }
 
@@ -506,6 +526,11 @@ fn rig_pass(
 
     let mut path = choose_path(&conditioned, opts.proxy, opts.proxy_options.vertex_budget);
     let pieces = find_pieces(&conditioned.mesh, opts.piece_size);
+    // Above the vertex budget (issue 7, large meshes): the proxy's soup is
+    // clustered and the feature points are searched on the proxy.
+    let large = path.kind == PathKind::Proxy
+        && opts.proxy_options.vertex_budget > 0
+        && conditioned.mesh.num_vertices() > opts.proxy_options.vertex_budget;
     let mut proxy = None;
     let mut soup_tree = None;
     if path.kind == PathKind::Proxy {
@@ -525,11 +550,23 @@ fn rig_pass(
         let (built, tree) = match reused {
             Some((p, tree)) => (Ok(p), tree),
             None => {
-                let tree = Bvh::new(cm.positions(), &faces);
-                (
-                    build_proxy_with(&tree, cm.positions(), &faces, &opts.proxy_options),
-                    tree,
-                )
+                // Above the budget, the winding numbers are those of the
+                // soup clustered at a fraction of the proxy's cell.
+                let clustered = large.then(|| {
+                    let cell = crate::proxy::cluster::cell_for(
+                        cm.positions(),
+                        &faces,
+                        opts.proxy_options.resolution,
+                    );
+                    crate::proxy::cluster::cluster(cm.positions(), &faces, cell)
+                });
+                let (positions, faces) = match &clustered {
+                    Some(c) => (&c.positions[..], &c.faces[..]),
+                    None => (cm.positions(), &faces[..]),
+                };
+                let tree = Bvh::new(positions, faces);
+                let b = build_proxy_with(&tree, positions, faces, &opts.proxy_options);
+                (b, tree)
             }
         };
         match built {
@@ -583,7 +620,7 @@ fn rig_pass(
         // mesh (pieces left out), snapped to the proxy. The proxy's own
         // surface has small bumps that would add tips, and this keeps the
         // limbs those of the asset.
-        Features::Auto if proxy.is_some() => {
+        Features::Auto if proxy.is_some() && !large => {
             let cm = &conditioned.mesh;
             // The source on the conditioned mesh too: the tips are local
             // maxima of the distance from it, as on the direct path.

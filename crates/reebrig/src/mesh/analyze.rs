@@ -397,20 +397,67 @@ pub(crate) struct EdgeGroups {
     starts: Vec<u32>,
 }
 
-impl EdgeGroups {
-    pub(crate) fn new(faces: &[[u32; 3]]) -> Self {
-        let mut keyed: Vec<(u64, u32)> = Vec::with_capacity(3 * faces.len());
-        for (f, t) in faces.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                if a == b {
-                    continue;
-                }
-                let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-                keyed.push((((lo as u64) << 32) | hi as u64, (3 * f + k) as u32));
+/// The half-edges `3 f + k` of `faces` (side `k` from corner `k` to
+/// corner `k + 1`) keyed by their undirected edge `(lo << 32) | hi`,
+/// sorted by (key, half-edge); sides with two equal corners left out.
+///
+/// The same list as sorting every (key, half-edge) pair, built in O(F):
+/// a counting sort on the smaller end (the half-edges arrive in
+/// increasing order), then a sort of each end's few entries by key.
+pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
+    let nv = faces
+        .iter()
+        .flat_map(|t| t.iter())
+        .max()
+        .map_or(0, |&m| m as usize + 1);
+    let mut start = vec![0u32; nv + 1];
+    for t in faces {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            if a != b {
+                start[a.min(b) as usize + 1] += 1;
             }
         }
-        keyed.sort_unstable();
+    }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut keyed = vec![(0u64, 0u32); start[nv] as usize];
+    for (f, t) in faces.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            if a == b {
+                continue;
+            }
+            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+            let slot = &mut fill[lo as usize];
+            keyed[*slot as usize] = (((lo as u64) << 32) | hi as u64, (3 * f + k) as u32);
+            *slot += 1;
+        }
+    }
+    for v in 0..nv {
+        let bucket = &mut keyed[start[v] as usize..start[v + 1] as usize];
+        // Insertion sort: a vertex has a handful of edges (a sort for the
+        // hub of a fan).
+        if bucket.len() > 32 {
+            bucket.sort_unstable();
+            continue;
+        }
+        for i in 1..bucket.len() {
+            let mut j = i;
+            while j > 0 && bucket[j - 1] > bucket[j] {
+                bucket.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+    keyed
+}
+
+impl EdgeGroups {
+    pub(crate) fn new(faces: &[[u32; 3]]) -> Self {
+        let keyed = sorted_edge_keys(faces);
         let mut starts = Vec::new();
         for i in 0..keyed.len() {
             if i == 0 || keyed[i].0 != keyed[i - 1].0 {
@@ -546,6 +593,36 @@ impl UnionFind {
 
 #[cfg(test)]
 mod tests {
+
+    /// The counting sort gives the list that sorting every (key,
+    /// half-edge) pair gives: on a torus, an open sphere, a soup with
+    /// repeated corners, and a fan whose hub has more than 32 edges.
+    #[test]
+    fn sorted_edge_keys_equal_a_full_sort() {
+        let brute = |faces: &[[u32; 3]]| {
+            let mut keyed = Vec::new();
+            for (f, t) in faces.iter().enumerate() {
+                for k in 0..3 {
+                    let (a, b) = (t[k], t[(k + 1) % 3]);
+                    if a != b {
+                        let (lo, hi) = (a.min(b), a.max(b));
+                        keyed.push((((lo as u64) << 32) | hi as u64, (3 * f + k) as u32));
+                    }
+                }
+            }
+            keyed.sort();
+            keyed
+        };
+        let torus = crate::shapes::torus(1.0, 0.3, 24, 12).into_parts().1;
+        let open = crate::shapes::sphere_with_holes(3, 3).into_parts().1;
+        let soup: Vec<[u32; 3]> = vec![[0, 1, 2], [2, 1, 0], [3, 3, 1], [4, 0, 4], [1, 2, 0]];
+        let fan: Vec<[u32; 3]> = (0..50).map(|i| [0, 1 + i, 1 + (i + 1) % 50]).collect();
+        for faces in [&torus[..], &open[..], &soup[..], &fan[..]] {
+            assert_eq!(sorted_edge_keys(faces), brute(faces));
+        }
+        assert!(sorted_edge_keys(&[]).is_empty());
+    }
+
     use super::*;
     use crate::shapes::{icosphere, torus};
 

@@ -302,20 +302,50 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
         src.push(f as u32);
     }
     if opts.drop_duplicate {
-        let mut order: Vec<([u32; 3], u32)> = faces
+        // Faces grouped by their smallest vertex (a counting sort, faces
+        // in increasing order), then each group sorted by the other two:
+        // every face after the first with the same vertex set goes.
+        let sorted: Vec<[u32; 3]> = faces
             .iter()
-            .enumerate()
-            .map(|(f, t)| {
+            .map(|t| {
                 let mut k = *t;
                 k.sort_unstable();
-                (k, f as u32)
+                k
             })
             .collect();
-        order.sort_unstable();
+        let (start, list) = {
+            let mut start = vec![0u32; nv + 1];
+            for k in &sorted {
+                start[k[0] as usize + 1] += 1;
+            }
+            for v in 0..nv {
+                start[v + 1] += start[v];
+            }
+            let mut fill = start.clone();
+            let mut list = vec![0u32; sorted.len()];
+            for (f, k) in sorted.iter().enumerate() {
+                list[fill[k[0] as usize] as usize] = f as u32;
+                fill[k[0] as usize] += 1;
+            }
+            (start, list)
+        };
         let mut keep = vec![true; faces.len()];
-        for w in order.windows(2) {
-            if w[0].0 == w[1].0 {
-                keep[w[1].1 as usize] = false;
+        let mut group: Vec<(u32, u32, u32)> = Vec::new();
+        for v in 0..nv {
+            let fs = &list[start[v] as usize..start[v + 1] as usize];
+            if fs.len() < 2 {
+                continue;
+            }
+            group.clear();
+            group.extend(fs.iter().map(|&f| {
+                let k = sorted[f as usize];
+                (k[1], k[2], f)
+            }));
+            group.sort_unstable();
+            for w in group.windows(2) {
+                if (w[0].0, w[0].1) == (w[1].0, w[1].1) {
+                    keep[w[1].2 as usize] = false;
+                }
             }
         }
         report.duplicate_faces_removed = keep.iter().filter(|&&k| !k).count();

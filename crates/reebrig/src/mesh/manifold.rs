@@ -196,15 +196,9 @@ impl ManifoldMesh {
         // Pair half-edges by sorting on the undirected key.
         let nh = 3 * nf;
         let from = |h: usize| faces[h / 3][h % 3];
-        let to = |h: usize| faces[h / 3][(h % 3 + 1) % 3];
-        let mut keyed: Vec<(u64, u32)> = (0..nh)
-            .map(|h| {
-                let (a, b) = (from(h), to(h));
-                let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-                (((lo as u64) << 32) | hi as u64, h as u32)
-            })
-            .collect();
-        keyed.sort_unstable();
+        // No face has two equal corners (checked above): every half-edge
+        // is listed.
+        let keyed = super::analyze::sorted_edge_keys(&faces);
         let mut twin = vec![NONE; nh];
         let mut edge_of = vec![0u32; nh];
         let mut edges = Vec::with_capacity(nh / 2 + 1);

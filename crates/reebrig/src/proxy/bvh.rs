@@ -53,10 +53,30 @@ struct Node {
     children: [u32; 2],
 }
 
+/// What the closest-point query reads of a node (a compact copy of
+/// [`Node`]'s box and links: the query touches 64 bytes per node, not
+/// the whole node with its moments).
+#[derive(Clone, Copy, Debug)]
+struct Slim {
+    lo: [f64; 3],
+    hi: [f64; 3],
+    start: u32,
+    count: u32,
+    children: [u32; 2],
+}
+
+/// Most entries on the closest-point query's stack: the median split
+/// halves the triangles at every level, so a tree over fewer than 2^32
+/// triangles is at most 32 levels deep and the stack holds at most one
+/// entry per level plus one.
+const STACK: usize = 64;
+
 /// The hierarchy; borrows nothing (positions are copied per triangle).
 #[derive(Clone, Debug)]
 pub(crate) struct Bvh {
     nodes: Vec<Node>,
+    /// The nodes' boxes and links, in the same order.
+    slim: Vec<Slim>,
     /// Triangle corners in tree order.
     tris: Vec<[[f64; 3]; 3]>,
     /// Tree order -> input face index.
@@ -72,6 +92,9 @@ pub(crate) struct Closest {
     pub bary: [f64; 3],
     /// Distance.
     pub distance: f64,
+    /// The face's place in the tree order (a hint for
+    /// [`Bvh::closest_near`]).
+    pub slot: u32,
 }
 
 impl Bvh {
@@ -93,7 +116,22 @@ impl Bvh {
             build(&mut nodes, &mut order, 0, &centroids, &tris_in);
         }
         let tris = order.iter().map(|&f| tris_in[f as usize]).collect();
-        Bvh { nodes, tris, order }
+        let slim = nodes
+            .iter()
+            .map(|n| Slim {
+                lo: n.lo,
+                hi: n.hi,
+                start: n.start,
+                count: n.count,
+                children: n.children,
+            })
+            .collect();
+        Bvh {
+            nodes,
+            slim,
+            tris,
+            order,
+        }
     }
 
     /// The triangles' corners (in tree order).
@@ -151,24 +189,45 @@ impl Bvh {
     }
 
     /// The closest point of the soup to `q` (None for an empty tree).
+    /// Ties: the first found in the traversal (nearer child first).
     pub(crate) fn closest(&self, q: [f64; 3]) -> Option<Closest> {
-        if self.nodes.is_empty() {
+        self.closest_near(q, None)
+    }
+
+    /// [`Bvh::closest`], faster when `hint` (a [`Closest::slot`], say the
+    /// answer for a nearby point) is close to `q`: the search starts with
+    /// the hint's distance as its bound. The answer is the same whatever
+    /// the hint: the first triangle at the least distance in the traversal
+    /// order is never pruned by a bound above that distance, and the bound
+    /// is the next float above the hint's (its own distance is accepted).
+    pub(crate) fn closest_near(&self, q: [f64; 3], hint: Option<u32>) -> Option<Closest> {
+        if self.slim.is_empty() {
             return None;
         }
         let mut best = (f64::INFINITY, 0usize, [1.0, 0.0, 0.0]);
-        let mut stack = vec![(0u32, box_dist2(&self.nodes[0], q))];
-        while let Some((n, d2)) = stack.pop() {
+        if let Some(h) = hint.filter(|&h| (h as usize) < self.tris.len()) {
+            let t = &self.tris[h as usize];
+            let (p, bary) = closest_on_triangle(q, t[0], t[1], t[2]);
+            let e = sub(p, q);
+            best = (dot(e, e).next_up(), h as usize, bary);
+        }
+        let mut stack = [(0u32, 0.0f64); STACK];
+        stack[0] = (0, box_dist2(&self.slim[0], q));
+        let mut len = 1;
+        while len > 0 {
+            len -= 1;
+            let (n, d2) = stack[len];
             if d2 >= best.0 {
                 continue;
             }
-            let node = &self.nodes[n as usize];
+            let node = &self.slim[n as usize];
             if node.count > 0 {
                 let s = node.start as usize;
                 for (k, t) in self.tris[s..s + node.count as usize].iter().enumerate() {
                     let (p, bary) = closest_on_triangle(q, t[0], t[1], t[2]);
                     let e = sub(p, q);
                     let dd = dot(e, e);
-                    // Ties: the smaller tree index (deterministic).
+                    // Ties: the first found (deterministic).
                     if dd < best.0 {
                         best = (dd, s + k, bary);
                     }
@@ -177,22 +236,24 @@ impl Bvh {
             }
             let [a, b] = node.children;
             let (da, db) = (
-                box_dist2(&self.nodes[a as usize], q),
-                box_dist2(&self.nodes[b as usize], q),
+                box_dist2(&self.slim[a as usize], q),
+                box_dist2(&self.slim[b as usize], q),
             );
             // Nearer child last, so it is popped first.
-            if da <= db {
-                stack.push((b, db));
-                stack.push((a, da));
+            let (first, second) = if da <= db {
+                ((b, db), (a, da))
             } else {
-                stack.push((a, da));
-                stack.push((b, db));
-            }
+                ((a, da), (b, db))
+            };
+            stack[len] = first;
+            stack[len + 1] = second;
+            len += 2;
         }
         Some(Closest {
             face: self.order[best.1],
             bary: best.2,
             distance: best.0.sqrt(),
+            slot: best.1 as u32,
         })
     }
 
@@ -405,7 +466,7 @@ fn build(
 }
 
 /// Squared distance from `q` to a node's box.
-fn box_dist2(node: &Node, q: [f64; 3]) -> f64 {
+fn box_dist2(node: &Slim, q: [f64; 3]) -> f64 {
     (0..3)
         .map(|k| {
             let e = (node.lo[k] - q[k]).max(0.0).max(q[k] - node.hi[k]);
@@ -569,6 +630,48 @@ mod tests {
             assert!(c.bary.iter().all(|&b| b >= -1e-12));
         }
         assert!(Bvh::new(&[], &[]).closest([0.0; 3]).is_none());
+    }
+
+    /// A hint never changes the answer (face, barycentric point, distance:
+    /// bit for bit): the hints are the answers for other points, near and
+    /// far, and slots out of range; the distance is the brute force's.
+    /// The points include ones on the surface (corners and edge midpoints,
+    /// where several triangles tie).
+    #[test]
+    fn closest_near_is_closest_whatever_the_hint() {
+        let t = torus(1.0, 0.3, 40, 20);
+        let bvh = Bvh::new(t.positions(), t.faces());
+        let mut qs = points(300, -1.5, 1.5, 11);
+        qs.extend(t.positions().iter().step_by(7).copied());
+        qs.extend(t.faces().iter().step_by(5).map(|f| {
+            let (a, b) = (t.positions()[f[0] as usize], t.positions()[f[1] as usize]);
+            scale(add(a, b), 0.5)
+        }));
+        let answers: Vec<Closest> = qs.iter().map(|&q| bvh.closest(q).unwrap()).collect();
+        let n = bvh.triangles().len() as u32;
+        for (i, &q) in qs.iter().enumerate() {
+            let plain = answers[i];
+            let mut brute = f64::INFINITY;
+            for f in t.faces() {
+                let p = f.map(|v| t.positions()[v as usize]);
+                let (x, _) = closest_on_triangle(q, p[0], p[1], p[2]);
+                brute = brute.min(norm(sub(x, q)));
+            }
+            assert!((plain.distance - brute).abs() < 1e-12);
+            let hints = [
+                answers[(i + 1) % qs.len()].slot,
+                answers[(i + 97) % qs.len()].slot,
+                plain.slot,
+                0,
+                n - 1,
+                n,
+                u32::MAX,
+            ];
+            for h in hints {
+                let c = bvh.closest_near(q, Some(h)).unwrap();
+                assert_eq!(c, plain, "point {i}, hint {h}");
+            }
+        }
     }
 
     #[test]

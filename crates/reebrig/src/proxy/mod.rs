@@ -89,6 +89,7 @@
 //! ```
 
 pub(crate) mod bvh;
+pub(crate) mod cluster;
 mod sheets;
 mod topology;
 
@@ -535,9 +536,22 @@ pub(crate) fn weights_at(
     proxy_weights: &[Vec<(JointId, f64)>],
     p: [f64; 3],
 ) -> Vec<(JointId, f64)> {
-    let Some(c) = proxy.tree.closest(p) else {
+    weights_near(proxy, proxy_weights, p, &mut None)
+}
+
+/// [`weights_at`] with a hint for the closest-point search (the same
+/// answer, faster when `hint` was found for a point near `p`; it is
+/// replaced by this point's).
+pub(crate) fn weights_near(
+    proxy: &Proxy,
+    proxy_weights: &[Vec<(JointId, f64)>],
+    p: [f64; 3],
+    hint: &mut Option<u32>,
+) -> Vec<(JointId, f64)> {
+    let Some(c) = proxy.tree.closest_near(p, *hint) else {
         return vec![(JointId(0), 1.0)];
     };
+    *hint = Some(c.slot);
     let t = proxy.mesh.faces()[c.face as usize];
     let mut row: Vec<(JointId, f64)> = Vec::with_capacity(12);
     for (k, &v) in t.iter().enumerate() {

@@ -5,31 +5,27 @@
 //! printed, with the GLB written to memory.
 //!
 //! `cargo run --release --example large_rig -- FILE [N]` (N: 2 000 000).
+//! Also prints the CPU time (the process's, Linux) and compares the
+//! skeleton with the rig of the file as read (farthest joint from the
+//! other skeleton's nearest, relative to the diagonal).
 
-use std::collections::HashMap;
 use std::time::Instant;
 
-/// One 1-to-4 split of every triangle (shared edge midpoints).
-fn subdivide(positions: &mut Vec<[f64; 3]>, faces: &[[u32; 3]]) -> Vec<[u32; 3]> {
-    let mut mid: HashMap<(u32, u32), u32> = HashMap::with_capacity(faces.len() * 3 / 2);
-    let mut out = Vec::with_capacity(faces.len() * 4);
-    for t in faces {
-        let mut m = [0u32; 3];
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let key = (a.min(b), a.max(b));
-            m[k] = *mid.entry(key).or_insert_with(|| {
-                let (p, q) = (positions[a as usize], positions[b as usize]);
-                positions.push([0, 1, 2].map(|i| 0.5 * (p[i] + q[i])));
-                positions.len() as u32 - 1
-            });
-        }
-        out.push([t[0], m[0], m[2]]);
-        out.push([t[1], m[1], m[0]]);
-        out.push([t[2], m[2], m[1]]);
-        out.push(m);
+/// User + system seconds of this process (Linux `/proc/self/stat`; 0
+/// elsewhere).
+fn cpu_seconds() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let fields: Vec<&str> = s
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let tick = |i: usize| fields.get(i).and_then(|x| x.parse::<f64>().ok());
+    match (tick(11), tick(12)) {
+        (Some(u), Some(s)) => (u + s) / 100.0,
+        _ => 0.0,
     }
-    out
 }
 
 fn main() {
@@ -39,19 +35,23 @@ fn main() {
         .get(2)
         .and_then(|s| s.parse().ok())
         .unwrap_or(2_000_000);
-    let mut raw = reebrig::io::read_mesh(std::path::Path::new(file)).expect("readable");
+    let original = reebrig::io::read_mesh(std::path::Path::new(file)).expect("readable");
+    let mut raw = original.clone();
     while raw.positions.len() < n {
-        raw.faces = subdivide(&mut raw.positions, &raw.faces);
+        raw.faces = reebrig::shapes::subdivide(&mut raw.positions, &raw.faces);
     }
     println!(
         "{file}: {} vertices, {} faces",
         raw.positions.len(),
         raw.faces.len()
     );
-    let t = Instant::now();
+    let (t, c) = (Instant::now(), cpu_seconds());
     let r =
         reebrig::rig::rig(&raw, &reebrig::rig::RigOptions::default(), &mut |_| {}).expect("rig");
-    let rig_s = t.elapsed().as_secs_f64();
+    let (rig_s, rig_cpu) = (t.elapsed().as_secs_f64(), cpu_seconds() - c);
+    for (stage, s) in &r.first_pass_timings {
+        println!("  first pass {:<12} {s:.3} s", stage.name());
+    }
     for (stage, s) in &r.timings {
         println!("  {:<12} {s:.3} s", stage.name());
     }
@@ -64,7 +64,8 @@ fn main() {
         r.proxy.as_ref().map_or(0, |p| p.mesh.num_vertices()),
         r.skeleton().len()
     );
-    let t = Instant::now();
+    println!("  rig CPU {rig_cpu:.3} s");
+    let (t, c) = (Instant::now(), cpu_seconds());
     let weights =
         reebrig::skin::SkinWeights::from_sparse(&r.weights, r.skeleton().len()).expect("weights");
     let rig = reebrig::export::Rig {
@@ -75,9 +76,56 @@ fn main() {
     };
     let bytes = reebrig::export::glb::glb_bytes(&rig, &reebrig::export::ExportOptions::default())
         .expect("glb");
+    let (glb_s, glb_cpu) = (t.elapsed().as_secs_f64(), cpu_seconds() - c);
     println!(
-        "  glb          {:.3} s ({} bytes)",
-        t.elapsed().as_secs_f64(),
+        "  glb          {glb_s:.3} s, CPU {glb_cpu:.3} s ({} bytes)",
         bytes.len()
+    );
+    let nv = raw.positions.len() as f64;
+    println!(
+        "  whole job {:.3} s wall, {:.3} s CPU: {:.2} / {:.2} us per vertex",
+        rig_s + glb_s,
+        rig_cpu + glb_cpu,
+        (rig_s + glb_s) * 1e6 / nv,
+        (rig_cpu + glb_cpu) * 1e6 / nv
+    );
+    // The same shape as read, rigged by the defaults (its own path): how
+    // far the large rig's joints are from its joints.
+    let o = reebrig::rig::rig(&original, &reebrig::rig::RigOptions::default(), &mut |_| {})
+        .expect("rig of the file as read");
+    let diag = reebrig::mesh::bounding_box(&original.positions)
+        .map_or(1.0, |(lo, hi)| reebrig::mesh::vec3::dist(lo, hi));
+    let far = |a: &reebrig::skeleton::Skeleton, b: &reebrig::skeleton::Skeleton| {
+        a.joints()
+            .iter()
+            .map(|j| {
+                b.joints()
+                    .iter()
+                    .map(|k| reebrig::mesh::vec3::dist(j.position, k.position))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+            / diag
+    };
+    let leaves = |s: &reebrig::skeleton::Skeleton| {
+        let mut children = vec![0; s.len()];
+        for j in s.joints() {
+            if let Some(p) = j.parent {
+                children[p.0 as usize] += 1;
+            }
+        }
+        children.iter().filter(|&&c| c == 0).count()
+    };
+    println!(
+        "  against the file as read ({} path, {} joints, {} leaves, {:?}): large {} joints, {} leaves, {:?}; farthest joint {:.1} % / {:.1} % of the diagonal (large to read / read to large)",
+        o.path.kind.name(),
+        o.skeleton().len(),
+        leaves(o.skeleton()),
+        o.morphology.class,
+        r.skeleton().len(),
+        leaves(r.skeleton()),
+        r.morphology.class,
+        100.0 * far(r.skeleton(), o.skeleton()),
+        100.0 * far(o.skeleton(), r.skeleton())
     );
 }

@@ -300,6 +300,11 @@ pub struct Rig {
     pub weights: Vec<Vec<(JointId, f64)>>,
     /// Seconds per stage, in order.
     pub timings: Vec<(Stage, f64)>,
+    /// Seconds per stage of the first pass when the pipeline ran again
+    /// with the head as source (its conditioning and proxy are reused,
+    /// so they appear here and as about 0 in [`Rig::timings`]); empty
+    /// when there was one pass.
+    pub first_pass_timings: Vec<(Stage, f64)>,
     /// Things the user should know (none is an error).
     pub warnings: Vec<String>,
 }
@@ -494,6 +499,8 @@ struct Pass {
     /// vertices (sorted): the same feature points with another one as the
     /// source change the values, not the matrix.
     solver: Option<(Vec<u32>, Rc<HarmonicSolver>)>,
+    /// Seconds per stage of the pass that conditioned the mesh.
+    timings: Vec<(Stage, f64)>,
 }
 
 /// One pass. A probe (`first` without a head) returns `None` when it finds
@@ -505,6 +512,7 @@ fn rig_pass(
     mut first: Option<Pass>,
 ) -> Result<Option<Rig>, RigError> {
     let pass_start = Instant::now();
+    let first_timings = first.as_ref().map(|f| f.timings.clone());
     let mut timings = Vec::new();
     let mut warnings = Vec::new();
     let mut clock = Instant::now();
@@ -537,19 +545,19 @@ fn rig_pass(
         progress(Stage::Proxy);
         let cm = &conditioned.mesh;
         let comp = cm.component_ids();
-        let faces: Vec<[u32; 3]> = match opts.pieces {
-            Pieces::Attach => cm.faces().to_vec(),
-            Pieces::Ignore => cm
-                .faces()
-                .iter()
-                .copied()
-                .filter(|t| !pieces[comp[t[0] as usize] as usize])
-                .collect(),
-        };
         let reused = first.as_mut().and_then(|f| f.proxy.take());
         let (built, tree) = match reused {
             Some((p, tree)) => (Ok(p), tree),
             None => {
+                let faces: Vec<[u32; 3]> = match opts.pieces {
+                    Pieces::Attach => cm.faces().to_vec(),
+                    Pieces::Ignore => cm
+                        .faces()
+                        .iter()
+                        .copied()
+                        .filter(|t| !pieces[comp[t[0] as usize] as usize])
+                        .collect(),
+                };
                 // Above the budget, the winding numbers are those of the
                 // soup clustered at a fraction of the proxy's cell.
                 let clustered = large.then(|| {
@@ -885,6 +893,7 @@ fn rig_pass(
             tree: own_tree.clone(),
             conditioned: Some((conditioned.clone(), raw_map.clone())),
             solver: Some((key.clone(), Rc::clone(&solver))),
+            timings: first_timings.clone().unwrap_or_else(|| timings.clone()),
         };
         match rig_pass(raw, &source_of(alt), progress, Some(pass)) {
             Ok(Some(r)) if r.morphology.class != crate::morphology::Class::Other => Some(r),
@@ -902,6 +911,7 @@ fn rig_pass(
                 tree: own_tree.clone(),
                 conditioned: Some((conditioned.clone(), raw_map.clone())),
                 solver: Some((key.clone(), Rc::clone(&solver))),
+                timings: first_timings.clone().unwrap_or_else(|| timings.clone()),
             };
             // A failing rerun keeps this pass (and says so).
             match rig_pass(raw, &source_of(head.node), progress, Some(pass)) {
@@ -931,6 +941,7 @@ fn rig_pass(
                     tree: own_tree.clone(),
                     conditioned: Some((conditioned.clone(), raw_map.clone())),
                     solver: Some((key.clone(), Rc::clone(&solver))),
+                    timings: first_timings.clone().unwrap_or_else(|| timings.clone()),
                 };
                 if let Ok(Some(r)) = rig_pass(raw, &source_of(tips[k]), progress, Some(pass)) {
                     return Ok(Some(r));
@@ -1050,6 +1061,7 @@ fn rig_pass(
         morphology,
         weights,
         timings,
+        first_pass_timings: first_timings.unwrap_or_default(),
         warnings,
     }))
 }

@@ -327,36 +327,33 @@ impl ManifoldMesh {
     }
 
     fn build_components(&mut self) {
+        // Union-find over the edges (the smaller root wins, so a set's
+        // root is its smallest vertex): components are numbered in the
+        // order of their smallest vertex.
         let nv = self.positions.len();
+        let mut uf = super::analyze::UnionFind::new(nv);
+        for e in &self.edges {
+            uf.union(e[0], e[1]);
+        }
         let mut comp = vec![NONE; nv];
-        let mut stack = Vec::new();
         let mut components = Vec::new();
         for s in 0..nv {
-            if comp[s] != NONE {
-                continue;
+            let r = uf.find(s as u32) as usize;
+            if r == s {
+                comp[s] = components.len() as u32;
+                components.push(Component {
+                    vertices: 0,
+                    edges: 0,
+                    faces: 0,
+                    boundary_loops: 0,
+                    euler_characteristic: 0,
+                    genus: 0,
+                    first_vertex: s as u32,
+                });
+            } else {
+                comp[s] = comp[r];
             }
-            let c = components.len() as u32;
-            comp[s] = c;
-            stack.push(s as u32);
-            let mut count = 0usize;
-            while let Some(v) = stack.pop() {
-                count += 1;
-                for w in self.one_ring(VertexId(v)) {
-                    if comp[w.idx()] == NONE {
-                        comp[w.idx()] = c;
-                        stack.push(w.0);
-                    }
-                }
-            }
-            components.push(Component {
-                vertices: count,
-                edges: 0,
-                faces: 0,
-                boundary_loops: 0,
-                euler_characteristic: 0,
-                genus: 0,
-                first_vertex: s as u32,
-            });
+            components[comp[s] as usize].vertices += 1;
         }
         for e in &self.edges {
             components[comp[e[0] as usize] as usize].edges += 1;

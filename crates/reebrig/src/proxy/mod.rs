@@ -553,19 +553,42 @@ pub(crate) fn weights_near(
     };
     *hint = Some(c.slot);
     let t = proxy.mesh.faces()[c.face as usize];
-    let mut row: Vec<(JointId, f64)> = Vec::with_capacity(12);
+    // Merged on the stack (a vertex of the proxy has a few joints), then
+    // one list of at most 4 is allocated.
+    let mut merged = [(JointId(0), 0.0f64); 16];
+    let mut spill: Vec<(JointId, f64)> = Vec::new();
+    let mut len = 0;
     for (k, &v) in t.iter().enumerate() {
         for &(j, w) in &proxy_weights[v as usize] {
             let add = w * c.bary[k];
-            match row.iter_mut().find(|e| e.0 == j) {
-                Some(e) => e.1 += add,
-                None => row.push((j, add)),
+            if let Some(e) = merged[..len].iter_mut().find(|e| e.0 == j) {
+                e.1 += add;
+            } else if let Some(e) = spill.iter_mut().find(|e| e.0 == j) {
+                e.1 += add;
+            } else if len < merged.len() {
+                merged[len] = (j, add);
+                len += 1;
+            } else {
+                spill.push((j, add));
             }
         }
     }
-    row.retain(|e| e.1 > 0.0);
-    row.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-    row.truncate(4);
+    let mut kept = 0;
+    for i in 0..len {
+        if merged[i].1 > 0.0 {
+            merged[kept] = merged[i];
+            kept += 1;
+        }
+    }
+    let row_slice: &mut [(JointId, f64)] = if spill.is_empty() {
+        &mut merged[..kept]
+    } else {
+        spill.splice(0..0, merged[..kept].iter().copied());
+        spill.retain(|e| e.1 > 0.0);
+        &mut spill[..]
+    };
+    row_slice.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut row = row_slice[..row_slice.len().min(4)].to_vec();
     let total: f64 = row.iter().map(|e| e.1).sum();
     if total <= 0.0 || !total.is_finite() {
         // The closest vertex's first joint.

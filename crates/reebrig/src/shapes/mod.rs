@@ -12,6 +12,7 @@
 //! | [`disk`] | flat disk in z = 0 | 1 boundary loop, chi = 1 |
 //! | [`plane_grid`] | unit square grid in z = 0 | 1 boundary loop, chi = 1 |
 //! | [`quadruped`], [`biped`], [`hand`], [`octopus`], [`demo`] | capsule [`Creature`]s with a [`TrueSkeleton`] | closed, genus 0 |
+//! | [`subdivide`] | any triangle list split 1-to-4 (large meshes) | that of its input |
 //!
 //! Every function returns a consistently oriented [`crate::mesh::ManifoldMesh`] (closed
 //! ones outward, open ones as documented) with one connected component, and
@@ -51,6 +52,7 @@ mod creature;
 mod genus;
 mod implicit;
 mod open;
+mod subdivide;
 #[cfg(test)]
 pub(crate) mod testutil;
 
@@ -62,3 +64,4 @@ pub use creature::{
 pub use genus::genus_surface;
 pub(crate) use implicit::{Grid, mesh_grid};
 pub use open::{disk, open_cylinder, plane_grid, sphere_with_holes};
+pub use subdivide::subdivide;

@@ -1,0 +1,157 @@
+//! Large meshes (issue 7, deliverable 4): the whole job, mesh in memory to
+//! GLB bytes, on meshes of about 100k, 500k, 1M and 2M vertices, with the
+//! seconds of every stage and the microseconds per vertex (the scaling
+//! should be linear: about the same per vertex at every size).
+//!
+//! The meshes are procedural (the quadruped of `shapes::quadruped`, at a
+//! resolution that gives about N / 16 vertices, split twice 1-to-4 by
+//! [`reebrig::shapes::subdivide`]), so the bench runs without
+//! `../shared`; with it, the shared elephant split to 2M vertices is
+//! added. Above the vertex budget every one takes the proxy path.
+//!
+//! `RAYON_NUM_THREADS=1 nice cargo bench --bench large` for the one-core
+//! figures; `REEBRIG_LARGE_SIZES=100000,2000000` picks the sizes. Each
+//! size runs once (a 2M-vertex job takes seconds); "first pass" is the
+//! pass thrown away when the morphology reruns the pipeline with the
+//! head as source (its conditioning and proxy are reused: they are
+//! counted in their own columns). CPU is the process's user + system
+//! time (Linux; 0 elsewhere), which a loaded machine inflates less than
+//! the wall time.
+
+use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
+use reebrig::mesh::RawMesh;
+use reebrig::rig::{RigOptions, Stage, rig};
+use reebrig::shapes::{CreatureParams, quadruped, subdivide};
+use reebrig::skin::SkinWeights;
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// User + system seconds of this process (Linux `/proc/self/stat`).
+fn cpu_seconds() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let fields: Vec<&str> = s
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let tick = |i: usize| fields.get(i).and_then(|x| x.parse::<f64>().ok());
+    match (tick(11), tick(12)) {
+        (Some(u), Some(s)) => (u + s) / 100.0,
+        _ => 0.0,
+    }
+}
+
+/// A raw mesh of at least `n` vertices: `base` split until it has them.
+fn grown(mut positions: Vec<[f64; 3]>, mut faces: Vec<[u32; 3]>, n: usize) -> RawMesh {
+    while positions.len() < n {
+        faces = subdivide(&mut positions, &faces);
+    }
+    RawMesh {
+        positions,
+        faces,
+        non_triangle_faces: 0,
+    }
+}
+
+fn quadruped_of(n: usize) -> RawMesh {
+    // The quadruped has about 1.05 res^2 vertices; two splits multiply by 4^2.
+    let res = ((n as f64 / 16.0 / 1.05).sqrt().round() as u32).max(16);
+    let c = quadruped(&CreatureParams {
+        resolution: res,
+        ..CreatureParams::default()
+    });
+    let (p, f) = c.mesh.into_parts();
+    grown(p, f, n)
+}
+
+fn elephant(n: usize) -> Option<RawMesh> {
+    let dir = std::env::var_os("REEBRIG_SHARED_MESHES")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"));
+    let raw = reebrig::io::read_mesh(&dir.join("sumner_elephant_cragl.obj")).ok()?;
+    Some(grown(raw.positions, raw.faces, n))
+}
+
+const COLUMNS: [&str; 7] = [
+    "condition",
+    "proxy",
+    "features",
+    "field..morphology",
+    "skin",
+    "first pass (rest)",
+    "glb",
+];
+
+/// Seconds per column, wall and CPU totals.
+fn job(raw: &RawMesh) -> ([f64; 7], f64, f64) {
+    let (t, c) = (Instant::now(), cpu_seconds());
+    let r = rig(raw, &RigOptions::default(), &mut |_| {}).expect("rigged");
+    let t_glb = Instant::now();
+    let weights = SkinWeights::from_sparse(&r.weights, r.skeleton().len()).expect("weights");
+    let er = ExportRig {
+        positions: &raw.positions,
+        faces: &raw.faces,
+        skeleton: r.skeleton(),
+        weights: &weights,
+    };
+    black_box(glb::glb_bytes(&er, &ExportOptions::default()).expect("glb"));
+    let glb_s = t_glb.elapsed().as_secs_f64();
+    let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_seconds() - c);
+    let mut col = [0.0; 7];
+    let column = |s: Stage| match s {
+        Stage::Condition => 0,
+        Stage::Proxy => 1,
+        Stage::Features => 2,
+        Stage::Skin => 4,
+        _ => 3,
+    };
+    for &(s, x) in &r.timings {
+        col[column(s)] += x;
+    }
+    for &(s, x) in &r.first_pass_timings {
+        match s {
+            Stage::Condition | Stage::Proxy => col[column(s)] += x,
+            _ => col[5] += x,
+        }
+    }
+    // The rest of the thrown-away passes (their morphology, the hand-over).
+    col[5] += (r.morphology.first_pass_seconds
+        - r.first_pass_timings.iter().map(|t| t.1).sum::<f64>())
+    .max(0.0);
+    col[6] = glb_s;
+    (col, wall, cpu)
+}
+
+fn main() {
+    let sizes: Vec<usize> = std::env::var("REEBRIG_LARGE_SIZES")
+        .ok()
+        .map(|s| s.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![100_000, 500_000, 1_000_000, 2_000_000]);
+    let threads = rayon::current_num_threads();
+    println!("large meshes, {threads} thread(s); seconds (wall) per stage");
+    println!(
+        "| mesh | vertices | {} | total s | CPU s | us/vertex (wall) | us/vertex (CPU) |",
+        COLUMNS.join(" | ")
+    );
+    println!("|{}", "---|".repeat(COLUMNS.len() + 6));
+    let mut meshes: Vec<(String, RawMesh)> = sizes
+        .iter()
+        .map(|&n| (format!("quadruped {n}"), quadruped_of(n)))
+        .collect();
+    if let Some(e) = elephant(2_000_000) {
+        meshes.push(("elephant 2M".into(), e));
+    }
+    for (name, raw) in &meshes {
+        let (col, wall, cpu) = job(raw);
+        let n = raw.positions.len();
+        let cells: Vec<String> = col.iter().map(|x| format!("{x:.2}")).collect();
+        println!(
+            "| {name} | {n} | {} | {wall:.2} | {cpu:.2} | {:.2} | {:.2} |",
+            cells.join(" | "),
+            wall * 1e6 / n as f64,
+            cpu * 1e6 / n as f64
+        );
+    }
+}

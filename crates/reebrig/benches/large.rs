@@ -6,7 +6,7 @@
 //! The meshes are procedural (the quadruped of `shapes::quadruped`, at a
 //! resolution that gives about N / 16 vertices, split twice 1-to-4 by
 //! [`reebrig::shapes::subdivide`]), so the bench runs without
-//! `../shared`; with it, the shared elephant split to 2M vertices is
+//! `../shared`; with it, the shared elephant split to 2.7M vertices is
 //! added. Above the vertex budget every one takes the proxy path.
 //!
 //! `RAYON_NUM_THREADS=1 nice cargo bench --bench large` for the one-core
@@ -43,9 +43,9 @@ fn cpu_seconds() -> f64 {
     }
 }
 
-/// A raw mesh of at least `n` vertices: `base` split until it has them.
-fn grown(mut positions: Vec<[f64; 3]>, mut faces: Vec<[u32; 3]>, n: usize) -> RawMesh {
-    while positions.len() < n {
+/// `positions` and `faces` split 1-to-4 `times` times.
+fn split(mut positions: Vec<[f64; 3]>, mut faces: Vec<[u32; 3]>, times: u32) -> RawMesh {
+    for _ in 0..times {
         faces = subdivide(&mut positions, &faces);
     }
     RawMesh {
@@ -55,23 +55,29 @@ fn grown(mut positions: Vec<[f64; 3]>, mut faces: Vec<[u32; 3]>, n: usize) -> Ra
     }
 }
 
+/// The quadruped at the resolution that gives about `n / 16` vertices,
+/// split twice (about `n` vertices).
 fn quadruped_of(n: usize) -> RawMesh {
-    // The quadruped has about 1.05 res^2 vertices; two splits multiply by 4^2.
-    let res = ((n as f64 / 16.0 / 1.05).sqrt().round() as u32).max(16);
+    // About 1.03 res^2 vertices.
+    let res = ((n as f64 / 16.0 / 1.03).sqrt().round() as u32).max(16);
     let c = quadruped(&CreatureParams {
         resolution: res,
         ..CreatureParams::default()
     });
     let (p, f) = c.mesh.into_parts();
-    grown(p, f, n)
+    split(p, f, 2)
 }
 
+/// The shared elephant (42k vertices) split until it has `n`.
 fn elephant(n: usize) -> Option<RawMesh> {
     let dir = std::env::var_os("REEBRIG_SHARED_MESHES")
         .map(PathBuf::from)
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"));
     let raw = reebrig::io::read_mesh(&dir.join("sumner_elephant_cragl.obj")).ok()?;
-    Some(grown(raw.positions, raw.faces, n))
+    let times = (0..8)
+        .find(|&k| raw.positions.len() << (2 * k) >= n)
+        .unwrap_or(8);
+    Some(split(raw.positions, raw.faces, times))
 }
 
 const COLUMNS: [&str; 7] = [
@@ -141,7 +147,7 @@ fn main() {
         .map(|&n| (format!("quadruped {n}"), quadruped_of(n)))
         .collect();
     if let Some(e) = elephant(2_000_000) {
-        meshes.push(("elephant 2M".into(), e));
+        meshes.push(("elephant (split 3 times)".into(), e));
     }
     for (name, raw) in &meshes {
         let (col, wall, cpu) = job(raw);

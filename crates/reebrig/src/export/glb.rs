@@ -82,6 +82,33 @@ impl Bin {
         });
         json::Index::new(self.views.len() as u32 - 1)
     }
+
+    /// [`Bin::view`] of the bytes `fill` appends (written in place: no
+    /// intermediate list).
+    fn view_from(
+        &mut self,
+        target: Option<json::buffer::Target>,
+        fill: impl FnOnce(&mut Vec<u8>),
+    ) -> json::Index<json::buffer::View> {
+        debug_assert!(self.data.len().is_multiple_of(4));
+        let offset = self.data.len();
+        fill(&mut self.data);
+        let length = self.data.len() - offset;
+        while !self.data.len().is_multiple_of(4) {
+            self.data.push(0);
+        }
+        self.views.push(json::buffer::View {
+            buffer: json::Index::new(0),
+            byte_length: USize64(length as u64),
+            byte_offset: Some(USize64(offset as u64)),
+            byte_stride: None,
+            name: None,
+            target: target.map(Checked::Valid),
+            extensions: None,
+            extras: Default::default(),
+        });
+        json::Index::new(self.views.len() as u32 - 1)
+    }
 }
 
 fn accessor(
@@ -157,12 +184,11 @@ pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError
             hi[k] = hi[k].max(p[k]);
         }
     }
-    let bytes: Vec<u8> = pos32
-        .iter()
-        .flatten()
-        .flat_map(|c| c.to_le_bytes())
-        .collect();
-    let v = bin.view(&bytes, Some(Target::ArrayBuffer));
+    let v = bin.view_from(Some(Target::ArrayBuffer), |d| {
+        for c in pos32.iter().flatten() {
+            d.extend_from_slice(&c.to_le_bytes());
+        }
+    });
     accessors.push(accessor(
         v,
         nv,
@@ -172,41 +198,32 @@ pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError
     ));
 
     let normals = area_weighted_normals(&framed.positions, &framed.faces);
-    let bytes: Vec<u8> = normals
-        .iter()
-        .flatten()
-        .flat_map(|&c| (c as f32).to_le_bytes())
-        .collect();
-    let v = bin.view(&bytes, Some(Target::ArrayBuffer));
+    let v = bin.view_from(Some(Target::ArrayBuffer), |d| {
+        for &c in normals.iter().flatten() {
+            d.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    });
     accessors.push(accessor(v, nv, C::F32, T::Vec3, None));
 
-    let bytes: Vec<u8> = rig
-        .weights
-        .indices()
-        .iter()
-        .flatten()
-        .flat_map(|&j| (j as u16).to_le_bytes())
-        .collect();
-    let v = bin.view(&bytes, Some(Target::ArrayBuffer));
+    let v = bin.view_from(Some(Target::ArrayBuffer), |d| {
+        for &j in rig.weights.indices().iter().flatten() {
+            d.extend_from_slice(&(j as u16).to_le_bytes());
+        }
+    });
     accessors.push(accessor(v, nv, C::U16, T::Vec4, None));
 
-    let bytes: Vec<u8> = rig
-        .weights
-        .weights()
-        .iter()
-        .flatten()
-        .flat_map(|w| w.to_le_bytes())
-        .collect();
-    let v = bin.view(&bytes, Some(Target::ArrayBuffer));
+    let v = bin.view_from(Some(Target::ArrayBuffer), |d| {
+        for w in rig.weights.weights().iter().flatten() {
+            d.extend_from_slice(&w.to_le_bytes());
+        }
+    });
     accessors.push(accessor(v, nv, C::F32, T::Vec4, None));
 
-    let bytes: Vec<u8> = framed
-        .faces
-        .iter()
-        .flatten()
-        .flat_map(|i| i.to_le_bytes())
-        .collect();
-    let v = bin.view(&bytes, Some(Target::ElementArrayBuffer));
+    let v = bin.view_from(Some(Target::ElementArrayBuffer), |d| {
+        for i in framed.faces.iter().flatten() {
+            d.extend_from_slice(&i.to_le_bytes());
+        }
+    });
     accessors.push(accessor(v, 3 * nf, C::U32, T::Scalar, None));
 
     // Inverse bind matrices: column-major translation by -p.

@@ -69,9 +69,15 @@ fn quadruped_through_the_proxy_matches_direct_and_no_weight_crosses_legs() {
     same_skeleton(direct.skeleton(), via.skeleton(), 0.02 * diag).unwrap();
     check_weights(&via, m.positions.len());
 
-    // Legs from the true skeleton: a vertex is on the lower leg L when its
-    // nearest true bone is L's knee/elbow -> foot; a joint of the rig
-    // belongs to leg L when its nearest true bone is one of L's bones.
+    no_weight_crosses_legs(&c, &m, &[&direct, &via], 0.0);
+}
+
+/// Legs from the true skeleton: a vertex is on the lower leg L when its
+/// nearest true bone is L's knee/elbow -> foot; a joint of the rig
+/// belongs to leg L when its nearest true bone is one of L's bones. Every
+/// leg has a joint, and no lower-leg vertex has a weight above `most` on
+/// another leg.
+fn no_weight_crosses_legs(c: &reebrig::shapes::Creature, m: &RawMesh, rigs: &[&Rig], most: f64) {
     let ts = &c.skeleton;
     let legs = ["front_left_", "front_right_", "back_left_", "back_right_"];
     let seg = |p: [f64; 3], b: [usize; 2]| {
@@ -87,7 +93,7 @@ fn quadruped_through_the_proxy_matches_direct_and_no_weight_crosses_legs() {
         legs.iter()
             .position(|l| ts.names[b[1]].starts_with(l) && ts.names[b[0]].starts_with(l))
     };
-    for r in [&direct, &via] {
+    for r in rigs {
         let sk = r.skeleton();
         let joint_leg: Vec<Option<usize>> = sk
             .joints()
@@ -108,7 +114,7 @@ fn quadruped_through_the_proxy_matches_direct_and_no_weight_crosses_legs() {
             for &(j, w) in &r.weights[v] {
                 if let Some(k) = joint_leg[j.idx()] {
                     assert!(
-                        k == l || w == 0.0,
+                        k == l || w <= most,
                         "path {}: vertex {v} of {} has weight {w} on joint {} of {}",
                         r.path.kind.name(),
                         legs[l],
@@ -194,4 +200,45 @@ fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
     assert!(r.warnings.iter().any(|w| w.contains("falling back")));
     let e = rig(&raw(&d), &with(ProxyPolicy::Always), &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("no volume"), "{e}");
+}
+
+/// Above the vertex budget (issue 7, large meshes) the proxy samples the
+/// clustered soup and the features are searched on the proxy: the
+/// quadruped split twice (about 69k vertices) with a budget of 20 000
+/// (its proxy at the default resolution has about 17k) takes that path
+/// and still has its four legs and the skeleton of the direct path.
+/// Known limit: weights of about 2e-3 cross between the front legs (the
+/// proxy of the clustered soup joins them somewhere; with the soup as
+/// read, `--proxy always`, none do), so the bound here is 1e-2, not 0.
+/// A budget that lowers the proxy's resolution does the same (99 at a
+/// budget of 10 000: about 2e-3 with the soup as read too).
+#[test]
+fn above_the_budget_the_quadruped_keeps_its_legs() {
+    let c = quadruped(&CreatureParams::default());
+    let (mut p, f) = c.mesh.clone().into_parts();
+    let once = reebrig::shapes::subdivide(&mut p, &f);
+    let faces = reebrig::shapes::subdivide(&mut p, &once);
+    let m = RawMesh {
+        positions: p,
+        faces,
+        non_triangle_faces: 0,
+    };
+    let mut o = RigOptions::default();
+    o.morphology.template = reebrig::morphology::Template::None;
+    let direct = rig(&m, &o, &mut |_| {}).unwrap();
+    assert_eq!(direct.path.kind, PathKind::Direct, "{}", direct.path.reason);
+    o.proxy_options.vertex_budget = 10_000;
+    let large = rig(&m, &o, &mut |_| {}).unwrap();
+    assert_eq!(large.path.kind, PathKind::Proxy);
+    assert!(
+        large.path.reason.contains("budget"),
+        "{}",
+        large.path.reason
+    );
+    let proxy = large.proxy.as_ref().unwrap();
+    assert!(proxy.mesh.num_vertices() <= 10_000);
+    check_weights(&large, m.positions.len());
+    let diag = c.mesh.diagonal();
+    same_skeleton(direct.skeleton(), large.skeleton(), 0.02 * diag).unwrap();
+    no_weight_crosses_legs(&c, &m, &[&large], 0.01);
 }

@@ -77,6 +77,11 @@ pub(crate) struct Bvh {
     nodes: Vec<Node>,
     /// The nodes' boxes and links, in the same order.
     slim: Vec<Slim>,
+    /// Each triangle's box (tree order): `[lo, hi]`.
+    tri_box: Vec<[[f64; 3]; 2]>,
+    /// The largest absolute coordinate of any corner (the scale of the
+    /// rounding errors in [`Bvh::closest_near`]'s box test).
+    scale: f64,
     /// Triangle corners in tree order.
     tris: Vec<[[f64; 3]; 3]>,
     /// Tree order -> input face index.
@@ -115,7 +120,19 @@ impl Bvh {
         if !faces.is_empty() {
             build(&mut nodes, &mut order, 0, &centroids, &tris_in);
         }
-        let tris = order.iter().map(|&f| tris_in[f as usize]).collect();
+        let tris: Vec<[[f64; 3]; 3]> = order.iter().map(|&f| tris_in[f as usize]).collect();
+        let tri_box: Vec<[[f64; 3]; 2]> = tris
+            .iter()
+            .map(|t| {
+                let lo = std::array::from_fn(|k| t[0][k].min(t[1][k]).min(t[2][k]));
+                let hi = std::array::from_fn(|k| t[0][k].max(t[1][k]).max(t[2][k]));
+                [lo, hi]
+            })
+            .collect();
+        let scale = tri_box
+            .iter()
+            .flat_map(|b| b.iter().flatten())
+            .fold(0.0f64, |m, &c| m.max(c.abs()));
         let slim = nodes
             .iter()
             .map(|n| Slim {
@@ -129,6 +146,8 @@ impl Bvh {
         Bvh {
             nodes,
             slim,
+            tri_box,
+            scale,
             tris,
             order,
         }
@@ -205,6 +224,15 @@ impl Bvh {
             return None;
         }
         let mut best = (f64::INFINITY, 0usize, [1.0, 0.0, 0.0]);
+        // The computed distance to a triangle's closest point is at least
+        // the computed distance to its box minus about 1e-15 (scale^2 +
+        // d^2) (the closest point's rounding, the box's exact corners):
+        // this margin is a thousand times that.
+        let s2 = {
+            let s = q.iter().fold(self.scale, |m, &c| m.max(c.abs()));
+            s * s
+        };
+        let margin = |best: f64| 1e-12 * (s2 + best);
         if let Some(h) = hint.filter(|&h| (h as usize) < self.tris.len()) {
             let t = &self.tris[h as usize];
             let (p, bary) = closest_on_triangle(q, t[0], t[1], t[2]);
@@ -224,6 +252,19 @@ impl Bvh {
             if node.count > 0 {
                 let s = node.start as usize;
                 for (k, t) in self.tris[s..s + node.count as usize].iter().enumerate() {
+                    // A triangle whose box is farther than the best by
+                    // more than the rounding errors of both distances
+                    // cannot be accepted below: skipped (same answer).
+                    let [lo, hi] = &self.tri_box[s + k];
+                    let bd: f64 = (0..3)
+                        .map(|a| {
+                            let e = (lo[a] - q[a]).max(0.0).max(q[a] - hi[a]);
+                            e * e
+                        })
+                        .sum();
+                    if bd > best.0 + margin(best.0) {
+                        continue;
+                    }
                     let (p, bary) = closest_on_triangle(q, t[0], t[1], t[2]);
                     let e = sub(p, q);
                     let dd = dot(e, e);

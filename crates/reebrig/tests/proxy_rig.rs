@@ -241,4 +241,27 @@ fn above_the_budget_the_quadruped_keeps_its_legs() {
     let diag = c.mesh.diagonal();
     same_skeleton(direct.skeleton(), large.skeleton(), 0.02 * diag).unwrap();
     no_weight_crosses_legs(&c, &m, &[&large], 0.01);
+
+    // User feature points index the mesh as read (the split keeps the
+    // quadruped's vertices first): each becomes a tip of the skeleton.
+    let tips = c.tip_vertices();
+    o.features = reebrig::rig::Features::Vertices(tips.iter().map(|v| v.0).collect());
+    o.source = reebrig::rig::Source::Vertex(tips[0].0);
+    let given = rig(&m, &o, &mut |_| {}).unwrap();
+    assert!(given.path.reason.contains("budget"));
+    check_weights(&given, m.positions.len());
+    let sk = given.skeleton();
+    for v in &tips {
+        let p = m.positions[v.idx()];
+        let near = sk
+            .joints()
+            .iter()
+            .map(|j| reebrig::mesh::vec3::dist(j.position, p))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            near < 0.05 * diag,
+            "tip vertex {} has no joint near it",
+            v.0
+        );
+    }
 }

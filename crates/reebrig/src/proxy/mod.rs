@@ -52,6 +52,12 @@
 //! skeleton does not see; and what bounds the resolution from below is
 //! thin parts, which a decimation would not bring back.
 //!
+//! Above the budget, [`crate::rig`] samples the winding number of the
+//! soup clustered at half a cell (`proxy/cluster.rs`: vertex clustering, the
+//! faces kept), not of the soup as read: the tree, the samples and the
+//! sheet search then cost O(proxy) instead of O(F) (a 2.7M-vertex scan:
+//! 5.2 s of tree alone before, 0.2 s with the clustered soup).
+//!
 //! Policy ([`choose_path`], used by `rig` and `reebrig info` alike):
 //! under [`ProxyPolicy::Auto`] the proxy is taken when the conditioned
 //! mesh is not one clean closed manifold (several components, boundary

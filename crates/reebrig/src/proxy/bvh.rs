@@ -53,10 +53,35 @@ struct Node {
     children: [u32; 2],
 }
 
+/// What the closest-point query reads of a node (a compact copy of
+/// [`Node`]'s box and links: the query touches 64 bytes per node, not
+/// the whole node with its moments).
+#[derive(Clone, Copy, Debug)]
+struct Slim {
+    lo: [f64; 3],
+    hi: [f64; 3],
+    start: u32,
+    count: u32,
+    children: [u32; 2],
+}
+
+/// Most entries on the closest-point query's stack: the median split
+/// halves the triangles at every level, so a tree over fewer than 2^32
+/// triangles is at most 32 levels deep and the stack holds at most one
+/// entry per level plus one.
+const STACK: usize = 64;
+
 /// The hierarchy; borrows nothing (positions are copied per triangle).
 #[derive(Clone, Debug)]
 pub(crate) struct Bvh {
     nodes: Vec<Node>,
+    /// The nodes' boxes and links, in the same order.
+    slim: Vec<Slim>,
+    /// Each triangle's box (tree order): `[lo, hi]`.
+    tri_box: Vec<[[f64; 3]; 2]>,
+    /// The largest absolute coordinate of any corner (the scale of the
+    /// rounding errors in [`Bvh::closest_near`]'s box test).
+    scale: f64,
     /// Triangle corners in tree order.
     tris: Vec<[[f64; 3]; 3]>,
     /// Tree order -> input face index.
@@ -72,6 +97,9 @@ pub(crate) struct Closest {
     pub bary: [f64; 3],
     /// Distance.
     pub distance: f64,
+    /// The face's place in the tree order (a hint for
+    /// [`Bvh::closest_near`]).
+    pub slot: u32,
 }
 
 impl Bvh {
@@ -92,8 +120,37 @@ impl Bvh {
         if !faces.is_empty() {
             build(&mut nodes, &mut order, 0, &centroids, &tris_in);
         }
-        let tris = order.iter().map(|&f| tris_in[f as usize]).collect();
-        Bvh { nodes, tris, order }
+        let tris: Vec<[[f64; 3]; 3]> = order.iter().map(|&f| tris_in[f as usize]).collect();
+        let tri_box: Vec<[[f64; 3]; 2]> = tris
+            .iter()
+            .map(|t| {
+                let lo = std::array::from_fn(|k| t[0][k].min(t[1][k]).min(t[2][k]));
+                let hi = std::array::from_fn(|k| t[0][k].max(t[1][k]).max(t[2][k]));
+                [lo, hi]
+            })
+            .collect();
+        let scale = tri_box
+            .iter()
+            .flat_map(|b| b.iter().flatten())
+            .fold(0.0f64, |m, &c| m.max(c.abs()));
+        let slim = nodes
+            .iter()
+            .map(|n| Slim {
+                lo: n.lo,
+                hi: n.hi,
+                start: n.start,
+                count: n.count,
+                children: n.children,
+            })
+            .collect();
+        Bvh {
+            nodes,
+            slim,
+            tri_box,
+            scale,
+            tris,
+            order,
+        }
     }
 
     /// The triangles' corners (in tree order).
@@ -151,24 +208,67 @@ impl Bvh {
     }
 
     /// The closest point of the soup to `q` (None for an empty tree).
+    /// Ties: the first found in the traversal (nearer child first).
     pub(crate) fn closest(&self, q: [f64; 3]) -> Option<Closest> {
-        if self.nodes.is_empty() {
+        self.closest_near(q, None)
+    }
+
+    /// [`Bvh::closest`], faster when `hint` (a [`Closest::slot`], say the
+    /// answer for a nearby point) is close to `q`: the search starts with
+    /// the hint's distance as its bound. The answer is the same whatever
+    /// the hint: the first triangle at the least distance in the traversal
+    /// order is never pruned by a bound above that distance, and the bound
+    /// is the next float above the hint's (its own distance is accepted).
+    pub(crate) fn closest_near(&self, q: [f64; 3], hint: Option<u32>) -> Option<Closest> {
+        if self.slim.is_empty() {
             return None;
         }
         let mut best = (f64::INFINITY, 0usize, [1.0, 0.0, 0.0]);
-        let mut stack = vec![(0u32, box_dist2(&self.nodes[0], q))];
-        while let Some((n, d2)) = stack.pop() {
+        // The computed distance to a triangle's closest point is at least
+        // the computed distance to its box minus about 1e-15 (scale^2 +
+        // d^2) (the closest point's rounding, the box's exact corners):
+        // this margin is a thousand times that.
+        let s2 = {
+            let s = q.iter().fold(self.scale, |m, &c| m.max(c.abs()));
+            s * s
+        };
+        let margin = |best: f64| 1e-12 * (s2 + best);
+        if let Some(h) = hint.filter(|&h| (h as usize) < self.tris.len()) {
+            let t = &self.tris[h as usize];
+            let (p, bary) = closest_on_triangle(q, t[0], t[1], t[2]);
+            let e = sub(p, q);
+            best = (dot(e, e).next_up(), h as usize, bary);
+        }
+        let mut stack = [(0u32, 0.0f64); STACK];
+        stack[0] = (0, box_dist2(&self.slim[0], q));
+        let mut len = 1;
+        while len > 0 {
+            len -= 1;
+            let (n, d2) = stack[len];
             if d2 >= best.0 {
                 continue;
             }
-            let node = &self.nodes[n as usize];
+            let node = &self.slim[n as usize];
             if node.count > 0 {
                 let s = node.start as usize;
                 for (k, t) in self.tris[s..s + node.count as usize].iter().enumerate() {
+                    // A triangle whose box is farther than the best by
+                    // more than the rounding errors of both distances
+                    // cannot be accepted below: skipped (same answer).
+                    let [lo, hi] = &self.tri_box[s + k];
+                    let bd: f64 = (0..3)
+                        .map(|a| {
+                            let e = (lo[a] - q[a]).max(0.0).max(q[a] - hi[a]);
+                            e * e
+                        })
+                        .sum();
+                    if bd > best.0 + margin(best.0) {
+                        continue;
+                    }
                     let (p, bary) = closest_on_triangle(q, t[0], t[1], t[2]);
                     let e = sub(p, q);
                     let dd = dot(e, e);
-                    // Ties: the smaller tree index (deterministic).
+                    // Ties: the first found (deterministic).
                     if dd < best.0 {
                         best = (dd, s + k, bary);
                     }
@@ -177,22 +277,24 @@ impl Bvh {
             }
             let [a, b] = node.children;
             let (da, db) = (
-                box_dist2(&self.nodes[a as usize], q),
-                box_dist2(&self.nodes[b as usize], q),
+                box_dist2(&self.slim[a as usize], q),
+                box_dist2(&self.slim[b as usize], q),
             );
             // Nearer child last, so it is popped first.
-            if da <= db {
-                stack.push((b, db));
-                stack.push((a, da));
+            let (first, second) = if da <= db {
+                ((b, db), (a, da))
             } else {
-                stack.push((a, da));
-                stack.push((b, db));
-            }
+                ((a, da), (b, db))
+            };
+            stack[len] = first;
+            stack[len + 1] = second;
+            len += 2;
         }
         Some(Closest {
             face: self.order[best.1],
             bary: best.2,
             distance: best.0.sqrt(),
+            slot: best.1 as u32,
         })
     }
 
@@ -405,7 +507,7 @@ fn build(
 }
 
 /// Squared distance from `q` to a node's box.
-fn box_dist2(node: &Node, q: [f64; 3]) -> f64 {
+fn box_dist2(node: &Slim, q: [f64; 3]) -> f64 {
     (0..3)
         .map(|k| {
             let e = (node.lo[k] - q[k]).max(0.0).max(q[k] - node.hi[k]);
@@ -569,6 +671,48 @@ mod tests {
             assert!(c.bary.iter().all(|&b| b >= -1e-12));
         }
         assert!(Bvh::new(&[], &[]).closest([0.0; 3]).is_none());
+    }
+
+    /// A hint never changes the answer (face, barycentric point, distance:
+    /// bit for bit): the hints are the answers for other points, near and
+    /// far, and slots out of range; the distance is the brute force's.
+    /// The points include ones on the surface (corners and edge midpoints,
+    /// where several triangles tie).
+    #[test]
+    fn closest_near_is_closest_whatever_the_hint() {
+        let t = torus(1.0, 0.3, 40, 20);
+        let bvh = Bvh::new(t.positions(), t.faces());
+        let mut qs = points(300, -1.5, 1.5, 11);
+        qs.extend(t.positions().iter().step_by(7).copied());
+        qs.extend(t.faces().iter().step_by(5).map(|f| {
+            let (a, b) = (t.positions()[f[0] as usize], t.positions()[f[1] as usize]);
+            scale(add(a, b), 0.5)
+        }));
+        let answers: Vec<Closest> = qs.iter().map(|&q| bvh.closest(q).unwrap()).collect();
+        let n = bvh.triangles().len() as u32;
+        for (i, &q) in qs.iter().enumerate() {
+            let plain = answers[i];
+            let mut brute = f64::INFINITY;
+            for f in t.faces() {
+                let p = f.map(|v| t.positions()[v as usize]);
+                let (x, _) = closest_on_triangle(q, p[0], p[1], p[2]);
+                brute = brute.min(norm(sub(x, q)));
+            }
+            assert!((plain.distance - brute).abs() < 1e-12);
+            let hints = [
+                answers[(i + 1) % qs.len()].slot,
+                answers[(i + 97) % qs.len()].slot,
+                plain.slot,
+                0,
+                n - 1,
+                n,
+                u32::MAX,
+            ];
+            for h in hints {
+                let c = bvh.closest_near(q, Some(h)).unwrap();
+                assert_eq!(c, plain, "point {i}, hint {h}");
+            }
+        }
     }
 
     #[test]

@@ -52,6 +52,12 @@
 //! skeleton does not see; and what bounds the resolution from below is
 //! thin parts, which a decimation would not bring back.
 //!
+//! Above the budget, [`crate::rig`] samples the winding number of the
+//! soup clustered at half a cell (`proxy/cluster.rs`: vertex clustering, the
+//! faces kept), not of the soup as read: the tree, the samples and the
+//! sheet search then cost O(proxy) instead of O(F) (a 2.7M-vertex scan:
+//! 5.2 s of tree alone before, 0.2 s with the clustered soup).
+//!
 //! Policy ([`choose_path`], used by `rig` and `reebrig info` alike):
 //! under [`ProxyPolicy::Auto`] the proxy is taken when the conditioned
 //! mesh is not one clean closed manifold (several components, boundary
@@ -89,6 +95,7 @@
 //! ```
 
 pub(crate) mod bvh;
+pub(crate) mod cluster;
 mod sheets;
 mod topology;
 
@@ -535,23 +542,59 @@ pub(crate) fn weights_at(
     proxy_weights: &[Vec<(JointId, f64)>],
     p: [f64; 3],
 ) -> Vec<(JointId, f64)> {
-    let Some(c) = proxy.tree.closest(p) else {
+    weights_near(proxy, proxy_weights, p, &mut None)
+}
+
+/// [`weights_at`] with a hint for the closest-point search (the same
+/// answer, faster when `hint` was found for a point near `p`; it is
+/// replaced by this point's).
+pub(crate) fn weights_near(
+    proxy: &Proxy,
+    proxy_weights: &[Vec<(JointId, f64)>],
+    p: [f64; 3],
+    hint: &mut Option<u32>,
+) -> Vec<(JointId, f64)> {
+    let Some(c) = proxy.tree.closest_near(p, *hint) else {
         return vec![(JointId(0), 1.0)];
     };
+    *hint = Some(c.slot);
     let t = proxy.mesh.faces()[c.face as usize];
-    let mut row: Vec<(JointId, f64)> = Vec::with_capacity(12);
+    // Merged on the stack (a vertex of the proxy has a few joints), then
+    // one list of at most 4 is allocated.
+    let mut merged = [(JointId(0), 0.0f64); 16];
+    let mut spill: Vec<(JointId, f64)> = Vec::new();
+    let mut len = 0;
     for (k, &v) in t.iter().enumerate() {
         for &(j, w) in &proxy_weights[v as usize] {
             let add = w * c.bary[k];
-            match row.iter_mut().find(|e| e.0 == j) {
-                Some(e) => e.1 += add,
-                None => row.push((j, add)),
+            if let Some(e) = merged[..len].iter_mut().find(|e| e.0 == j) {
+                e.1 += add;
+            } else if let Some(e) = spill.iter_mut().find(|e| e.0 == j) {
+                e.1 += add;
+            } else if len < merged.len() {
+                merged[len] = (j, add);
+                len += 1;
+            } else {
+                spill.push((j, add));
             }
         }
     }
-    row.retain(|e| e.1 > 0.0);
-    row.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-    row.truncate(4);
+    let mut kept = 0;
+    for i in 0..len {
+        if merged[i].1 > 0.0 {
+            merged[kept] = merged[i];
+            kept += 1;
+        }
+    }
+    let row_slice: &mut [(JointId, f64)] = if spill.is_empty() {
+        &mut merged[..kept]
+    } else {
+        spill.splice(0..0, merged[..kept].iter().copied());
+        spill.retain(|e| e.1 > 0.0);
+        &mut spill[..]
+    };
+    row_slice.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut row = row_slice[..row_slice.len().min(4)].to_vec();
     let total: f64 = row.iter().map(|e| e.1).sum();
     if total <= 0.0 || !total.is_finite() {
         // The closest vertex's first joint.

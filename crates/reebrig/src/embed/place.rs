@@ -158,6 +158,25 @@ pub struct Embedded {
     pub pulled_inside: usize,
 }
 
+/// The inside end of `[out, inn]` after 20 bisections of the segment
+/// (`out` outside, `inn` inside): within 1e-6 of its length of the
+/// boundary, still inside.
+fn to_boundary(
+    mut out: [f64; 3],
+    mut inn: [f64; 3],
+    inside: &dyn Fn([f64; 3]) -> bool,
+) -> [f64; 3] {
+    for _ in 0..20 {
+        let mid = vec3::lerp(out, inn, 0.5);
+        if inside(mid) {
+            inn = mid;
+        } else {
+            out = mid;
+        }
+    }
+    inn
+}
+
 /// Moves each joint that `inside` rejects along one of its bones to just
 /// inside (a tip first around itself, [`near_inside`]; a fork only
 /// towards its parent, at most a quarter of the way): towards its parent, else towards each child in joint order, the
@@ -213,18 +232,11 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
         let found = near.or_else(|| {
             neighbours.iter().find_map(|&q| {
                 let k = (1..=steps).find(|&k| inside(vec3::lerp(here, q, k as f64 / 64.0)))?;
-                let (mut out, mut inn) = (
+                let inn = to_boundary(
                     vec3::lerp(here, q, (k - 1) as f64 / 64.0),
                     vec3::lerp(here, q, k as f64 / 64.0),
+                    inside,
                 );
-                for _ in 0..20 {
-                    let mid = vec3::lerp(out, inn, 0.5);
-                    if inside(mid) {
-                        inn = mid;
-                    } else {
-                        out = mid;
-                    }
-                }
                 let deeper = vec3::add(inn, vec3::scale(vec3::sub(q, here), 0.02));
                 Some(if inside(deeper) { deeper } else { inn })
             })
@@ -278,15 +290,7 @@ fn near_inside(
                 c(a.1).total_cmp(&c(b.1)).then(b.0.cmp(&a.0))
             });
         if let Some((_, p)) = best {
-            let (mut out, mut inn) = (here, p);
-            for _ in 0..20 {
-                let mid = vec3::lerp(out, inn, 0.5);
-                if inside(mid) {
-                    inn = mid;
-                } else {
-                    out = mid;
-                }
-            }
+            let inn = to_boundary(here, p, inside);
             let step = vec3::scale(vec3::sub(p, here), 0.02 * len / r);
             let deeper = vec3::add(inn, step);
             return Some(if inside(deeper) { deeper } else { inn });

@@ -64,23 +64,7 @@ impl Bin {
         bytes: &[u8],
         target: Option<json::buffer::Target>,
     ) -> json::Index<json::buffer::View> {
-        debug_assert!(self.data.len().is_multiple_of(4));
-        let offset = self.data.len();
-        self.data.extend_from_slice(bytes);
-        while !self.data.len().is_multiple_of(4) {
-            self.data.push(0);
-        }
-        self.views.push(json::buffer::View {
-            buffer: json::Index::new(0),
-            byte_length: USize64(bytes.len() as u64),
-            byte_offset: Some(USize64(offset as u64)),
-            byte_stride: None,
-            name: None,
-            target: target.map(Checked::Valid),
-            extensions: None,
-            extras: Default::default(),
-        });
-        json::Index::new(self.views.len() as u32 - 1)
+        self.view_from(target, |d| d.extend_from_slice(bytes))
     }
 
     /// [`Bin::view`] of the bytes `fill` appends (written in place: no

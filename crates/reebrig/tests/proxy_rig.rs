@@ -259,11 +259,11 @@ fn every_creature_forks_alike_through_the_proxy() {
 /// quadruped split twice (about 69k vertices) with a budget of 20 000
 /// (its proxy at the default resolution has about 17k) takes that path
 /// and still has its four legs and the skeleton of the direct path.
-/// Known limit: weights of about 2e-3 cross between the front legs (the
-/// proxy of the clustered soup joins them somewhere; with the soup as
-/// read, `--proxy always`, none do), so the bound here is 1e-2, not 0.
-/// A budget that lowers the proxy's resolution does the same (99 at a
-/// budget of 10 000: about 2e-3 with the soup as read too).
+/// No weight crosses between its legs: the proxy of the clustered soup
+/// joins the front legs somewhere, and before the transfer dropped blended
+/// weights below 0.01 (the heat weights' threshold) about 2e-3 crossed
+/// (a budget that lowers the proxy's resolution did the same: 99 at a
+/// budget of 10 000).
 #[test]
 fn above_the_budget_the_quadruped_keeps_its_legs() {
     let c = quadruped(&CreatureParams::default());
@@ -292,7 +292,7 @@ fn above_the_budget_the_quadruped_keeps_its_legs() {
     check_weights(&large, m.positions.len());
     let diag = c.mesh.diagonal();
     same_skeleton(direct.skeleton(), large.skeleton(), 0.02 * diag).unwrap();
-    no_weight_crosses_legs(&c, &m, &[&large], 0.01);
+    no_weight_crosses_legs(&c, &m, &[&large], 0.0);
 
     // User feature points index the mesh as read (the split keeps the
     // quadruped's vertices first): each becomes a tip of the skeleton.

@@ -66,7 +66,8 @@
 //!
 //! Weight transfer ([`transfer_weights`]): a point takes the weights of
 //! its closest point on the proxy surface, the barycentric blend of that
-//! triangle's three vertex weight lists, then the 4 largest, normalized.
+//! triangle's three vertex weight lists, then the 4 largest, normalized,
+//! less those below 0.01 (the heat weights' threshold), normalized again.
 //! A vertex of a leg lies within about a cell of its own leg's proxy
 //! surface and much farther from any other limb's, so it is never bound
 //! to another leg (the quadruped test checks it).
@@ -612,9 +613,24 @@ pub(crate) fn weights_near(
     for e in &mut row {
         e.1 /= total;
     }
+    // The heat weights' own threshold, once more after the blend: a
+    // proxy vertex's smallest weight times a small barycentric
+    // coordinate would otherwise survive (about 2e-3 on another leg where
+    // the proxy of a clustered soup joins two legs).
+    if row.len() > 1 {
+        row.retain(|e| e.1 >= TRANSFER_MIN);
+        let total: f64 = row.iter().map(|e| e.1).sum();
+        for e in &mut row {
+            e.1 /= total;
+        }
+    }
     row.sort_by_key(|e| e.0);
     row
 }
+
+/// Transferred weights below this are dropped (then the rest normalized),
+/// as [`crate::skin::heat::HeatWeightOptions::threshold`] does on the proxy.
+const TRANSFER_MIN: f64 = 0.01;
 
 /// When the pipeline builds the skeleton on a proxy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]

@@ -401,13 +401,12 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<(usize, usize)>, usize) {
                         .chain(&sym.rotational)
                         .flat_map(|c| c.arcs.iter().copied())
                         .collect();
-                    let mut lens = Vec::new();
+                    let mut tips_here: Vec<(usize, usize, f64)> = Vec::new();
                     for (k, a) in s.arcs.iter().enumerate() {
                         if (a.from == m || a.to == m) && k != axis_arc && !paired.contains(&k) {
                             let (o, len) = reach(m, k);
                             if deg[o] == 1 && len >= 0.5 * limb && w[k] >= 0.25 * limb_weight {
-                                far.push((o, k));
-                                lens.push(len);
+                                tips_here.push((o, k, len));
                             }
                         }
                     }
@@ -416,17 +415,17 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<(usize, usize)>, usize) {
                     // (the source's own leg weighs most of the field:
                     // magicarticulate_pig's hind feet, 0.53 and 0.08), not
                     // a head or a tail, which is alone at its end.
-                    let alike = |i: usize| {
-                        (0..lens.len()).any(|j| {
-                            j != i && (lens[i] - lens[j]).abs() <= 0.25 * lens[i].max(lens[j])
-                        })
+                    let alike = |x: &(usize, usize, f64)| {
+                        tips_here
+                            .iter()
+                            .any(|y| y.1 != x.1 && (x.2 - y.2).abs() <= 0.25 * x.2.max(y.2))
                     };
-                    let keep: Vec<bool> = (0..far.len()).map(|i| !alike(i)).collect();
-                    let mut i = 0;
-                    far.retain(|_| {
-                        i += 1;
-                        keep[i - 1]
-                    });
+                    far.extend(
+                        tips_here
+                            .iter()
+                            .filter(|x| !alike(x))
+                            .map(|&(o, k, _)| (o, k)),
+                    );
                 }
             }
             far_end.push(far);

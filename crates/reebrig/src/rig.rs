@@ -930,6 +930,17 @@ fn rig_pass(
             .collect();
         (tips, pos)
     };
+    // What this pass hands on to another: everything that does not
+    // depend on the source.
+    let pass_on = |head: Option<HeadReport>| Pass {
+        head,
+        spent: spent_so_far(),
+        proxy: proxy.clone().zip(soup_tree.clone()),
+        tree: own_tree.clone(),
+        conditioned: Some((conditioned.clone(), raw_map.clone())),
+        solver: Some((key.clone(), Rc::clone(&solver))),
+        timings: first_timings.clone().unwrap_or_else(|| timings.clone()),
+    };
     let head_seen = head.clone();
     let retry = |progress: &mut dyn FnMut(Stage)| -> Option<Rig> {
         let (tips, pos) = tips_at();
@@ -941,16 +952,7 @@ fn rig_pass(
         h.node = alt;
         h.position = node_position(simplified.nodes[alt].members[0]);
         h.confidence = 0.0;
-        let pass = Pass {
-            head: Some(h),
-            spent: spent_so_far(),
-            proxy: proxy.clone().zip(soup_tree.clone()),
-            tree: own_tree.clone(),
-            conditioned: Some((conditioned.clone(), raw_map.clone())),
-            solver: Some((key.clone(), Rc::clone(&solver))),
-            timings: first_timings.clone().unwrap_or_else(|| timings.clone()),
-        };
-        match rig_pass(raw, &source_of(alt), progress, Some(pass)) {
+        match rig_pass(raw, &source_of(alt), progress, Some(pass_on(Some(h)))) {
             Ok(Some(r)) if r.morphology.class != crate::morphology::Class::Other => Some(r),
             _ => None,
         }
@@ -959,16 +961,8 @@ fn rig_pass(
     if auto && first.as_ref().is_none_or(|p| p.head.is_none()) {
         if head.how == "auto" && head.node != source_simple {
             let t = Instant::now();
-            let pass = Pass {
-                head: Some(head.clone()),
-                spent: spent_so_far(),
-                proxy: proxy.clone().zip(soup_tree.clone()),
-                tree: own_tree.clone(),
-                conditioned: Some((conditioned.clone(), raw_map.clone())),
-                solver: Some((key.clone(), Rc::clone(&solver))),
-                timings: first_timings.clone().unwrap_or_else(|| timings.clone()),
-            };
             // A failing rerun keeps this pass (and says so).
+            let pass = pass_on(Some(head.clone()));
             match rig_pass(raw, &source_of(head.node), progress, Some(pass)) {
                 Ok(Some(r)) if r.morphology.class != crate::morphology::Class::Other => {
                     return Ok(Some(r));
@@ -989,16 +983,9 @@ fn rig_pass(
             let skip = tips.iter().position(|&n| n == source_simple);
             if let Some(k) = crate::morphology::unpaired_tip(&pos, com, skip) {
                 let t = Instant::now();
-                let pass = Pass {
-                    head: None,
-                    spent: spent_so_far(),
-                    proxy: proxy.clone().zip(soup_tree.clone()),
-                    tree: own_tree.clone(),
-                    conditioned: Some((conditioned.clone(), raw_map.clone())),
-                    solver: Some((key.clone(), Rc::clone(&solver))),
-                    timings: first_timings.clone().unwrap_or_else(|| timings.clone()),
-                };
-                if let Ok(Some(r)) = rig_pass(raw, &source_of(tips[k]), progress, Some(pass)) {
+                if let Ok(Some(r)) =
+                    rig_pass(raw, &source_of(tips[k]), progress, Some(pass_on(None)))
+                {
                     return Ok(Some(r));
                 }
                 wasted = t.elapsed().as_secs_f64();

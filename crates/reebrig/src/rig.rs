@@ -993,7 +993,19 @@ fn rig_pass(
         }
     }
     let head_is_source = head.how == "auto" && head.node == source_simple;
-    let (mut morphology, templated) = crate::morphology::morphology(&minput, head, &mopts)?;
+    let (mut morphology, mut templated) = crate::morphology::morphology(&minput, head, &mopts)?;
+    // The template's own joints (a clavicle, a knee, the pelvis) are
+    // placed after the embedding pulled its joints inside: pulled here by
+    // the same rule, before the rebind reads their positions.
+    if let Some(t) = templated.as_mut().filter(|_| opts.embed.pull_inside) {
+        let (sk, moved) = crate::embed::pull_skeleton_inside(&t.embedded.skeleton, &inside)?;
+        t.embedded.skeleton = sk;
+        if proxy.is_some() && moved > 0 {
+            warnings.push(format!(
+                "{moved} template joint(s) outside the mesh as read were moved to just inside it"
+            ));
+        }
+    }
     if auto
         && first.is_none()
         && head_is_source

@@ -7,4 +7,5 @@ pub mod symmetry;
 
 pub use place::{
     EmbedError, EmbedInput, EmbedOptions, Embedded, RootChoice, Subdivide, embed_skeleton,
+    pull_skeleton_inside,
 };

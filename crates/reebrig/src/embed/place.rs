@@ -195,6 +195,7 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
             children[p.idx()].push(j);
         }
     }
+    let symmetric = joints.iter().any(|j| j.twin.is_some());
     let mut moved = 0;
     for j in 0..joints.len() {
         let here = joints[j].position;
@@ -206,7 +207,10 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
         // at most a quarter of the bone: pulled towards a child it would
         // leave the symmetry plane, and far along the spine it would no
         // longer stand for its saddle.
-        let fork = matches!(joints[j].origin, JointOrigin::Node { .. }) && !children[j].is_empty();
+        // A template's branching joint (its pelvis) is a fork too.
+        let fork = (matches!(joints[j].origin, JointOrigin::Node { .. })
+            && !children[j].is_empty())
+            || children[j].len() >= 2;
         let (steps, towards_children) = if fork { (16, false) } else { (57, true) };
         let neighbours: Vec<[f64; 3]> = joints[j]
             .parent
@@ -229,7 +233,7 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
             }
             _ => None,
         };
-        let found = near.or_else(|| {
+        let along = near.or_else(|| {
             neighbours.iter().find_map(|&q| {
                 let k = (1..=steps).find(|&k| inside(vec3::lerp(here, q, k as f64 / 64.0)))?;
                 let inn = to_boundary(
@@ -241,12 +245,46 @@ fn pull_inside(joints: &mut [Joint], inside: &dyn Fn([f64; 3]) -> bool) -> usize
                 Some(if inside(deeper) { deeper } else { inn })
             })
         });
+        // A joint no bone brings inside (a fork at the centre of a ring,
+        // where the contour centroid falls in the hole; a template's knee
+        // on the chord of a bent leg) looks around itself as a tip does,
+        // within a quarter of the bone to its parent, preferring that
+        // direction. A fork on the symmetry
+        // plane of a symmetric skeleton, and a root, stay: the nearest
+        // inside would be on whichever side a near-tie favours, off the
+        // plane (a sitting koala's hips; restricted to the plane, it moved
+        // far along the spine on one path and not on the other).
+        let on_plane = fork && symmetric && joints[j].side == Side::Center;
+        let found = along.or_else(|| match joints[j].parent {
+            Some(p) if !children[j].is_empty() && !on_plane => {
+                near_inside(here, joints[p.idx()].position, inside)
+            }
+            _ => None,
+        });
         if let Some(p) = found {
             joints[j].position = p;
             moved += 1;
         }
     }
     moved
+}
+
+/// The skeleton with its joints outside the mesh moved inside, by the
+/// rule of [`EmbedOptions::pull_inside`] (along a bone, or around
+/// itself); for joints placed after the embedding, as a template's
+/// (a clavicle or a knee on the straight line between two generic
+/// joints falls outside a round shoulder or a bent leg). Returns the new
+/// skeleton and how many joints moved.
+///
+/// # Errors
+/// Only if the skeleton's own joints were inconsistent (a bug).
+pub fn pull_skeleton_inside(
+    skeleton: &Skeleton,
+    inside: &dyn Fn([f64; 3]) -> bool,
+) -> Result<(Skeleton, usize), SkeletonError> {
+    let mut joints = skeleton.joints().to_vec();
+    let moved = pull_inside(&mut joints, inside);
+    Ok((Skeleton::new(joints)?, moved))
 }
 
 /// For a tip outside the mesh: a point just inside it near `here`. The
@@ -1098,5 +1136,43 @@ mod tests {
         assert_eq!(pull_inside(&mut joints, &tube), 1);
         assert!(tube(joints[1].position));
         assert!(vec3::dist(joints[1].position, base) < 0.1);
+    }
+
+    /// A fork at the centre of a ring (a genus shape's node placed at the
+    /// centroid of a contour that circles the hole), whose bone to its
+    /// parent runs along the ring's axis and never enters it: it moves to
+    /// the ring, within a quarter of that bone. The same fork on the
+    /// symmetry plane of a symmetric skeleton (its two children twins)
+    /// stays, rather than leave the plane for one side.
+    #[test]
+    fn a_fork_in_a_ring_hole_moves_to_the_ring_unless_on_the_symmetry_plane() {
+        let ring = |p: [f64; 3]| {
+            let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+            let tube = (r - 0.5).powi(2) + p[2] * p[2] < 0.1 * 0.1;
+            tube || vec3::dist(p, [0.0, 0.0, 2.0]) < 0.2
+        };
+        let mk = |twins: bool| {
+            let mut j = vec![
+                Joint::new("top", [0.0, 0.0, 2.0], None),
+                Joint::new("hub", [0.0, 0.0, 0.0], Some(JointId(0))),
+                Joint::new("a", [0.5, 0.0, 0.0], Some(JointId(1))),
+                Joint::new("b", [-0.5, 0.0, 0.0], Some(JointId(1))),
+            ];
+            j[1].origin = JointOrigin::Node { node: 1 };
+            if twins {
+                (j[2].side, j[3].side) = (Side::Left, Side::Right);
+                (j[2].twin, j[3].twin) = (Some(JointId(3)), Some(JointId(2)));
+            }
+            j
+        };
+        let mut joints = mk(false);
+        assert!(!ring(joints[1].position));
+        assert_eq!(pull_inside(&mut joints, &ring), 1);
+        let p = joints[1].position;
+        assert!(ring(p), "{p:?}");
+        assert!(vec3::norm(p) <= 0.5 + 1e-9, "moved {}", vec3::norm(p));
+        let mut joints = mk(true);
+        assert_eq!(pull_inside(&mut joints, &ring), 0);
+        assert_eq!(joints[1].position, [0.0, 0.0, 0.0]);
     }
 }

@@ -75,9 +75,11 @@ fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
     // armadillo no longer: the same simplified graph, but a symmetry axis
     // of 2 nodes against 3, which moves a child between two forks); 17 when an outside tip
     // first looks for the inside around itself rather than down its
-    // straight bone (the elephant's tusks). Left (session 4): pdance (the
-    // proxy webs two fingers), pjump (genus 1 vs 0), 3holes (a loop cut
-    // elsewhere), pig (genus 4, saddles split differently), armadillo (the
+    // straight bone (the elephant's tusks). 18 when the parallel arcs of a
+    // loop (the two sides of a hole) are taken in geometric order, not the
+    // mesh's (3holes: the axis fork merged into, and the tree cut, the
+    // other side). Left (session 5): pdance (the
+    // proxy webs two fingers), pjump (genus 1 vs 0), pig (genus 4, saddles split differently), armadillo (the
     // symmetry axis has 2 vs 3 nodes), centaur (the template; the generic
     // skeletons agree), octopus (the head rerun's source), armadillo, cow and spot (a
     // fork 8.5 and 3.6 % away). A floor that must not regress; the issue's
@@ -85,9 +87,9 @@ fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
     assert!(agree * 100 >= total * FLOOR_PERCENT, "{agree} of {total}");
 }
 
-/// Percentage of clean closed meshes that must agree (17 of 26 = 65 %
+/// Percentage of clean closed meshes that must agree (18 of 26 = 69 %
 /// measured, one mesh of margin).
-const FLOOR_PERCENT: usize = 61;
+const FLOOR_PERCENT: usize = 65;
 
 /// A leg: its root's name, its joints, the joints of its lower part.
 type Leg = (String, Vec<bool>, Vec<bool>);

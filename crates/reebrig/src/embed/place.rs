@@ -23,6 +23,11 @@
 //!   symmetry axis nearest the centre of mass), which also breaks the loops
 //!   of genus > 0 graphs (the arc that closes a loop loses its last bone).
 //!   Joints of other mesh components are left out and counted.
+//! - Parallel arcs (beyond the seed: the two sides of a hole, genus > 0)
+//!   are taken in geometric order, not in the mesh's vertex order, by the
+//!   symmetry walk (which side is the axis), the axis merging and the tree
+//!   (which side is cut): the same shape meshed twice (directly, through a
+//!   volumetric proxy) forks and cuts alike.
 //! - Inside (beyond the seed): a joint the inside test rejects moves along
 //!   one of its bones (at most 90 % of the way) to just inside; a tip
 //!   first tries the nearest inside point on small rings around itself
@@ -346,12 +351,22 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
     let degrees = s.degrees();
     let weights: Vec<f64> = s.arcs.iter().map(|a| a.weight).collect();
     let pairs: Vec<(usize, usize)> = s.arcs.iter().map(|a| (a.from, a.to)).collect();
-    let symmetry =
-        detect_symmetry_from_best_leaf(s.nodes.len(), &pairs, &weights, source, &opts.symmetry);
-
     let at = |arc: usize, level: f64, fallback: [f64; 3]| -> [f64; 3] {
         let o = chain_arc(g, &s.arcs[arc].chain, level);
         (input.centroid)(o, level).unwrap_or(fallback)
+    };
+    // Arcs in the order the symmetry walk, the joints and the tree see
+    // them: parallel arcs (the sides of a hole) by geometry.
+    let order = arc_order(s, &|arc| {
+        let (lo, hi) = span(g, s, arc);
+        at(arc, 0.5 * (lo + hi), [0.0; 3])
+    });
+    let symmetry = {
+        let pairs: Vec<(usize, usize)> = order.iter().map(|&a| pairs[a]).collect();
+        let weights: Vec<f64> = order.iter().map(|&a| weights[a]).collect();
+        let found =
+            detect_symmetry_from_best_leaf(s.nodes.len(), &pairs, &weights, source, &opts.symmetry);
+        relabel_arcs(found, &order)
     };
 
     // Joints of the nodes (saddles placed later).
@@ -389,7 +404,8 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
     // Saddle neighbours N_i: per arc, (joint at its lower end, joint at its upper end).
     let mut end_joint: Vec<[Option<usize>; 2]> = vec![[None, None]; s.arcs.len()];
     let mut end_level: Vec<[f64; 2]> = vec![[0.0, 0.0]; s.arcs.len()];
-    for (arc, a) in s.arcs.iter().enumerate() {
+    for &arc in &order {
+        let a = &s.arcs[arc];
         let (lo, hi) = span(g, s, arc);
         end_level[arc] = [lo, hi];
         for (side, n) in [(0, a.from), (1, a.to)] {
@@ -564,8 +580,9 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
 
     // Chains of joints along each arc, and the edges between joints.
     let mut edges: Vec<(usize, usize)> = Vec::new();
-    let mut arc_chain: Vec<Vec<usize>> = Vec::with_capacity(s.arcs.len());
-    for (arc, a) in s.arcs.iter().enumerate() {
+    let mut arc_chain: Vec<Vec<usize>> = vec![Vec::new(); s.arcs.len()];
+    for &arc in &order {
+        let a = &s.arcs[arc];
         let mut chain = vec![a.from];
         if let Some(j) = end_joint[arc][0] {
             chain.push(j);
@@ -591,7 +608,7 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
         for w in chain.windows(2) {
             edges.push((w[0], w[1]));
         }
-        arc_chain.push(chain);
+        arc_chain[arc] = chain;
     }
 
     redirect.extend(redirect.len()..joints.len());
@@ -755,6 +772,69 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
         joint_arc,
         dropped_joints,
     })
+}
+
+/// The order in which [`embed_skeleton`] takes the simplified arcs: their
+/// own, except that parallel arcs (the same two end nodes: the two sides
+/// of a hole, a loop of the graph) are sorted by geometry within the places
+/// they hold. Their index order comes from the mesh's vertex order, and it
+/// decides which side the symmetry walk takes for the axis (the side the
+/// fork merges into, seed 4.2) and which side the breadth-first tree keeps
+/// whole (the other loses its last bone): on a symmetric shape the two
+/// sides are twins, so the mesh and its volumetric proxy chose opposite
+/// sides (libigl_3holes' root 22 % of the diagonal apart). The sort key is
+/// the coordinate along which the sides' mid-level centroids (`mid(arc)`)
+/// spread most; ties by arc index. A graph without parallel arcs keeps its
+/// order.
+fn arc_order(s: &Simplified, mid: &dyn Fn(usize) -> [f64; 3]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..s.arcs.len()).collect();
+    let mut groups: std::collections::BTreeMap<(usize, usize), Vec<usize>> =
+        std::collections::BTreeMap::new();
+    for (i, a) in s.arcs.iter().enumerate() {
+        groups.entry((a.from, a.to)).or_default().push(i);
+    }
+    for slots in groups.values().filter(|v| v.len() >= 2) {
+        let points: Vec<[f64; 3]> = slots.iter().map(|&a| mid(a)).collect();
+        let spread = |k: usize| {
+            let (lo, hi) = points
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                    (l.min(p[k]), h.max(p[k]))
+                });
+            hi - lo
+        };
+        let k = (0..3)
+            .max_by(|&x, &y| spread(x).total_cmp(&spread(y)).then(y.cmp(&x)))
+            .unwrap_or(0);
+        let mut sorted: Vec<(f64, usize)> =
+            slots.iter().zip(&points).map(|(&a, p)| (p[k], a)).collect();
+        sorted.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        for (&slot, &(_, arc)) in slots.iter().zip(&sorted) {
+            order[slot] = arc;
+        }
+    }
+    order
+}
+
+/// A symmetry found on the arcs listed in `order` (arc `k` there is arc
+/// `order[k]` of the graph), in the graph's arc ids.
+fn relabel_arcs(mut sym: Symmetry, order: &[usize]) -> Symmetry {
+    let id = |k: usize| order.get(k).copied().unwrap_or(k);
+    for a in &mut sym.axis_arcs {
+        *a = id(*a);
+    }
+    for class in sym.mirror.iter_mut().chain(sym.rotational.iter_mut()) {
+        for a in &mut class.arcs {
+            *a = id(*a);
+        }
+        class.arcs.sort_unstable();
+    }
+    for pair in &mut sym.twin_arcs {
+        let (x, y) = (id(pair.0), id(pair.1));
+        *pair = (x.min(y), x.max(y));
+    }
+    sym.twin_arcs.sort_unstable();
+    sym
 }
 
 fn level_of(j: &Pj) -> f64 {
@@ -1098,5 +1178,94 @@ mod tests {
         assert_eq!(pull_inside(&mut joints, &tube), 1);
         assert!(tube(joints[1].position));
         assert!(vec3::dist(joints[1].position, base) < 0.1);
+    }
+
+    /// A ring: source 0 (value 0), split 1 at (1, 0, 0), two sides bowing
+    /// to y = +-1 (the sides of a hole), join 2 at (2, 0, 0), tip 3 at
+    /// (3, 0, 0); `plus_first` lists the y = +1 side first. Contours are
+    /// points on the polylines.
+    fn ring(plus_first: bool, opts: &EmbedOptions) -> Embedded {
+        let pos = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [3.0, 0.0, 0.0],
+        ];
+        let sides = if plus_first { [1.0, -1.0] } else { [-1.0, 1.0] };
+        let graph = Graph::new(
+            vec![0.0, 1.0, 2.0, 3.0],
+            vec![(0, 1), (1, 2), (1, 2), (2, 3)],
+        )
+        .unwrap();
+        let bow = [0.0, sides[0], sides[1], 0.0];
+        let s = simplify(
+            &graph,
+            &SimplifyOptions {
+                alpha: Some(0.0),
+                beta: 0.0,
+                ..SimplifyOptions::default()
+            },
+        );
+        assert_eq!(s.arcs.len(), 4, "the loop is kept");
+        let centroid = |arc: usize, level: f64| {
+            let (a, b) = graph.arcs()[arc];
+            let t = (level - graph.values()[a]) / (graph.values()[b] - graph.values()[a]);
+            let mid = vec3::add(vec3::lerp(pos[a], pos[b], 0.5), [0.0, bow[arc], 0.0]);
+            Some(if t < 0.5 {
+                vec3::lerp(pos[a], mid, 2.0 * t)
+            } else {
+                vec3::lerp(mid, pos[b], 2.0 * t - 1.0)
+            })
+        };
+        let node_position = |n: usize| pos[n];
+        let input = EmbedInput {
+            graph: &graph,
+            simplified: &s,
+            source: 0,
+            centroid: &centroid,
+            node_position: &node_position,
+            inside: None,
+            center_of_mass: [1.5, 0.0, 0.0],
+        };
+        embed_skeleton(&input, opts).unwrap()
+    }
+
+    /// Metamorphic: the two sides of a hole listed in either order (the
+    /// mesh's vertex order decides it) give the same skeleton: the fork
+    /// merged on the axis and the side the tree cuts follow the geometry.
+    #[test]
+    fn the_sides_of_a_hole_in_either_order_give_the_same_skeleton() {
+        for opts in [
+            EmbedOptions::default(),
+            EmbedOptions {
+                merge_axis: false,
+                ..EmbedOptions::default()
+            },
+        ] {
+            let (a, b) = (ring(true, &opts), ring(false, &opts));
+            let key = |e: &Embedded| {
+                let mut v: Vec<([i64; 3], usize)> = e
+                    .skeleton
+                    .branching()
+                    .iter()
+                    .map(|(p, c)| (p.map(|x| (x * 1e9).round() as i64), *c))
+                    .collect();
+                v.sort_unstable();
+                v
+            };
+            assert_eq!(a.skeleton.len(), b.skeleton.len());
+            assert_eq!(key(&a), key(&b));
+            // The loop is cut: the bone left out leaves a leaf or two off
+            // the axis, all on one side.
+            let cut: Vec<f64> = a
+                .skeleton
+                .branching()
+                .iter()
+                .filter(|(p, c)| *c == 0 && p[1].abs() > 1e-6)
+                .map(|(p, _)| p[1].signum())
+                .collect();
+            assert!(!cut.is_empty(), "{:?}", a.skeleton.branching());
+            assert!(cut.iter().all(|&y| y == cut[0]));
+        }
     }
 }

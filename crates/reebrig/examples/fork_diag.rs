@@ -1,0 +1,145 @@
+//! Diagnoses where the forks of one mesh go, directly and through the
+//! proxy (issue 7): per path, every simplified node with its members (their
+//! normalized field values and positions) and its arcs (the member each
+//! attaches to), the feature points with their boundary values, and the
+//! joints of the saddles.
+//!
+//! `cargo run --release --example fork_diag -- MESH`. Environment:
+//! `TEMPLATE` keeps the template (default pipeline; without it, the generic
+//! skeleton with one pass); `CURVE_direct=ARC`, `CURVE_proxy=ARC` print the
+//! contour centroids and lengths along that simplified arc of each path.
+use reebrig::proxy::{ProxyOptions, ProxyPolicy};
+use reebrig::rig::{Rig, RigOptions, rig};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let raw = reebrig::io::read_mesh(std::path::Path::new(&args[1])).expect("readable");
+    let tmpl = std::env::var("TEMPLATE").is_ok();
+    let opts = |p| {
+        let mut o = RigOptions {
+            proxy: p,
+            proxy_options: ProxyOptions {
+                resolution: 128,
+                ..ProxyOptions::default()
+            },
+            ..RigOptions::default()
+        };
+        if !tmpl {
+            o.morphology.template = reebrig::morphology::Template::None;
+        }
+        o
+    };
+    let d = rig(&raw, &opts(ProxyPolicy::Never), &mut |_| {}).expect("direct");
+    let p = rig(&raw, &opts(ProxyPolicy::Always), &mut |_| {}).expect("proxy");
+    let diag = d.conditioned.mesh.diagonal();
+    for (name, r) in [("direct", &d), ("proxy", &p)] {
+        show(name, r, diag);
+    }
+}
+
+fn show(name: &str, r: &Rig, diag: f64) {
+    let s = &r.simplified;
+    let g = &r.contour_graph;
+    let deg = s.degrees();
+    let range = g.range();
+    let (lo, _) = r.field.range();
+    let pos = |n: usize| r.mesh().position(r.graph.nodes[n].vertex).map(|x| x / diag);
+    let sy = &r.embedded.symmetry;
+    println!(
+        "== {name}: field range {range:.4}, source node {:?} axis {:?} axis_arcs {:?} mirror {:?}",
+        r.morphology.head.node, sy.axis_nodes, sy.axis_arcs, sy.mirror
+    );
+    for (n, node) in s.nodes.iter().enumerate() {
+        let vals: Vec<String> = node
+            .members
+            .iter()
+            .map(|&m| format!("{m}:{:.4}@{:.3?}", (g.values()[m] - lo) / range, pos(m)))
+            .collect();
+        let arcs: Vec<String> = s
+            .arcs
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| a.from == n || a.to == n)
+            .map(|(i, a)| {
+                let first = if a.from == n {
+                    g.arcs()[a.chain[0]].0
+                } else {
+                    g.arcs()[*a.chain.last().unwrap()].1
+                };
+                format!(
+                    "a{i}{}{} w{:.3} at m{first}",
+                    if a.from == n { "^" } else { "v" },
+                    if a.from == n { a.to } else { a.from },
+                    a.weight
+                )
+            })
+            .collect();
+        println!(
+            "  n{n} deg {} axis {} : {} | {}",
+            deg[n],
+            sy.axis_nodes.contains(&n),
+            vals.join(" "),
+            arcs.join(", ")
+        );
+    }
+    let cons = r
+        .features
+        .constraints(r.mesh(), reebrig::field::features::BoundaryValues::Distance)
+        .unwrap();
+    for (v, x) in &cons {
+        println!(
+            "  feature {} value {:.3} field {:.3} at {:.3?}",
+            v.0,
+            x,
+            r.field.value(*v),
+            r.mesh().position(*v).map(|c| c / diag)
+        );
+    }
+    if let Some(arc) = std::env::var(format!("CURVE_{name}"))
+        .ok()
+        .and_then(|x| x.parse::<usize>().ok())
+    {
+        let a = &s.arcs[arc];
+        let lo = g.values()[g.arcs()[a.chain[0]].0];
+        let hi = g.values()[g.arcs()[*a.chain.last().unwrap()].1];
+        for k in 0..=40 {
+            let t = k as f64 / 40.0;
+            let level = lo + t * (hi - lo) * 0.999 + 1e-9;
+            let o = a
+                .chain
+                .iter()
+                .copied()
+                .find(|&o| {
+                    let (x, y) = g.arcs()[o];
+                    g.values()[x] <= level && level < g.values()[y]
+                })
+                .unwrap_or(a.chain[0]);
+            if let Ok(c) = reebrig::reeb::contour(
+                r.mesh(),
+                &r.field,
+                &r.graph,
+                reebrig::reeb::ArcId(o as u32),
+                level,
+            ) {
+                println!(
+                    "  curve t {t:.3} level {:.4} len {:.3} centroid {:.3?}",
+                    (level - lo) / range,
+                    c.length / diag,
+                    c.centroid.map(|x| x / diag)
+                );
+            }
+        }
+    }
+    let sk = r.skeleton();
+    for (i, j) in sk.joints().iter().enumerate() {
+        if let Some(n) = r.embedded.joint_node[i]
+            && deg[n] >= 2
+        {
+            println!(
+                "  joint {i} {} node n{n} at {:.3?}",
+                j.name,
+                j.position.map(|x| x / diag)
+            );
+        }
+    }
+}

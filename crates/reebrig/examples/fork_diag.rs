@@ -5,7 +5,7 @@
 //! joints of the saddles.
 //!
 //! `cargo run --release --example fork_diag -- MESH`. Environment:
-//! `TEMPLATE` keeps the template (default pipeline; without it, the generic
+//! `ONES` sets every tip's boundary value to 1; `TEMPLATE` keeps the template (default pipeline; without it, the generic
 //! skeleton with one pass); `CURVE_direct=ARC`, `CURVE_proxy=ARC` print the
 //! contour centroids and lengths along that simplified arc of each path.
 use reebrig::proxy::{ProxyOptions, ProxyPolicy};
@@ -24,6 +24,9 @@ fn main() {
             },
             ..RigOptions::default()
         };
+        if std::env::var("ONES").is_ok() {
+            o.boundary_values = reebrig::field::features::BoundaryValues::Ones;
+        }
         if !tmpl {
             o.morphology.template = reebrig::morphology::Template::None;
         }
@@ -34,6 +37,10 @@ fn main() {
     let diag = d.conditioned.mesh.diagonal();
     for (name, r) in [("direct", &d), ("proxy", &p)] {
         show(name, r, diag);
+    }
+    match d.skeleton().branching_distance(p.skeleton()) {
+        Ok(w) => println!("branching distance {:.1} %", 100.0 * w / diag),
+        Err(e) => println!("branching {e}"),
     }
 }
 
@@ -81,6 +88,29 @@ fn show(name: &str, r: &Rig, diag: f64) {
             vals.join(" "),
             arcs.join(", ")
         );
+    }
+    for (o, fate) in s.fate.iter().enumerate() {
+        if let reebrig::simplify::Fate::Contracted(n) = fate {
+            let (x, y) = g.arcs()[o];
+            for back in [0.003, 0.01] {
+                let level = g.values()[y] - back * range;
+                let c = reebrig::reeb::contour(
+                    r.mesh(),
+                    &r.field,
+                    &r.graph,
+                    reebrig::reeb::ArcId(o as u32),
+                    level,
+                )
+                .map(|c| {
+                    format!(
+                        "{:.3?} len {:.3}",
+                        c.centroid.map(|v| v / diag),
+                        c.length / diag
+                    )
+                });
+                println!("  contracted arc {o} m{x}->m{y} into n{n}: {back} below its top {c:?}");
+            }
+        }
     }
     let cons = r
         .features

@@ -35,6 +35,12 @@ fn main() {
     let d = rig(&raw, &opts(ProxyPolicy::Never), &mut |_| {}).expect("direct");
     let p = rig(&raw, &opts(ProxyPolicy::Always), &mut |_| {}).expect("proxy");
     let diag = d.conditioned.mesh.diagonal();
+    if let Some(limb) = std::env::var("GAP")
+        .ok()
+        .and_then(|x| x.parse::<usize>().ok())
+    {
+        gap(&d, limb, p.proxy.as_ref().map_or(1.0, |x| x.cell), diag);
+    }
     for (name, r) in [("direct", &d), ("proxy", &p)] {
         show(name, r, diag);
     }
@@ -171,5 +177,55 @@ fn show(name: &str, r: &Rig, diag: f64) {
                 j.position.map(|x| x / diag)
             );
         }
+    }
+}
+
+/// `GAP=ARC`: how close the surface of that simplified arc of the direct
+/// rig comes to the rest of the mesh (vertices on other arcs, not within
+/// 3 cells of its ends), per tenth of its value span, in proxy cells.
+fn gap(r: &Rig, limb: usize, cell: f64, diag: f64) {
+    let s = &r.simplified;
+    let m = r.mesh();
+    let on = |v: usize| match r.graph.vertex_arc[v] {
+        reebrig::reeb::Place::Arc(a) => match s.fate[a.idx()] {
+            reebrig::simplify::Fate::Arc(x) => x == limb,
+            _ => false,
+        },
+        reebrig::reeb::Place::Node(_) => false,
+    };
+    let (lo, hi) = {
+        let vals: Vec<f64> = (0..m.num_vertices())
+            .filter(|&v| on(v))
+            .map(|v| r.field.values()[v])
+            .collect();
+        (
+            vals.iter().copied().fold(f64::INFINITY, f64::min),
+            vals.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
+    };
+    let others: Vec<[f64; 3]> = (0..m.num_vertices())
+        .filter(|&v| !on(v))
+        .map(|v| m.positions()[v])
+        .collect();
+    let mut best = [f64::INFINITY; 10];
+    let mut at = [[0.0; 3]; 10];
+    for v in (0..m.num_vertices()).filter(|&v| on(v)) {
+        let t = ((r.field.values()[v] - lo) / (hi - lo) * 10.0).min(9.0) as usize;
+        let p = m.positions()[v];
+        let d = others
+            .iter()
+            .map(|&q| reebrig::mesh::vec3::dist(p, q))
+            .fold(f64::INFINITY, f64::min);
+        if d < best[t] {
+            best[t] = d;
+            at[t] = p;
+        }
+    }
+    for t in 0..10 {
+        println!(
+            "  gap arc {limb} tenth {t}: {:.2} cells at {:.3?}",
+            best[t] / cell,
+            at[t].map(|x| x / diag)
+        );
     }
 }

@@ -5,7 +5,7 @@
 //! joints of the saddles.
 //!
 //! `cargo run --release --example fork_diag -- MESH`. Environment:
-//! `ONES` sets every tip's boundary value to 1; `TEMPLATE` keeps the template (default pipeline; without it, the generic
+//! `SUBDIV` compares the direct path with itself on the mesh split 1 -> 4; `ONES` sets every tip's boundary value to 1; `TEMPLATE` keeps the template (default pipeline; without it, the generic
 //! skeleton with one pass); `CURVE_direct=ARC`, `CURVE_proxy=ARC` print the
 //! contour centroids and lengths along that simplified arc of each path.
 use reebrig::proxy::{ProxyOptions, ProxyPolicy};
@@ -33,7 +33,15 @@ fn main() {
         o
     };
     let d = rig(&raw, &opts(ProxyPolicy::Never), &mut |_| {}).expect("direct");
-    let p = rig(&raw, &opts(ProxyPolicy::Always), &mut |_| {}).expect("proxy");
+    // `SUBDIV`: the second rig is the direct path on the mesh split 1 -> 4
+    // (the same surface, another discretization), not the proxy.
+    let p = if std::env::var("SUBDIV").is_ok() {
+        let mut fine = raw.clone();
+        fine.faces = reebrig::shapes::subdivide(&mut fine.positions, &raw.faces);
+        rig(&fine, &opts(ProxyPolicy::Never), &mut |_| {}).expect("subdivided")
+    } else {
+        rig(&raw, &opts(ProxyPolicy::Always), &mut |_| {}).expect("proxy")
+    };
     let diag = d.conditioned.mesh.diagonal();
     if let Some(limb) = std::env::var("GAP")
         .ok()

@@ -30,7 +30,10 @@
 //!   the result is "other" (the thickest end may be a hand: briceno_pdance,
 //!   puppeteer_spiderman, the knight), one more pass runs from the tip
 //!   least like the others ([`unpaired_tip`]); it is kept, with confidence
-//!   0, only when it classifies.
+//!   0, only when it classifies. A head of confidence below 0.1 is a
+//!   guess too: when neither its rerun nor the retry classifies, the first
+//!   pass is kept (with a warning), as a near-tie of thicknesses falls
+//!   either way between the direct and the proxy path.
 //! - **Class** ([`classify`], seed 5.1): along the axis from the head, the
 //!   last node with a mirror pair of limbs is the pelvis B, the one before
 //!   it the shoulders E; P1, P2 and A1, A2 are the limb roots (the joints

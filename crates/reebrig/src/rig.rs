@@ -382,6 +382,16 @@ fn spatial_shortness(
 /// embedding's saddle neighbours at epsilon 0.02) and three levels between.
 const SHORTNESS_LEVELS: [f64; 5] = [0.02, 0.25, 0.5, 0.75, 0.98];
 
+/// Below this head confidence (the thickest end of the axis less than
+/// about 10 % thicker than the next, `1 - second / first`), the head is a
+/// guess: a rerun from it that does not classify is not kept, and the first
+/// pass stays. The thickness is three contour lengths, and such near-ties
+/// fall either way between the direct and the proxy path
+/// (libigl_octopus_low_surface: 0.021 directly, 0.054 through the proxy,
+/// with another arm on top); the lowest confidence of a kept rerun on the
+/// shared meshes is 0.134 (o3dgc_octopus).
+const GUESSED_HEAD: f64 = 0.1;
+
 /// Raw vertex -> conditioned vertex (`u32::MAX` when it has none).
 fn raw_to_conditioned(raw: &RawMesh, c: &Conditioned) -> Vec<u32> {
     let mut map = vec![u32::MAX; raw.positions.len()];
@@ -967,7 +977,18 @@ fn rig_pass(
                 Ok(Some(r)) if r.morphology.class != crate::morphology::Class::Other => {
                     return Ok(Some(r));
                 }
-                Ok(Some(r)) => return Ok(Some(retry(progress).unwrap_or(r))),
+                // A head barely thicker than another end is a guess: the
+                // rerun from it is kept, like the retry's, only when it
+                // classifies; else this pass (from the automatic source)
+                // stays, which does not depend on how a near-tie fell.
+                Ok(Some(r)) => match retry(progress) {
+                    Some(x) => return Ok(Some(x)),
+                    None if head.confidence >= GUESSED_HEAD => return Ok(Some(r)),
+                    None => warnings.push(format!(
+                        "the head is a guess (confidence {:.2}) and the pipeline from it found no class; the first source was kept",
+                        head.confidence
+                    )),
+                },
                 Ok(None) => {}
                 Err(e) => warnings.push(format!(
                     "the pipeline with the head as source failed ({e}); the first source was kept"

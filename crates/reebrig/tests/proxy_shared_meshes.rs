@@ -80,14 +80,17 @@ fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
     // elsewhere), pig (genus 4, saddles split differently), armadillo (the
     // symmetry axis has 2 vs 3 nodes), centaur (the template; the generic
     // skeletons agree), octopus (the head rerun's source), armadillo, cow and spot (a
-    // fork 8.5 and 3.6 % away). A floor that must not regress; the issue's
-    // aim is all of them.
+    // fork 8.5 and 3.6 % away). Session 5 (branch rerun): 18, the
+    // armadillo agrees (0.4 %) since a walk's score counts rotational
+    // members with twin pairs; octopus_low 15.3 -> 2.5 % (a guessed head's
+    // rerun that finds no class is not kept; left: a tip 2.6 % away). A
+    // floor that must not regress; the aim is all of them.
     assert!(agree * 100 >= total * FLOOR_PERCENT, "{agree} of {total}");
 }
 
-/// Percentage of clean closed meshes that must agree (17 of 26 = 65 %
+/// Percentage of clean closed meshes that must agree (18 of 26 = 69 %
 /// measured, one mesh of margin).
-const FLOOR_PERCENT: usize = 61;
+const FLOOR_PERCENT: usize = 65;
 
 /// A leg: its root's name, its joints, the joints of its lower part.
 type Leg = (String, Vec<bool>, Vec<bool>);

@@ -18,7 +18,9 @@
 //! The seed walks from the source of the field, which it puts on the head
 //! by hand. Our automatic source may sit on a hand or a foot, from where no
 //! symmetry is seen: [`detect_symmetry_from_best_leaf`] walks from every
-//! leaf and keeps the walk that finds the most twins (the head or the tail).
+//! leaf and keeps the walk that finds the most symmetry (the head or the
+//! tail): the most nodes in symmetric classes, two per twin pair and one
+//! per member of a rotational class, then the most twin pairs.
 //!
 //! Beyond the seed, where the walk would stop: the short saddle-saddle
 //! arcs down the axis are contracted and the subtrees hanging from the
@@ -339,10 +341,21 @@ fn walk_step(tree: &Tree, cur: usize, opts: &SymmetryOptions) -> Step {
     plain
 }
 
-/// How much symmetry a walk found: twin pairs first, then members of
-/// rotational classes, then the length of the axis.
-fn score(s: &Symmetry) -> (usize, usize, usize) {
+/// How much symmetry a walk found: the nodes in symmetric classes first
+/// (two per twin pair, one per member of a rotational class), then twin
+/// pairs, then members of rotational classes, then the length of the axis.
+///
+/// Counting both kinds of class alike makes the choice of walk stable where
+/// a few light tips sit on the edge of the gap rule ([`split_at_gaps`]):
+/// odedstein_armadillo's snout and ears (weights 0.017, 0.030, 0.062
+/// directly, 0.022, 0.029, 0.069 through the proxy) are one rotational
+/// class on one path and a pair plus a single on the other. With twin pairs
+/// first, the walk from the source lost to the walk from an ear on the
+/// direct path only, and the skeletons' axes (2 nodes against 3), merged
+/// saddles and roots differed.
+fn score(s: &Symmetry) -> (usize, usize, usize, usize) {
     (
+        2 * s.twin_nodes.len() + s.rotational.iter().map(|c| c.arcs.len()).sum::<usize>(),
         s.twin_nodes.len(),
         s.rotational.iter().map(|c| c.arcs.len()).sum(),
         s.axis_nodes.len(),
@@ -351,8 +364,9 @@ fn score(s: &Symmetry) -> (usize, usize, usize) {
 
 /// [`detect_symmetry`] from `source`, or, when
 /// [`SymmetryOptions::best_leaf`] is set, from the leaf (a node of one
-/// arc) whose walk finds strictly more symmetry (more twin pairs, then more
-/// rotational members, then a longer axis; ties go to the source, then to
+/// arc) whose walk finds strictly more symmetry ([`score`]: more nodes in
+/// symmetric classes, then more twin pairs, then more rotational members,
+/// then a longer axis; ties go to the source, then to
 /// the smaller node id). Cost: one walk per leaf, O(L N log N).
 ///
 /// ```
@@ -722,6 +736,63 @@ mod tests {
         let w = vec![0.4, 0.16, 0.17, 0.1, 0.07, 0.18, 0.23, 0.25];
         let s = detect_symmetry(9, &arcs, &w, 0, &SymmetryOptions::default());
         assert_eq!(s.axis_nodes, vec![0, 1, 3]);
+    }
+
+    /// odedstein_armadillo's first pass (from its left hand, 0), as the
+    /// direct path and the proxy weigh it: saddle 3 with the ears 1 and 4
+    /// and the snout 2, light and within the tolerance of each other, and
+    /// the body down to saddle 5.
+    fn armadillo(ears_and_snout: [f64; 3]) -> (Vec<(usize, usize)>, Vec<f64>) {
+        let [e1, s, e4] = ears_and_snout;
+        let arcs = vec![
+            (0, 3),
+            (1, 3),
+            (2, 3),
+            (3, 5),
+            (3, 4),
+            (5, 6),
+            (5, 8),
+            (6, 7),
+            (6, 10),
+            (6, 9),
+            (10, 11),
+            (10, 12),
+        ];
+        let w = vec![
+            0.5868, e1, s, 0.0899, e4, 0.0504, 0.1757, 0.0391, 0.1971, 0.1796, 0.0651, 0.0758,
+        ];
+        (arcs, w)
+    }
+
+    #[test]
+    fn the_best_walk_does_not_depend_on_how_light_tips_are_classed() {
+        // Direct: the three light tips have no dominant gap (one rotational
+        // class); proxy: ear 1 splits off (a pair of the snout and ear 4).
+        let (arcs, direct) = armadillo([0.0618, 0.0171, 0.0298]);
+        let (_, proxy) = armadillo([0.0687, 0.0223, 0.0285]);
+        let opts = SymmetryOptions::default();
+        let d = detect_symmetry_from_best_leaf(13, &arcs, &direct, 0, &opts);
+        let p = detect_symmetry_from_best_leaf(13, &arcs, &proxy, 0, &opts);
+        assert_eq!(d.rotational.len(), 1, "{d:?}");
+        assert_eq!(p.mirror.len(), 1, "{p:?}");
+        // The same walk, from the source, on both: the same axis.
+        assert_eq!(d.axis_nodes, vec![0, 3, 5]);
+        assert_eq!(p.axis_nodes, d.axis_nodes);
+        // The walk from ear 1 pairs the other two tips too, but covers two
+        // nodes against the source's three (direct) or ties and has the
+        // shorter axis (proxy).
+        let from_ear = detect_symmetry(
+            13,
+            &arcs,
+            &direct,
+            1,
+            &SymmetryOptions {
+                ornament: 0.0,
+                ..opts.clone()
+            },
+        );
+        assert_eq!(from_ear.twin_nodes, vec![(2, 4)]);
+        assert!(score(&from_ear) < score(&d));
     }
 
     #[test]

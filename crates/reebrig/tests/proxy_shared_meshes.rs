@@ -72,27 +72,29 @@ fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
     // and 3). 16 with the spatial beta (saddle-saddle arcs shorter in
     // space than their contours' radius contracted on both paths: homer,
     // horse_quad, magicarticulate dog and scorpion now agree, the
-    // armadillo no longer: the same simplified graph, but a symmetry axis
-    // of 2 nodes against 3, which moves a child between two forks); 17 when an outside tip
-    // first looks for the inside around itself rather than down its
-    // straight bone (the elephant's tusks). 18 when the parallel arcs of a
-    // loop (the two sides of a hole) are taken in geometric order, not the
+    // armadillo no longer); 17 when an outside tip first looks for the
+    // inside around itself rather than down its straight bone (the
+    // elephant's tusks). Session 5: 18 when the parallel arcs of a loop
+    // (the two sides of a hole) are taken in geometric order, not the
     // mesh's (3holes: the axis fork merged into, and the tree cut, the
-    // other side). Left (session 5): pdance (the
-    // proxy webs two fingers), pjump (genus 1 vs 0), pig (genus 4, saddles split differently), armadillo (the
-    // symmetry axis has 2 vs 3 nodes), centaur (the template; the generic
-    // skeletons agree), octopus (the head rerun's source), armadillo, cow and spot (a
-    // fork 8.5 and 3.6 % away). Session 5 (branch rerun): 18, the
-    // armadillo agrees (0.4 %) since a walk's score counts rotational
-    // members with twin pairs; octopus_low 15.3 -> 2.5 % (a guessed head's
-    // rerun that finds no class is not kept; left: a tip 2.6 % away). A
-    // floor that must not regress; the aim is all of them.
+    // other side); 19 when a symmetry walk's score counts the nodes in
+    // symmetric classes first (the armadillo: its light snout and ears
+    // were one rotational class directly, a pair and a single through
+    // the proxy). Left: pdance (the proxy webs two fingers), pjump (genus
+    // 1 vs 0: the proxy closes a handle thinner than a cell), pig (genus
+    // 4, its face's ornament loops split differently), centaur (the rerun
+    // from the human head: fingertips 4+3 vs 3+2), octopus_low (2.5 %: an
+    // arm tip the proxy blunts), cow (8.5 %: the proxy joins the tail to
+    // the rump) and spot (3.6 %: a fork on a fat body where the contour's
+    // centre moves 3 diagonals per unit of field; the direct path itself
+    // moves it on the mesh split 1 -> 4). A floor that must not regress;
+    // the aim is all of them.
     assert!(agree * 100 >= total * FLOOR_PERCENT, "{agree} of {total}");
 }
 
-/// Percentage of clean closed meshes that must agree (18 of 26 = 69 %
+/// Percentage of clean closed meshes that must agree (19 of 26 = 73 %
 /// measured, one mesh of margin).
-const FLOOR_PERCENT: usize = 65;
+const FLOOR_PERCENT: usize = 69;
 
 /// A leg: its root's name, its joints, the joints of its lower part.
 type Leg = (String, Vec<bool>, Vec<bool>);

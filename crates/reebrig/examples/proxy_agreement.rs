@@ -11,7 +11,10 @@
 //! both child-count lists; `VERBOSE` lists the simplified graph's degrees,
 //! the branching joints and those with no partner within 2 %; `SBETA`,
 //! `BETA` set the spatial and field beta, `NOTEMPLATE`, `NOAXIS`,
-//! `NOPULL` turn off the template, the axis merging, the pull inside.
+//! `NOPULL` turn off the template, the axis merging, the pull inside;
+//! `SELF` (with `QUICK`) compares the direct path with itself on the mesh
+//! split 1 -> 4 instead of with the proxy (the direct path's own
+//! stability under remeshing).
 
 use reebrig::proxy::{ProxyOptions, ProxyPolicy};
 use reebrig::rig::{Rig, RigOptions, rig};
@@ -96,7 +99,16 @@ fn main() {
         let quick = std::env::var("QUICK").is_ok();
         let tmpl = std::env::var("NOTEMPLATE").is_err();
         let dg = rig(&raw, &opts(ProxyPolicy::Never, quick && tmpl), &mut |_| {}).expect("direct");
-        let pg = rig(&raw, &opts(ProxyPolicy::Always, quick && tmpl), &mut |_| {}).expect("proxy");
+        // `SELF`: the second rig is the direct path on the mesh split
+        // 1 -> 4 (the same surface, another discretization), not the
+        // proxy: how stable the direct path is under remeshing alone.
+        let pg = if std::env::var("SELF").is_ok() {
+            let mut fine = raw.clone();
+            fine.faces = reebrig::shapes::subdivide(&mut fine.positions, &raw.faces);
+            rig(&fine, &opts(ProxyPolicy::Never, quick && tmpl), &mut |_| {}).expect("split")
+        } else {
+            rig(&raw, &opts(ProxyPolicy::Always, quick && tmpl), &mut |_| {}).expect("proxy")
+        };
         if quick {
             let sk = |r: &Rig| {
                 let mut d: Vec<usize> = r.skeleton().branching().iter().map(|x| x.1).collect();

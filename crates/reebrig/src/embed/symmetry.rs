@@ -364,7 +364,7 @@ fn score(s: &Symmetry) -> (usize, usize, usize, usize) {
 
 /// [`detect_symmetry`] from `source`, or, when
 /// [`SymmetryOptions::best_leaf`] is set, from the leaf (a node of one
-/// arc) whose walk finds strictly more symmetry ([`score`]: more nodes in
+/// arc) whose walk finds strictly more symmetry (its score: more nodes in
 /// symmetric classes, then more twin pairs, then more rotational members,
 /// then a longer axis; ties go to the source, then to
 /// the smaller node id). Cost: one walk per leaf, O(L N log N).

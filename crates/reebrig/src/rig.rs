@@ -22,7 +22,10 @@
 //!   the proxy (above [`ProxyOptions::vertex_budget`]: on the proxy
 //!   itself, whose winding numbers then come from the soup clustered at
 //!   half a proxy cell, see "Large meshes" below); joints that end up outside the mesh as read (tips on the
-//!   proxy's surface) move along their bone to just inside it. Every
+//!   proxy's surface) move along their bone to just inside it. The proxy
+//!   blunts thin tips, so each tip joint is then moved by the vector from
+//!   its proxy tip vertex to the asset's own feature point snapped there
+//!   (when within 5 proxy cells, and only as far as it stays inside). Every
 //!   vertex as read takes
 //!   the weights of its closest proxy surface point; small separate
 //!   pieces ([`RigOptions::piece_size`]) move rigidly with the weights at
@@ -392,6 +395,73 @@ const SHORTNESS_LEVELS: [f64; 5] = [0.02, 0.25, 0.5, 0.75, 0.98];
 /// shared meshes is 0.134 (o3dgc_octopus).
 const GUESSED_HEAD: f64 = 0.1;
 
+/// On the proxy path, how far (in proxy cells) the asset's own feature
+/// point may be from the proxy vertex it was snapped to and still move
+/// that tip's joint ([`move_tips_to_asset`]). The proxy blunts and shifts
+/// thin tips: libigl_octopus_low_surface's arm tips are up to 4.8 cells
+/// (2.8 % of the diagonal) from their proxy vertices at resolution 128,
+/// and its worst tip joint went from 2.5 % to 1.5 % of the diagonal from
+/// the direct path's with this reach (2 cells leave that tip, 4.7 cells
+/// off, where it was). Farther than this, the snap found another part.
+const TIP_REACH_CELLS: f64 = 5.0;
+
+/// On the proxy path, moves each tip joint (a leaf standing for a
+/// feature vertex of the proxy) by the vector from that proxy vertex to
+/// the asset's own feature point it was snapped from ([`TIP_REACH_CELLS`]):
+/// the contours place the tip joint relative to the proxy's tip, which
+/// the proxy blunts or shifts, and the joint keeps that offset from the
+/// asset's tip. A moved joint outside the mesh as read is pulled inside
+/// as every joint is ([`crate::embed::pull_skeleton_inside`]); when that
+/// takes it farther than `reach` (down its bone), it stays where the
+/// proxy put it. Returns how many joints moved.
+fn move_tips_to_asset(
+    embedded: &mut Embedded,
+    simplified: &Simplified,
+    graph: &ReebGraph,
+    mesh: &ManifoldMesh,
+    tip_origin: &HashMap<VertexId, [f64; 3]>,
+    reach: f64,
+    inside: &dyn Fn([f64; 3]) -> bool,
+) -> usize {
+    let before = embedded.skeleton.joints().to_vec();
+    let mut joints = before.clone();
+    let mut shifted = Vec::new();
+    for j in embedded.skeleton.leaves() {
+        let Some(n) = embedded.joint_node[j.idx()] else {
+            continue;
+        };
+        let v = graph.nodes[simplified.nodes[n].members[0]].vertex;
+        if let Some(&p) = tip_origin.get(&v) {
+            let to = vec3::add(joints[j.idx()].position, vec3::sub(p, mesh.position(v)));
+            joints[j.idx()].position = to;
+            shifted.push((j.idx(), to));
+        }
+    }
+    if shifted.is_empty() {
+        return 0;
+    }
+    // Positions only: the names, parents and order are unchanged.
+    let Ok(sk) = Skeleton::new(joints) else {
+        return 0;
+    };
+    let Ok((pulled, _)) = crate::embed::pull_skeleton_inside(&sk, inside) else {
+        return 0;
+    };
+    let mut joints = before;
+    let mut moved = 0;
+    for (j, to) in shifted {
+        let p = pulled.joints()[j].position;
+        if vec3::dist(p, to) <= reach {
+            joints[j].position = p;
+            moved += 1;
+        }
+    }
+    if let Ok(sk) = Skeleton::new(joints) {
+        embedded.skeleton = sk;
+    }
+    moved
+}
+
 /// Raw vertex -> conditioned vertex (`u32::MAX` when it has none).
 fn raw_to_conditioned(raw: &RawMesh, c: &Conditioned) -> Vec<u32> {
     let mut map = vec![u32::MAX; raw.positions.len()];
@@ -687,6 +757,10 @@ fn rig_pass(
         Source::Vertex(v) => Some(to_new(*v)?),
         Source::Point(p) => Some(snap_points(mesh, &[*p], opts.snap_tolerance)?[0]),
     };
+    // On the proxy path: the asset's feature point behind each proxy
+    // feature vertex (see [`TIP_REACH_CELLS`]).
+    let mut tip_origin: HashMap<VertexId, [f64; 3]> = HashMap::new();
+    let tip_reach = TIP_REACH_CELLS * proxy.as_ref().map_or(0.0, |p| p.cell);
     let features = match &opts.features {
         // On the proxy: the automatic feature points of the conditioned
         // mesh (pieces left out), snapped to the proxy. The proxy's own
@@ -716,6 +790,19 @@ fn rig_pass(
                 .map(|v| cm.position(v))
                 .collect();
             let mut vs = snap_points(mesh, &points, 1.0)?;
+            // Each proxy feature vertex remembers the asset's own feature
+            // point snapped to it (the nearest, within the reach): the tips
+            // are moved by the difference after the embedding.
+            for (&v, &p) in vs.iter().zip(&points) {
+                let d = vec3::dist(mesh.position(v), p);
+                if d <= tip_reach
+                    && tip_origin
+                        .get(&v)
+                        .is_none_or(|&q| d < vec3::dist(mesh.position(v), q))
+                {
+                    tip_origin.insert(v, p);
+                }
+            }
             let mut seen = std::collections::HashSet::new();
             vs.retain(|v| seen.insert(*v));
             let src = match source {
@@ -853,7 +940,18 @@ fn rig_pass(
         inside: Some(&inside),
         center_of_mass: com,
     };
-    let embedded = embed_skeleton(&input, &opts.embed)?;
+    let mut embedded = embed_skeleton(&input, &opts.embed)?;
+    if !tip_origin.is_empty() {
+        move_tips_to_asset(
+            &mut embedded,
+            &simplified,
+            &graph,
+            mesh,
+            &tip_origin,
+            tip_reach,
+            &inside,
+        );
+    }
     if proxy.is_some() && embedded.pulled_inside > 0 {
         warnings.push(format!(
             "{} joint(s) outside the mesh as read were moved along a bone to just inside it",

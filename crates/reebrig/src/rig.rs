@@ -412,8 +412,9 @@ const TIP_REACH_CELLS: f64 = 5.0;
 /// the proxy blunts or shifts, and the joint keeps that offset from the
 /// asset's tip. A moved joint outside the mesh as read is pulled inside
 /// as every joint is ([`crate::embed::pull_skeleton_inside`]); when that
-/// takes it farther than `reach` (down its bone), it stays where the
-/// proxy put it. Returns how many joints moved.
+/// takes it farther than `reach` (down its bone), or cannot bring it
+/// inside, it stays where the proxy put it. Returns how many joints
+/// moved.
 fn move_tips_to_asset(
     embedded: &mut Embedded,
     simplified: &Simplified,
@@ -450,8 +451,10 @@ fn move_tips_to_asset(
     let mut joints = before;
     let mut moved = 0;
     for (j, to) in shifted {
+        // Kept only inside: the pull leaves a joint it cannot bring in
+        // where it was, outside.
         let p = pulled.joints()[j].position;
-        if vec3::dist(p, to) <= reach {
+        if inside(p) && vec3::dist(p, to) <= reach {
             joints[j].position = p;
             moved += 1;
         }

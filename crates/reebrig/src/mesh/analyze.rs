@@ -355,24 +355,34 @@ pub(crate) fn position_key(p: &[f64; 3]) -> [u64; 3] {
 }
 
 /// For each vertex, the smallest index with exactly its position (itself
-/// when it is the first), in O(V log V).
+/// when it is the first), in O(V) expected: vertices are visited in index
+/// order and looked up by [`position_key`] in an open-addressing table
+/// (linear probing, at most half full), so the first vertex at a position
+/// is the one kept. The result does not depend on the hash.
 pub(crate) fn first_with_same_position(p: &[[f64; 3]]) -> Vec<u32> {
-    let mut order: Vec<([u64; 3], u32)> = p
-        .iter()
-        .enumerate()
-        .map(|(v, q)| (position_key(q), v as u32))
-        .collect();
-    order.sort_unstable();
+    let bits = (2 * p.len()).max(16).next_power_of_two().trailing_zeros();
+    let mask = (1usize << bits) - 1;
+    let mut table = vec![NONE; mask + 1];
+    let keys: Vec<[u64; 3]> = p.iter().map(position_key).collect();
     let mut rep = vec![0u32; p.len()];
-    let mut i = 0;
-    while i < order.len() {
-        let (key, first) = order[i];
-        let mut j = i;
-        while j < order.len() && order[j].0 == key {
-            rep[order[j].1 as usize] = first;
-            j += 1;
+    for (v, key) in keys.iter().enumerate() {
+        let h = key[0].wrapping_mul(0x9e37_79b9_7f4a_7c15).rotate_left(21)
+            ^ key[1].wrapping_mul(0xc2b2_ae3d_27d4_eb4f)
+            ^ key[2].wrapping_mul(0x1656_67b1_9e37_79f9).rotate_left(42);
+        let mut slot = (h.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - bits)) as usize;
+        loop {
+            let u = table[slot];
+            if u == NONE {
+                table[slot] = v as u32;
+                rep[v] = v as u32;
+                break;
+            }
+            if keys[u as usize] == *key {
+                rep[v] = u;
+                break;
+            }
+            slot = (slot + 1) & mask;
         }
-        i = j;
     }
     rep
 }

@@ -80,7 +80,9 @@
 //! assert_eq!(c.mesh.boundary_loops().len(), 1);
 //! ```
 
-use super::analyze::{EdgeGroups, UnionFind, double_area, first_with_same_position};
+use super::analyze::{
+    EdgeGroups, UnionFind, double_area, first_with_same_position, sorted_edge_keys,
+};
 use super::{ManifoldMesh, RawMesh, TopologyError, bounding_box, vec3};
 use serde::Serialize;
 use std::collections::{HashMap, VecDeque};
@@ -369,7 +371,8 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
 
     // 5. Glue.
     let mut glue = vec![NONE; 3 * nf];
-    for g in EdgeGroups::new(&faces).iter() {
+    let keyed = sorted_edge_keys(&faces);
+    for g in keyed.chunk_by(|a, b| a.0 == b.0) {
         if g.len() > 2 {
             report.non_manifold_edges += 1;
             report.faces_detached += g.len() - 2;
@@ -502,7 +505,30 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
     let positions: Vec<[f64; 3]> = original_vertex.iter().map(|&v| p[v as usize]).collect();
     report.vertices_out = positions.len();
     report.faces_out = nf;
-    let mesh = ManifoldMesh::new(positions, out_faces)?;
+    let mesh = if report.vertices_split == 0 {
+        // Each used vertex has one copy, numbered in increasing order: the
+        // glued half-edge keys, renumbered (and their sides turned where a
+        // face flips), are the sorted keys of the result. Faces stay in
+        // order and an edge's half-edges lie in distinct faces, so the
+        // order within an edge is kept.
+        let mut to_new = vec![NONE; nv];
+        for (c, &id) in new_id.iter().enumerate() {
+            to_new[faces[c / 3][c % 3] as usize] = id;
+        }
+        let mut keyed = keyed;
+        for (key, h) in &mut keyed {
+            let (a, b) = (to_new[(*key >> 32) as usize], to_new[*key as u32 as usize]);
+            *key = ((a as u64) << 32) | b as u64;
+            let f = *h / 3;
+            if flip[f as usize] {
+                *h = 3 * f + 2 - *h % 3;
+            }
+        }
+        ManifoldMesh::with_sorted_keys(positions, out_faces, keyed)?
+    } else {
+        drop(keyed);
+        ManifoldMesh::new(positions, out_faces)?
+    };
     Ok(Conditioned {
         mesh,
         original_vertex,

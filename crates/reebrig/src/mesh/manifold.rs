@@ -157,6 +157,26 @@ impl ManifoldMesh {
     /// # Errors
     /// The first [`TopologyError`] found, naming the element at fault.
     pub fn new(positions: Vec<[f64; 3]>, faces: Vec<[u32; 3]>) -> Result<Self, TopologyError> {
+        Self::build(positions, faces, None)
+    }
+
+    /// [`Self::new`] given the half-edge keys of `faces` already sorted:
+    /// `keyed` must be exactly `analyze::sorted_edge_keys(&faces)` (the
+    /// same mesh, errors and adjacency; conditioning derives the list from
+    /// the one it glued with instead of sorting again).
+    pub(crate) fn with_sorted_keys(
+        positions: Vec<[f64; 3]>,
+        faces: Vec<[u32; 3]>,
+        keyed: Vec<(u64, u32)>,
+    ) -> Result<Self, TopologyError> {
+        Self::build(positions, faces, Some(keyed))
+    }
+
+    fn build(
+        positions: Vec<[f64; 3]>,
+        faces: Vec<[u32; 3]>,
+        keyed: Option<Vec<(u64, u32)>>,
+    ) -> Result<Self, TopologyError> {
         let nv = positions.len();
         let nf = faces.len();
         if nf == 0 {
@@ -198,7 +218,13 @@ impl ManifoldMesh {
         let from = |h: usize| faces[h / 3][h % 3];
         // No face has two equal corners (checked above): every half-edge
         // is listed.
-        let keyed = super::analyze::sorted_edge_keys(&faces);
+        let keyed = match keyed {
+            Some(keyed) => {
+                debug_assert!(keyed == super::analyze::sorted_edge_keys(&faces));
+                keyed
+            }
+            None => super::analyze::sorted_edge_keys(&faces),
+        };
         let mut twin = vec![NONE; nh];
         let mut edge_of = vec![0u32; nh];
         let mut edges = Vec::with_capacity(nh / 2 + 1);

@@ -626,16 +626,30 @@ fn orient(
         queue.push_back(s as u32);
         piece.clear();
         let mut contradictions = 0;
+        // Gathered while the search pops each face (its flip is final
+        // then): an open side, the signed volume (summed in pop order),
+        // the flipped faces.
+        let mut open = false;
+        let mut vol = 0.0;
+        let mut flips = 0;
         while let Some(f) = queue.pop_front() {
             piece.push(f);
+            let ff = flip[f as usize];
+            flips += ff as usize;
+            if outward {
+                let [a, b, c] = faces[f as usize].map(|v| vec3::sub(p[v as usize], centre));
+                let d = vec3::dot(a, vec3::cross(b, c));
+                vol += if ff { -d } else { d };
+            }
             for k in 0..3 {
                 let h = 3 * f + k;
                 let t = glue[h as usize];
                 if t == NONE {
+                    open = true;
                     continue;
                 }
                 let g = (t / 3) as usize;
-                let want = flip[f as usize] ^ (from(h) == from(t));
+                let want = ff ^ (from(h) == from(t));
                 if !seen[g] {
                     seen[g] = true;
                     flip[g] = want;
@@ -651,30 +665,20 @@ fn orient(
         if contradictions > 0 {
             report.non_orientable_pieces += 1;
         }
-        let closed = piece
-            .iter()
-            .all(|&f| (0..3).all(|k| glue[(3 * f + k) as usize] != NONE));
+        // A cut opens two sides of the piece; otherwise every side was
+        // glued when its face was popped, and only cuts unglue.
+        let closed = !open && contradictions == 0;
         let mut turn = None;
-        if closed && outward {
-            let mut vol = 0.0;
-            for &f in &piece {
-                let t = faces[f as usize];
-                let [a, b, c] = t.map(|v| vec3::sub(p[v as usize], centre));
-                let d = vec3::dot(a, vec3::cross(b, c));
-                vol += if flip[f as usize] { -d } else { d };
-            }
-            if vol != 0.0 {
-                turn = Some(vol < 0.0);
-            }
+        if closed && outward && vol != 0.0 {
+            turn = Some(vol < 0.0);
         }
-        let flips = piece.iter().filter(|&&f| flip[f as usize]).count();
         let turn = turn.unwrap_or(2 * flips > piece.len());
         if turn {
             for &f in &piece {
                 flip[f as usize] = !flip[f as usize];
             }
         }
-        let flipped = piece.iter().filter(|&&f| flip[f as usize]).count();
+        let flipped = if turn { piece.len() - flips } else { flips };
         if closed && outward && 2 * flipped > piece.len() {
             report.pieces_turned_outward += 1;
         }

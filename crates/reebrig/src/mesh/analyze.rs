@@ -410,11 +410,27 @@ pub(crate) struct EdgeGroups {
 /// The half-edges `3 f + k` of `faces` (side `k` from corner `k` to
 /// corner `k + 1`) keyed by their undirected edge `(lo << 32) | hi`,
 /// sorted by (key, half-edge); sides with two equal corners left out.
-///
-/// The same list as sorting every (key, half-edge) pair, built in O(F):
-/// a counting sort on the smaller end (the half-edges arrive in
-/// increasing order), then a sort of each end's few entries by key.
+/// The same list as [`sorted_edge_buckets`], spelled out.
 pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
+    let (start, entries) = sorted_edge_buckets(faces);
+    let mut keyed = Vec::with_capacity(entries.len());
+    for lo in 0..start.len() - 1 {
+        for &e in &entries[start[lo] as usize..start[lo + 1] as usize] {
+            keyed.push((((lo as u64) << 32) | (e >> 32), e as u32));
+        }
+    }
+    keyed
+}
+
+/// The half-edges of [`sorted_edge_keys`] in buckets by their smaller end
+/// `lo`: CSR `(start, entries)`, bucket `lo` being
+/// `entries[start[lo]..start[lo + 1]]`, each entry `(hi << 32) | half-edge`,
+/// sorted (so by (hi, half-edge)); `start` has (largest vertex + 2)
+/// entries. Half the memory of the spelled-out keys.
+///
+/// Built in O(F): a counting sort on the smaller end (the half-edges
+/// arrive in increasing order), then a sort of each end's few entries.
+pub(crate) fn sorted_edge_buckets(faces: &[[u32; 3]]) -> (Vec<u32>, Vec<u64>) {
     let nv = faces
         .iter()
         .flat_map(|t| t.iter())
@@ -433,7 +449,7 @@ pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
         start[v + 1] += start[v];
     }
     let mut fill = start.clone();
-    let mut keyed = vec![(0u64, 0u32); start[nv] as usize];
+    let mut entries = vec![0u64; start[nv] as usize];
     for (f, t) in faces.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
@@ -442,12 +458,12 @@ pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
             }
             let (lo, hi) = if a < b { (a, b) } else { (b, a) };
             let slot = &mut fill[lo as usize];
-            keyed[*slot as usize] = (((lo as u64) << 32) | hi as u64, (3 * f + k) as u32);
+            entries[*slot as usize] = ((hi as u64) << 32) | (3 * f + k) as u64;
             *slot += 1;
         }
     }
     for v in 0..nv {
-        let bucket = &mut keyed[start[v] as usize..start[v + 1] as usize];
+        let bucket = &mut entries[start[v] as usize..start[v + 1] as usize];
         // Insertion sort: a vertex has a handful of edges (a sort for the
         // hub of a fan).
         if bucket.len() > 32 {
@@ -462,7 +478,7 @@ pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
             }
         }
     }
-    keyed
+    (start, entries)
 }
 
 impl EdgeGroups {

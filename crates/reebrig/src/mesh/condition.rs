@@ -81,7 +81,7 @@
 //! ```
 
 use super::analyze::{
-    EdgeGroups, UnionFind, double_area, first_with_same_position, sorted_edge_keys,
+    EdgeGroups, UnionFind, double_area, first_with_same_position, sorted_edge_buckets,
 };
 use super::{ManifoldMesh, RawMesh, TopologyError, bounding_box, vec3};
 use serde::Serialize;
@@ -371,8 +371,11 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
 
     // 5. Glue.
     let mut glue = vec![NONE; 3 * nf];
-    let keyed = sorted_edge_keys(&faces);
-    for g in keyed.chunk_by(|a, b| a.0 == b.0) {
+    let (key_start, mut keyed) = sorted_edge_buckets(&faces);
+    for g in (0..key_start.len() - 1).flat_map(|lo| {
+        keyed[key_start[lo] as usize..key_start[lo + 1] as usize]
+            .chunk_by(|a, b| a >> 32 == b >> 32)
+    }) {
         if g.len() > 2 {
             report.non_manifold_edges += 1;
             report.faces_detached += g.len() - 2;
@@ -381,8 +384,8 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
             }
         }
         if g.len() >= 2 {
-            glue[g[0].1 as usize] = g[1].1;
-            glue[g[1].1 as usize] = g[0].1;
+            glue[g[0] as u32 as usize] = g[1] as u32;
+            glue[g[1] as u32 as usize] = g[0] as u32;
         }
     }
 
@@ -515,16 +518,30 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
         for (c, &id) in new_id.iter().enumerate() {
             to_new[faces[c / 3][c % 3] as usize] = id;
         }
-        let mut keyed = keyed;
-        for (key, h) in &mut keyed {
-            let (a, b) = (to_new[(*key >> 32) as usize], to_new[*key as u32 as usize]);
-            *key = ((a as u64) << 32) | b as u64;
-            let f = *h / 3;
-            if flip[f as usize] {
-                *h = 3 * f + 2 - *h % 3;
-            }
+        for e in &mut keyed {
+            let (hi, h) = ((*e >> 32) as usize, *e as u32);
+            let f = h / 3;
+            let h = if flip[f as usize] {
+                3 * f + 2 - h % 3
+            } else {
+                h
+            };
+            *e = ((to_new[hi] as u64) << 32) | h as u64;
         }
-        ManifoldMesh::with_sorted_keys(positions, out_faces, keyed)?
+        // Buckets by the new smaller end: a vertex used by no face has an
+        // empty bucket, so dropping it keeps the others' bounds.
+        let total = keyed.len() as u32;
+        let max_used = out_faces
+            .iter()
+            .flatten()
+            .max()
+            .map_or(0, |&m| m as usize + 1);
+        let mut start: Vec<u32> = original_vertex[..max_used]
+            .iter()
+            .map(|&v| key_start.get(v as usize).copied().unwrap_or(total))
+            .collect();
+        start.push(total);
+        ManifoldMesh::with_sorted_keys(positions, out_faces, (start, keyed))?
     } else {
         drop(keyed);
         ManifoldMesh::new(positions, out_faces)?

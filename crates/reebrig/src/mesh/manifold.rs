@@ -160,14 +160,14 @@ impl ManifoldMesh {
         Self::build(positions, faces, None)
     }
 
-    /// [`Self::new`] given the half-edge keys of `faces` already sorted:
-    /// `keyed` must be exactly `analyze::sorted_edge_keys(&faces)` (the
-    /// same mesh, errors and adjacency; conditioning derives the list from
-    /// the one it glued with instead of sorting again).
+    /// [`Self::new`] given the half-edges of `faces` already sorted:
+    /// `keyed` must be exactly `analyze::sorted_edge_buckets(&faces)` (the
+    /// same mesh, errors and adjacency; conditioning derives the buckets
+    /// from the ones it glued with instead of sorting again).
     pub(crate) fn with_sorted_keys(
         positions: Vec<[f64; 3]>,
         faces: Vec<[u32; 3]>,
-        keyed: Vec<(u64, u32)>,
+        keyed: (Vec<u32>, Vec<u64>),
     ) -> Result<Self, TopologyError> {
         Self::build(positions, faces, Some(keyed))
     }
@@ -175,7 +175,7 @@ impl ManifoldMesh {
     fn build(
         positions: Vec<[f64; 3]>,
         faces: Vec<[u32; 3]>,
-        keyed: Option<Vec<(u64, u32)>>,
+        keyed: Option<(Vec<u32>, Vec<u64>)>,
     ) -> Result<Self, TopologyError> {
         let nv = positions.len();
         let nf = faces.len();
@@ -218,57 +218,60 @@ impl ManifoldMesh {
         let from = |h: usize| faces[h / 3][h % 3];
         // No face has two equal corners (checked above): every half-edge
         // is listed.
-        let keyed = match keyed {
+        let (start, entries) = match keyed {
             Some(keyed) => {
-                debug_assert!(keyed == super::analyze::sorted_edge_keys(&faces));
+                debug_assert!(keyed == super::analyze::sorted_edge_buckets(&faces));
                 keyed
             }
-            None => super::analyze::sorted_edge_keys(&faces),
+            None => super::analyze::sorted_edge_buckets(&faces),
         };
         let mut twin = vec![NONE; nh];
         let mut edge_of = vec![0u32; nh];
         let mut edges = Vec::with_capacity(nh / 2 + 1);
-        let mut i = 0;
-        while i < nh {
-            let mut j = i + 1;
-            while j < nh && keyed[j].0 == keyed[i].0 {
-                j += 1;
-            }
-            let key = keyed[i].0;
-            let (a, b) = ((key >> 32) as u32, key as u32);
-            let e = edges.len() as u32;
-            edges.push([a, b]);
-            let h0 = keyed[i].1 as usize;
-            match j - i {
-                1 => {}
-                2 => {
-                    let h1 = keyed[i + 1].1 as usize;
-                    if from(h0) == from(h1) {
-                        return Err(TopologyError::InconsistentOrientation {
+        for lo in 0..start.len() - 1 {
+            let bucket = &entries[start[lo] as usize..start[lo + 1] as usize];
+            let mut i = 0;
+            while i < bucket.len() {
+                let hi = bucket[i] >> 32;
+                let mut j = i + 1;
+                while j < bucket.len() && bucket[j] >> 32 == hi {
+                    j += 1;
+                }
+                let (a, b) = (lo as u32, hi as u32);
+                let e = edges.len() as u32;
+                edges.push([a, b]);
+                let h0 = bucket[i] as u32 as usize;
+                match j - i {
+                    1 => {}
+                    2 => {
+                        let h1 = bucket[i + 1] as u32 as usize;
+                        if from(h0) == from(h1) {
+                            return Err(TopologyError::InconsistentOrientation {
+                                a,
+                                b,
+                                faces: [(h0 / 3) as u32, (h1 / 3) as u32],
+                            });
+                        }
+                        twin[h0] = h1 as u32;
+                        twin[h1] = h0 as u32;
+                    }
+                    count => {
+                        let h1 = bucket[i + 1] as u32 as usize;
+                        return Err(TopologyError::NonManifoldEdge {
                             a,
                             b,
+                            count,
                             faces: [(h0 / 3) as u32, (h1 / 3) as u32],
                         });
                     }
-                    twin[h0] = h1 as u32;
-                    twin[h1] = h0 as u32;
                 }
-                count => {
-                    let h1 = keyed[i + 1].1 as usize;
-                    return Err(TopologyError::NonManifoldEdge {
-                        a,
-                        b,
-                        count,
-                        faces: [(h0 / 3) as u32, (h1 / 3) as u32],
-                    });
+                for &item in &bucket[i..j] {
+                    edge_of[item as u32 as usize] = e;
                 }
+                i = j;
             }
-            for item in &keyed[i..j] {
-                edge_of[item.1 as usize] = e;
-            }
-            i = j;
         }
-        drop(keyed);
+        drop(entries);
 
         // Start half-edge per vertex: the outgoing boundary half-edge if any.
         let mut vertex_he = vec![NONE; nv];

@@ -518,15 +518,18 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
         for (c, &id) in new_id.iter().enumerate() {
             to_new[faces[c / 3][c % 3] as usize] = id;
         }
-        for e in &mut keyed {
-            let (hi, h) = ((*e >> 32) as usize, *e as u32);
-            let f = h / 3;
-            let h = if flip[f as usize] {
-                3 * f + 2 - h % 3
-            } else {
-                h
-            };
-            *e = ((to_new[hi] as u64) << 32) | h as u64;
+        {
+            use rayon::prelude::*;
+            keyed.par_iter_mut().for_each(|e| {
+                let (hi, h) = ((*e >> 32) as usize, *e as u32);
+                let f = h / 3;
+                let h = if flip[f as usize] {
+                    3 * f + 2 - h % 3
+                } else {
+                    h
+                };
+                *e = ((to_new[hi] as u64) << 32) | h as u64;
+            });
         }
         // Buckets by the new smaller end: a vertex used by no face has an
         // empty bucket, so dropping it keeps the others' bounds.

@@ -299,18 +299,24 @@ impl ManifoldMesh {
             boundary_loops: Vec::new(),
         };
 
-        // One fan per vertex: the ring walk must visit every incident face.
-        for (v, &total) in face_count.iter().enumerate() {
-            let visited = mesh.faces_around(VertexId(v as u32)).count();
-            let total = total as usize;
-            if visited != total {
-                // Count fans for the message: at least 2.
-                let fans = mesh.count_fans(v as u32, total);
-                return Err(TopologyError::NonManifoldVertex {
-                    vertex: v as u32,
-                    fans,
-                });
-            }
+        // One fan per vertex: the ring walk must visit every incident face
+        // (in parallel; the first vertex at fault, whatever the threads).
+        let bad = {
+            use rayon::prelude::*;
+            face_count
+                .par_iter()
+                .enumerate()
+                .position_first(|(v, &total)| {
+                    mesh.faces_around(VertexId(v as u32)).count() != total as usize
+                })
+        };
+        if let Some(v) = bad {
+            // Count fans for the message: at least 2.
+            let fans = mesh.count_fans(v as u32, face_count[v] as usize);
+            return Err(TopologyError::NonManifoldVertex {
+                vertex: v as u32,
+                fans,
+            });
         }
 
         mesh.build_components();

@@ -58,11 +58,16 @@
 //! | `min_area` | slivers make the cotangent Laplacian blow up | thin features vanish |
 //! | `orient`, `outward` | (always on) | the file's orientation must be kept |
 //!
-//! Cost: O(F log F) time (four sorts of the half-edges or faces), about 150
-//! bytes per face at peak besides the result. `benches/condition.rs`: a
-//! 655k-vertex icosphere in 3.4 s and its 3.9M-corner exploded soup in 5.2 s
-//! on a 2-core machine under a load of about 10 (so roughly 4x faster alone);
-//! the sorts dominate.
+//! Cost: O(F) expected time for bounded valence: equal positions through a
+//! hash table, half-edges and duplicate faces by counting sorts on their
+//! smaller vertex, and the half-edge buckets glued in step 5 renumbered
+//! for the [`ManifoldMesh`] when no vertex is split (sorted again only
+//! otherwise). Under the earlier estimate of 150 bytes per face at peak
+//! besides the result (the half-edge buckets take 24 bytes per face).
+//! `examples/condition_speed`: the koala split to 3.6M vertices in 2.2 s of
+//! CPU on one core (0.61 us per vertex; 2.9 s before these changes), the
+//! largest parts being the half-edge buckets, the orientation search and
+//! the fan union-find (about 0.3 s each).
 //!
 //! ```
 //! use reebrig::mesh::{RawMesh, condition, ConditionOptions};

@@ -64,10 +64,11 @@
 //! for the [`ManifoldMesh`] when no vertex is split (sorted again only
 //! otherwise). Under the earlier estimate of 150 bytes per face at peak
 //! besides the result (the half-edge buckets take 24 bytes per face).
-//! `examples/condition_speed`: the koala split to 3.6M vertices in 2.2 s of
-//! CPU on one core (0.61 us per vertex; 2.9 s before these changes), the
-//! largest parts being the half-edge buckets, the orientation search and
-//! the fan union-find (about 0.3 s each).
+//! `examples/condition_speed`: the koala split to 3.6M vertices in 2.2 s on
+//! one core of a lightly loaded machine (0.60 us per vertex; 2.5 s before
+//! these changes), the largest parts being the orientation search, the
+//! fan union-find, the half-edge buckets and their pairing (0.25-0.35 s
+//! each).
 //!
 //! ```
 //! use reebrig::mesh::{RawMesh, condition, ConditionOptions};

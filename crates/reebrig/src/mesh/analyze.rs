@@ -355,24 +355,34 @@ pub(crate) fn position_key(p: &[f64; 3]) -> [u64; 3] {
 }
 
 /// For each vertex, the smallest index with exactly its position (itself
-/// when it is the first), in O(V log V).
+/// when it is the first), in O(V) expected: vertices are visited in index
+/// order and looked up by [`position_key`] in an open-addressing table
+/// (linear probing, at most half full), so the first vertex at a position
+/// is the one kept. The result does not depend on the hash.
 pub(crate) fn first_with_same_position(p: &[[f64; 3]]) -> Vec<u32> {
-    let mut order: Vec<([u64; 3], u32)> = p
-        .iter()
-        .enumerate()
-        .map(|(v, q)| (position_key(q), v as u32))
-        .collect();
-    order.sort_unstable();
+    let bits = (2 * p.len()).max(16).next_power_of_two().trailing_zeros();
+    let mask = (1usize << bits) - 1;
+    let mut table = vec![NONE; mask + 1];
+    let keys: Vec<[u64; 3]> = p.iter().map(position_key).collect();
     let mut rep = vec![0u32; p.len()];
-    let mut i = 0;
-    while i < order.len() {
-        let (key, first) = order[i];
-        let mut j = i;
-        while j < order.len() && order[j].0 == key {
-            rep[order[j].1 as usize] = first;
-            j += 1;
+    for (v, key) in keys.iter().enumerate() {
+        let h = key[0].wrapping_mul(0x9e37_79b9_7f4a_7c15).rotate_left(21)
+            ^ key[1].wrapping_mul(0xc2b2_ae3d_27d4_eb4f)
+            ^ key[2].wrapping_mul(0x1656_67b1_9e37_79f9).rotate_left(42);
+        let mut slot = (h.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - bits)) as usize;
+        loop {
+            let u = table[slot];
+            if u == NONE {
+                table[slot] = v as u32;
+                rep[v] = v as u32;
+                break;
+            }
+            if keys[u as usize] == *key {
+                rep[v] = u;
+                break;
+            }
+            slot = (slot + 1) & mask;
         }
-        i = j;
     }
     rep
 }
@@ -400,11 +410,27 @@ pub(crate) struct EdgeGroups {
 /// The half-edges `3 f + k` of `faces` (side `k` from corner `k` to
 /// corner `k + 1`) keyed by their undirected edge `(lo << 32) | hi`,
 /// sorted by (key, half-edge); sides with two equal corners left out.
-///
-/// The same list as sorting every (key, half-edge) pair, built in O(F):
-/// a counting sort on the smaller end (the half-edges arrive in
-/// increasing order), then a sort of each end's few entries by key.
+/// The same list as [`sorted_edge_buckets`], spelled out.
 pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
+    let (start, entries) = sorted_edge_buckets(faces);
+    let mut keyed = Vec::with_capacity(entries.len());
+    for lo in 0..start.len() - 1 {
+        for &e in &entries[start[lo] as usize..start[lo + 1] as usize] {
+            keyed.push((((lo as u64) << 32) | (e >> 32), e as u32));
+        }
+    }
+    keyed
+}
+
+/// The half-edges of [`sorted_edge_keys`] in buckets by their smaller end
+/// `lo`: CSR `(start, entries)`, bucket `lo` being
+/// `entries[start[lo]..start[lo + 1]]`, each entry `(hi << 32) | half-edge`,
+/// sorted (so by (hi, half-edge)); `start` has (largest vertex + 2)
+/// entries. Half the memory of the spelled-out keys.
+///
+/// Built in O(F): a counting sort on the smaller end (the half-edges
+/// arrive in increasing order), then a sort of each end's few entries.
+pub(crate) fn sorted_edge_buckets(faces: &[[u32; 3]]) -> (Vec<u32>, Vec<u64>) {
     let nv = faces
         .iter()
         .flat_map(|t| t.iter())
@@ -423,7 +449,7 @@ pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
         start[v + 1] += start[v];
     }
     let mut fill = start.clone();
-    let mut keyed = vec![(0u64, 0u32); start[nv] as usize];
+    let mut entries = vec![0u64; start[nv] as usize];
     for (f, t) in faces.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
@@ -432,12 +458,12 @@ pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
             }
             let (lo, hi) = if a < b { (a, b) } else { (b, a) };
             let slot = &mut fill[lo as usize];
-            keyed[*slot as usize] = (((lo as u64) << 32) | hi as u64, (3 * f + k) as u32);
+            entries[*slot as usize] = ((hi as u64) << 32) | (3 * f + k) as u64;
             *slot += 1;
         }
     }
     for v in 0..nv {
-        let bucket = &mut keyed[start[v] as usize..start[v + 1] as usize];
+        let bucket = &mut entries[start[v] as usize..start[v + 1] as usize];
         // Insertion sort: a vertex has a handful of edges (a sort for the
         // hub of a fan).
         if bucket.len() > 32 {
@@ -452,7 +478,7 @@ pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
             }
         }
     }
-    keyed
+    (start, entries)
 }
 
 impl EdgeGroups {

@@ -58,11 +58,17 @@
 //! | `min_area` | slivers make the cotangent Laplacian blow up | thin features vanish |
 //! | `orient`, `outward` | (always on) | the file's orientation must be kept |
 //!
-//! Cost: O(F log F) time (four sorts of the half-edges or faces), about 150
-//! bytes per face at peak besides the result. `benches/condition.rs`: a
-//! 655k-vertex icosphere in 3.4 s and its 3.9M-corner exploded soup in 5.2 s
-//! on a 2-core machine under a load of about 10 (so roughly 4x faster alone);
-//! the sorts dominate.
+//! Cost: O(F) expected time for bounded valence: equal positions through a
+//! hash table, half-edges and duplicate faces by counting sorts on their
+//! smaller vertex, and the half-edge buckets glued in step 5 renumbered
+//! for the [`ManifoldMesh`] when no vertex is split (sorted again only
+//! otherwise). Under the earlier estimate of 150 bytes per face at peak
+//! besides the result (the half-edge buckets take 24 bytes per face).
+//! `examples/condition_speed`: the koala split to 3.6M vertices in 2.2 s on
+//! one core of a lightly loaded machine (0.60 us per vertex; 2.5 s before
+//! these changes), the largest parts being the orientation search, the
+//! fan union-find, the half-edge buckets and their pairing (0.25-0.35 s
+//! each).
 //!
 //! ```
 //! use reebrig::mesh::{RawMesh, condition, ConditionOptions};
@@ -80,7 +86,9 @@
 //! assert_eq!(c.mesh.boundary_loops().len(), 1);
 //! ```
 
-use super::analyze::{EdgeGroups, UnionFind, double_area, first_with_same_position};
+use super::analyze::{
+    EdgeGroups, UnionFind, double_area, first_with_same_position, sorted_edge_buckets,
+};
 use super::{ManifoldMesh, RawMesh, TopologyError, bounding_box, vec3};
 use serde::Serialize;
 use std::collections::{HashMap, VecDeque};
@@ -369,7 +377,11 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
 
     // 5. Glue.
     let mut glue = vec![NONE; 3 * nf];
-    for g in EdgeGroups::new(&faces).iter() {
+    let (key_start, mut keyed) = sorted_edge_buckets(&faces);
+    for g in (0..key_start.len() - 1).flat_map(|lo| {
+        keyed[key_start[lo] as usize..key_start[lo + 1] as usize]
+            .chunk_by(|a, b| a >> 32 == b >> 32)
+    }) {
         if g.len() > 2 {
             report.non_manifold_edges += 1;
             report.faces_detached += g.len() - 2;
@@ -378,8 +390,8 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
             }
         }
         if g.len() >= 2 {
-            glue[g[0].1 as usize] = g[1].1;
-            glue[g[1].1 as usize] = g[0].1;
+            glue[g[0] as u32 as usize] = g[1] as u32;
+            glue[g[1] as u32 as usize] = g[0] as u32;
         }
     }
 
@@ -502,7 +514,47 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
     let positions: Vec<[f64; 3]> = original_vertex.iter().map(|&v| p[v as usize]).collect();
     report.vertices_out = positions.len();
     report.faces_out = nf;
-    let mesh = ManifoldMesh::new(positions, out_faces)?;
+    let mesh = if report.vertices_split == 0 {
+        // Each used vertex has one copy, numbered in increasing order: the
+        // glued half-edge keys, renumbered (and their sides turned where a
+        // face flips), are the sorted keys of the result. Faces stay in
+        // order and an edge's half-edges lie in distinct faces, so the
+        // order within an edge is kept.
+        let mut to_new = vec![NONE; nv];
+        for (c, &id) in new_id.iter().enumerate() {
+            to_new[faces[c / 3][c % 3] as usize] = id;
+        }
+        {
+            use rayon::prelude::*;
+            keyed.par_iter_mut().for_each(|e| {
+                let (hi, h) = ((*e >> 32) as usize, *e as u32);
+                let f = h / 3;
+                let h = if flip[f as usize] {
+                    3 * f + 2 - h % 3
+                } else {
+                    h
+                };
+                *e = ((to_new[hi] as u64) << 32) | h as u64;
+            });
+        }
+        // Buckets by the new smaller end: a vertex used by no face has an
+        // empty bucket, so dropping it keeps the others' bounds.
+        let total = keyed.len() as u32;
+        let max_used = out_faces
+            .iter()
+            .flatten()
+            .max()
+            .map_or(0, |&m| m as usize + 1);
+        let mut start: Vec<u32> = original_vertex[..max_used]
+            .iter()
+            .map(|&v| key_start.get(v as usize).copied().unwrap_or(total))
+            .collect();
+        start.push(total);
+        ManifoldMesh::with_sorted_keys(positions, out_faces, (start, keyed))?
+    } else {
+        drop(keyed);
+        ManifoldMesh::new(positions, out_faces)?
+    };
     Ok(Conditioned {
         mesh,
         original_vertex,
@@ -600,16 +652,30 @@ fn orient(
         queue.push_back(s as u32);
         piece.clear();
         let mut contradictions = 0;
+        // Gathered while the search pops each face (its flip is final
+        // then): an open side, the signed volume (summed in pop order),
+        // the flipped faces.
+        let mut open = false;
+        let mut vol = 0.0;
+        let mut flips = 0;
         while let Some(f) = queue.pop_front() {
             piece.push(f);
+            let ff = flip[f as usize];
+            flips += ff as usize;
+            if outward {
+                let [a, b, c] = faces[f as usize].map(|v| vec3::sub(p[v as usize], centre));
+                let d = vec3::dot(a, vec3::cross(b, c));
+                vol += if ff { -d } else { d };
+            }
             for k in 0..3 {
                 let h = 3 * f + k;
                 let t = glue[h as usize];
                 if t == NONE {
+                    open = true;
                     continue;
                 }
                 let g = (t / 3) as usize;
-                let want = flip[f as usize] ^ (from(h) == from(t));
+                let want = ff ^ (from(h) == from(t));
                 if !seen[g] {
                     seen[g] = true;
                     flip[g] = want;
@@ -625,30 +691,20 @@ fn orient(
         if contradictions > 0 {
             report.non_orientable_pieces += 1;
         }
-        let closed = piece
-            .iter()
-            .all(|&f| (0..3).all(|k| glue[(3 * f + k) as usize] != NONE));
+        // A cut opens two sides of the piece; otherwise every side was
+        // glued when its face was popped, and only cuts unglue.
+        let closed = !open && contradictions == 0;
         let mut turn = None;
-        if closed && outward {
-            let mut vol = 0.0;
-            for &f in &piece {
-                let t = faces[f as usize];
-                let [a, b, c] = t.map(|v| vec3::sub(p[v as usize], centre));
-                let d = vec3::dot(a, vec3::cross(b, c));
-                vol += if flip[f as usize] { -d } else { d };
-            }
-            if vol != 0.0 {
-                turn = Some(vol < 0.0);
-            }
+        if closed && outward && vol != 0.0 {
+            turn = Some(vol < 0.0);
         }
-        let flips = piece.iter().filter(|&&f| flip[f as usize]).count();
         let turn = turn.unwrap_or(2 * flips > piece.len());
         if turn {
             for &f in &piece {
                 flip[f as usize] = !flip[f as usize];
             }
         }
-        let flipped = piece.iter().filter(|&&f| flip[f as usize]).count();
+        let flipped = if turn { piece.len() - flips } else { flips };
         if closed && outward && 2 * flipped > piece.len() {
             report.pieces_turned_outward += 1;
         }

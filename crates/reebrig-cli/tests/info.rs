@@ -84,3 +84,21 @@ fn unreadable_input_exits_3_with_one_line() {
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("/nonexistent/mesh.obj"));
 }
+
+#[test]
+fn the_path_follows_the_vertex_budget() {
+    // The demo is one clean closed manifold: direct by default and with no
+    // budget (0), through the proxy once its vertex count exceeds the budget.
+    let j = info_json(&[]);
+    assert_eq!(j["path"]["kind"], "direct", "{}", j["path"]);
+    let n = j["conditioned"]["vertices"].as_u64().unwrap();
+    let j = info_json(&["--vertex-budget", "0"]);
+    assert_eq!(j["path"]["kind"], "direct", "{}", j["path"]);
+    let below = (n - 1).to_string();
+    let j = info_json(&["--vertex-budget", &below]);
+    assert_eq!(j["path"]["kind"], "proxy", "{}", j["path"]);
+    let reason = j["path"]["reason"].as_str().unwrap();
+    assert!(reason.contains("above the budget"), "{reason}");
+    let j = info_json(&["--vertex-budget", &n.to_string()]);
+    assert_eq!(j["path"]["kind"], "direct", "{}", j["path"]);
+}

@@ -173,3 +173,25 @@ fn rig_reports_the_morphology_and_names_the_joints() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn rig_above_the_vertex_budget_takes_the_proxy_and_says_so() {
+    let d = tmp_dir("budget");
+    let out = reebrig()
+        .current_dir(&d)
+        .args(["rig", "--vertex-budget", "1000", "-o", "demo.glb"])
+        .run_ok();
+    // The summary and its warnings go to standard output.
+    let said = String::from_utf8(out.stdout).unwrap();
+    assert!(said.contains("proxy path"), "{said}");
+    assert!(said.contains("above the budget of 1000"), "{said}");
+    let glb = std::fs::read(d.join("demo.glb")).unwrap();
+    assert_eq!(&glb[..4], b"glTF");
+    let bad = reebrig()
+        .current_dir(&d)
+        .args(["rig", "--vertex-budget", "lots", "-o", "bad.glb"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(!d.join("bad.glb").exists());
+}

@@ -10,7 +10,8 @@
 //! keys under `conditioned` (null, with `conditioning_error`, when
 //! conditioning fails), plus `file`, `format` and `conditioning` (the
 //! [`reebrig::mesh::ConditionReport`]) and `path` (`kind`: `direct` or
-//! `proxy`, `reason`: the path `reebrig rig` takes with its defaults, from
+//! `proxy`, `reason`: the path `reebrig rig` takes with its defaults and
+//! `--vertex-budget`, from
 //! [`reebrig::proxy::choose_path`]).
 
 use crate::Failure;
@@ -36,6 +37,10 @@ pub struct Args {
     /// Default: 0 (exactly zero area only).
     #[arg(long, value_name = "FRACTION", default_value_t = 0.0)]
     pub min_area: f64,
+    /// The vertex budget of `reebrig rig --vertex-budget` (the path shown
+    /// is the one `rig` takes with it); 0: no budget.
+    #[arg(long, value_name = "VERTICES", default_value_t = reebrig::proxy::ProxyOptions::default().vertex_budget)]
+    pub vertex_budget: usize,
 }
 
 /// The built-in demo shape, used when no MESH is given.
@@ -77,7 +82,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             path = Some(reebrig::proxy::choose_path(
                 &c,
                 reebrig::proxy::ProxyPolicy::Auto,
-                reebrig::proxy::ProxyOptions::default().vertex_budget,
+                args.vertex_budget,
             ));
             let (positions, faces) = c.mesh.into_parts();
             let back = analyze(&RawMesh {

@@ -61,6 +61,11 @@ pub struct PipelineArgs {
     /// Proxy grid cells along the longest side (8..=1024).
     #[arg(long, default_value_t = reebrig::proxy::ProxyOptions::default().resolution)]
     pub proxy_resolution: u32,
+    /// Vertex budget: a mesh with more vertices than this takes the proxy
+    /// path (its skeleton is built on a proxy of at most about this many
+    /// vertices, the weights transferred back); 0: no budget.
+    #[arg(long, value_name = "VERTICES", default_value_t = reebrig::proxy::ProxyOptions::default().vertex_budget)]
+    pub vertex_budget: usize,
     /// The head (the field's source, where the symmetry walk starts): a
     /// vertex id, or a point `x:y:z`. Default: found automatically.
     #[arg(long, conflicts_with = "source")]
@@ -240,6 +245,7 @@ impl PipelineArgs {
             return Err(usage("--proxy-resolution must be in 8..=1024".into()));
         }
         o.proxy_options.resolution = self.proxy_resolution;
+        o.proxy_options.vertex_budget = self.vertex_budget;
         Ok(o)
     }
 

@@ -120,7 +120,7 @@ pub struct ProxyOptions {
     /// volume are dropped. Default: 0.05.
     pub min_part_fraction: f64,
     /// Most proxy vertices; also the mesh size above which
-    /// [`ProxyPolicy::Auto`] takes the proxy. Default: 100 000.
+    /// [`ProxyPolicy::Auto`] takes the proxy. 0: no budget. Default: 100 000.
     pub vertex_budget: usize,
     /// Tunnels of the sampled volume that a morphological closing of this
     /// many cells closes get a membrane before meshing (spurious handles
@@ -690,7 +690,8 @@ pub struct RigPath {
 }
 
 /// Decides the path for a conditioned mesh: the one source of truth for
-/// `rig` and `reebrig info`. `budget` is [`ProxyOptions::vertex_budget`].
+/// `rig` and `reebrig info`. `budget` is [`ProxyOptions::vertex_budget`]
+/// (0: no budget).
 pub fn choose_path(c: &Conditioned, policy: ProxyPolicy, budget: usize) -> RigPath {
     let direct = |reason: String| RigPath {
         kind: PathKind::Direct,
@@ -723,7 +724,7 @@ pub fn choose_path(c: &Conditioned, policy: ProxyPolicy, budget: usize) -> RigPa
     if r.non_orientable_pieces > 0 || r.orientation_cuts > 0 {
         why.push("non-orientable parts cut".into());
     }
-    if m.num_vertices() > budget {
+    if budget > 0 && m.num_vertices() > budget {
         why.push(format!(
             "{} vertices above the budget of {budget}",
             m.num_vertices()

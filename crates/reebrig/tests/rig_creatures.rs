@@ -277,3 +277,39 @@ fn automatic_subdivision_brings_the_chamfer_under_two_percent() {
         }
     }
 }
+
+/// The direct path's skeleton does not depend on the triangulation: each
+/// creature rigged as built and again split 1 -> 4 (`shapes::subdivide`:
+/// the same surface, four times the faces) has the same branching (sorted
+/// child counts) and every branching joint within 2 % of the diagonal of
+/// its partner, the same class and the same number of leaves (issue 7's
+/// SELF comparison of `examples/proxy_agreement.rs`, on shapes whose
+/// limbs are well above every threshold).
+#[test]
+fn splitting_every_triangle_gives_the_same_skeleton() {
+    let p = CreatureParams::default();
+    let opts = RigOptions {
+        proxy: reebrig::proxy::ProxyPolicy::Never,
+        ..RigOptions::default()
+    };
+    for c in [quadruped(&p), biped(&p), hand(&p), octopus(6, &p)] {
+        let coarse = raw(&c.mesh);
+        let mut fine = coarse.clone();
+        fine.faces = reebrig::shapes::subdivide(&mut fine.positions, &coarse.faces);
+        let a = rig(&coarse, &opts, &mut |_| {}).unwrap();
+        let b = rig(&fine, &opts, &mut |_| {}).unwrap();
+        let diag = c.mesh.diagonal();
+        let w = a
+            .skeleton()
+            .branching_distance(b.skeleton())
+            .unwrap_or_else(|e| panic!("{:?}: {e}", a.morphology.class));
+        assert!(
+            w <= 0.02 * diag,
+            "{:?}: a branching joint moved by {:.1} % of the diagonal",
+            a.morphology.class,
+            100.0 * w / diag
+        );
+        assert_eq!(a.morphology.class, b.morphology.class);
+        assert_eq!(a.skeleton().leaves().len(), b.skeleton().leaves().len());
+    }
+}

@@ -10,7 +10,8 @@
 //! pipeline (as `tests/proxy_shared_meshes.rs`) and prints the verdict and
 //! both child-count lists; `VERBOSE` lists the simplified graph's degrees,
 //! the branching joints and those with no partner within 2 %; `SBETA`,
-//! `BETA` set the spatial and field beta, `NOTEMPLATE`, `NOAXIS`,
+//! `BETA` set the spatial and field beta, `PERS`, `CLUSTER` the feature
+//! points' minimum persistence and cluster radius, `NOTEMPLATE`, `NOAXIS`,
 //! `NOPULL` turn off the template, the axis merging, the pull inside;
 //! `SELF` (with `QUICK`) compares the direct path with itself on the mesh
 //! split 1 -> 4 instead of with the proxy (the direct path's own
@@ -84,6 +85,12 @@ fn main() {
             }
             if let Some(b) = std::env::var("BETA").ok().and_then(|s| s.parse().ok()) {
                 o.simplify.beta = b;
+            }
+            if let Some(b) = std::env::var("PERS").ok().and_then(|s| s.parse().ok()) {
+                o.feature_options.min_persistence = b;
+            }
+            if let Some(b) = std::env::var("CLUSTER").ok().and_then(|s| s.parse().ok()) {
+                o.feature_options.cluster_radius = b;
             }
             if std::env::var("NOPULL").is_ok() {
                 o.embed.pull_inside = false;

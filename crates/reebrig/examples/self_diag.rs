@@ -35,7 +35,9 @@
 //!   (magicarticulate_dog's head tip on the mirror side, 8.7 %; the torus);
 //! - same tips and simplified graph, another class: alec_homer (biped/other,
 //!   pelvis dot 0.003/0.014, shoulders 0.943/0.945, two mirror pairs: the
-//!   legs test of `morphology::upright` is at its threshold);
+//!   legs test of `morphology::upright` fails on the split mesh, legs over
+//!   spine 0.509/0.422 against 0.5, legs along the spine 0.949/0.972: the
+//!   embedded forks moved, measured with a temporary print);
 //! - same branching, joints beyond 2 %: koala_lowres (a foot tip 3.0 %: the
 //!   farthest vertex of a blunt foot), fertility (a tip 4.2 %), centaur0 (the
 //!   template's pelvis on a merged fork, 12 %).

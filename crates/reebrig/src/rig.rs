@@ -413,8 +413,7 @@ const TIP_REACH_CELLS: f64 = 5.0;
 /// asset's tip. A moved joint outside the mesh as read is pulled inside
 /// as every joint is ([`crate::embed::pull_skeleton_inside`]); when that
 /// takes it farther than `reach` (down its bone), or cannot bring it
-/// inside, it stays where the proxy put it. Returns how many joints
-/// moved.
+/// inside, it stays where the proxy put it.
 fn move_tips_to_asset(
     embedded: &mut Embedded,
     simplified: &Simplified,
@@ -423,7 +422,7 @@ fn move_tips_to_asset(
     tip_origin: &HashMap<VertexId, [f64; 3]>,
     reach: f64,
     inside: &dyn Fn([f64; 3]) -> bool,
-) -> usize {
+) {
     let before = embedded.skeleton.joints().to_vec();
     let mut joints = before.clone();
     let mut shifted = Vec::new();
@@ -439,30 +438,27 @@ fn move_tips_to_asset(
         }
     }
     if shifted.is_empty() {
-        return 0;
+        return;
     }
     // Positions only: the names, parents and order are unchanged.
     let Ok(sk) = Skeleton::new(joints) else {
-        return 0;
+        return;
     };
     let Ok((pulled, _)) = crate::embed::pull_skeleton_inside(&sk, inside) else {
-        return 0;
+        return;
     };
     let mut joints = before;
-    let mut moved = 0;
     for (j, to) in shifted {
         // Kept only inside: the pull leaves a joint it cannot bring in
         // where it was, outside.
         let p = pulled.joints()[j].position;
         if inside(p) && vec3::dist(p, to) <= reach {
             joints[j].position = p;
-            moved += 1;
         }
     }
     if let Ok(sk) = Skeleton::new(joints) {
         embedded.skeleton = sk;
     }
-    moved
 }
 
 /// Raw vertex -> conditioned vertex (`u32::MAX` when it has none).

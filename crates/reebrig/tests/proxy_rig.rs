@@ -10,14 +10,6 @@ use reebrig::shapes::{CreatureParams, icosphere, quadruped, sphere_with_holes};
 use reebrig::skeleton::{JointId, Skeleton};
 use reebrig::skin::SkinWeights;
 
-fn raw(m: &reebrig::mesh::ManifoldMesh) -> RawMesh {
-    RawMesh {
-        positions: m.positions().to_vec(),
-        faces: m.faces().to_vec(),
-        non_triangle_faces: 0,
-    }
-}
-
 fn with(policy: ProxyPolicy) -> RigOptions {
     RigOptions {
         proxy: policy,
@@ -51,7 +43,7 @@ fn check_weights(r: &Rig, vertices: usize) {
 #[test]
 fn quadruped_through_the_proxy_matches_direct_and_no_weight_crosses_legs() {
     let c = quadruped(&CreatureParams::default());
-    let m = raw(&c.mesh);
+    let m = RawMesh::from(&c.mesh);
     // The generic skeletons: the issue compares the skeleton's topology;
     // a template then re-places joints from each path's own contours.
     let generic = |mut o: RigOptions| {
@@ -132,7 +124,7 @@ fn no_weight_crosses_legs(c: &reebrig::shapes::Creature, m: &RawMesh, rigs: &[&R
 fn open_and_multi_component_soups_rig_through_one_proxy() {
     // A sphere with holes: open, so auto takes the proxy.
     let s = sphere_with_holes(3, 3);
-    let m = raw(&s);
+    let m = RawMesh::from(&s);
     let r = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
     assert_eq!(r.path.kind, PathKind::Proxy);
     assert!(r.path.reason.contains("boundary"), "{}", r.path.reason);
@@ -189,16 +181,16 @@ fn open_and_multi_component_soups_rig_through_one_proxy() {
 #[test]
 fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
     let s = sphere_with_holes(3, 2);
-    let r = rig(&raw(&s), &with(ProxyPolicy::Never), &mut |_| {}).unwrap();
+    let r = rig(&RawMesh::from(&s), &with(ProxyPolicy::Never), &mut |_| {}).unwrap();
     assert_eq!(r.path.kind, PathKind::Direct);
     assert!(r.proxy.is_none());
     // A flat disk has no volume: auto falls back with a warning, always
     // is an error.
     let d = reebrig::shapes::disk(1.0, 6);
-    let r = rig(&raw(&d), &RigOptions::default(), &mut |_| {}).unwrap();
+    let r = rig(&RawMesh::from(&d), &RigOptions::default(), &mut |_| {}).unwrap();
     assert_eq!(r.path.kind, PathKind::Direct);
     assert!(r.warnings.iter().any(|w| w.contains("falling back")));
-    let e = rig(&raw(&d), &with(ProxyPolicy::Always), &mut |_| {}).unwrap_err();
+    let e = rig(&RawMesh::from(&d), &with(ProxyPolicy::Always), &mut |_| {}).unwrap_err();
     assert!(e.to_string().contains("no volume"), "{e}");
 }
 
@@ -221,7 +213,7 @@ fn every_creature_forks_alike_through_the_proxy() {
         CreatureKind::Octopus { arms: 8 },
     ] {
         let c = creature(kind, &CreatureParams::default());
-        let m = raw(&c.mesh);
+        let m = RawMesh::from(&c.mesh);
         let direct = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
         let via = rig(&m, &with(ProxyPolicy::Always), &mut |_| {}).unwrap();
         assert_eq!(via.path.kind, PathKind::Proxy);
@@ -243,7 +235,7 @@ fn every_creature_forks_alike_through_the_proxy() {
     };
     for arms in [4, 5] {
         let c = creature(CreatureKind::Octopus { arms }, &CreatureParams::default());
-        let m = raw(&c.mesh);
+        let m = RawMesh::from(&c.mesh);
         let direct = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
         let via = rig(&m, &with(ProxyPolicy::Always), &mut |_| {}).unwrap();
         assert_eq!(

@@ -12,14 +12,6 @@ use reebrig::proxy::ProxyPolicy;
 use reebrig::rig::{RigOptions, rig};
 use reebrig::shapes::{CreatureKind, CreatureParams, creature};
 
-fn raw(m: &reebrig::mesh::ManifoldMesh) -> RawMesh {
-    RawMesh {
-        positions: m.positions().to_vec(),
-        faces: m.faces().to_vec(),
-        non_triangle_faces: 0,
-    }
-}
-
 /// The hand (five fingers of near-equal thickness) and the 4-arm octopus
 /// (four equal arms) have near-tied head candidates, on both paths. The
 /// rig keeps the first pass: no rerun, a warning, and the very skeleton of
@@ -29,7 +21,7 @@ fn raw(m: &reebrig::mesh::ManifoldMesh) -> RawMesh {
 fn a_guessed_head_that_finds_no_class_keeps_the_first_pass() {
     for kind in [CreatureKind::Hand, CreatureKind::Octopus { arms: 4 }] {
         let c = creature(kind, &CreatureParams::default());
-        let m = raw(&c.mesh);
+        let m = RawMesh::from(&c.mesh);
         for proxy in [ProxyPolicy::Never, ProxyPolicy::Always] {
             let opts = RigOptions {
                 proxy,
@@ -66,7 +58,7 @@ fn a_guessed_head_that_finds_no_class_keeps_the_first_pass() {
 #[test]
 fn a_confident_head_is_still_the_source_of_a_rerun() {
     let c = creature(CreatureKind::Quadruped, &CreatureParams::default());
-    let m = raw(&c.mesh);
+    let m = RawMesh::from(&c.mesh);
     for proxy in [ProxyPolicy::Never, ProxyPolicy::Always] {
         let opts = RigOptions {
             proxy,

@@ -8,14 +8,6 @@ use reebrig::rig::{RigOptions, rig};
 use reebrig::shapes::{CreatureParams, biped, hand, octopus, quadruped};
 use reebrig::skin::SkinWeights;
 
-fn raw(m: &reebrig::mesh::ManifoldMesh) -> RawMesh {
-    RawMesh {
-        positions: m.positions().to_vec(),
-        faces: m.faces().to_vec(),
-        non_triangle_faces: 0,
-    }
-}
-
 /// Mean distance from points sampled every `step` along the true bones to
 /// the nearest bone of `sk` (the other half of the chamfer distance).
 fn true_to_ours(c: &reebrig::shapes::Creature, sk: &reebrig::skeleton::Skeleton, step: f64) -> f64 {
@@ -49,7 +41,7 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
         ("hand", hand(&p)),
         ("octopus", octopus(6, &p)),
     ] {
-        let r = rig(&raw(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();
+        let r = rig(&RawMesh::from(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();
         let sk = r.skeleton();
         let true_leaves = c.skeleton.leaves();
         let leaves = sk.leaves();
@@ -146,7 +138,7 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
 #[test]
 fn quadruped_legs_are_twins() {
     let c = quadruped(&CreatureParams::default());
-    let r = rig(&raw(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();
+    let r = rig(&RawMesh::from(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();
     let sk = r.skeleton();
     let twin_tips = sk
         .leaves()
@@ -171,7 +163,7 @@ fn quadruped_legs_are_twins() {
 #[test]
 fn quadruped_has_at_least_one_twin_pair_of_feet() {
     let c = quadruped(&CreatureParams::default());
-    let r = rig(&raw(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();
+    let r = rig(&RawMesh::from(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();
     let sk = r.skeleton();
     let twin_tips: Vec<_> = sk
         .leaves()
@@ -188,7 +180,7 @@ fn quadruped_has_at_least_one_twin_pair_of_feet() {
 #[test]
 fn rotating_and_reindexing_gives_the_same_skeleton() {
     let c = quadruped(&CreatureParams::default());
-    let base = rig(&raw(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();
+    let base = rig(&RawMesh::from(&c.mesh), &RigOptions::default(), &mut |_| {}).unwrap();
     // Rotate 30 degrees about y and reverse the vertex order.
     let (s, co) = (0.5f64, 0.75f64.sqrt());
     let rot = |p: [f64; 3]| [co * p[0] + s * p[2], p[1], -s * p[0] + co * p[2]];
@@ -244,7 +236,7 @@ fn automatic_subdivision_brings_the_chamfer_under_two_percent() {
         ("hand", hand(&p), 0.026),
         ("octopus", octopus(6, &p), 0.02),
     ] {
-        let r = rig(&raw(&c.mesh), &opts, &mut |_| {}).unwrap();
+        let r = rig(&RawMesh::from(&c.mesh), &opts, &mut |_| {}).unwrap();
         let sk = r.skeleton();
         let diag = c.mesh.diagonal();
         let there: f64 = sk
@@ -293,7 +285,7 @@ fn splitting_every_triangle_gives_the_same_skeleton() {
         ..RigOptions::default()
     };
     for c in [quadruped(&p), biped(&p), hand(&p), octopus(6, &p)] {
-        let coarse = raw(&c.mesh);
+        let coarse = RawMesh::from(&c.mesh);
         let mut fine = coarse.clone();
         fine.faces = reebrig::shapes::subdivide(&mut fine.positions, &coarse.faces);
         let a = rig(&coarse, &opts, &mut |_| {}).unwrap();

@@ -652,18 +652,10 @@ mod tests {
     use super::*;
     use crate::shapes::{icosphere, torus};
 
-    fn raw(m: &crate::mesh::ManifoldMesh) -> RawMesh {
-        RawMesh {
-            positions: m.positions().to_vec(),
-            faces: m.faces().to_vec(),
-            non_triangle_faces: 0,
-        }
-    }
-
     #[test]
     fn agrees_with_manifold_mesh_on_clean_shapes() {
         for m in [icosphere(1.0, 2), torus(2.0, 0.5, 24, 12)] {
-            let r = analyze(&raw(&m));
+            let r = analyze(&RawMesh::from(&m));
             assert_eq!(r.vertices, m.num_vertices());
             assert_eq!(r.edges, m.num_edges());
             assert_eq!(r.components, m.components().len());

@@ -83,6 +83,18 @@ pub struct RawMesh {
     pub non_triangle_faces: usize,
 }
 
+/// A manifold mesh's vertices and faces, as they are, as if read from a
+/// file (the input of [`crate::rig::rig`] for a procedural shape).
+impl From<&ManifoldMesh> for RawMesh {
+    fn from(m: &ManifoldMesh) -> Self {
+        RawMesh {
+            positions: m.positions().to_vec(),
+            faces: m.faces().to_vec(),
+            non_triangle_faces: 0,
+        }
+    }
+}
+
 impl RawMesh {
     /// Axis-aligned bounding box `(min, max)`; `None` for an empty mesh.
     pub fn bounding_box(&self) -> Option<([f64; 3], [f64; 3])> {

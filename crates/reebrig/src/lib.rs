@@ -47,3 +47,5 @@ pub mod shapes;
 pub mod simplify;
 pub mod skeleton;
 pub mod skin;
+pub(crate) mod spatial;
+pub(crate) mod union_find;

@@ -64,7 +64,6 @@ use crate::mesh::{
     ConditionError, ConditionOptions, Conditioned, ManifoldMesh, RawMesh, VertexId, condition, vec3,
 };
 use crate::morphology::{HeadReport, Morphology, MorphologyInput, MorphologyOptions};
-use crate::proxy::bvh::Bvh;
 use crate::proxy::{
     PathKind, Pieces, Proxy, ProxyError, ProxyOptions, ProxyPolicy, RigPath, build_proxy_with,
     choose_path, weights_at, weights_near,
@@ -74,6 +73,7 @@ use crate::simplify::{Graph, GraphError, Simplified, SimplifyOptions, simplify_w
 use crate::skeleton::{JointId, Skeleton, SkeletonError};
 use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
+use crate::spatial::Bvh;
 use std::collections::HashMap;
 use std::rc::Rc;
 use std::time::Instant;

@@ -75,6 +75,7 @@
 //! ```
 
 use super::RawMesh;
+use crate::union_find::UnionFind;
 use serde::Serialize;
 
 const NONE: u32 = u32::MAX;
@@ -582,39 +583,6 @@ fn non_orientable_faces(faces: &[[u32; 3]], groups: &EdgeGroups) -> Vec<u32> {
         }
     }
     bad
-}
-
-/// Union-find with path halving and union by index (deterministic).
-pub(crate) struct UnionFind {
-    parent: Vec<u32>,
-}
-
-impl UnionFind {
-    pub(crate) fn new(n: usize) -> Self {
-        UnionFind {
-            parent: (0..n as u32).collect(),
-        }
-    }
-    pub(crate) fn reset(&mut self, n: usize) {
-        self.parent.clear();
-        self.parent.extend(0..n as u32);
-    }
-    pub(crate) fn find(&mut self, mut x: u32) -> u32 {
-        while self.parent[x as usize] != x {
-            let p = self.parent[self.parent[x as usize] as usize];
-            self.parent[x as usize] = p;
-            x = p;
-        }
-        x
-    }
-    /// Joins the sets; the smaller root becomes the root.
-    pub(crate) fn union(&mut self, a: u32, b: u32) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
-            self.parent[hi as usize] = lo;
-        }
-    }
 }
 
 #[cfg(test)]

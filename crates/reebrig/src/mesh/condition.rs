@@ -86,10 +86,9 @@
 //! assert_eq!(c.mesh.boundary_loops().len(), 1);
 //! ```
 
-use super::analyze::{
-    EdgeGroups, UnionFind, double_area, first_with_same_position, sorted_edge_buckets,
-};
+use super::analyze::{EdgeGroups, double_area, first_with_same_position, sorted_edge_buckets};
 use super::{ManifoldMesh, RawMesh, TopologyError, bounding_box, vec3};
+use crate::union_find::UnionFind;
 use serde::Serialize;
 use std::collections::{HashMap, VecDeque};
 

@@ -366,7 +366,7 @@ impl ManifoldMesh {
         // root is its smallest vertex): components are numbered in the
         // order of their smallest vertex.
         let nv = self.positions.len();
-        let mut uf = super::analyze::UnionFind::new(nv);
+        let mut uf = crate::union_find::UnionFind::new(nv);
         for e in &self.edges {
             uf.union(e[0], e[1]);
         }

@@ -95,14 +95,13 @@
 //! assert_eq!(p.mesh.genus(), Some(0));
 //! ```
 
-pub(crate) mod bvh;
 pub(crate) mod cluster;
 mod sheets;
 mod topology;
 
 use crate::mesh::{Conditioned, ManifoldMesh, vec3};
 use crate::skeleton::JointId;
-use bvh::Bvh;
+use crate::spatial::Bvh;
 use rayon::prelude::*;
 use serde::Serialize;
 

@@ -12,8 +12,8 @@
 //! so that the sheet joins the part's inside instead of floating a cell
 //! away from it. Parts at least about three cells thick are untouched.
 
-use super::bvh::triangle_meets_box;
 use crate::mesh::vec3;
+use crate::spatial::triangle_meets_box;
 use rayon::prelude::*;
 
 /// A triangle is covered by an inside sample within this many cells.

@@ -825,6 +825,19 @@ pub fn simplify_unsorted(g: &Graph, alpha: f64) -> Simplified {
     finish(w, alpha, removals)
 }
 
+/// [`simplify`] with the given alpha and beta and no other option.
+#[cfg(test)]
+pub(crate) fn simplify_ab(g: &Graph, alpha: f64, beta: f64) -> Simplified {
+    simplify(
+        g,
+        &SimplifyOptions {
+            alpha: Some(alpha),
+            beta,
+            ..SimplifyOptions::default()
+        },
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

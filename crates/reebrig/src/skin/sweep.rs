@@ -25,7 +25,7 @@
 
 use crate::embed::Embedded;
 use crate::simplify::{Fate, Graph, Simplified};
-use crate::skeleton::{JointId, JointOrigin};
+use crate::skeleton::{JointId, JointOrigin, Skeleton};
 
 /// Where a vertex lies in the original contour graph.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,56 +83,212 @@ struct Segment {
     far: usize,
 }
 
+/// Where a vertex's weights come from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Place {
+    /// Along this simplified arc, by level.
+    Arc(usize),
+    /// All on this joint; `None`: on the nearest joint.
+    Joint(Option<usize>),
+}
+
+/// The skeleton's bones laid along the simplified arcs, for the weights.
+struct Bones {
+    /// Number of joints.
+    nj: usize,
+    /// Per joint, its parent.
+    parent: Vec<Option<usize>>,
+    /// Per joint, whether it has a child.
+    has_child: Vec<bool>,
+    /// Per simplified node, its joint.
+    node_joint: Vec<Option<usize>>,
+    /// Per simplified arc, its joints by level: (level, joint).
+    chains: Vec<Vec<(f64, usize)>>,
+    /// Per simplified arc, the bones between consecutive joints of its chain.
+    segments: Vec<Vec<Segment>>,
+    /// Per original node, an incident original arc (`usize::MAX`: none).
+    node_arc: Vec<usize>,
+    /// Number of arcs at each simplified node.
+    degree: Vec<usize>,
+}
+
 /// Computes per-vertex joint weights.
 pub fn sweep_weights(
     input: &SweepSkinInput<'_>,
     opts: &SweepSkinOptions,
 ) -> Vec<Vec<(JointId, f64)>> {
+    let bones = Bones::new(input);
     let sk = &input.embedded.skeleton;
-    let s = input.simplified;
-    let g = input.graph;
-    let nj = sk.len();
-    let parent: Vec<Option<usize>> = sk
-        .joints()
-        .iter()
-        .map(|j| j.parent.map(JointId::idx))
-        .collect();
-    let mut has_child = vec![false; nj];
-    for p in parent.iter().flatten() {
-        has_child[*p] = true;
-    }
-    let mut node_joint = vec![None; s.nodes.len()];
-    for (j, n) in input.embedded.joint_node.iter().enumerate() {
-        if let Some(n) = n {
-            node_joint[*n] = Some(j);
+    let h = opts.blend.clamp(1e-6, 0.5);
+    (0..input.located.len())
+        .map(|v| {
+            let w = match bones.place(input, v) {
+                Place::Joint(j) => {
+                    vec![(bones.reachable_or_nearest(sk, j, input.positions[v]), 1.0)]
+                }
+                Place::Arc(k) if bones.segments[k].is_empty() => {
+                    let j = bones.chains[k].first().map(|c| c.1);
+                    vec![(bones.reachable_or_nearest(sk, j, input.positions[v]), 1.0)]
+                }
+                Place::Arc(k) => bones.arc_weights(k, input.values[v], opts.smooth, h),
+            };
+            normalized(w)
+        })
+        .collect()
+}
+
+/// Weights without zeros, sorted by joint, scaled to sum to 1.
+fn normalized(mut w: Vec<(usize, f64)>) -> Vec<(JointId, f64)> {
+    w.retain(|x| x.1 > 0.0);
+    w.sort_by_key(|x| x.0);
+    let total: f64 = w.iter().map(|x| x.1).sum();
+    w.into_iter()
+        .map(|(j, x)| (JointId(j as u32), x / total))
+        .collect()
+}
+
+impl Bones {
+    /// The joint tree, the chains of joints along each simplified arc and
+    /// their bones, and an incident arc per original node.
+    fn new(input: &SweepSkinInput<'_>) -> Self {
+        let sk = &input.embedded.skeleton;
+        let s = input.simplified;
+        let nj = sk.len();
+        let parent: Vec<Option<usize>> = sk
+            .joints()
+            .iter()
+            .map(|j| j.parent.map(JointId::idx))
+            .collect();
+        let mut has_child = vec![false; nj];
+        for p in parent.iter().flatten() {
+            has_child[*p] = true;
         }
-    }
-    // Per simplified arc: its chain of (level, joint), by level, and bones.
-    let mut segments: Vec<Vec<Segment>> = vec![Vec::new(); s.arcs.len()];
-    let mut chains: Vec<Vec<(f64, usize)>> = vec![Vec::new(); s.arcs.len()];
-    for (k, a) in s.arcs.iter().enumerate() {
-        let c = &a.chain;
-        let lo = g.values()[g.arcs()[c[0]].0];
-        let hi = g.values()[g.arcs()[*c.last().expect("chain")].1];
-        let chain = &mut chains[k];
-        if let Some(j) = node_joint[a.from] {
-            chain.push((lo, j));
-        }
-        for (j, arc) in input.embedded.joint_arc.iter().enumerate() {
-            if *arc == Some(k)
-                && let JointOrigin::ArcLevel { level, .. } = sk.joints()[j].origin
-            {
-                chain.push((level, j));
+        let mut node_joint = vec![None; s.nodes.len()];
+        for (j, n) in input.embedded.joint_node.iter().enumerate() {
+            if let Some(n) = n {
+                node_joint[*n] = Some(j);
             }
         }
-        if let Some(j) = node_joint[a.to] {
-            chain.push((hi, j));
+        let chains: Vec<Vec<(f64, usize)>> = (0..s.arcs.len())
+            .map(|k| arc_chain(input, &node_joint, k))
+            .collect();
+        let segments = chains.iter().map(|c| chain_segments(c, &parent)).collect();
+        Bones {
+            nj,
+            parent,
+            has_child,
+            node_joint,
+            chains,
+            segments,
+            node_arc: node_arcs(input.graph),
+            degree: s.degrees(),
         }
-        chain.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-        chain.dedup_by_key(|x| x.1);
-        for w in chain.windows(2) {
+    }
+
+    /// Where vertex `v`'s weights come from: the simplified arc its
+    /// original arc went to, or the joint of the node that absorbed it. A
+    /// tip vertex belongs to its limb's last bone, like the vertices next
+    /// to it; a vertex at a vanished node, to an arc at that node.
+    fn place(&self, input: &SweepSkinInput<'_>, v: usize) -> Place {
+        let s = input.simplified;
+        let arc_of = |o: usize| match s.fate[o] {
+            Fate::Arc(k) | Fate::AbsorbedByArc(k) => Place::Arc(k),
+            Fate::AbsorbedByNode(n) | Fate::Contracted(n) => Place::Joint(self.node_joint[n]),
+        };
+        match input.located[v] {
+            Located::Arc(o) => arc_of(o),
+            Located::Node(n) if s.node_of[n].is_some_and(|m| self.degree[m] == 1) => {
+                arc_of(self.node_arc[n])
+            }
+            Located::Node(n) => match s.node_of[n].and_then(|m| self.node_joint[m]) {
+                Some(j) => Place::Joint(Some(j)),
+                None if self.node_arc[n] != usize::MAX => arc_of(self.node_arc[n]),
+                None => Place::Joint(None),
+            },
+        }
+    }
+
+    /// Joint `j` when it is one of the skeleton's, else the joint nearest
+    /// `p`.
+    fn reachable_or_nearest(&self, sk: &Skeleton, j: Option<usize>, p: [f64; 3]) -> usize {
+        j.filter(|&j| j < self.nj)
+            .unwrap_or_else(|| sk.nearest_joint(p).idx())
+    }
+
+    /// The weights at level `t` on simplified arc `k` (which has bones):
+    /// the root-side joint of the bone whose level interval holds `t`
+    /// (clamped), blended, when `smooth`, with the parent within `h` of the
+    /// bone's root end or with the far joint within `h` of its far end.
+    fn arc_weights(&self, k: usize, t: f64, smooth: bool, h: f64) -> Vec<(usize, f64)> {
+        let segs = &self.segments[k];
+        let chain = &self.chains[k];
+        let i = chain
+            .windows(2)
+            .position(|w| t <= w[1].0)
+            .unwrap_or(segs.len() - 1)
+            .min(segs.len() - 1);
+        let sg = segs[i];
+        let span = sg.l_far - sg.l_root;
+        let sp = if span.abs() > 0.0 {
+            ((t - sg.l_root) / span).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        let mut w = vec![(sg.root, 1.0)];
+        if smooth {
+            if sp < h
+                && let Some(p) = self.parent[sg.root]
+            {
+                let x = 0.5 * (1.0 - sp / h);
+                w = vec![(sg.root, 1.0 - x), (p, x)];
+            } else if sp > 1.0 - h && self.has_child[sg.far] {
+                let x = 0.5 * (1.0 - (1.0 - sp) / h);
+                w = vec![(sg.root, 1.0 - x), (sg.far, x)];
+            }
+        }
+        w
+    }
+}
+
+/// The joints along simplified arc `k` by level (ties by joint): its lower
+/// node's joint, its arc joints, its upper node's joint, each once.
+fn arc_chain(
+    input: &SweepSkinInput<'_>,
+    node_joint: &[Option<usize>],
+    k: usize,
+) -> Vec<(f64, usize)> {
+    let (g, a) = (input.graph, &input.simplified.arcs[k]);
+    let sk = &input.embedded.skeleton;
+    let c = &a.chain;
+    let lo = g.values()[g.arcs()[c[0]].0];
+    let hi = g.values()[g.arcs()[*c.last().expect("chain")].1];
+    let mut chain = Vec::new();
+    if let Some(j) = node_joint[a.from] {
+        chain.push((lo, j));
+    }
+    for (j, arc) in input.embedded.joint_arc.iter().enumerate() {
+        if *arc == Some(k)
+            && let JointOrigin::ArcLevel { level, .. } = sk.joints()[j].origin
+        {
+            chain.push((level, j));
+        }
+    }
+    if let Some(j) = node_joint[a.to] {
+        chain.push((hi, j));
+    }
+    chain.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    chain.dedup_by_key(|x| x.1);
+    chain
+}
+
+/// The bones between consecutive joints of a chain, each with its end
+/// nearer the root first.
+fn chain_segments(chain: &[(f64, usize)], parent: &[Option<usize>]) -> Vec<Segment> {
+    chain
+        .windows(2)
+        .map(|w| {
             let ((la, ja), (lb, jb)) = (w[0], w[1]);
-            let seg = if parent[ja] == Some(jb) {
+            if parent[ja] == Some(jb) {
                 Segment {
                     l_root: lb,
                     l_far: la,
@@ -146,11 +302,14 @@ pub fn sweep_weights(
                     root: ja,
                     far: jb,
                 }
-            };
-            segments[k].push(seg);
-        }
-    }
-    // Original node -> an incident original arc (for nodes that vanished).
+            }
+        })
+        .collect()
+}
+
+/// Per original node, its first incident original arc (`usize::MAX` for
+/// an isolated node).
+fn node_arcs(g: &Graph) -> Vec<usize> {
     let mut node_arc = vec![usize::MAX; g.values().len()];
     for (o, &(a, b)) in g.arcs().iter().enumerate() {
         for n in [a, b] {
@@ -159,92 +318,15 @@ pub fn sweep_weights(
             }
         }
     }
-    let degree = s.degrees();
-    let h = opts.blend.clamp(1e-6, 0.5);
-    let nearest = |p: [f64; 3]| sk.nearest_joint(p).idx();
-    let reachable = |j: Option<usize>| j.filter(|&j| j < nj);
-
-    (0..input.located.len())
-        .map(|v| {
-            let t = input.values[v];
-            // Resolve to (arc, level) or a joint.
-            let arc_of = |o: usize| -> Result<usize, Option<usize>> {
-                match s.fate[o] {
-                    Fate::Arc(k) | Fate::AbsorbedByArc(k) => Ok(k),
-                    Fate::AbsorbedByNode(n) | Fate::Contracted(n) => Err(node_joint[n]),
-                }
-            };
-            let place = match input.located[v] {
-                Located::Arc(o) => arc_of(o),
-                // A tip vertex belongs to its limb's last bone, like the
-                // vertices next to it.
-                Located::Node(n) if s.node_of[n].is_some_and(|m| degree[m] == 1) => {
-                    arc_of(node_arc[n])
-                }
-                Located::Node(n) => match s.node_of[n].and_then(|m| node_joint[m]) {
-                    Some(j) => Err(Some(j)),
-                    None if node_arc[n] != usize::MAX => arc_of(node_arc[n]),
-                    None => Err(None),
-                },
-            };
-            let mut w: Vec<(usize, f64)> = match place {
-                Err(j) => vec![(
-                    reachable(j).unwrap_or_else(|| nearest(input.positions[v])),
-                    1.0,
-                )],
-                Ok(k) if segments[k].is_empty() => {
-                    let j = chains[k].first().map(|c| c.1);
-                    vec![(
-                        reachable(j).unwrap_or_else(|| nearest(input.positions[v])),
-                        1.0,
-                    )]
-                }
-                Ok(k) => {
-                    let segs = &segments[k];
-                    let chain = &chains[k];
-                    // The segment whose level interval holds t (clamped).
-                    let i = chain
-                        .windows(2)
-                        .position(|w| t <= w[1].0)
-                        .unwrap_or(segs.len() - 1)
-                        .min(segs.len() - 1);
-                    let sg = segs[i];
-                    let span = sg.l_far - sg.l_root;
-                    let sp = if span.abs() > 0.0 {
-                        ((t - sg.l_root) / span).clamp(0.0, 1.0)
-                    } else {
-                        0.5
-                    };
-                    let mut w = vec![(sg.root, 1.0)];
-                    if opts.smooth {
-                        if sp < h
-                            && let Some(p) = parent[sg.root]
-                        {
-                            let x = 0.5 * (1.0 - sp / h);
-                            w = vec![(sg.root, 1.0 - x), (p, x)];
-                        } else if sp > 1.0 - h && has_child[sg.far] {
-                            let x = 0.5 * (1.0 - (1.0 - sp) / h);
-                            w = vec![(sg.root, 1.0 - x), (sg.far, x)];
-                        }
-                    }
-                    w
-                }
-            };
-            w.retain(|x| x.1 > 0.0);
-            w.sort_by_key(|x| x.0);
-            let total: f64 = w.iter().map(|x| x.1).sum();
-            w.into_iter()
-                .map(|(j, x)| (JointId(j as u32), x / total))
-                .collect()
-        })
-        .collect()
+    node_arc
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::embed::{EmbedInput, EmbedOptions, Subdivide, embed_skeleton};
-    use crate::simplify::{SimplifyOptions, simplify};
+    use crate::embed::testutil::input;
+    use crate::embed::{EmbedOptions, Subdivide, embed_skeleton};
+    use crate::simplify::simplify_ab;
 
     /// A straight "worm" along x: one arc from value 0 to 1, vertices
     /// sampled along it, 3 extra joints.
@@ -252,25 +334,10 @@ mod tests {
 
     fn worm(smooth: bool) -> (Embedded, Weights, Vec<f64>) {
         let graph = Graph::new(vec![0.0, 1.0], vec![(0, 1)]).unwrap();
-        let s = simplify(
-            &graph,
-            &SimplifyOptions {
-                alpha: Some(0.0),
-                beta: 0.0,
-                ..SimplifyOptions::default()
-            },
-        );
+        let s = simplify_ab(&graph, 0.0, 0.0);
         let centroid = |_: usize, level: f64| Some([level, 0.0, 0.0]);
         let node_position = |n: usize| [n as f64, 0.0, 0.0];
-        let input = EmbedInput {
-            graph: &graph,
-            simplified: &s,
-            source: 0,
-            centroid: &centroid,
-            node_position: &node_position,
-            inside: None,
-            center_of_mass: [0.0, 0.0, 0.0],
-        };
+        let input = input(&graph, &s, &centroid, &node_position, None, [0.0; 3]);
         let e = embed_skeleton(
             &input,
             &EmbedOptions {

@@ -307,19 +307,7 @@ pub fn deform_lbs(
     skeleton: &Skeleton,
     pose: &Pose,
 ) -> Result<Vec<[f64; 3]>, PoseError> {
-    check_sizes(positions, weights, skeleton)?;
-    let t = joint_transforms(skeleton, pose)?;
-    Ok(positions
-        .iter()
-        .enumerate()
-        .map(|(v, &x)| {
-            let mut d = [0.0; 3];
-            for (j, w) in weights.influences(v) {
-                d = vec3::add(d, vec3::scale(t[j.idx()].delta(x), w as f64));
-            }
-            vec3::add(x, d)
-        })
-        .collect())
+    deform(positions, weights, skeleton, pose, Blend::Linear)
 }
 
 /// Dual quaternion skinning: blends the joints' unit dual quaternions with
@@ -335,8 +323,60 @@ pub fn deform_dqs(
     skeleton: &Skeleton,
     pose: &Pose,
 ) -> Result<Vec<[f64; 3]>, PoseError> {
+    deform(positions, weights, skeleton, pose, Blend::DualQuaternion)
+}
+
+/// How the joints' transforms are blended at a vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Blend {
+    /// [`deform_lbs`].
+    Linear,
+    /// [`deform_dqs`].
+    DualQuaternion,
+}
+
+/// The posed positions, after checking the sizes and computing the
+/// joints' transforms once.
+fn deform(
+    positions: &[[f64; 3]],
+    weights: &SkinWeights,
+    skeleton: &Skeleton,
+    pose: &Pose,
+    blend: Blend,
+) -> Result<Vec<[f64; 3]>, PoseError> {
     check_sizes(positions, weights, skeleton)?;
     let t = joint_transforms(skeleton, pose)?;
+    Ok(match blend {
+        Blend::Linear => linear_blend(positions, weights, &t),
+        Blend::DualQuaternion => dual_quaternion_blend(positions, weights, &t),
+    })
+}
+
+/// [`deform_lbs`] with the transforms `t` of the joints.
+fn linear_blend(
+    positions: &[[f64; 3]],
+    weights: &SkinWeights,
+    t: &[JointTransform],
+) -> Vec<[f64; 3]> {
+    positions
+        .iter()
+        .enumerate()
+        .map(|(v, &x)| {
+            let mut d = [0.0; 3];
+            for (j, w) in weights.influences(v) {
+                d = vec3::add(d, vec3::scale(t[j.idx()].delta(x), w as f64));
+            }
+            vec3::add(x, d)
+        })
+        .collect()
+}
+
+/// [`deform_dqs`] with the transforms `t` of the joints.
+fn dual_quaternion_blend(
+    positions: &[[f64; 3]],
+    weights: &SkinWeights,
+    t: &[JointTransform],
+) -> Vec<[f64; 3]> {
     // Dual quaternion (real, dual) of x -> R x + tr: dual = 0.5 (tr, 0) * real.
     let dq: Vec<([f64; 4], [f64; 4])> = t
         .iter()
@@ -349,7 +389,7 @@ pub fn deform_dqs(
             )
         })
         .collect();
-    Ok(positions
+    positions
         .iter()
         .enumerate()
         .map(|(v, &x)| {
@@ -380,7 +420,7 @@ pub fn deform_dqs(
                 [2.0 * tq[0], 2.0 * tq[1], 2.0 * tq[2]],
             )
         })
-        .collect())
+        .collect()
 }
 
 #[cfg(test)]

@@ -541,19 +541,38 @@ pub fn detect_symmetry(
 mod tests {
     use super::*;
 
+    /// A graph's arcs and their weights.
+    type Fixture = (&'static [(usize, usize)], &'static [f64]);
+
+    /// [`detect_symmetry`] from node 0 with the default options.
+    fn detect(nodes: usize, arcs: &[(usize, usize)], weights: &[f64]) -> Symmetry {
+        detect_symmetry(nodes, arcs, weights, 0, &SymmetryOptions::default())
+    }
+
+    /// `s`, found on a graph whose nodes were renamed by `perm`, has the
+    /// axis and the twin nodes of the original graph, renamed.
+    fn assert_relabelled(s: &Symmetry, perm: &[usize], axis: &[usize], twins: &[(usize, usize)]) {
+        let axis: Vec<usize> = axis.iter().map(|&n| perm[n]).collect();
+        assert_eq!(s.axis_nodes, axis);
+        let mut twins: Vec<(usize, usize)> = twins
+            .iter()
+            .map(|&(a, b)| (perm[a].min(perm[b]), perm[a].max(perm[b])))
+            .collect();
+        twins.sort_unstable();
+        assert_eq!(s.twin_nodes, twins);
+    }
+
     /// A quadruped graph: head 0, shoulders 1, pelvis 2, tail 3, front legs
     /// 4 and 5, hind legs 6 and 7.
-    fn quadruped() -> (Vec<(usize, usize)>, Vec<f64>) {
-        (
-            vec![(0, 1), (1, 2), (2, 3), (1, 4), (1, 5), (2, 6), (2, 7)],
-            vec![0.2, 0.4, 0.3, 0.35, 0.36, 0.4, 0.41],
-        )
-    }
+    const QUADRUPED: Fixture = (
+        &[(0, 1), (1, 2), (2, 3), (1, 4), (1, 5), (2, 6), (2, 7)],
+        &[0.2, 0.4, 0.3, 0.35, 0.36, 0.4, 0.41],
+    );
 
     #[test]
     fn quadruped_axis_and_twins() {
-        let (arcs, w) = quadruped();
-        let s = detect_symmetry(8, &arcs, &w, 0, &SymmetryOptions::default());
+        let (arcs, w) = QUADRUPED;
+        let s = detect(8, arcs, w);
         assert_eq!(s.axis_nodes, vec![0, 1, 2, 3]);
         assert_eq!(s.axis_arcs, vec![0, 1, 2]);
         assert_eq!(s.twin_nodes, vec![(4, 5), (6, 7)]);
@@ -563,12 +582,12 @@ mod tests {
 
     #[test]
     fn relabelling_nodes_and_arcs_gives_the_same_symmetry() {
-        let (arcs, w) = quadruped();
+        let (arcs, w) = QUADRUPED;
         // Permute node ids and arc order.
         let perm = [5, 2, 7, 0, 1, 3, 6, 4];
         let mut pa: Vec<(usize, (usize, usize), f64)> = arcs
             .iter()
-            .zip(&w)
+            .zip(w)
             .enumerate()
             .map(|(i, (&(a, b), &x))| (i, (perm[b], perm[a]), x))
             .collect();
@@ -576,14 +595,7 @@ mod tests {
         let arcs2: Vec<(usize, usize)> = pa.iter().map(|x| x.1).collect();
         let w2: Vec<f64> = pa.iter().map(|x| x.2).collect();
         let s = detect_symmetry(8, &arcs2, &w2, perm[0], &SymmetryOptions::default());
-        let axis: Vec<usize> = [0, 1, 2, 3].iter().map(|&n| perm[n]).collect();
-        assert_eq!(s.axis_nodes, axis);
-        let mut twins: Vec<(usize, usize)> = [(4, 5), (6, 7)]
-            .iter()
-            .map(|&(a, b)| (perm[a].min(perm[b]), perm[a].max(perm[b])))
-            .collect();
-        twins.sort_unstable();
-        assert_eq!(s.twin_nodes, twins);
+        assert_relabelled(&s, &perm, &[0, 1, 2, 3], &[(4, 5), (6, 7)]);
     }
 
     #[test]
@@ -593,7 +605,7 @@ mod tests {
         // a much longer tail; the axis continues into neither (two singles).
         let arcs = vec![(0, 1), (1, 2), (1, 3)];
         let w = vec![0.3, 0.2, 0.6];
-        let s = detect_symmetry(4, &arcs, &w, 0, &SymmetryOptions::default());
+        let s = detect(4, &arcs, &w);
         assert!(s.twin_nodes.is_empty());
         assert_eq!(s.axis_nodes, vec![0, 1]);
         // With a huge tolerance they become twins.
@@ -616,14 +628,14 @@ mod tests {
         // 6 and the neck-head 7, all within the tolerance of each other.
         let arcs = vec![(0, 1), (1, 2), (1, 3), (1, 4), (4, 5), (4, 6), (4, 7)];
         let w = vec![0.3, 0.35, 0.351, 0.4, 0.3, 0.301, 0.34];
-        let s = detect_symmetry(8, &arcs, &w, 0, &SymmetryOptions::default());
+        let s = detect(8, &arcs, &w);
         assert!(s.rotational.is_empty(), "{:?}", s.rotational);
         assert_eq!(s.twin_nodes, vec![(2, 3), (5, 6)]);
         assert_eq!(s.axis_nodes, vec![0, 1, 4, 7]);
         // Without the gap (a neck as heavy as the legs) the three are one
         // rotational class and the axis stops at the chest.
         let w = vec![0.3, 0.35, 0.351, 0.4, 0.3, 0.301, 0.302];
-        let s = detect_symmetry(8, &arcs, &w, 0, &SymmetryOptions::default());
+        let s = detect(8, &arcs, &w);
         assert_eq!(s.rotational.len(), 1);
         assert_eq!(s.axis_nodes, vec![0, 1, 4]);
     }
@@ -631,17 +643,15 @@ mod tests {
     /// A biped from the head, as alec_homer: head 0 - neck saddle 1 with
     /// the left arm 2; a short arc to saddle 3 with the right arm 4 and the
     /// torso to the crotch 5, legs 6 and 7.
-    fn biped_arms_apart() -> (Vec<(usize, usize)>, Vec<f64>) {
-        (
-            vec![(0, 1), (1, 2), (1, 3), (3, 4), (3, 5), (5, 6), (5, 7)],
-            vec![0.57, 0.011, 0.013, 0.036, 0.19, 0.19, 0.217],
-        )
-    }
+    const BIPED_ARMS_APART: Fixture = (
+        &[(0, 1), (1, 2), (1, 3), (3, 4), (3, 5), (5, 6), (5, 7)],
+        &[0.57, 0.011, 0.013, 0.036, 0.19, 0.19, 0.217],
+    );
 
     #[test]
     fn arms_at_two_close_saddles_are_twins() {
-        let (arcs, w) = biped_arms_apart();
-        let s = detect_symmetry(8, &arcs, &w, 0, &SymmetryOptions::default());
+        let (arcs, w) = BIPED_ARMS_APART;
+        let s = detect(8, arcs, w);
         assert_eq!(s.axis_nodes, vec![0, 1, 3, 5]);
         assert_eq!(s.axis_arcs, vec![0, 2, 4]);
         assert_eq!(s.twin_nodes, vec![(2, 4), (6, 7)]);
@@ -660,33 +670,26 @@ mod tests {
             ornament: 0.0,
             ..SymmetryOptions::default()
         };
-        let s = detect_symmetry(8, &arcs, &w, 0, &off);
+        let s = detect_symmetry(8, arcs, w, 0, &off);
         assert_eq!(s.axis_nodes, vec![0, 1]);
         assert!(s.twin_nodes.is_empty());
         // An arc between the saddles heavier than axis_merge is not
         // contracted: the arms are no twins (the light left arm is passed
         // over as a bump at the first saddle, and the walk stops at 3).
-        let mut heavy = w.clone();
+        let mut heavy = w.to_vec();
         heavy[2] = 0.05;
-        let s = detect_symmetry(8, &arcs, &heavy, 0, &SymmetryOptions::default());
+        let s = detect(8, arcs, &heavy);
         assert_eq!(s.axis_nodes, vec![0, 1, 3]);
         assert!(s.twin_nodes.is_empty());
     }
 
     #[test]
     fn contraction_and_relabelling_commute() {
-        let (arcs, w) = biped_arms_apart();
+        let (arcs, w) = BIPED_ARMS_APART;
         let perm = [6, 3, 0, 7, 1, 5, 2, 4];
         let arcs2: Vec<(usize, usize)> = arcs.iter().map(|&(a, b)| (perm[b], perm[a])).collect();
-        let s = detect_symmetry(8, &arcs2, &w, perm[0], &SymmetryOptions::default());
-        let axis: Vec<usize> = [0, 1, 3, 5].iter().map(|&n| perm[n]).collect();
-        assert_eq!(s.axis_nodes, axis);
-        let mut twins: Vec<(usize, usize)> = [(2, 4), (6, 7)]
-            .iter()
-            .map(|&(a, b)| (perm[a].min(perm[b]), perm[a].max(perm[b])))
-            .collect();
-        twins.sort_unstable();
-        assert_eq!(s.twin_nodes, twins);
+        let s = detect_symmetry(8, &arcs2, w, perm[0], &SymmetryOptions::default());
+        assert_relabelled(&s, &perm, &[0, 1, 3, 5], &[(2, 4), (6, 7)]);
     }
 
     #[test]
@@ -704,7 +707,7 @@ mod tests {
             (6, 8),
         ];
         let w = vec![0.4, 0.07, 0.1, 0.16, 0.17, 0.18, 0.23, 0.25];
-        let s = detect_symmetry(9, &arcs, &w, 0, &SymmetryOptions::default());
+        let s = detect(9, &arcs, &w);
         assert_eq!(s.axis_nodes, vec![0, 1, 3, 6]);
         assert_eq!(s.twin_nodes, vec![(4, 5), (7, 8)]);
         let off = SymmetryOptions {
@@ -718,7 +721,7 @@ mod tests {
         // A bump as heavy as a third of the body is a limb: the axis stops.
         let mut big = w.clone();
         big[1] = 0.4;
-        let s = detect_symmetry(9, &arcs, &big, 0, &SymmetryOptions::default());
+        let s = detect(9, &arcs, &big);
         assert_eq!(s.axis_nodes, vec![0, 1]);
         // The same bump further down (not at the first saddle) stops the
         // walk there: head 0 - shoulders 1 with arms 4, 5 - belly 3 with
@@ -734,7 +737,7 @@ mod tests {
             (6, 8),
         ];
         let w = vec![0.4, 0.16, 0.17, 0.1, 0.07, 0.18, 0.23, 0.25];
-        let s = detect_symmetry(9, &arcs, &w, 0, &SymmetryOptions::default());
+        let s = detect(9, &arcs, &w);
         assert_eq!(s.axis_nodes, vec![0, 1, 3]);
     }
 
@@ -804,7 +807,7 @@ mod tests {
             arcs.push((1, 2 + k));
             w.push(0.5 + 0.001 * k as f64);
         }
-        let s = detect_symmetry(10, &arcs, &w, 0, &SymmetryOptions::default());
+        let s = detect(10, &arcs, &w);
         assert_eq!(s.rotational.len(), 1);
         assert_eq!(s.rotational[0].arcs.len(), 8);
         assert_eq!(s.axis_nodes, vec![0, 1]);
@@ -832,7 +835,7 @@ mod tests {
             (9, 13),
         ];
         let w = vec![0.1; arcs.len()];
-        let s = detect_symmetry(14, &arcs, &w, 0, &SymmetryOptions::default());
+        let s = detect(14, &arcs, &w);
         assert!(s.mirror.iter().all(|c| c.node != 1));
         assert!(!s.twin_nodes.contains(&(2, 3)));
         // Two different subtrees: two singles, the axis stops at node 1.

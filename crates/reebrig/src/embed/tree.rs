@@ -111,10 +111,9 @@ pub(super) struct Bfs {
 
 /// Breadth-first from `root` over `adj`, neighbours in their sorted order.
 pub(super) fn breadth_first(root: usize, adj: &[Vec<usize>]) -> Bfs {
-    let n = adj.len();
     let mut order = vec![root];
-    let mut parent = vec![usize::MAX; n];
-    let mut seen = vec![false; n];
+    let mut parent = vec![usize::MAX; adj.len()];
+    let mut seen = vec![false; adj.len()];
     seen[root] = true;
     let mut head = 0;
     while head < order.len() {
@@ -128,7 +127,7 @@ pub(super) fn breadth_first(root: usize, adj: &[Vec<usize>]) -> Bfs {
             }
         }
     }
-    let mut new_id = vec![usize::MAX; n];
+    let mut new_id = vec![usize::MAX; adj.len()];
     for (i, &j) in order.iter().enumerate() {
         new_id[j] = i;
     }

@@ -3,6 +3,11 @@
 
 use super::*;
 
+/// The graph of these node values and arcs (valid by construction).
+fn graph(values: &[f64], arcs: &[(usize, usize)]) -> Graph {
+    Graph::new(values.to_vec(), arcs.to_vec()).unwrap()
+}
+
 /// A "comb": the spine rises through saddles s1 < s2 < ... and each
 /// saddle has a branch up to a maximum.
 fn comb(branch: &[f64]) -> Graph {
@@ -67,11 +72,10 @@ fn sorting_matters_figure_3_1() {
     // Minimum 0 at 0.0 -> saddle 4 (0.5) -> saddle 1 (0.80), which has
     // two branches up to maxima 2 (0.97, weight 0.17) and 3 (0.85,
     // weight 0.05); saddle 4 also leads to the top maximum 5 (1.0).
-    let g = Graph::new(
-        vec![0.0, 0.80, 0.97, 0.85, 0.5, 1.0],
-        vec![(0, 4), (4, 1), (1, 2), (1, 3), (4, 5)],
-    )
-    .unwrap();
+    let g = graph(
+        &[0.0, 0.80, 0.97, 0.85, 0.5, 1.0],
+        &[(0, 4), (4, 1), (1, 2), (1, 3), (4, 5)],
+    );
     let alpha = 0.18;
     let sorted = simplify_ab(&g, alpha, 0.0);
     let unsorted = simplify_unsorted(&g, alpha);
@@ -129,7 +133,7 @@ fn auto_alpha_keeps_light_limbs() {
         (8, 10),
         (8, 13),
     ];
-    let g = Graph::new(vals.to_vec(), arcs.to_vec()).unwrap();
+    let g = graph(&vals, &arcs);
     assert_eq!(auto_alpha(&g), 0.0);
 }
 
@@ -160,11 +164,10 @@ fn levels_of_detail_are_monotone() {
 #[test]
 fn beta_contracts_close_saddles() {
     // min 0 (head) -> saddle 1 (0.50) -> saddle 2 (0.51) -> legs 3, 4, 5.
-    let g = Graph::new(
-        vec![0.0, 0.50, 0.51, 1.0, 0.95, 0.97],
-        vec![(0, 1), (1, 2), (1, 3), (2, 4), (2, 5)],
-    )
-    .unwrap();
+    let g = graph(
+        &[0.0, 0.50, 0.51, 1.0, 0.95, 0.97],
+        &[(0, 1), (1, 2), (1, 3), (2, 4), (2, 5)],
+    );
     let s = simplify_ab(&g, 0.0, 0.02);
     assert_eq!(s.nodes.len(), 5);
     assert_eq!(s.arcs.len(), 4);
@@ -183,11 +186,10 @@ fn beta_contracts_close_saddles() {
 fn spatial_beta_contracts_arcs_short_in_space() {
     // min 0 -> saddle 1 (0.3) -> saddle 2 (0.6) -> legs; the arc 1-2
     // weighs 0.3, far above beta.
-    let g = Graph::new(
-        vec![0.0, 0.3, 0.6, 1.0, 0.95, 0.97],
-        vec![(0, 1), (1, 2), (1, 3), (2, 4), (2, 5)],
-    )
-    .unwrap();
+    let g = graph(
+        &[0.0, 0.3, 0.6, 1.0, 0.95, 0.97],
+        &[(0, 1), (1, 2), (1, 3), (2, 4), (2, 5)],
+    );
     let opts = SimplifyOptions {
         alpha: Some(0.0),
         beta: 0.01,
@@ -221,11 +223,7 @@ fn spatial_beta_contracts_arcs_short_in_space() {
 /// Spatial beta never closes a loop on itself, however short.
 #[test]
 fn spatial_beta_keeps_loops() {
-    let g = Graph::new(
-        vec![0.0, 0.4, 0.6, 1.0],
-        vec![(0, 1), (1, 2), (1, 2), (2, 3)],
-    )
-    .unwrap();
+    let g = graph(&[0.0, 0.4, 0.6, 1.0], &[(0, 1), (1, 2), (1, 2), (2, 3)]);
     let opts = SimplifyOptions {
         alpha: Some(0.0),
         spatial_beta: 1.0,
@@ -242,11 +240,10 @@ fn spatial_beta_keeps_loops() {
 fn spatial_beta_contracts_the_closest_first() {
     // min 0 -> s1 (0.3) -> s2 (0.5) -> s3 (0.7) -> max 4; a leg at
     // each saddle (5, 6, 7).
-    let g = Graph::new(
-        vec![0.0, 0.3, 0.5, 0.7, 1.0, 0.9, 0.9, 0.9],
-        vec![(0, 1), (1, 2), (2, 3), (3, 4), (1, 5), (2, 6), (3, 7)],
-    )
-    .unwrap();
+    let g = graph(
+        &[0.0, 0.3, 0.5, 0.7, 1.0, 0.9, 0.9, 0.9],
+        &[(0, 1), (1, 2), (2, 3), (3, 4), (1, 5), (2, 6), (3, 7)],
+    );
     let opts = SimplifyOptions {
         alpha: Some(0.0),
         spatial_beta: 1.0,
@@ -270,11 +267,7 @@ fn spatial_beta_contracts_the_closest_first() {
 fn beta_keeps_loops() {
     // A torus-like graph: min, split saddle, two parallel arcs, join
     // saddle, max. Contracting one parallel arc would erase the loop.
-    let g = Graph::new(
-        vec![0.0, 0.4, 0.41, 1.0],
-        vec![(0, 1), (1, 2), (1, 2), (2, 3)],
-    )
-    .unwrap();
+    let g = graph(&[0.0, 0.4, 0.41, 1.0], &[(0, 1), (1, 2), (1, 2), (2, 3)]);
     let s = simplify_ab(&g, 0.0, 0.5);
     assert_eq!(s.loops(), 1);
 }

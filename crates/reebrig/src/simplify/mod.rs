@@ -42,6 +42,13 @@
 //!   Both rules share one queue: the arc whose `weight / beta` or
 //!   `shortness / spatial_beta` is smallest goes first.
 //!
+//! ## Files
+//! `graph` (the input [`Graph`] and arc weights), `alpha` (Algorithm 1 and
+//! [`auto_alpha`]), `beta` (field and spatial contraction), `work` (the
+//! mutable graph of chains both edit, and its conversion into a
+//! [`Simplified`] graph). Place in the pipeline: after
+//! [`reeb`](crate::reeb), before [`embed`](crate::embed).
+//!
 //! ## Knobs
 //! | option | default | raise it to | lower it to |
 //! |---|---|---|---|

@@ -1,18 +1,15 @@
 //! The 40 real meshes of `../shared/meshes`: the analysis as read matches
 //! MANIFEST.tsv, and conditioning makes a valid `ManifoldMesh` of every one.
 //!
-//! Skips (with a message) when the folder is absent (where it is looked
-//! for: `common::shared_meshes`).
+//! Ignored: it needs the collection (`common`).
 
 use reebrig::mesh::{ConditionOptions, RawMesh, analyze, condition};
 mod common;
 
 #[test]
+#[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]
 fn every_shared_mesh_matches_the_manifest_and_conditions() {
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("skipped: ../shared/meshes not found (set REEBRIG_SHARED)");
-        return;
-    };
+    let dir = common::require_shared_meshes();
     let manifest = std::fs::read_to_string(dir.join("MANIFEST.tsv")).unwrap();
     let mut lines = manifest.lines();
     let header: Vec<&str> = lines.next().unwrap().split('\t').collect();

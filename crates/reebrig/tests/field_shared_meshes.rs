@@ -1,9 +1,9 @@
-//! Spurious extrema of the harmonic field on the shared closed meshes
-//! (issue 3): with a non-negative Laplacian there must be none (discrete
+//! Spurious extrema of the harmonic field on the shared closed meshes:
+//! with a non-negative Laplacian there must be none (discrete
 //! maximum principle); the plain cotangent Laplacian is measured alongside.
 //! Meshes are read with `reebrig::io::read_mesh` and conditioned with the
 //! default options; those closed after conditioning are used.
-//! Skips when ../shared/meshes is absent.
+//! Ignored: they need the collection (`common`).
 
 use reebrig::field::critical::{CriticalKind, classify_all};
 use reebrig::field::features::{BoundaryValues, FeatureOptions, auto_features};
@@ -32,14 +32,8 @@ fn spurious(m: &ManifoldMesh, kind: LaplacianKind) -> Option<(usize, usize, usiz
 }
 
 fn shared_meshes(max_vertices: usize) -> Vec<(String, ManifoldMesh)> {
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("skipping: the shared meshes were not found (common::shared_meshes)");
-        return Vec::new();
-    };
-    let Ok(rd) = std::fs::read_dir(&dir) else {
-        eprintln!("skipping: {} not readable", dir.display());
-        return Vec::new();
-    };
+    let dir = common::require_shared_meshes();
+    let rd = std::fs::read_dir(&dir).expect("the shared meshes folder is readable");
     let mut files: Vec<_> = rd.filter_map(|e| e.ok()).map(|e| e.path()).collect();
     files.sort();
     let mut out = Vec::new();
@@ -63,6 +57,7 @@ fn shared_meshes(max_vertices: usize) -> Vec<(String, ManifoldMesh)> {
 /// The invariant on the default Laplacian, on the shared closed meshes of
 /// up to 5k vertices (debug builds are slow; the full table below).
 #[test]
+#[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]
 fn default_laplacian_leaves_no_spurious_extremum_on_shared_meshes() {
     for (name, m) in shared_meshes(5_000) {
         let r = spurious(&m, LaplacianKind::default());
@@ -70,10 +65,11 @@ fn default_laplacian_leaves_no_spurious_extremum_on_shared_meshes() {
     }
 }
 
-/// The measurement table of issue 3 (run with
-/// `cargo test --release --test field_shared_meshes -- --ignored --nocapture`).
+/// The table that measures the three Laplacians: spurious extrema and
+/// time per mesh (`cargo test --release --test field_shared_meshes --
+/// --ignored --nocapture` prints it).
 #[test]
-#[ignore = "slow: the full measurement table"]
+#[ignore = "the full measurement table, needs ../shared/meshes: .ci/run runs it in release"]
 fn spurious_extrema_table_cotan_vs_robust() {
     println!(
         "| mesh | V | features | cotan spurious (edges w<=0) | clamped spurious (floored) | iDT spurious (floored) (flips) | ms features+solve cotan / clamped / iDT |"

@@ -1,4 +1,4 @@
-//! The proxy path of the pipeline (issue 7) on procedural shapes: the same
+//! The proxy path of the pipeline on procedural shapes: the same
 //! skeleton through the proxy as directly on a clean creature, no weight
 //! crossing between legs, open and multi-component soups rigged through
 //! one proxy with every vertex as read skinned, the piece policies.
@@ -44,7 +44,7 @@ fn check_weights(r: &Rig, vertices: usize) {
 fn quadruped_through_the_proxy_matches_direct_and_no_weight_crosses_legs() {
     let c = quadruped(&CreatureParams::default());
     let m = RawMesh::from(&c.mesh);
-    // The generic skeletons: the issue compares the skeleton's topology;
+    // The generic skeletons: the test compares the skeleton's topology;
     // a template then re-places joints from each path's own contours.
     let generic = |mut o: RigOptions| {
         o.morphology.template = reebrig::morphology::Template::None;
@@ -194,7 +194,7 @@ fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
     assert!(e.to_string().contains("no volume"), "{e}");
 }
 
-/// Metamorphic (issue 7): each procedural creature rigged directly and
+/// Metamorphic: each procedural creature rigged directly and
 /// through its proxy, with the default pipeline (spatial beta, template
 /// by class), gives the same branching: same child counts, every
 /// branching joint within 2 % of the diagonal of one of the other's.
@@ -246,7 +246,7 @@ fn every_creature_forks_alike_through_the_proxy() {
     }
 }
 
-/// Above the vertex budget (issue 7, large meshes) the proxy samples the
+/// Above the vertex budget (large meshes) the proxy samples the
 /// clustered soup and the features are searched on the proxy: the
 /// quadruped split twice (about 69k vertices) with a budget of 20 000
 /// (its proxy at the default resolution has about 17k) takes that path

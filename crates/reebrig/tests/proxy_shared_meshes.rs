@@ -1,13 +1,11 @@
-//! Issue 7 on the shared collection: on the clean closed meshes (closed,
+//! The proxy path on the shared collection: on the clean closed meshes (closed,
 //! edge-manifold, one component in MANIFEST.tsv), rigging through the
 //! proxy (`ProxyPolicy::Always`) and directly must give skeletons of the
 //! same branching structure (root, forks and tips with their child
 //! counts; joints inside a bone only subdivide it) with those joints
 //! within 2 % of the bounding-box diagonal of each other. Prints one line
-//! per mesh. Skips, with a message, when the collection is absent (set
-//! `REEBRIG_SHARED` to the folder holding `meshes/`). Ignored by default
-//! (minutes in a debug build): `cargo test --release --test
-//! proxy_shared_meshes -- --ignored --nocapture` (40 s). The second test:
+//! per mesh. Ignored: it needs the collection (`common`) and takes minutes
+//! in a debug build (`.ci/run` runs it in release, 40 s). The second test:
 //! on the quadruped-category meshes whose skeleton has four named legs
 //! (template), by either path, no vertex of a lower leg (its largest weight
 //! on a knee or elbow subtree) has any weight on another leg.
@@ -32,12 +30,9 @@ fn compare(a: &Skeleton, b: &Skeleton, tol: f64) -> Option<String> {
 }
 
 #[test]
-#[ignore = "minutes in a debug build: cargo test --release --test proxy_shared_meshes -- --ignored"]
+#[ignore = "minutes in debug, needs ../shared/meshes: .ci/run runs it in release"]
 fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("shared meshes not found (set REEBRIG_SHARED): test skipped");
-        return;
-    };
+    let dir = common::require_shared_meshes();
     let (mut agree, mut total) = (0, 0);
     for row in common::manifest(&dir) {
         if row["closed"] != "yes" || row["edge_manifold"] != "yes" || row["components"] != "1" {
@@ -63,32 +58,16 @@ fn proxy_and_direct_skeletons_agree_on_clean_closed_meshes() {
     }
     eprintln!("{agree} of {total} clean closed meshes agree");
     assert!(total > 0);
-    // Measured at 128 cells: 7 of 26 agreed in session 2 (spurious proxy
-    // handles, each cut adding branches; the proxy's tips found from
-    // another source than the direct run's); 12 of 26 since the proxy
-    // closes small tunnels and takes the feature points from the same
-    // source; 13 on main 7af42dd, most of the others splitting or merging
-    // nearby saddles differently (a fork of 4 children against two of 2
-    // and 3). 16 with the spatial beta (saddle-saddle arcs shorter in
-    // space than their contours' radius contracted on both paths: homer,
-    // horse_quad, magicarticulate dog and scorpion now agree, the
-    // armadillo no longer); 17 when an outside tip first looks for the
-    // inside around itself rather than down its straight bone (the
-    // elephant's tusks). Session 5: 18 when the parallel arcs of a loop
-    // (the two sides of a hole) are taken in geometric order, not the
-    // mesh's (3holes: the axis fork merged into, and the tree cut, the
-    // other side); 19 when a symmetry walk's score counts the nodes in
-    // symmetric classes first (the armadillo: its light snout and ears
-    // were one rotational class directly, a pair and a single through
-    // the proxy). Left: pdance (the proxy webs two fingers), pjump (genus
-    // 1 vs 0: the proxy closes a handle thinner than a cell), pig (genus
+    // 19 of 26 agree at 128 cells (`FLOOR_PERCENT`). The others:
+    // pdance (the proxy webs two fingers), pjump (genus 1 vs 0: the proxy
+    // closes a handle thinner than a cell), pig (genus
     // 4, its face's ornament loops split differently), centaur (the rerun
     // from the human head: fingertips 4+3 vs 3+2), octopus_low (2.5 %: an
     // arm tip the proxy blunts), cow (8.5 %: the proxy joins the tail to
     // the rump) and spot (3.6 %: a fork on a fat body where the contour's
     // centre moves 3 diagonals per unit of field; the direct path itself
     // moves it on the mesh split 1 -> 4). A floor that must not regress;
-    // the issue's aim is all of them.
+    // the aim is all of them.
     assert!(agree * 100 >= total * FLOOR_PERCENT, "{agree} of {total}");
 }
 
@@ -142,12 +121,9 @@ fn named_legs(sk: &Skeleton) -> Option<Vec<Leg>> {
 }
 
 #[test]
-#[ignore = "a minute in a debug build: cargo test --release --test proxy_shared_meshes -- --ignored"]
+#[ignore = "a minute in debug, needs ../shared/meshes: .ci/run runs it in release"]
 fn no_weight_crosses_between_the_legs_of_the_shared_quadrupeds() {
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("shared meshes not found (set REEBRIG_SHARED): test skipped");
-        return;
-    };
+    let dir = common::require_shared_meshes();
     let mut tested = 0;
     let mut crossing_total = 0;
     for row in common::manifest(&dir) {

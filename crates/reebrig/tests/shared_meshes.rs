@@ -1,18 +1,14 @@
 //! Reads every mesh of the shared collection and compares the counts with
 //! its MANIFEST.tsv (`vertices` = vertices as stored in the file, `faces` =
 //! triangles after fan triangulation, `non_tri_faces` = polygons with more
-//! than 3 corners). Skips, with a message, when the collection is absent:
-//! set `REEBRIG_SHARED_MESHES` to it, or keep it at `../shared/meshes`
-//! next to the repository (`common::shared_meshes`).
+//! than 3 corners). Ignored: it needs the collection (`common`).
 
 mod common;
 
 #[test]
+#[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]
 fn every_shared_mesh_reads_with_manifest_counts() {
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("shared meshes not found (set REEBRIG_SHARED): test skipped");
-        return;
-    };
+    let dir = common::require_shared_meshes();
     let mut checked = 0;
     let mut failures = Vec::new();
     for row in common::manifest(&dir) {

@@ -1,5 +1,5 @@
-//! CPU time of this process, shared by `benches/large.rs` and
-//! `examples/large_rig.rs` (each includes it with `#[path]`).
+//! CPU time of this process, for the benches that print it beside the
+//! wall time (each includes this file with `#[path]`).
 
 /// User + system seconds of this process (Linux `/proc/self/stat`; 0
 /// elsewhere).

@@ -1,11 +1,11 @@
-//! Rigid, blended and heat weights under test poses (issue 6, "Quality"):
+//! Rigid, blended and heat weights under test poses:
 //! every joint that has a parent and a child is bent 60 degrees in turn
 //! (about an axis perpendicular to its bone), the mesh is deformed by
 //! linear blend skinning, and the stretch `| |e'| / |e| - 1 |` of the mesh
 //! edges within 10 % of the bounding-box diagonal of the joint is measured.
 //!
-//! Run: `cargo run --release --example pose_stretch [MESH...]` (without
-//! meshes: the procedural creatures). Prints a Markdown table.
+//! Run: `cargo bench --bench pose_stretch [-- MESH...]` (without meshes:
+//! the procedural creatures). Prints a Markdown table.
 
 use reebrig::mesh::{RawMesh, vec3};
 use reebrig::pose::{Pose, deform_lbs};
@@ -86,16 +86,13 @@ fn measure(raw: &RawMesh, method: WeightMethod) -> Result<(usize, Stretch), Stri
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    // `cargo bench` passes `--bench`: the flags are not meshes.
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
     let mut inputs: Vec<(String, RawMesh)> = Vec::new();
-    let to_raw = |m: reebrig::mesh::ManifoldMesh| {
-        let (p, f) = m.into_parts();
-        RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        }
-    };
+    let to_raw = |m: reebrig::mesh::ManifoldMesh| RawMesh::from(&m);
     if args.is_empty() {
         let p = reebrig::shapes::CreatureParams::default();
         inputs.push(("demo".into(), to_raw(reebrig::shapes::demo().mesh)));

@@ -1,4 +1,4 @@
-//! Benchmarks of the field stage (issue 3): Laplacian assembly, symbolic
+//! Benchmarks of the field stage: Laplacian assembly, symbolic
 //! and numeric Cholesky, one solve, twenty solves, and the whole harmonic
 //! field, on the armadillo of ../shared/meshes subdivided 0-3 times (14.6k,
 //! 58k, 233k, 932k vertices; icosphere 10k-655k when the folder is absent).
@@ -16,45 +16,23 @@ use reebrig::field::features::{BoundaryValues, FeatureOptions, auto_features};
 use reebrig::field::harmonic::HarmonicSolver;
 use reebrig::field::laplacian::{Laplacian, LaplacianKind};
 use reebrig::mesh::{ConditionOptions, ManifoldMesh, VertexId, condition};
-use std::collections::HashMap;
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
 
-/// Midpoint subdivision (each triangle into four; the connectivity of Loop
-/// subdivision, positions left on the flat triangles).
+#[path = "support/mod.rs"]
+mod support;
+
+/// `m` split 1-to-4 by edge midpoints ([`reebrig::shapes::subdivide`]:
+/// the vertices of `m` keep their ids).
 fn subdivide(m: &ManifoldMesh) -> ManifoldMesh {
     let mut p = m.positions().to_vec();
-    let mut mid: HashMap<(u32, u32), u32> = HashMap::new();
-    let mut f = Vec::with_capacity(4 * m.num_faces());
-    let mut midpoint = |a: u32, b: u32, p: &mut Vec<[f64; 3]>| {
-        *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-            let (x, y) = (p[a as usize], p[b as usize]);
-            p.push([
-                (x[0] + y[0]) / 2.0,
-                (x[1] + y[1]) / 2.0,
-                (x[2] + y[2]) / 2.0,
-            ]);
-            (p.len() - 1) as u32
-        })
-    };
-    for &[a, b, c] in m.faces() {
-        let ab = midpoint(a, b, &mut p);
-        let bc = midpoint(b, c, &mut p);
-        let ca = midpoint(c, a, &mut p);
-        f.extend_from_slice(&[[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-    }
+    let f = reebrig::shapes::subdivide(&mut p, m.faces());
     ManifoldMesh::new(p, f).expect("subdivision keeps the manifold")
 }
 
 fn base_meshes(max: usize) -> Vec<(String, ManifoldMesh)> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../../shared/meshes/odedstein_armadillo.obj");
-    let path = if path.exists() {
-        path
-    } else {
-        Path::new("/work/shared/meshes/odedstein_armadillo.obj").to_path_buf()
-    };
+    let path = support::shared_mesh("odedstein_armadillo.obj");
     let mut out = Vec::new();
     if let Ok(raw) = reebrig::io::read_mesh(&path)
         && let Ok(c) = condition(&raw, &ConditionOptions::default())
@@ -191,13 +169,7 @@ fn simplicial(m: &ManifoldMesh, l: &Laplacian, fixed: &[VertexId]) -> (f64, f64)
 /// CPU seconds of this thread (the machine is shared: wall time includes
 /// waiting for a core; every step here runs on one thread).
 fn cpu() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes into the timespec we own.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+    support::thread_cpu_ns() as f64 * 1e-9
 }
 
 /// (wall, cpu) seconds of `f`, and its result.

@@ -1,4 +1,4 @@
-//! Large meshes (issue 7, deliverable 4): the whole job, mesh in memory to
+//! Large meshes: the whole job, mesh in memory to
 //! GLB bytes, on meshes of about 100k, 500k, 1M and 2M vertices, with the
 //! seconds of every stage and the microseconds per vertex (the scaling
 //! should be linear: about the same per vertex at every size).
@@ -18,18 +18,15 @@
 //! time (Linux; 0 elsewhere), which a loaded machine inflates less than
 //! the wall time.
 
-use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
 use reebrig::mesh::RawMesh;
 use reebrig::rig::{RigOptions, Stage, rig};
 use reebrig::shapes::{CreatureParams, quadruped, subdivide};
-use reebrig::skin::SkinWeights;
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-#[path = "support/cpu.rs"]
-mod cpu;
-use cpu::cpu_seconds;
+#[path = "support/mod.rs"]
+mod support;
+use support::{cpu_seconds, glb_of};
 
 /// `positions` and `faces` split 1-to-4 `times` times.
 fn split(mut positions: Vec<[f64; 3]>, mut faces: Vec<[u32; 3]>, times: u32) -> RawMesh {
@@ -58,10 +55,7 @@ fn quadruped_of(n: usize) -> RawMesh {
 
 /// The shared elephant (42k vertices) split until it has `n`.
 fn elephant(n: usize) -> Option<RawMesh> {
-    let dir = std::env::var_os("REEBRIG_SHARED_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"));
-    let raw = reebrig::io::read_mesh(&dir.join("sumner_elephant_cragl.obj")).ok()?;
+    let raw = reebrig::io::read_mesh(&support::shared_mesh("sumner_elephant_cragl.obj")).ok()?;
     let times = (0..8)
         .find(|&k| raw.positions.len() << (2 * k) >= n)
         .unwrap_or(8);
@@ -83,14 +77,7 @@ fn job(raw: &RawMesh) -> ([f64; 7], f64, f64) {
     let (t, c) = (Instant::now(), cpu_seconds());
     let r = rig(raw, &RigOptions::default(), &mut |_| {}).expect("rigged");
     let t_glb = Instant::now();
-    let weights = SkinWeights::from_sparse(&r.weights, r.skeleton().len()).expect("weights");
-    let er = ExportRig {
-        positions: &raw.positions,
-        faces: &raw.faces,
-        skeleton: r.skeleton(),
-        weights: &weights,
-    };
-    black_box(glb::glb_bytes(&er, &ExportOptions::default()).expect("glb"));
+    black_box(glb_of(raw, &r));
     let glb_s = t_glb.elapsed().as_secs_f64();
     let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_seconds() - c);
     let mut col = [0.0; 7];

@@ -1,4 +1,4 @@
-//! Proxy path speed (issue 7): a 42k-vertex dirty asset (a procedural
+//! Proxy path speed: a 42k-vertex dirty asset (a procedural
 //! quadruped with two separate eyes, so `--proxy auto` takes the proxy)
 //! from OBJ bytes to skinned GLB bytes; the proxy alone against its grid
 //! resolution. Run with
@@ -12,14 +12,15 @@
 //! winding queries): time grows as about res^1.8.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
 use reebrig::mesh::RawMesh;
 use reebrig::proxy::{ProxyOptions, build_proxy};
 use reebrig::rig::{RigOptions, rig};
 use reebrig::shapes::{CreatureParams, icosphere, quadruped};
-use reebrig::skin::SkinWeights;
 use std::hint::black_box;
 use std::path::Path;
+
+#[path = "support/mod.rs"]
+mod support;
 
 /// A quadruped of about `50k` vertices plus two eyeballs as separate
 /// components.
@@ -68,14 +69,7 @@ fn bench(c: &mut Criterion) {
             let raw = reebrig::io::read_mesh_bytes(&obj, Path::new("a.obj"), None).unwrap();
             let r = rig(&raw, &RigOptions::default(), &mut |_| {}).unwrap();
             assert_eq!(r.path.kind, reebrig::proxy::PathKind::Proxy);
-            let w = SkinWeights::from_sparse(&r.weights, r.skeleton().len()).unwrap();
-            let er = ExportRig {
-                positions: &raw.positions,
-                faces: &raw.faces,
-                skeleton: r.skeleton(),
-                weights: &w,
-            };
-            black_box(glb::glb_bytes(&er, &ExportOptions::default()).unwrap())
+            black_box(support::glb_of(&raw, &r))
         })
     });
     for res in [64u32, 96, 128, 192, 256] {

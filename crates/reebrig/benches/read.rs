@@ -12,7 +12,7 @@
 //! (`/proc/thread-self/schedstat`), which waiting for a core does not
 //! inflate.
 //!
-//! Goals (issue 2): binary PLY >= 20M vertices/s, OBJ >= 5M vertices/s,
+//! Goals: binary PLY >= 20M vertices/s, OBJ >= 5M vertices/s,
 //! memory under 200 bytes per vertex.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -93,14 +93,9 @@ fn report(label: &str, path: &Path, nv: usize, run: impl Fn() -> (usize, usize))
     );
 }
 
-/// Time this thread has spent on a CPU, in ns (Linux `schedstat`; 0
-/// elsewhere): on a loaded machine it tells the cost apart from the wait.
-fn cpu_ns() -> u64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|t| t.parse().ok()))
-        .unwrap_or(0)
-}
+#[path = "support/mod.rs"]
+mod support;
+use support::thread_cpu_ns as cpu_ns;
 
 fn ours(path: PathBuf) -> impl Fn() -> (usize, usize) {
     move || {

@@ -16,23 +16,8 @@ use reebrig::reeb::{reeb_graph, reeb_graph_general, reeb_graph_with_stats};
 use reebrig::shapes::{icosphere, torus};
 use std::hint::black_box;
 
-fn fields(m: &ManifoldMesh) -> Vec<(&'static str, Vec<f64>)> {
-    let height = m
-        .positions()
-        .iter()
-        .map(|p| p[2] + 0.1 * p[0] + 0.01 * p[1])
-        .collect();
-    let mut s = 0x9E3779B97F4A7C15u64;
-    let random = (0..m.num_vertices())
-        .map(|_| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64
-        })
-        .collect();
-    vec![("height", height), ("random", random)]
-}
+#[path = "support/mod.rs"]
+mod support;
 
 fn bench(c: &mut Criterion) {
     let max: usize = std::env::var("REEB_BENCH_MAX")
@@ -56,7 +41,7 @@ fn bench(c: &mut Criterion) {
     group.measurement_time(std::time::Duration::from_secs(3));
     for (name, m) in &meshes {
         let n = m.num_vertices();
-        for (fname, values) in fields(m) {
+        for (fname, values) in support::reeb_fields(m) {
             let f = ScalarField::new(values.clone()).unwrap();
             let (g, stats) = reeb_graph_with_stats(m, &f).unwrap();
             eprintln!(

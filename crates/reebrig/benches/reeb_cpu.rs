@@ -18,36 +18,19 @@ use reebrig::reeb::{ReebError, ReebGraph, SweepStats, reeb_graph_general, reeb_g
 use reebrig::shapes::{icosphere, torus};
 use std::time::Instant;
 
-fn cpu_ns() -> u64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|x| x.parse().ok()))
-        .unwrap_or(0)
-}
+#[path = "support/mod.rs"]
+mod support;
+use support::thread_cpu_ns as cpu_ns;
 
 type Graph = fn(&ManifoldMesh, &ScalarField) -> Result<(ReebGraph, SweepStats), ReebError>;
 
 fn run(name: &str, m: &ManifoldMesh, general: bool) {
     let n = m.num_vertices();
-    let height: Vec<f64> = m
-        .positions()
-        .iter()
-        .map(|p| p[2] + 0.1 * p[0] + 0.01 * p[1])
-        .collect();
-    let mut s = 0x9E3779B97F4A7C15u64;
-    let random: Vec<f64> = (0..n)
-        .map(|_| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64
-        })
-        .collect();
     let mut paths: Vec<(&str, Graph)> = vec![("auto", reeb_graph_with_stats)];
     if general {
         paths.push(("general", reeb_graph_general));
     }
-    for (fname, vals) in [("height", height), ("random", random)] {
+    for (fname, vals) in support::reeb_fields(m) {
         for &(pname, graph) in &paths {
             let (c0, t0) = (cpu_ns(), Instant::now());
             let (mut sort, mut reps) = (0u64, 0u32);

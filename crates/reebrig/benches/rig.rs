@@ -1,4 +1,4 @@
-//! The whole rig, per stage (issues 5 and 6): file bytes -> mesh -> rig ->
+//! The whole rig, per stage: file bytes -> mesh -> rig ->
 //! GLB bytes, on procedural quadrupeds from about 10k to 200k vertices and,
 //! when `../shared` is beside the checkout, on the 52k-vertex TOSCA
 //! michael and the 42k-vertex elephant.
@@ -10,20 +10,21 @@
 //!   the morphology reran the pipeline with the head as source, the
 //!   stages of [`reebrig::rig::Rig::timings`], GLB bytes), printed as a markdown
 //!   table with microseconds per vertex and the ratio of simplification +
-//!   embedding to the harmonic field (issue 5 asks for under 1).
+//!   embedding to the harmonic field (the aim: under 1).
 //!
 //! Run with `RAYON_NUM_THREADS=1` for the one-core figures (the winding
 //! numbers of the inside test are the only parallel part).
 
 use criterion::{Criterion, criterion_group};
-use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
 use reebrig::io::{PlyEncoding, read_mesh_bytes, write_ply_to};
 use reebrig::rig::{RigOptions, rig};
 use reebrig::shapes::{CreatureParams, quadruped};
-use reebrig::skin::SkinWeights;
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
+
+#[path = "support/mod.rs"]
+mod support;
 
 /// A named mesh file, as bytes.
 struct Input {
@@ -55,11 +56,7 @@ fn quadruped_ply(resolution: u32) -> Input {
 }
 
 fn shared(file: &str) -> Option<Input> {
-    // REEBRIG_SHARED_MESHES (as the tests read it) or ../shared beside the checkout.
-    let dir = std::env::var_os("REEBRIG_SHARED_MESHES")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/meshes"));
-    let path = dir.join(file);
+    let path = support::shared_mesh(file);
     let bytes = std::fs::read(&path).ok()?;
     Some(Input {
         name: file.to_string(),
@@ -80,15 +77,7 @@ fn job(input: &Input, opts: &RigOptions) -> (usize, Vec<(&'static str, f64)>) {
     stages.push(("first pass", r.morphology.first_pass_seconds));
     stages.extend(r.timings.iter().map(|(s, t)| (s.name(), *t)));
     let t = Instant::now();
-    let weights = SkinWeights::from_sparse(&r.weights, r.skeleton().len()).expect("weights");
-    let er = ExportRig {
-        positions: &raw.positions,
-        faces: &raw.faces,
-        skeleton: r.skeleton(),
-        weights: &weights,
-    };
-    let bytes = glb::glb_bytes(&er, &ExportOptions::default()).expect("glb");
-    black_box(bytes);
+    black_box(support::glb_of(&raw, &r));
     stages.push(("glb", t.elapsed().as_secs_f64()));
     (raw.positions.len(), stages)
 }

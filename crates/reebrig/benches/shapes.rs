@@ -1,4 +1,4 @@
-//! Build time of the procedural shapes (issue 2, item 6): the creatures at
+//! Build time of the procedural shapes: the creatures at
 //! their default resolution (64 cells along the longest side), the demo
 //! character (resolution 128) and the genus-g surfaces at their minimum
 //! resolution. The goal is for tests: under 50 ms per default shape in a

@@ -3,13 +3,11 @@
 //! from OBJ bytes to skinned GLB bytes; the proxy alone against its grid
 //! resolution. Run with
 //! `nice cargo bench --bench proxy` (set `RAYON_NUM_THREADS=1` for the
-//! one-core figure). Measured on a shared 2-core machine, one thread:
-//! OBJ to GLB 0.56 s (load 2.5; 1.04 s under a load of 5 before the
-//! far-field tweak of the winding number); the proxy alone 0.37 s at
-//! resolution 128 (load 2.5). Under a load of 5 (before the tweak): 0.22 /
-//! 0.57 / 0.85 / 1.64 / 2.96 s at resolution 64 / 96 / 128 / 192 / 256
-//! (4.3k / 9.5k / 16.9k / 38k / 68k proxy vertices, 4.3 to 4.5 res^2
-//! winding queries): time grows as about res^1.8.
+//! one-core figure). Measured on a shared 2-core machine, one thread,
+//! load 2.5: OBJ to GLB 0.56 s; the proxy alone 0.37 s at resolution 128.
+//! The proxy's time grows as about res^1.8 (4.3k / 9.5k / 16.9k / 38k /
+//! 68k proxy vertices at resolution 64 / 96 / 128 / 192 / 256, 4.3 to 4.5
+//! res^2 winding queries).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use reebrig::mesh::RawMesh;

@@ -179,6 +179,7 @@ fn open_and_multi_component_soups_rig_through_one_proxy() {
 }
 
 #[test]
+#[ignore = "slow in debug: .ci/run runs it in release"]
 fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
     let s = sphere_with_holes(3, 2);
     let r = rig(&RawMesh::from(&s), &with(ProxyPolicy::Never), &mut |_| {}).unwrap();
@@ -198,11 +199,12 @@ fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
 /// through its proxy, with the default pipeline (spatial beta, template
 /// by class), gives the same branching: same child counts, every
 /// branching joint within 2 % of the diagonal of one of the other's.
-/// Not yet for every octopus: with 3, 4 or 5 arms the forks agree (they
-/// did not without the spatial beta: a fork of 6 children against forks
-/// of 2, 3 and 3) but one joint is 20-30 % of the diagonal away; with 6
-/// arms the proxy's pass finds one feature point fewer.
+/// Not for every octopus: with 3, 4 or 5 arms the forks agree (the
+/// spatial beta keeps them one fork of 6 children rather than forks of 2,
+/// 3 and 3) but one joint is 20-30 % of the diagonal away; with 6 arms the
+/// proxy's pass finds one feature point fewer.
 #[test]
+#[ignore = "slow in debug: .ci/run runs it in release"]
 fn every_creature_forks_alike_through_the_proxy() {
     use reebrig::shapes::{CreatureKind, creature};
     for kind in [
@@ -252,11 +254,10 @@ fn every_creature_forks_alike_through_the_proxy() {
 /// (its proxy at the default resolution has about 17k) takes that path
 /// and still has its four legs and the skeleton of the direct path.
 /// No weight crosses between its legs: the proxy of the clustered soup
-/// joins the front legs somewhere, and before the transfer dropped blended
-/// weights below 0.01 (the heat weights' threshold) about 2e-3 crossed
-/// (a budget that lowers the proxy's resolution did the same: 99 at a
-/// budget of 10 000).
+/// joins the front legs somewhere, and the transfer drops blended weights
+/// below 0.01 (the heat weights' threshold), which would cross there.
 #[test]
+#[ignore = "slow in debug: .ci/run runs it in release"]
 fn above_the_budget_the_quadruped_keeps_its_legs() {
     let c = quadruped(&CreatureParams::default());
     let (mut p, f) = c.mesh.clone().into_parts();

@@ -1,25 +1,24 @@
-//! Proxy path speed (issue 7): a 42k-vertex dirty asset (a procedural
+//! Proxy path speed: a 42k-vertex dirty asset (a procedural
 //! quadruped with two separate eyes, so `--proxy auto` takes the proxy)
 //! from OBJ bytes to skinned GLB bytes; the proxy alone against its grid
 //! resolution. Run with
 //! `nice cargo bench --bench proxy` (set `RAYON_NUM_THREADS=1` for the
-//! one-core figure). Measured on a shared 2-core machine, one thread:
-//! OBJ to GLB 0.56 s (load 2.5; 1.04 s under a load of 5 before the
-//! far-field tweak of the winding number); the proxy alone 0.37 s at
-//! resolution 128 (load 2.5). Under a load of 5 (before the tweak): 0.22 /
-//! 0.57 / 0.85 / 1.64 / 2.96 s at resolution 64 / 96 / 128 / 192 / 256
-//! (4.3k / 9.5k / 16.9k / 38k / 68k proxy vertices, 4.3 to 4.5 res^2
-//! winding queries): time grows as about res^1.8.
+//! one-core figure). Measured on a shared 2-core machine, one thread,
+//! load 2.5: OBJ to GLB 0.56 s; the proxy alone 0.37 s at resolution 128.
+//! The proxy's time grows as about res^1.8 (4.3k / 9.5k / 16.9k / 38k /
+//! 68k proxy vertices at resolution 64 / 96 / 128 / 192 / 256, 4.3 to 4.5
+//! res^2 winding queries).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
 use reebrig::mesh::RawMesh;
 use reebrig::proxy::{ProxyOptions, build_proxy};
 use reebrig::rig::{RigOptions, rig};
 use reebrig::shapes::{CreatureParams, icosphere, quadruped};
-use reebrig::skin::SkinWeights;
 use std::hint::black_box;
 use std::path::Path;
+
+#[path = "support/mod.rs"]
+mod support;
 
 /// A quadruped of about `50k` vertices plus two eyeballs as separate
 /// components.
@@ -68,14 +67,7 @@ fn bench(c: &mut Criterion) {
             let raw = reebrig::io::read_mesh_bytes(&obj, Path::new("a.obj"), None).unwrap();
             let r = rig(&raw, &RigOptions::default(), &mut |_| {}).unwrap();
             assert_eq!(r.path.kind, reebrig::proxy::PathKind::Proxy);
-            let w = SkinWeights::from_sparse(&r.weights, r.skeleton().len()).unwrap();
-            let er = ExportRig {
-                positions: &raw.positions,
-                faces: &raw.faces,
-                skeleton: r.skeleton(),
-                weights: &w,
-            };
-            black_box(glb::glb_bytes(&er, &ExportOptions::default()).unwrap())
+            black_box(support::glb_of(&raw, &r))
         })
     });
     for res in [64u32, 96, 128, 192, 256] {

@@ -1,4 +1,4 @@
-//! The proxy path of the pipeline (issue 7) on procedural shapes: the same
+//! The proxy path of the pipeline on procedural shapes: the same
 //! skeleton through the proxy as directly on a clean creature, no weight
 //! crossing between legs, open and multi-component soups rigged through
 //! one proxy with every vertex as read skinned, the piece policies.
@@ -44,7 +44,7 @@ fn check_weights(r: &Rig, vertices: usize) {
 fn quadruped_through_the_proxy_matches_direct_and_no_weight_crosses_legs() {
     let c = quadruped(&CreatureParams::default());
     let m = RawMesh::from(&c.mesh);
-    // The generic skeletons: the issue compares the skeleton's topology;
+    // The generic skeletons: the test compares the skeleton's topology;
     // a template then re-places joints from each path's own contours.
     let generic = |mut o: RigOptions| {
         o.morphology.template = reebrig::morphology::Template::None;
@@ -179,6 +179,7 @@ fn open_and_multi_component_soups_rig_through_one_proxy() {
 }
 
 #[test]
+#[ignore = "slow in debug: .ci/run runs it in release"]
 fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
     let s = sphere_with_holes(3, 2);
     let r = rig(&RawMesh::from(&s), &with(ProxyPolicy::Never), &mut |_| {}).unwrap();
@@ -194,15 +195,16 @@ fn never_keeps_the_direct_path_and_flat_sheets_fall_back() {
     assert!(e.to_string().contains("no volume"), "{e}");
 }
 
-/// Metamorphic (issue 7): each procedural creature rigged directly and
+/// Metamorphic: each procedural creature rigged directly and
 /// through its proxy, with the default pipeline (spatial beta, template
 /// by class), gives the same branching: same child counts, every
 /// branching joint within 2 % of the diagonal of one of the other's.
-/// Not yet for every octopus: with 3, 4 or 5 arms the forks agree (they
-/// did not without the spatial beta: a fork of 6 children against forks
-/// of 2, 3 and 3) but one joint is 20-30 % of the diagonal away; with 6
-/// arms the proxy's pass finds one feature point fewer.
+/// Not for every octopus: with 3, 4 or 5 arms the forks agree (the
+/// spatial beta keeps them one fork of 6 children rather than forks of 2,
+/// 3 and 3) but one joint is 20-30 % of the diagonal away; with 6 arms the
+/// proxy's pass finds one feature point fewer.
 #[test]
+#[ignore = "slow in debug: .ci/run runs it in release"]
 fn every_creature_forks_alike_through_the_proxy() {
     use reebrig::shapes::{CreatureKind, creature};
     for kind in [
@@ -246,17 +248,16 @@ fn every_creature_forks_alike_through_the_proxy() {
     }
 }
 
-/// Above the vertex budget (issue 7, large meshes) the proxy samples the
+/// Above the vertex budget (large meshes) the proxy samples the
 /// clustered soup and the features are searched on the proxy: the
 /// quadruped split twice (about 69k vertices) with a budget of 20 000
 /// (its proxy at the default resolution has about 17k) takes that path
 /// and still has its four legs and the skeleton of the direct path.
 /// No weight crosses between its legs: the proxy of the clustered soup
-/// joins the front legs somewhere, and before the transfer dropped blended
-/// weights below 0.01 (the heat weights' threshold) about 2e-3 crossed
-/// (a budget that lowers the proxy's resolution did the same: 99 at a
-/// budget of 10 000).
+/// joins the front legs somewhere, and the transfer drops blended weights
+/// below 0.01 (the heat weights' threshold), which would cross there.
 #[test]
+#[ignore = "slow in debug: .ci/run runs it in release"]
 fn above_the_budget_the_quadruped_keeps_its_legs() {
     let c = quadruped(&CreatureParams::default());
     let (mut p, f) = c.mesh.clone().into_parts();

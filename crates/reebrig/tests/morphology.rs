@@ -15,12 +15,19 @@ use reebrig::skeleton::{JointId, Side, Skeleton};
 use reebrig::skin::SkinWeights;
 use std::collections::{BTreeMap, BTreeSet};
 
-fn raw(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> RawMesh {
-    RawMesh {
+/// Rigs a triangle mesh given as positions and faces.
+fn rig_mesh(positions: &[[f64; 3]], faces: &[[u32; 3]], opts: &RigOptions) -> Rig {
+    let mesh = RawMesh {
         positions: positions.to_vec(),
         faces: faces.to_vec(),
         non_triangle_faces: 0,
-    }
+    };
+    rig(&mesh, opts, &mut |_| {}).unwrap()
+}
+
+/// Rigs a procedural creature's mesh.
+fn rig_creature(c: &Creature, opts: &RigOptions) -> Rig {
+    rig_mesh(c.mesh.positions(), c.mesh.faces(), opts)
 }
 
 fn tips(c: &Creature) -> Features {
@@ -116,21 +123,16 @@ fn procedural_quadruped_is_a_quadruped_with_the_seed_template() {
     check_quadruped(&quadruped(&CreatureParams::default()));
 }
 
-/// The demo creature (the same quadruped, meshed finer) once had its head
-/// found at the tail: its symmetry walk stops at the chest, where the neck
-/// and a chest bump leave as two single branches.
+/// The demo creature (the same quadruped, meshed finer): its symmetry walk
+/// stops at the chest, where the neck and a chest bump leave as two single
+/// branches, and the head must still be found at the snout, not the tail.
 #[test]
 fn demo_creature_has_its_head_at_the_snout() {
     check_quadruped(&reebrig::shapes::demo());
 }
 
 fn check_quadruped(c: &Creature) {
-    let r = rig(
-        &raw(c.mesh.positions(), c.mesh.faces()),
-        &RigOptions::default(),
-        &mut |_| {},
-    )
-    .unwrap();
+    let r = rig_creature(c, &RigOptions::default());
     let m = &r.morphology;
     assert_eq!(m.class, Class::Quadruped);
     assert_eq!(m.template, "quadruped");
@@ -176,8 +178,8 @@ fn check_quadruped(c: &Creature) {
     for n in ["hip.L", "spine_2", "knee.L", "elbow.R", "neck"] {
         assert!(w[sk.find(n).unwrap().idx()] > 1.0, "{n} moves no vertex");
     }
-    // Neck and head are spread between the chest and the head's tip (they
-    // once sat on the tip, where the field's contours shrink fast).
+    // Neck and head are spread between the chest and the head's tip, not
+    // bunched at the tip, where the field's contours shrink fast.
     let span = vec3::dist(position(sk, "chest"), position(sk, "head_end"));
     for (a, b) in [("chest", "neck"), ("neck", "head"), ("head", "head_end")] {
         let d = vec3::dist(position(sk, a), position(sk, b));
@@ -210,7 +212,7 @@ fn reveret_proportions_match_the_true_skeleton() {
         let ground = m.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
         let top = |p: [f64; 3]| reebrig::morphology::first_hit(m, f, p, up).unwrap()[1] - ground;
         let truth = (top(chest) / length, top(pelvis) / length);
-        let r = rig(&raw(m, f), &RigOptions::default(), &mut |_| {}).unwrap();
+        let r = rig_mesh(m, f, &RigOptions::default());
         assert_eq!(r.morphology.class, Class::Quadruped);
         let ours = r.morphology.reveret.clone().expect("proportions");
         for (name, o, t) in [
@@ -234,7 +236,7 @@ fn procedural_biped_is_a_biped_with_mixamo_names() {
         ..RigOptions::default()
     };
     opts.morphology.names = NameStyle::Mixamo;
-    let r = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+    let r = rig_creature(&c, &opts);
     let m = &r.morphology;
     assert_eq!(m.class, Class::Biped);
     assert!(m.dot_pelvis.unwrap() < 0.3 && m.dot_shoulders.unwrap() < 0.3);
@@ -301,12 +303,7 @@ fn names_are_stable_under_rotation_scale_and_reindexing() {
         resolution: 48,
         ..CreatureParams::default()
     });
-    let base = rig(
-        &raw(c.mesh.positions(), c.mesh.faces()),
-        &RigOptions::default(),
-        &mut |_| {},
-    )
-    .unwrap();
+    let base = rig_creature(&c, &RigOptions::default());
     // Rotation about a skew axis, scale 2.5, vertices in reverse order.
     let q = reebrig::pose::quat::from_axis_angle([0.3, 1.0, -0.4], 1.1).unwrap();
     let s = 2.5;
@@ -322,12 +319,7 @@ fn names_are_stable_under_rotation_scale_and_reindexing() {
         .iter()
         .map(|f| [n - 1 - f[1], n - 1 - f[2], n - 1 - f[0]])
         .collect();
-    let moved = rig(
-        &raw(&positions, &faces),
-        &RigOptions::default(),
-        &mut |_| {},
-    )
-    .unwrap();
+    let moved = rig_mesh(&positions, &faces, &RigOptions::default());
     assert_eq!(moved.morphology.class, base.morphology.class);
     assert_eq!(names(moved.skeleton()), names(base.skeleton()));
     let diag = c.mesh.diagonal() * s;
@@ -354,7 +346,7 @@ fn class_and_names_survive_a_new_pose() {
             features: tips(&c),
             ..RigOptions::default()
         };
-        let rest = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+        let rest = rig_creature(&c, &opts);
         let sk = rest.skeleton();
         let mut pose = Pose::rest(sk.len());
         let bends: &[(&str, [f64; 3], f64)] = if kind == "quadruped" {
@@ -377,7 +369,7 @@ fn class_and_names_survive_a_new_pose() {
         }
         let w = SkinWeights::from_sparse(&rest.weights, sk.len()).unwrap();
         let posed = deform_lbs(c.mesh.positions(), &w, sk, &pose).unwrap();
-        let again = rig(&raw(&posed, c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+        let again = rig_mesh(&posed, c.mesh.faces(), &opts);
         assert_eq!(again.morphology.class, rest.morphology.class, "{kind}");
         assert_eq!(names(again.skeleton()), names(sk), "{kind}");
         // Sides follow the limbs: each side's tip stays that side's.
@@ -400,7 +392,7 @@ fn template_none_keeps_the_generic_skeleton_and_reports_the_class() {
     });
     let mut opts = RigOptions::default();
     opts.morphology.template = reebrig::morphology::Template::None;
-    let r = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+    let r = rig_creature(&c, &opts);
     assert_eq!(r.morphology.template, "none");
     assert!(r.skeleton().find("pelvis").is_none());
     assert!(
@@ -433,10 +425,10 @@ fn shared_quadrupeds_and_bipeds_classify() {
         ("vlasic_samba.obj", Class::Biped),
         ("alec_homer.obj", Class::Biped),
         ("cragl_pjump.obj", Class::Biped),
-        // magicarticulate_pig left the floor in session 4: with the
-        // spatial beta its ears and snout hang from one saddle, the walks
-        // pair an ear with the snout, and its head was found at a hind
-        // foot (now "other": two alike unpaired feet are no head).
+        // Not magicarticulate_pig: with the spatial beta its ears and
+        // snout hang from one saddle, the walks pair an ear with the snout,
+        // and it comes out "other" (two alike unpaired hind feet are no
+        // head).
     ];
     for (file, class) in expect {
         let path = dir.join(file);
@@ -478,7 +470,7 @@ fn shared_quadrupeds_and_bipeds_classify() {
                 let (front, hind) = (format!("front_foot.{side}"), format!("foot.{side}"));
                 assert!(d(&front) < d(&hind), "{file}: {front} is behind {hind}");
             }
-            // No weight crosses between legs (issue 7): a vertex bound
+            // No weight crosses between legs: a vertex bound
             // mostly to the lower part of one leg has no weight on the lower
             // part of another.
             let lower = |name: &str| -> Option<usize> {
@@ -519,9 +511,9 @@ fn shared_quadrupeds_and_bipeds_classify() {
 /// other, against the knee, across the spine), so the two feet give the
 /// facing and the character's left is `up x forward`; `knee.L` must be on
 /// it. Checked by eye on pictures of the seven (the face, the toes): the
-/// feet's cue is right on all of them, tosca_michael0 and briceno_pdance
-/// faced backwards before session 4 (the pelvis triangle's normal leans
-/// along the spine, and the legs' drop decided its sign).
+/// feet's cue is right on all of them (tosca_michael0 and briceno_pdance
+/// face backwards when the legs' drop from the hips decides the sign of
+/// the pelvis triangle's normal, which leans along the spine).
 #[test]
 fn shared_bipeds_take_left_and_right_from_their_facing() {
     let Some(dir) = common::shared_meshes() else {
@@ -588,7 +580,7 @@ fn biped_class_and_names_hold_across_poses() {
         features: tips(&c),
         ..RigOptions::default()
     };
-    let rest = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+    let rest = rig_creature(&c, &opts);
     assert_eq!(rest.morphology.class, Class::Biped);
     let sk = rest.skeleton();
     // The head joint sits in the head, between the true neck and the crown
@@ -633,7 +625,7 @@ fn biped_class_and_names_hold_across_poses() {
             pose.rotate(j, axis, deg).unwrap();
         }
         let posed = deform_lbs(c.mesh.positions(), &w, sk, &pose).unwrap();
-        let again = rig(&raw(&posed, c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+        let again = rig_mesh(&posed, c.mesh.faces(), &opts);
         assert_eq!(again.morphology.class, Class::Biped, "{what}");
         assert_eq!(names(again.skeleton()), names(sk), "{what}");
         for j in again.skeleton().joints() {
@@ -658,7 +650,7 @@ fn biped_class_and_names_hold_across_poses() {
 fn quadruped_found_from_scratch_keeps_class_names_and_head_across_poses() {
     let c = quadruped(&CreatureParams::default());
     let opts = RigOptions::default();
-    let rest = rig(&raw(c.mesh.positions(), c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+    let rest = rig_creature(&c, &opts);
     assert_eq!(rest.morphology.class, Class::Quadruped);
     let sk = rest.skeleton();
     let z = [0.0, 0.0, 1.0];
@@ -702,7 +694,7 @@ fn quadruped_found_from_scratch_keeps_class_names_and_head_across_poses() {
             pose.rotate(j, z, deg).unwrap();
         }
         let posed = deform_lbs(c.mesh.positions(), &w, sk, &pose).unwrap();
-        let again = rig(&raw(&posed, c.mesh.faces()), &opts, &mut |_| {}).unwrap();
+        let again = rig_mesh(&posed, c.mesh.faces(), &opts);
         let m = &again.morphology;
         assert_eq!(m.class, Class::Quadruped, "{what}");
         assert_eq!(names(again.skeleton()), names(sk), "{what}");

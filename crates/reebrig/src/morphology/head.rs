@@ -35,7 +35,7 @@ struct Walk {
 
 /// The tips that may root a walk: a head or a tail is a branch of the
 /// body, so a bump a tenth as heavy as the heaviest tip's branch is none
-/// (tosca's dog walked from a bump by its tail and took it for the head).
+/// (from a bump by its tail, tosca's dog's walk takes the bump for the head).
 fn walk_roots(input: &MorphologyInput<'_>, deg: &[usize], w: &[f64]) -> Vec<usize> {
     let s = input.simplified;
     let mut tips: Vec<usize> = (0..s.nodes.len()).filter(|&n| deg[n] == 1).collect();
@@ -271,7 +271,7 @@ pub fn find_head(input: &MorphologyInput<'_>, opts: &MorphologyOptions) -> HeadR
     });
     let confidence = match candidates.get(1) {
         // Nothing was compared: the walk's other end is a saddle (tosca's
-        // dog walked from its tail and stopped at the chest).
+        // dog's walk from its tail stops at the chest).
         None => 0.5,
         Some(second) if candidates[0].thickness > 0.0 => {
             1.0 - second.thickness / candidates[0].thickness

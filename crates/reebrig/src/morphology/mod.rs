@@ -34,8 +34,8 @@
 //!   the pipeline again with the head as source (the cost is one more
 //!   field..embed, reported in [`Morphology::first_pass_seconds`]). Even
 //!   when the source is the tail (the walk from it finds the same axis) the
-//!   rerun is kept: read from the tail, the classes came out the same on
-//!   the shared meshes but the proportions moved (sumner cat spine tilt /
+//!   rerun is kept: read from the tail, the classes are the same on the
+//!   shared meshes but the proportions move (sumner cat spine tilt /
 //!   legs height 0.94 / 0.94 with the rerun, 0.62 / 0.75 without). When
 //!   the result is "other" (the thickest end may be a hand: briceno_pdance,
 //!   puppeteer_spiderman, the knight), one more pass runs from the tip

@@ -457,8 +457,8 @@ fn biped_torso(
 /// length of the axis's contour-centre line from E to the tip (quadruped
 /// 50 % and 80 %, biped 30 % and 55 %), as the limbs: with the head as
 /// source the field crowds towards the tip (at 60 % of f a biped's head
-/// joint sat on the crown, alec_homer 0.99 of 1.0 in height; a cat's head
-/// joint on its head_end). The tip becomes `head_end`.
+/// joint sits on the crown, alec_homer 0.99 of 1.0 in height, and a cat's
+/// on its head_end). The tip becomes `head_end`.
 fn neck_and_head(body: &Body<'_, '_>, ed: &mut Edit, hj: usize) {
     let (ej, pe, fe) = (body.f.e, body.pe, body.fe);
     let fh = ed.joints[hj].level;

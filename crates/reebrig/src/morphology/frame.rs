@@ -2,7 +2,7 @@
 //! the head, the pelvis B and the shoulders E (the axis nodes of the two
 //! pairs of longest limbs: ears and small bumps pair up too), their limb
 //! roots P1, P2 and A1, A2 (the joints on the limbs' arcs next to B and E),
-//! the tail beyond B, and the measures [`super::classify`] decides on.
+//! the tail beyond B, and the measures [`super::classify()`] decides on.
 //!
 //! A class of three like arcs at one node (two legs and a tail) is split:
 //! the legs are mirror images and the tail lies on their plane of

@@ -14,7 +14,7 @@
 //! |---|---|
 //! | `head` | [`find_head`]: the ends of the symmetry axis and the thicker one; [`unpaired_tip`] |
 //! | `frame` | the body frame: pelvis B, shoulders E, their limb roots, the tail (seed 5.1) |
-//! | `classify` | [`classify`]: biped, quadruped or other (seed 5.1) |
+//! | `classify` | [`classify()`]: biped, quadruped or other (seed 5.1) |
 //! | `template` | [`apply_template`]: the quadruped and biped templates (seed 5.2), [`Templated`] |
 //! | `edit` | the generic skeleton as an editable graph of bones the templates subdivide |
 //! | `line` | contour-centre polylines and points at a fraction of their length |
@@ -44,7 +44,7 @@
 //!   guess too: when neither its rerun nor the retry classifies, the first
 //!   pass is kept (with a warning), as a near-tie of thicknesses falls
 //!   either way between the direct and the proxy path.
-//! - **Class** ([`classify`], seed 5.1): the pelvis B and the shoulders E
+//! - **Class** ([`classify()`], seed 5.1): the pelvis B and the shoulders E
 //!   are the axis nodes of the two pairs of longest limbs; the normals of
 //!   the limb-root triangles against the spine `dos = unit(B - E)` tell a
 //!   quadruped (both across) from a biped (both along, with legs down the

@@ -50,6 +50,7 @@
 use super::FieldError;
 use super::harmonic::HarmonicSolver;
 use super::laplacian::{Laplacian, LaplacianKind};
+use crate::mesh::adjacency::{Csr, vertex_neighbours};
 use crate::mesh::{ManifoldMesh, VertexId, vec3};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -80,31 +81,19 @@ impl Ord for Item {
 impl EdgeGraph {
     /// Builds the graph from the mesh edges, O(E).
     pub fn new(mesh: &ManifoldMesh) -> EdgeGraph {
-        let n = mesh.num_vertices();
-        let mut deg = vec![0u32; n + 1];
-        for &[a, b] in mesh.edges() {
-            deg[a as usize] += 1;
-            deg[b as usize] += 1;
-        }
-        let mut offsets = Vec::with_capacity(n + 1);
-        let mut acc = 0;
-        for d in deg.iter().take(n) {
-            offsets.push(acc);
-            acc += d;
-        }
-        offsets.push(acc);
-        let mut fill = offsets[..n].to_vec();
-        let mut neighbours = vec![0u32; acc as usize];
-        let mut lengths = vec![0.0; acc as usize];
-        for &[a, b] in mesh.edges() {
-            let l = vec3::dist(mesh.position(VertexId(a)), mesh.position(VertexId(b)));
-            for (x, y) in [(a, b), (b, a)] {
-                let p = fill[x as usize] as usize;
-                neighbours[p] = y;
-                lengths[p] = l;
-                fill[x as usize] += 1;
-            }
-        }
+        let Csr {
+            start: offsets,
+            items: neighbours,
+        } = vertex_neighbours(mesh.num_vertices(), mesh.edges());
+        // dist(a, b) and dist(b, a) are the same number: (a - b)^2 = (b - a)^2.
+        let lengths = (0..mesh.num_vertices())
+            .flat_map(|v| {
+                let pv = mesh.position(VertexId(v as u32));
+                let ws = &neighbours[offsets[v] as usize..offsets[v + 1] as usize];
+                ws.iter()
+                    .map(move |&w| vec3::dist(pv, mesh.position(VertexId(w))))
+            })
+            .collect();
         EdgeGraph {
             offsets,
             neighbours,

@@ -281,9 +281,8 @@ impl Laplacian {
 
 /// Intrinsic Delaunay triangulation by edge flips on intrinsic lengths.
 mod idt {
+    use crate::mesh::adjacency::{NONE, next_half_edge as nxt, prev_half_edge as prv};
     use crate::mesh::{HalfEdge, ManifoldMesh, VertexId, vec3};
-
-    const NONE: u32 = u32::MAX;
 
     fn cot_from_lengths(a: f64, b: f64, c: f64) -> Option<f64> {
         // cot of the angle opposite side a.
@@ -296,36 +295,48 @@ mod idt {
         Some((b * b + c * c - a * a) / (4.0 * area))
     }
 
-    /// Weight per original edge (0 for flipped-away edges), and flips.
-    pub(super) fn weights(mesh: &ManifoldMesh) -> (Vec<f64>, usize) {
-        let nf = mesh.num_faces();
-        let ne = mesh.num_edges();
-        let mut fv: Vec<[u32; 3]> = mesh.faces().to_vec();
-        let mut twin = vec![NONE; 3 * nf];
-        let mut edge = vec![0u32; 3 * nf];
-        let mut len = vec![0.0; ne];
-        let mut he_of = vec![0u32; ne];
-        for h in 0..3 * nf as u32 {
-            let hh = HalfEdge(h);
-            twin[h as usize] = mesh.twin(hh).map_or(NONE, |t| t.0);
-            let e = mesh.edge_of(hh);
-            edge[h as usize] = e as u32;
-            he_of[e] = h;
-            len[e] = vec3::dist(mesh.position(mesh.from(hh)), mesh.position(mesh.to(hh)));
+    /// The intrinsic triangulation being flipped: faces, half-edge twins
+    /// and edges (#3F), edge lengths and one half-edge per edge (#E).
+    struct Intrinsic {
+        fv: Vec<[u32; 3]>,
+        twin: Vec<u32>,
+        edge: Vec<u32>,
+        len: Vec<f64>,
+        he_of: Vec<u32>,
+    }
+
+    impl Intrinsic {
+        /// The mesh itself, with its Euclidean edge lengths.
+        fn new(mesh: &ManifoldMesh) -> Self {
+            let nf = mesh.num_faces();
+            let ne = mesh.num_edges();
+            let mut t = Intrinsic {
+                fv: mesh.faces().to_vec(),
+                twin: vec![NONE; 3 * nf],
+                edge: vec![0u32; 3 * nf],
+                len: vec![0.0; ne],
+                he_of: vec![0u32; ne],
+            };
+            for h in 0..3 * nf as u32 {
+                let hh = HalfEdge(h);
+                t.twin[h as usize] = mesh.twin(hh).map_or(NONE, |t| t.0);
+                let e = mesh.edge_of(hh);
+                t.edge[h as usize] = e as u32;
+                t.he_of[e] = h;
+                t.len[e] = vec3::dist(mesh.position(mesh.from(hh)), mesh.position(mesh.to(hh)));
+            }
+            t
         }
-        let mut orig = vec![true; ne];
-        let nxt = |h: u32| if h % 3 == 2 { h - 2 } else { h + 1 };
-        let prv = |h: u32| if h.is_multiple_of(3) { h + 2 } else { h - 1 };
-        let mut stack: Vec<u32> = (0..ne as u32).rev().collect();
-        let mut queued = vec![true; ne];
-        let mut flips = 0usize;
-        let max_flips = 20 * ne + 100;
-        while let Some(e) = stack.pop() {
-            queued[e as usize] = false;
-            let h = he_of[e as usize];
+
+        /// Flips edge `e` when it is not Delaunay and its two triangles
+        /// form a convex quad: the new length and the four outer edges,
+        /// `None` when it stays.
+        fn try_flip(&mut self, e: u32) -> Option<(f64, [u32; 4])> {
+            let (twin, edge, len) = (&self.twin, &self.edge, &self.len);
+            let h = self.he_of[e as usize];
             let t = twin[h as usize];
             if t == NONE {
-                continue;
+                return None;
             }
             let (h1, h2, t1, t2) = (nxt(h), prv(h), nxt(t), prv(t));
             let l_ij = len[e as usize];
@@ -333,17 +344,13 @@ mod idt {
             let l_ki = len[edge[h2 as usize] as usize];
             let l_il = len[edge[t1 as usize] as usize];
             let l_lj = len[edge[t2 as usize] as usize];
-            let (Some(ck), Some(cl)) = (
-                cot_from_lengths(l_ij, l_jk, l_ki),
-                cot_from_lengths(l_ij, l_il, l_lj),
-            ) else {
-                continue;
-            };
-            if ck + cl >= -1e-12 || flips >= max_flips {
-                continue;
+            let ck = cot_from_lengths(l_ij, l_jk, l_ki)?;
+            let cl = cot_from_lengths(l_ij, l_il, l_lj)?;
+            if ck + cl >= -1e-12 {
+                return None;
             }
-            // Convexity at i and j: the angles of the two triangles at each
-            // end sum to less than pi (cot sum > 0 of ... use layout).
+            // Convexity at i and j: lay the two triangles out in the plane
+            // on either side of i-j.
             let xk = (l_ij * l_ij + l_ki * l_ki - l_jk * l_jk) / (2.0 * l_ij);
             let yk = (l_ki * l_ki - xk * xk).max(0.0).sqrt();
             let xl = (l_ij * l_ij + l_il * l_il - l_lj * l_lj) / (2.0 * l_ij);
@@ -352,13 +359,14 @@ mod idt {
             let s = yk / (yk - yl);
             let xc = xk + s * (xl - xk);
             if !(xc > 1e-12 * l_ij && xc < l_ij * (1.0 - 1e-12)) {
-                continue;
+                return None;
             }
             let new_len = ((xk - xl).powi(2) + (yk - yl).powi(2)).sqrt();
             let (f0, f1) = (h / 3, t / 3);
             if f0 == f1 {
-                continue;
+                return None;
             }
+            let fv = &mut self.fv;
             let i = fv[f0 as usize][(h % 3) as usize];
             let j = fv[f0 as usize][(h1 % 3) as usize];
             let k = fv[f0 as usize][(h2 % 3) as usize];
@@ -374,43 +382,76 @@ mod idt {
             fv[f1 as usize] = [l, j, k];
             let slots = [3 * f0, 3 * f0 + 1, 3 * f1, 3 * f1 + 1];
             for (s, (tw, ed)) in slots.iter().zip(outer) {
-                twin[*s as usize] = tw;
-                edge[*s as usize] = ed;
-                he_of[ed as usize] = *s;
+                self.twin[*s as usize] = tw;
+                self.edge[*s as usize] = ed;
+                self.he_of[ed as usize] = *s;
                 if tw != NONE {
-                    twin[tw as usize] = *s;
+                    self.twin[tw as usize] = *s;
                 }
             }
             let (n0, n1) = (3 * f0 + 2, 3 * f1 + 2);
-            twin[n0 as usize] = n1;
-            twin[n1 as usize] = n0;
-            edge[n0 as usize] = e;
-            edge[n1 as usize] = e;
-            he_of[e as usize] = n0;
-            len[e as usize] = new_len;
+            self.twin[n0 as usize] = n1;
+            self.twin[n1 as usize] = n0;
+            self.edge[n0 as usize] = e;
+            self.edge[n1 as usize] = e;
+            self.he_of[e as usize] = n0;
+            self.len[e as usize] = new_len;
+            Some((new_len, outer.map(|(_, ed)| ed)))
+        }
+
+        /// The cotangent weight of every edge from the intrinsic lengths,
+        /// summed face by face in face order.
+        fn cotan_weights(&self) -> Vec<f64> {
+            let mut w = vec![0.0; self.len.len()];
+            for f in 0..self.fv.len() {
+                let ls = [0, 1, 2].map(|k| self.len[self.edge[3 * f + k] as usize]);
+                for k in 0..3 {
+                    // Side k (corner k -> k+1) is opposite corner k+2.
+                    if let Some(c) = cot_from_lengths(ls[k], ls[(k + 1) % 3], ls[(k + 2) % 3]) {
+                        w[self.edge[3 * f + k] as usize] += 0.5 * c;
+                    }
+                }
+            }
+            w
+        }
+    }
+
+    /// Weight per original edge (0 for flipped-away edges), and flips.
+    pub(super) fn weights(mesh: &ManifoldMesh) -> (Vec<f64>, usize) {
+        let ne = mesh.num_edges();
+        let mut tri = Intrinsic::new(mesh);
+        let mut orig = vec![true; ne];
+        let mut stack: Vec<u32> = (0..ne as u32).rev().collect();
+        let mut queued = vec![true; ne];
+        let mut flips = 0usize;
+        let max_flips = 20 * ne + 100;
+        while let Some(e) = stack.pop() {
+            queued[e as usize] = false;
+            if flips >= max_flips {
+                continue;
+            }
+            let Some((new_len, outer)) = tri.try_flip(e) else {
+                continue;
+            };
             // Flipped back onto the original edge (same ends, same length)?
             let [a, b] = mesh.edges()[e as usize];
+            let [k, l] = {
+                let n0 = tri.he_of[e as usize] as usize;
+                let t = tri.fv[n0 / 3];
+                [t[0], t[2]]
+            };
             let same_ends = (k.min(l), k.max(l)) == (a, b);
             let l0 = vec3::dist(mesh.position(VertexId(a)), mesh.position(VertexId(b)));
             orig[e as usize] = same_ends && (new_len - l0).abs() <= 1e-9 * l0;
             flips += 1;
-            for (_, ed) in outer {
+            for ed in outer {
                 if !queued[ed as usize] {
                     queued[ed as usize] = true;
                     stack.push(ed);
                 }
             }
         }
-        let mut w = vec![0.0; ne];
-        for f in 0..nf {
-            let ls = [0, 1, 2].map(|k| len[edge[3 * f + k] as usize]);
-            for k in 0..3 {
-                // Side k (corner k -> k+1) is opposite corner k+2.
-                if let Some(c) = cot_from_lengths(ls[k], ls[(k + 1) % 3], ls[(k + 2) % 3]) {
-                    w[edge[3 * f + k] as usize] += 0.5 * c;
-                }
-            }
-        }
+        let mut w = tri.cotan_weights();
         for e in 0..ne {
             if !orig[e] {
                 w[e] = 0.0;

@@ -75,10 +75,9 @@
 //! ```
 
 use super::RawMesh;
+use super::adjacency::{EdgeGroups, NONE, corners_by_vertex, half_edge_from as from};
 use crate::union_find::UnionFind;
 use serde::Serialize;
-
-const NONE: u32 = u32::MAX;
 
 /// The topology of a triangle soup as read (see the module doc for every
 /// definition). Serialized as the JSON of `reebrig info`.
@@ -396,126 +395,15 @@ fn duplicate_positions(p: &[[f64; 3]]) -> usize {
         .count()
 }
 
-#[inline]
-fn from(faces: &[[u32; 3]], h: u32) -> u32 {
-    faces[h as usize / 3][h as usize % 3]
-}
-
-/// Half-edges grouped by undirected edge: a sorted list of (key, half-edge).
-/// Sides with two equal corners are left out.
-pub(crate) struct EdgeGroups {
-    keyed: Vec<(u64, u32)>,
-    starts: Vec<u32>,
-}
-
-/// The half-edges `3 f + k` of `faces` (side `k` from corner `k` to
-/// corner `k + 1`) keyed by their undirected edge `(lo << 32) | hi`,
-/// sorted by (key, half-edge); sides with two equal corners left out.
-/// The same list as [`sorted_edge_buckets`], spelled out.
-pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
-    let (start, entries) = sorted_edge_buckets(faces);
-    let mut keyed = Vec::with_capacity(entries.len());
-    for lo in 0..start.len() - 1 {
-        for &e in &entries[start[lo] as usize..start[lo + 1] as usize] {
-            keyed.push((((lo as u64) << 32) | (e >> 32), e as u32));
-        }
-    }
-    keyed
-}
-
-/// The half-edges of [`sorted_edge_keys`] in buckets by their smaller end
-/// `lo`: CSR `(start, entries)`, bucket `lo` being
-/// `entries[start[lo]..start[lo + 1]]`, each entry `(hi << 32) | half-edge`,
-/// sorted (so by (hi, half-edge)); `start` has (largest vertex + 2)
-/// entries. Half the memory of the spelled-out keys.
-///
-/// Built in O(F): a counting sort on the smaller end (the half-edges
-/// arrive in increasing order), then a sort of each end's few entries.
-pub(crate) fn sorted_edge_buckets(faces: &[[u32; 3]]) -> (Vec<u32>, Vec<u64>) {
-    let nv = faces
-        .iter()
-        .flat_map(|t| t.iter())
-        .max()
-        .map_or(0, |&m| m as usize + 1);
-    let mut start = vec![0u32; nv + 1];
-    for t in faces {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            if a != b {
-                start[a.min(b) as usize + 1] += 1;
-            }
-        }
-    }
-    for v in 0..nv {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut entries = vec![0u64; start[nv] as usize];
-    for (f, t) in faces.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            if a == b {
-                continue;
-            }
-            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-            let slot = &mut fill[lo as usize];
-            entries[*slot as usize] = ((hi as u64) << 32) | (3 * f + k) as u64;
-            *slot += 1;
-        }
-    }
-    for v in 0..nv {
-        let bucket = &mut entries[start[v] as usize..start[v + 1] as usize];
-        // Insertion sort: a vertex has a handful of edges (a sort for the
-        // hub of a fan).
-        if bucket.len() > 32 {
-            bucket.sort_unstable();
-            continue;
-        }
-        for i in 1..bucket.len() {
-            let mut j = i;
-            while j > 0 && bucket[j - 1] > bucket[j] {
-                bucket.swap(j - 1, j);
-                j -= 1;
-            }
-        }
-    }
-    (start, entries)
-}
-
-impl EdgeGroups {
-    pub(crate) fn new(faces: &[[u32; 3]]) -> Self {
-        let keyed = sorted_edge_keys(faces);
-        let mut starts = Vec::new();
-        for i in 0..keyed.len() {
-            if i == 0 || keyed[i].0 != keyed[i - 1].0 {
-                starts.push(i as u32);
-            }
-        }
-        starts.push(keyed.len() as u32);
-        EdgeGroups { keyed, starts }
-    }
-    /// Each group: the (key, half-edge) entries of one undirected edge, in
-    /// increasing half-edge order.
-    pub(crate) fn iter(&self) -> impl Iterator<Item = &[(u64, u32)]> + '_ {
-        self.starts
-            .windows(2)
-            .map(|w| &self.keyed[w[0] as usize..w[1] as usize])
-    }
-    pub(crate) fn key(&self, g: &[(u64, u32)]) -> [u32; 2] {
-        let k = g[0].0;
-        [(k >> 32) as u32, k as u32]
-    }
-}
-
 /// Vertices with more than one fan (faces joined through shared edges at the
 /// vertex), in increasing order.
 fn non_manifold_vertices(faces: &[[u32; 3]], nv: usize) -> Vec<u32> {
-    let (start, corners) = super::condition::corners_by_vertex(faces, nv);
+    let corners = corners_by_vertex(faces, nv);
     let mut out = Vec::new();
     let mut pairs: Vec<(u32, u32)> = Vec::new();
     let mut local = UnionFind::new(0);
     for v in 0..nv {
-        let fs = &corners[start[v] as usize..start[v + 1] as usize];
+        let fs = corners.bucket(v);
         if fs.len() < 2 {
             continue;
         }
@@ -587,36 +475,6 @@ fn non_orientable_faces(faces: &[[u32; 3]], groups: &EdgeGroups) -> Vec<u32> {
 
 #[cfg(test)]
 mod tests {
-
-    /// The counting sort gives the list that sorting every (key,
-    /// half-edge) pair gives: on a torus, an open sphere, a soup with
-    /// repeated corners, and a fan whose hub has more than 32 edges.
-    #[test]
-    fn sorted_edge_keys_equal_a_full_sort() {
-        let brute = |faces: &[[u32; 3]]| {
-            let mut keyed = Vec::new();
-            for (f, t) in faces.iter().enumerate() {
-                for k in 0..3 {
-                    let (a, b) = (t[k], t[(k + 1) % 3]);
-                    if a != b {
-                        let (lo, hi) = (a.min(b), a.max(b));
-                        keyed.push((((lo as u64) << 32) | hi as u64, (3 * f + k) as u32));
-                    }
-                }
-            }
-            keyed.sort();
-            keyed
-        };
-        let torus = crate::shapes::torus(1.0, 0.3, 24, 12).into_parts().1;
-        let open = crate::shapes::sphere_with_holes(3, 3).into_parts().1;
-        let soup: Vec<[u32; 3]> = vec![[0, 1, 2], [2, 1, 0], [3, 3, 1], [4, 0, 4], [1, 2, 0]];
-        let fan: Vec<[u32; 3]> = (0..50).map(|i| [0, 1 + i, 1 + (i + 1) % 50]).collect();
-        for faces in [&torus[..], &open[..], &soup[..], &fan[..]] {
-            assert_eq!(sorted_edge_keys(faces), brute(faces));
-        }
-        assert!(sorted_edge_keys(&[]).is_empty());
-    }
-
     use super::*;
     use crate::shapes::{icosphere, torus};
 

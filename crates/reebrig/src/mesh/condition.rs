@@ -86,13 +86,12 @@
 //! assert_eq!(c.mesh.boundary_loops().len(), 1);
 //! ```
 
-use super::analyze::{EdgeGroups, double_area, first_with_same_position, sorted_edge_buckets};
+use super::adjacency::{Csr, EdgeGroups, NONE, corners_by_vertex, sorted_edge_buckets};
+use super::analyze::{double_area, first_with_same_position};
 use super::{ManifoldMesh, RawMesh, TopologyError, bounding_box, vec3};
 use crate::union_find::UnionFind;
 use serde::Serialize;
 use std::collections::{HashMap, VecDeque};
-
-const NONE: u32 = u32::MAX;
 
 /// Which conditioning steps run, and their tolerances.
 #[derive(Clone, Debug, PartialEq)]
@@ -243,13 +242,35 @@ pub enum ConditionError {
 /// [`ConditionError`]: non-finite positions, indices out of range, no face
 /// left, a bad tolerance, or a problem left by a step switched off.
 pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, ConditionError> {
-    let nv = raw.positions.len();
-    let p = &raw.positions;
     let mut report = ConditionReport {
-        vertices_in: nv,
+        vertices_in: raw.positions.len(),
         faces_in: raw.faces.len(),
         ..Default::default()
     };
+    check_input(raw)?;
+    let p = &raw.positions;
+    let diag = bounding_box(p).map_or(0.0, |(lo, hi)| vec3::dist(lo, hi));
+    let rep = weld(p, opts, diag, &mut report)?;
+    let (faces, src) = clean_faces(raw, &rep, opts, diag, &mut report);
+    if faces.is_empty() {
+        return Err(ConditionError::NoFaces {
+            faces_in: raw.faces.len(),
+        });
+    }
+    let (mut glue, buckets) = glue(&faces, opts, &mut report);
+    let mut flip = vec![false; faces.len()];
+    if opts.orient {
+        orient(p, &faces, &mut glue, &mut flip, opts.outward, &mut report);
+    }
+    let fans = split_fans(&faces, p.len(), &mut glue, opts, &mut report);
+    let faces = Oriented { faces, flip, src };
+    assemble(p, &rep, faces, fans, buckets, opts, report)
+}
+
+/// Finite positions, indices in range, sizes within `u32`.
+fn check_input(raw: &RawMesh) -> Result<(), ConditionError> {
+    let nv = raw.positions.len();
+    let p = &raw.positions;
     if let Some(v) = p.iter().position(|q| !q.iter().all(|c| c.is_finite())) {
         return Err(ConditionError::NonFinitePosition { vertex: v as u32 });
     }
@@ -265,20 +286,28 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
     if nv >= NONE as usize || 3 * raw.faces.len() >= NONE as usize {
         return Err(TopologyError::TooLarge(nv.max(3 * raw.faces.len())).into());
     }
-    let diag = bounding_box(p).map_or(0.0, |(lo, hi)| vec3::dist(lo, hi));
+    Ok(())
+}
 
-    // 1-2. Welding.
+/// Steps 1-2: the welded representative of every vertex, #V (the
+/// smallest index of its group).
+fn weld(
+    p: &[[f64; 3]],
+    opts: &ConditionOptions,
+    diag: f64,
+    report: &mut ConditionReport,
+) -> Result<Vec<u32>, ConditionError> {
     let exact: Vec<u32> = if opts.weld_exact {
         first_with_same_position(p)
     } else {
-        (0..nv as u32).collect()
+        (0..p.len() as u32).collect()
     };
     report.welded_exact = exact
         .iter()
         .enumerate()
         .filter(|&(v, &r)| r as usize != v)
         .count();
-    let rep = match opts.weld_tolerance {
+    Ok(match opts.weld_tolerance {
         Some(t) if !(t.is_finite() && t >= 0.0) => return Err(ConditionError::BadTolerance(t)),
         Some(t) if t * diag > 0.0 => {
             report.weld_distance = t * diag;
@@ -287,9 +316,19 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
             rep
         }
         _ => exact,
-    };
+    })
+}
 
-    // 3-4. Faces.
+/// Steps 3-4: the welded faces without the degenerate and duplicate ones,
+/// and the input face of each.
+fn clean_faces(
+    raw: &RawMesh,
+    rep: &[u32],
+    opts: &ConditionOptions,
+    diag: f64,
+    report: &mut ConditionReport,
+) -> (Vec<[u32; 3]>, Vec<u32>) {
+    let p = &raw.positions;
     let mut faces: Vec<[u32; 3]> = Vec::with_capacity(raw.faces.len());
     let mut src: Vec<u32> = Vec::with_capacity(raw.faces.len());
     let min2 = 2.0 * opts.min_area * diag * diag;
@@ -309,52 +348,7 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
         src.push(f as u32);
     }
     if opts.drop_duplicate {
-        // Faces grouped by their smallest vertex (a counting sort, faces
-        // in increasing order), then each group sorted by the other two:
-        // every face after the first with the same vertex set goes.
-        let sorted: Vec<[u32; 3]> = faces
-            .iter()
-            .map(|t| {
-                let mut k = *t;
-                k.sort_unstable();
-                k
-            })
-            .collect();
-        let (start, list) = {
-            let mut start = vec![0u32; nv + 1];
-            for k in &sorted {
-                start[k[0] as usize + 1] += 1;
-            }
-            for v in 0..nv {
-                start[v + 1] += start[v];
-            }
-            let mut fill = start.clone();
-            let mut list = vec![0u32; sorted.len()];
-            for (f, k) in sorted.iter().enumerate() {
-                list[fill[k[0] as usize] as usize] = f as u32;
-                fill[k[0] as usize] += 1;
-            }
-            (start, list)
-        };
-        let mut keep = vec![true; faces.len()];
-        let mut group: Vec<(u32, u32, u32)> = Vec::new();
-        for v in 0..nv {
-            let fs = &list[start[v] as usize..start[v + 1] as usize];
-            if fs.len() < 2 {
-                continue;
-            }
-            group.clear();
-            group.extend(fs.iter().map(|&f| {
-                let k = sorted[f as usize];
-                (k[1], k[2], f)
-            }));
-            group.sort_unstable();
-            for w in group.windows(2) {
-                if (w[0].0, w[0].1) == (w[1].0, w[1].1) {
-                    keep[w[1].2 as usize] = false;
-                }
-            }
-        }
+        let keep = first_of_each_vertex_set(&faces, p.len());
         report.duplicate_faces_removed = keep.iter().filter(|&&k| !k).count();
         let mut i = 0;
         faces.retain(|_| {
@@ -367,20 +361,56 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
             keep[i - 1]
         });
     }
-    let nf = faces.len();
-    if nf == 0 {
-        return Err(ConditionError::NoFaces {
-            faces_in: raw.faces.len(),
-        });
-    }
+    (faces, src)
+}
 
-    // 5. Glue.
-    let mut glue = vec![NONE; 3 * nf];
-    let (key_start, mut keyed) = sorted_edge_buckets(&faces);
-    for g in (0..key_start.len() - 1).flat_map(|lo| {
-        keyed[key_start[lo] as usize..key_start[lo + 1] as usize]
-            .chunk_by(|a, b| a >> 32 == b >> 32)
-    }) {
+/// Per face (#F): false when an earlier face has the same vertex set.
+/// Faces grouped by their smallest vertex (a counting sort, faces in
+/// increasing order), then each group sorted by the other two.
+fn first_of_each_vertex_set(faces: &[[u32; 3]], nv: usize) -> Vec<bool> {
+    let sorted: Vec<[u32; 3]> = faces
+        .iter()
+        .map(|t| {
+            let mut k = *t;
+            k.sort_unstable();
+            k
+        })
+        .collect();
+    let by_lowest = Csr::by_key(nv, sorted.iter().enumerate().map(|(f, k)| (k[0], f as u32)));
+    let mut keep = vec![true; faces.len()];
+    let mut group: Vec<(u32, u32, u32)> = Vec::new();
+    for v in 0..nv {
+        let fs = by_lowest.bucket(v);
+        if fs.len() < 2 {
+            continue;
+        }
+        group.clear();
+        group.extend(fs.iter().map(|&f| {
+            let k = sorted[f as usize];
+            (k[1], k[2], f)
+        }));
+        group.sort_unstable();
+        for w in group.windows(2) {
+            if (w[0].0, w[0].1) == (w[1].0, w[1].1) {
+                keep[w[1].2 as usize] = false;
+            }
+        }
+    }
+    keep
+}
+
+/// Step 5: per half-edge (#3F), the half-edge it is glued to (NONE when
+/// none), and the sorted half-edge buckets it was read from.
+fn glue(
+    faces: &[[u32; 3]],
+    opts: &ConditionOptions,
+    report: &mut ConditionReport,
+) -> (Vec<u32>, Csr<u64>) {
+    let mut glue = vec![NONE; 3 * faces.len()];
+    let buckets = sorted_edge_buckets(faces);
+    for g in
+        (0..buckets.len()).flat_map(|lo| buckets.bucket(lo).chunk_by(|a, b| a >> 32 == b >> 32))
+    {
         if g.len() > 2 {
             report.non_manifold_edges += 1;
             report.faces_detached += g.len() - 2;
@@ -393,108 +423,165 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
             glue[g[1] as u32 as usize] = g[0] as u32;
         }
     }
+    (glue, buckets)
+}
 
-    // 6. Orient.
-    let mut flip = vec![false; nf];
-    if opts.orient {
-        orient(p, &faces, &mut glue, &mut flip, opts.outward, &mut report);
-    }
+/// The output vertices of step 7: per corner (#3F) its new vertex, and per
+/// new vertex its original (welded) vertex.
+struct Fans {
+    new_id: Vec<u32>,
+    original_vertex: Vec<u32>,
+}
 
-    // 7. Split into fans (corner classes), with extra cuts.
-    let (corner_start, corner_list) = corners_by_vertex(&faces, nv);
-    let mut new_id = vec![NONE; 3 * nf];
-    let mut original_vertex: Vec<u32> = Vec::new();
+/// Step 7: one vertex per fan of glued faces (or per vertex, with
+/// `split_non_manifold` off), cutting one more edge where two faces that
+/// are not glued still share an edge, until none does.
+fn split_fans(
+    faces: &[[u32; 3]],
+    nv: usize,
+    glue: &mut [u32],
+    opts: &ConditionOptions,
+    report: &mut ConditionReport,
+) -> Fans {
+    let nf = faces.len();
+    let corners = corners_by_vertex(faces, nv);
+    let mut fans = Fans {
+        new_id: vec![NONE; 3 * nf],
+        original_vertex: Vec::new(),
+    };
     for _round in 0..=3 * nf {
-        let mut uf = UnionFind::new(3 * nf);
-        if opts.split_non_manifold {
-            for (h, &t) in glue.iter().enumerate() {
-                if t == NONE || (t as usize) < h {
-                    continue;
-                }
-                let (f, g) = (h / 3, t as usize / 3);
-                let k = h % 3;
-                for c in [k, (k + 1) % 3] {
-                    let v = faces[f][c];
-                    let cg = faces[g].iter().position(|&w| w == v).unwrap_or(0);
-                    uf.union((3 * f + c) as u32, (3 * g + cg) as u32);
-                }
-            }
-        } else {
-            // One class per vertex: join every corner to the vertex's first.
-            for v in 0..nv {
-                let cs = &corner_list[corner_start[v] as usize..corner_start[v + 1] as usize];
-                for &c in cs.iter().skip(1) {
-                    uf.union(cs[0], c);
-                }
-            }
-        }
-        new_id.fill(NONE);
-        original_vertex.clear();
-        let mut root_id = vec![NONE; 3 * nf];
-        for v in 0..nv {
-            for &c in &corner_list[corner_start[v] as usize..corner_start[v + 1] as usize] {
-                let r = uf.find(c) as usize;
-                if root_id[r] == NONE {
-                    root_id[r] = original_vertex.len() as u32;
-                    original_vertex.push(v as u32);
-                }
-                new_id[c as usize] = root_id[r];
-            }
-        }
+        number_fans(faces, &corners, glue, opts.split_non_manifold, &mut fans);
         // Faces that share an edge without being glued exist only next to
         // a non-manifold edge or an orientation cut.
         if !opts.split_non_manifold || report.non_manifold_edges + report.orientation_cuts == 0 {
             break;
         }
-        let split: Vec<[u32; 3]> = (0..nf)
-            .map(|f| [new_id[3 * f], new_id[3 * f + 1], new_id[3 * f + 2]])
-            .collect();
-        let mut cut = 0;
-        for g in EdgeGroups::new(&split).iter() {
-            if g.len() == 1 || (g.len() == 2 && glue[g[0].1 as usize] == g[1].1) {
-                continue;
-            }
-            // Faces of the group to detach: all but a glued pair (or the first).
-            let pair = g
-                .iter()
-                .find(|e| g.iter().any(|o| glue[e.1 as usize] == o.1))
-                .map(|e| (e.1, glue[e.1 as usize]));
-            for (i, e) in g.iter().enumerate() {
-                let h = e.1;
-                let keep = match pair {
-                    Some((a, b)) => h == a || h == b,
-                    None => i == 0,
-                };
-                if keep {
-                    continue;
-                }
-                let (f, k) = (h as usize / 3, h as usize % 3);
-                let (a, b) = (faces[f][k], faces[f][(k + 1) % 3]);
-                // The face's other side at the smaller end of the edge.
-                let other = if a < b {
-                    3 * f + (k + 2) % 3
-                } else {
-                    3 * f + (k + 1) % 3
-                };
-                let t = glue[other];
-                if t != NONE {
-                    glue[other] = NONE;
-                    glue[t as usize] = NONE;
-                    cut += 1;
-                }
-            }
-        }
+        let cut = cut_shared_edges(faces, &fans.new_id, glue);
         report.extra_cuts += cut;
         if cut == 0 {
             break;
         }
     }
+    fans
+}
 
-    // 8. Assemble.
+/// Numbers the corner classes into `fans`: corners are joined across glued
+/// edges (or all corners of a vertex, without `split`); classes are
+/// numbered by their vertex, then by their smallest corner.
+fn number_fans(faces: &[[u32; 3]], corners: &Csr<u32>, glue: &[u32], split: bool, fans: &mut Fans) {
+    let nf = faces.len();
+    let mut uf = UnionFind::new(3 * nf);
+    if split {
+        for (h, &t) in glue.iter().enumerate() {
+            if t == NONE || (t as usize) < h {
+                continue;
+            }
+            let (f, g) = (h / 3, t as usize / 3);
+            let k = h % 3;
+            for c in [k, (k + 1) % 3] {
+                let v = faces[f][c];
+                let cg = faces[g].iter().position(|&w| w == v).unwrap_or(0);
+                uf.union((3 * f + c) as u32, (3 * g + cg) as u32);
+            }
+        }
+    } else {
+        // One class per vertex: join every corner to the vertex's first.
+        for v in 0..corners.len() {
+            let cs = corners.bucket(v);
+            for &c in cs.iter().skip(1) {
+                uf.union(cs[0], c);
+            }
+        }
+    }
+    fans.new_id.fill(NONE);
+    fans.original_vertex.clear();
+    let mut root_id = vec![NONE; 3 * nf];
+    for v in 0..corners.len() {
+        for &c in corners.bucket(v) {
+            let r = uf.find(c) as usize;
+            if root_id[r] == NONE {
+                root_id[r] = fans.original_vertex.len() as u32;
+                fans.original_vertex.push(v as u32);
+            }
+            fans.new_id[c as usize] = root_id[r];
+        }
+    }
+}
+
+/// Where faces that are not glued share an edge of the split mesh
+/// (`new_id`, per corner), cuts the side of each such face but one glued
+/// pair (or the first) at the edge's smaller vertex. Returns the cuts.
+fn cut_shared_edges(faces: &[[u32; 3]], new_id: &[u32], glue: &mut [u32]) -> usize {
+    let split: Vec<[u32; 3]> = (0..faces.len())
+        .map(|f| [new_id[3 * f], new_id[3 * f + 1], new_id[3 * f + 2]])
+        .collect();
+    let mut cut = 0;
+    for g in EdgeGroups::new(&split).iter() {
+        if g.len() == 1 || (g.len() == 2 && glue[g[0].1 as usize] == g[1].1) {
+            continue;
+        }
+        // Faces of the group to detach: all but a glued pair (or the first).
+        let pair = g
+            .iter()
+            .find(|e| g.iter().any(|o| glue[e.1 as usize] == o.1))
+            .map(|e| (e.1, glue[e.1 as usize]));
+        for (i, e) in g.iter().enumerate() {
+            let h = e.1;
+            let keep = match pair {
+                Some((a, b)) => h == a || h == b,
+                None => i == 0,
+            };
+            if keep {
+                continue;
+            }
+            let (f, k) = (h as usize / 3, h as usize % 3);
+            let (a, b) = (faces[f][k], faces[f][(k + 1) % 3]);
+            // The face's other side at the smaller end of the edge.
+            let other = if a < b {
+                3 * f + (k + 2) % 3
+            } else {
+                3 * f + (k + 1) % 3
+            };
+            let t = glue[other];
+            if t != NONE {
+                glue[other] = NONE;
+                glue[t as usize] = NONE;
+                cut += 1;
+            }
+        }
+    }
+    cut
+}
+
+/// The kept faces after step 6: corners in the welded index space, whether
+/// each is reversed, and each one's input face.
+struct Oriented {
+    faces: Vec<[u32; 3]>,
+    flip: Vec<bool>,
+    src: Vec<u32>,
+}
+
+/// Step 8: the output faces and positions, the unreferenced vertices
+/// dropped (or kept), the [`ManifoldMesh`] built.
+fn assemble(
+    p: &[[f64; 3]],
+    rep: &[u32],
+    faces: Oriented,
+    fans: Fans,
+    buckets: Csr<u64>,
+    opts: &ConditionOptions,
+    mut report: ConditionReport,
+) -> Result<Conditioned, ConditionError> {
+    let nv = p.len();
+    let nf = faces.faces.len();
+    let Fans {
+        new_id,
+        mut original_vertex,
+    } = fans;
     let mut out_faces: Vec<[u32; 3]> = Vec::with_capacity(nf);
     for f in 0..nf {
         let t = [new_id[3 * f], new_id[3 * f + 1], new_id[3 * f + 2]];
-        out_faces.push(if flip[f] { [t[0], t[2], t[1]] } else { t });
+        out_faces.push(if faces.flip[f] { [t[0], t[2], t[1]] } else { t });
     }
     let mut used_orig = vec![false; nv];
     for &v in &original_vertex {
@@ -514,52 +601,72 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
     report.vertices_out = positions.len();
     report.faces_out = nf;
     let mesh = if report.vertices_split == 0 {
-        // Each used vertex has one copy, numbered in increasing order: the
-        // glued half-edge keys, renumbered (and their sides turned where a
-        // face flips), are the sorted keys of the result. Faces stay in
-        // order and an edge's half-edges lie in distinct faces, so the
-        // order within an edge is kept.
-        let mut to_new = vec![NONE; nv];
-        for (c, &id) in new_id.iter().enumerate() {
-            to_new[faces[c / 3][c % 3] as usize] = id;
-        }
-        {
-            use rayon::prelude::*;
-            keyed.par_iter_mut().for_each(|e| {
-                let (hi, h) = ((*e >> 32) as usize, *e as u32);
-                let f = h / 3;
-                let h = if flip[f as usize] {
-                    3 * f + 2 - h % 3
-                } else {
-                    h
-                };
-                *e = ((to_new[hi] as u64) << 32) | h as u64;
-            });
-        }
-        // Buckets by the new smaller end: a vertex used by no face has an
-        // empty bucket, so dropping it keeps the others' bounds.
-        let total = keyed.len() as u32;
-        let max_used = out_faces
-            .iter()
-            .flatten()
-            .max()
-            .map_or(0, |&m| m as usize + 1);
-        let mut start: Vec<u32> = original_vertex[..max_used]
-            .iter()
-            .map(|&v| key_start.get(v as usize).copied().unwrap_or(total))
-            .collect();
-        start.push(total);
-        ManifoldMesh::with_sorted_keys(positions, out_faces, (start, keyed))?
+        let keyed = renumber_buckets(nv, &faces, &new_id, &original_vertex, &out_faces, buckets);
+        ManifoldMesh::with_sorted_keys(positions, out_faces, keyed)?
     } else {
-        drop(keyed);
+        drop(buckets);
         ManifoldMesh::new(positions, out_faces)?
     };
     Ok(Conditioned {
         mesh,
         original_vertex,
-        original_face: src,
+        original_face: faces.src,
         report,
     })
+}
+
+/// The glued half-edge buckets renumbered for the output mesh, when no
+/// vertex was split. Each used vertex has one copy, numbered in increasing
+/// order: the keys renumbered (and their sides turned where a face flips)
+/// are the sorted keys of the result. Faces stay in order and an edge's
+/// half-edges lie in distinct faces, so the order within an edge is kept.
+fn renumber_buckets(
+    nv: usize,
+    faces: &Oriented,
+    new_id: &[u32],
+    original_vertex: &[u32],
+    out_faces: &[[u32; 3]],
+    buckets: Csr<u64>,
+) -> Csr<u64> {
+    let Csr {
+        start: key_start,
+        items: mut keyed,
+    } = buckets;
+    let mut to_new = vec![NONE; nv];
+    for (c, &id) in new_id.iter().enumerate() {
+        to_new[faces.faces[c / 3][c % 3] as usize] = id;
+    }
+    {
+        use rayon::prelude::*;
+        let flip = &faces.flip;
+        keyed.par_iter_mut().for_each(|e| {
+            let (hi, h) = ((*e >> 32) as usize, *e as u32);
+            let f = h / 3;
+            let h = if flip[f as usize] {
+                3 * f + 2 - h % 3
+            } else {
+                h
+            };
+            *e = ((to_new[hi] as u64) << 32) | h as u64;
+        });
+    }
+    // Buckets by the new smaller end: a vertex used by no face has an
+    // empty bucket, so dropping it keeps the others' bounds.
+    let total = keyed.len() as u32;
+    let max_used = out_faces
+        .iter()
+        .flatten()
+        .max()
+        .map_or(0, |&m| m as usize + 1);
+    let mut start: Vec<u32> = original_vertex[..max_used]
+        .iter()
+        .map(|&v| key_start.get(v as usize).copied().unwrap_or(total))
+        .collect();
+    start.push(total);
+    Csr {
+        start,
+        items: keyed,
+    }
 }
 
 /// Greedy grid weld: each vertex (in index order) that `exact` keeps joins
@@ -601,29 +708,6 @@ fn weld_grid(p: &[[f64; 3]], exact: &[u32], dist: f64) -> Vec<u32> {
         }
     }
     rep
-}
-
-/// Corners (3 f + k) grouped by vertex: CSR `(start #V+1, list #3F)`, each
-/// vertex's corners in increasing order.
-pub(super) fn corners_by_vertex(faces: &[[u32; 3]], nv: usize) -> (Vec<u32>, Vec<u32>) {
-    let mut start = vec![0u32; nv + 1];
-    for t in faces {
-        for &v in t {
-            start[v as usize + 1] += 1;
-        }
-    }
-    for v in 0..nv {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut list = vec![0u32; 3 * faces.len()];
-    for (f, t) in faces.iter().enumerate() {
-        for (k, &v) in t.iter().enumerate() {
-            list[fill[v as usize] as usize] = (3 * f + k) as u32;
-            fill[v as usize] += 1;
-        }
-    }
-    (start, list)
 }
 
 /// Step 6: BFS orientation over glued faces, cutting contradictions, then

@@ -1,9 +1,9 @@
 //! The validated manifold mesh (STYLE pattern 5) and its half-edge adjacency.
 
+use super::adjacency::{
+    Csr, NONE, half_edge_from, next_half_edge as next, prev_half_edge as prev, sorted_edge_buckets,
+};
 use super::{FaceId, VertexId};
-
-/// "No half-edge": the twin of a boundary half-edge.
-const NONE: u32 = u32::MAX;
 
 /// Why a triangle list is not a consistently oriented 2-manifold.
 ///
@@ -161,131 +161,41 @@ impl ManifoldMesh {
     }
 
     /// [`Self::new`] given the half-edges of `faces` already sorted:
-    /// `keyed` must be exactly `analyze::sorted_edge_buckets(&faces)` (the
+    /// `keyed` must be exactly `adjacency::sorted_edge_buckets(&faces)` (the
     /// same mesh, errors and adjacency; conditioning derives the buckets
     /// from the ones it glued with instead of sorting again).
     pub(crate) fn with_sorted_keys(
         positions: Vec<[f64; 3]>,
         faces: Vec<[u32; 3]>,
-        keyed: (Vec<u32>, Vec<u64>),
+        keyed: Csr<u64>,
     ) -> Result<Self, TopologyError> {
         Self::build(positions, faces, Some(keyed))
     }
 
+    /// The steps of [`Self::new`]: check the faces, pair the half-edges,
+    /// pick each vertex's start half-edge, check that every vertex has one
+    /// fan, then number the components and walk the boundary loops.
     fn build(
         positions: Vec<[f64; 3]>,
         faces: Vec<[u32; 3]>,
-        keyed: Option<(Vec<u32>, Vec<u64>)>,
+        keyed: Option<Csr<u64>>,
     ) -> Result<Self, TopologyError> {
-        let nv = positions.len();
-        let nf = faces.len();
-        if nf == 0 {
-            return Err(TopologyError::Empty);
-        }
-        if nv >= NONE as usize || 3 * nf >= NONE as usize {
-            return Err(TopologyError::TooLarge(nv.max(3 * nf)));
-        }
-        if let Some(v) = positions
-            .iter()
-            .position(|p| !p.iter().all(|c| c.is_finite()))
-        {
-            return Err(TopologyError::NonFinitePosition { vertex: v as u32 });
-        }
-        let mut face_count = vec![0u32; nv];
-        for (f, t) in faces.iter().enumerate() {
-            for &v in t {
-                if v as usize >= nv {
-                    return Err(TopologyError::IndexOutOfRange {
-                        face: f as u32,
-                        vertex: v,
-                        vertices: nv,
-                    });
-                }
-            }
-            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
-                return Err(TopologyError::DegenerateFace { face: f as u32 });
-            }
-            for &v in t {
-                face_count[v as usize] += 1;
-            }
-        }
-        if let Some(v) = face_count.iter().position(|&c| c == 0) {
-            return Err(TopologyError::IsolatedVertex { vertex: v as u32 });
-        }
-
-        // Pair half-edges by sorting on the undirected key.
-        let nh = 3 * nf;
-        let from = |h: usize| faces[h / 3][h % 3];
+        let face_count = check_faces(&positions, &faces)?;
         // No face has two equal corners (checked above): every half-edge
         // is listed.
-        let (start, entries) = match keyed {
+        let buckets = match keyed {
             Some(keyed) => {
-                debug_assert!(keyed == super::analyze::sorted_edge_buckets(&faces));
+                debug_assert!(keyed == sorted_edge_buckets(&faces));
                 keyed
             }
-            None => super::analyze::sorted_edge_buckets(&faces),
+            None => sorted_edge_buckets(&faces),
         };
-        let mut twin = vec![NONE; nh];
-        let mut edge_of = vec![0u32; nh];
-        let mut edges = Vec::with_capacity(nh / 2 + 1);
-        for lo in 0..start.len() - 1 {
-            let bucket = &entries[start[lo] as usize..start[lo + 1] as usize];
-            let mut i = 0;
-            while i < bucket.len() {
-                let hi = bucket[i] >> 32;
-                let mut j = i + 1;
-                while j < bucket.len() && bucket[j] >> 32 == hi {
-                    j += 1;
-                }
-                let (a, b) = (lo as u32, hi as u32);
-                let e = edges.len() as u32;
-                edges.push([a, b]);
-                let h0 = bucket[i] as u32 as usize;
-                match j - i {
-                    1 => {}
-                    2 => {
-                        let h1 = bucket[i + 1] as u32 as usize;
-                        if from(h0) == from(h1) {
-                            return Err(TopologyError::InconsistentOrientation {
-                                a,
-                                b,
-                                faces: [(h0 / 3) as u32, (h1 / 3) as u32],
-                            });
-                        }
-                        twin[h0] = h1 as u32;
-                        twin[h1] = h0 as u32;
-                    }
-                    count => {
-                        let h1 = bucket[i + 1] as u32 as usize;
-                        return Err(TopologyError::NonManifoldEdge {
-                            a,
-                            b,
-                            count,
-                            faces: [(h0 / 3) as u32, (h1 / 3) as u32],
-                        });
-                    }
-                }
-                for &item in &bucket[i..j] {
-                    edge_of[item as u32 as usize] = e;
-                }
-                i = j;
-            }
-        }
-        drop(entries);
-
-        // Start half-edge per vertex: the outgoing boundary half-edge if any.
-        let mut vertex_he = vec![NONE; nv];
-        let mut boundary = vec![false; nv];
-        for (h, &t) in twin.iter().enumerate() {
-            let v = from(h) as usize;
-            if t == NONE {
-                boundary[v] = true;
-                vertex_he[v] = h as u32;
-            } else if vertex_he[v] == NONE {
-                vertex_he[v] = h as u32;
-            }
-        }
-
+        let Paired {
+            twin,
+            edge_of,
+            edges,
+        } = pair_half_edges(&faces, buckets)?;
+        let (vertex_he, boundary) = start_half_edges(&faces, &twin, positions.len());
         let mut mesh = ManifoldMesh {
             positions,
             faces,
@@ -298,30 +208,33 @@ impl ManifoldMesh {
             components: Vec::new(),
             boundary_loops: Vec::new(),
         };
+        mesh.check_fans(&face_count)?;
+        mesh.build_components();
+        mesh.build_boundary_loops();
+        Ok(mesh)
+    }
 
-        // One fan per vertex: the ring walk must visit every incident face
-        // (in parallel; the first vertex at fault, whatever the threads).
+    /// One fan per vertex: the ring walk must visit every incident face
+    /// (`face_count`, #V) (in parallel; the first vertex at fault, whatever
+    /// the threads).
+    fn check_fans(&self, face_count: &[u32]) -> Result<(), TopologyError> {
         let bad = {
             use rayon::prelude::*;
             face_count
                 .par_iter()
                 .enumerate()
                 .position_first(|(v, &total)| {
-                    mesh.faces_around(VertexId(v as u32)).count() != total as usize
+                    self.faces_around(VertexId(v as u32)).count() != total as usize
                 })
         };
-        if let Some(v) = bad {
-            // Count fans for the message: at least 2.
-            let fans = mesh.count_fans(v as u32, face_count[v] as usize);
-            return Err(TopologyError::NonManifoldVertex {
+        match bad {
+            None => Ok(()),
+            Some(v) => Err(TopologyError::NonManifoldVertex {
                 vertex: v as u32,
-                fans,
-            });
+                // Counted for the message: at least 2.
+                fans: self.count_fans(v as u32, face_count[v] as usize),
+            }),
         }
-
-        mesh.build_components();
-        mesh.build_boundary_loops();
-        Ok(mesh)
     }
 
     fn count_fans(&self, v: u32, total: usize) -> usize {
@@ -611,13 +524,129 @@ impl ManifoldMesh {
     }
 }
 
-#[inline]
-fn next(h: u32) -> u32 {
-    if h % 3 == 2 { h - 2 } else { h + 1 }
+/// The checks on the input of [`ManifoldMesh::new`] that need no
+/// adjacency: not empty, within `u32`, finite positions, indices in range,
+/// no repeated corner, no unused vertex. Returns the number of faces at
+/// each vertex, #V.
+fn check_faces(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> Result<Vec<u32>, TopologyError> {
+    let nv = positions.len();
+    let nf = faces.len();
+    if nf == 0 {
+        return Err(TopologyError::Empty);
+    }
+    if nv >= NONE as usize || 3 * nf >= NONE as usize {
+        return Err(TopologyError::TooLarge(nv.max(3 * nf)));
+    }
+    if let Some(v) = positions
+        .iter()
+        .position(|p| !p.iter().all(|c| c.is_finite()))
+    {
+        return Err(TopologyError::NonFinitePosition { vertex: v as u32 });
+    }
+    let mut face_count = vec![0u32; nv];
+    for (f, t) in faces.iter().enumerate() {
+        for &v in t {
+            if v as usize >= nv {
+                return Err(TopologyError::IndexOutOfRange {
+                    face: f as u32,
+                    vertex: v,
+                    vertices: nv,
+                });
+            }
+        }
+        if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            return Err(TopologyError::DegenerateFace { face: f as u32 });
+        }
+        for &v in t {
+            face_count[v as usize] += 1;
+        }
+    }
+    if let Some(v) = face_count.iter().position(|&c| c == 0) {
+        return Err(TopologyError::IsolatedVertex { vertex: v as u32 });
+    }
+    Ok(face_count)
 }
-#[inline]
-fn prev(h: u32) -> u32 {
-    if h.is_multiple_of(3) { h + 2 } else { h - 1 }
+
+/// The half-edge pairing of [`pair_half_edges`].
+struct Paired {
+    /// Per half-edge: its twin, or NONE on the boundary. #3F.
+    twin: Vec<u32>,
+    /// Per half-edge: its undirected edge. #3F.
+    edge_of: Vec<u32>,
+    /// Undirected edges (a < b), sorted. #E.
+    edges: Vec<[u32; 2]>,
+}
+
+/// Pairs the half-edges of `faces` from their sorted buckets
+/// ([`sorted_edge_buckets`]): the half-edges of one undirected edge are
+/// consecutive in the bucket of its smaller end.
+///
+/// # Errors
+/// An edge with more than two faces, or two faces running it the same way.
+fn pair_half_edges(faces: &[[u32; 3]], buckets: Csr<u64>) -> Result<Paired, TopologyError> {
+    let nh = 3 * faces.len();
+    let from = |h: usize| faces[h / 3][h % 3];
+    let mut twin = vec![NONE; nh];
+    let mut edge_of = vec![0u32; nh];
+    let mut edges = Vec::with_capacity(nh / 2 + 1);
+    for lo in 0..buckets.len() {
+        for group in buckets.bucket(lo).chunk_by(|x, y| x >> 32 == y >> 32) {
+            let (a, b) = (lo as u32, (group[0] >> 32) as u32);
+            let e = edges.len() as u32;
+            edges.push([a, b]);
+            let h0 = group[0] as u32 as usize;
+            match group.len() {
+                1 => {}
+                2 => {
+                    let h1 = group[1] as u32 as usize;
+                    if from(h0) == from(h1) {
+                        return Err(TopologyError::InconsistentOrientation {
+                            a,
+                            b,
+                            faces: [(h0 / 3) as u32, (h1 / 3) as u32],
+                        });
+                    }
+                    twin[h0] = h1 as u32;
+                    twin[h1] = h0 as u32;
+                }
+                count => {
+                    let h1 = group[1] as u32 as usize;
+                    return Err(TopologyError::NonManifoldEdge {
+                        a,
+                        b,
+                        count,
+                        faces: [(h0 / 3) as u32, (h1 / 3) as u32],
+                    });
+                }
+            }
+            for &item in group {
+                edge_of[item as u32 as usize] = e;
+            }
+        }
+    }
+    Ok(Paired {
+        twin,
+        edge_of,
+        edges,
+    })
+}
+
+/// Per vertex (#V): the half-edge its ring starts from (the outgoing
+/// boundary half-edge if any, else its first outgoing half-edge) and
+/// whether it is on the boundary.
+fn start_half_edges(faces: &[[u32; 3]], twin: &[u32], nv: usize) -> (Vec<u32>, Vec<bool>) {
+    let mut vertex_he = vec![NONE; nv];
+    let mut boundary = vec![false; nv];
+    for (h, &t) in twin.iter().enumerate() {
+        let v = half_edge_from(faces, h as u32) as usize;
+        if t == NONE {
+            boundary[v] = true;
+            vertex_he[v] = h as u32;
+        } else if vertex_he[v] == NONE {
+            vertex_he[v] = h as u32;
+        }
+    }
+    (vertex_he, boundary)
 }
 
 /// Iterator over the outgoing half-edges of a vertex, counter-clockwise.

@@ -20,6 +20,7 @@
 //! mesh must fit in about 200 bytes per vertex) and cross module boundaries
 //! as [`VertexId`] and [`FaceId`].
 
+pub(crate) mod adjacency;
 mod analyze;
 mod condition;
 mod manifold;

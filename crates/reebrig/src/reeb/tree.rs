@@ -28,21 +28,9 @@ use super::unfold::UnfoldedFaces;
 use super::{Arc, ArcId, Node, NodeId, NodeKind, Place, ReebError, ReebGraph, SweepStats};
 use crate::field::ScalarField;
 use crate::field::critical::{Critical, CriticalKind};
+use crate::mesh::adjacency::{Csr, RingError, rings_from_faces};
 use crate::mesh::{ManifoldMesh, VertexId};
-
-/// Root of `x` with path halving.
-#[inline]
-fn find(p: &mut [u32], mut x: u32) -> u32 {
-    loop {
-        let px = p[x as usize];
-        if px == x {
-            return x;
-        }
-        let ppx = p[px as usize];
-        p[x as usize] = ppx;
-        x = ppx;
-    }
-}
+use crate::union_find::UnionFind;
 
 /// Per-vertex tree state of the merge, kept together for locality.
 #[derive(Clone, Copy)]
@@ -64,62 +52,19 @@ struct Vtx {
     slot: u8,
 }
 
-/// Neighbour rings of a closed mesh given by its faces, in the order of
-/// [`ManifoldMesh::outgoing`] (counter-clockwise from the corner of the
-/// vertex's lowest face), as CSR: `(start, nbr)`.
-/// Vertices `v` with `skip(v)` get an unspecified ring.
+/// Neighbour rings of a closed mesh given by its faces
+/// ([`rings_from_faces`]), a ring that is not a closed fan being a bug.
 fn rings(
     n: usize,
     faces: &[[u32; 3]],
     skip: impl Fn(usize) -> bool,
-) -> Result<(Vec<u32>, Vec<u32>), ReebError> {
-    let mut start = vec![0u32; n + 1];
-    for t in faces {
-        for &v in t {
-            start[v as usize + 1] += 1;
-        }
-    }
-    for v in 0..n {
-        start[v + 1] += start[v];
-    }
-    // Per corner, in face order: the successor pair (next, after) of its
-    // vertex's ring.
-    let mut fill = start.clone();
-    let mut pairs = vec![[0u32; 2]; 3 * faces.len()];
-    for t in faces {
-        for k in 0..3 {
-            let v = t[k] as usize;
-            pairs[fill[v] as usize] = [t[(k + 1) % 3], t[(k + 2) % 3]];
-            fill[v] += 1;
-        }
-    }
-    drop(fill);
-    let mut nbr = vec![0u32; 3 * faces.len()];
-    for v in 0..n {
-        if skip(v) {
-            continue;
-        }
-        let (s, e) = (start[v] as usize, start[v + 1] as usize);
-        let p = &pairs[s..e];
-        let mut w = p.first().map_or(0, |q| q[0]);
-        for slot in &mut nbr[s..e] {
-            *slot = w;
-            match p.iter().find(|q| q[0] == w) {
-                Some(q) => w = q[1],
-                None => {
-                    return Err(ReebError::internal(format!(
-                        "the ring of v{v} is not a cycle on a closed mesh"
-                    )));
-                }
-            }
-        }
-        if p.first().is_some_and(|q| q[0] != w) {
-            return Err(ReebError::internal(format!(
-                "the ring of v{v} does not close up"
-            )));
-        }
-    }
-    Ok((start, nbr))
+) -> Result<Csr<u32>, ReebError> {
+    rings_from_faces(n, faces, skip).map_err(|e| {
+        ReebError::internal(match e {
+            RingError::NotACycle(v) => format!("the ring of v{v} is not a cycle on a closed mesh"),
+            RingError::Open(v) => format!("the ring of v{v} does not close up"),
+        })
+    })
 }
 
 /// Link classification of an interior vertex `r` from its ring, in rank
@@ -227,10 +172,10 @@ pub(super) fn contour_tree(
             .collect()
     });
     let skip = |r: u32| !skipped.is_empty() && skipped[r as usize];
-    let (start, nbr) = rings(n, &faces_r, |r| skip(r as u32))?;
+    let rings = rings(n, &faces_r, |r| skip(r as u32))?;
     let faces_bytes = faces_r.capacity() * 12;
     drop(faces_r);
-    let ring = |v: u32| &nbr[start[v as usize] as usize..start[v as usize + 1] as usize];
+    let ring = |v: u32| rings.bucket(v as usize);
     let crit: Vec<Critical> = (0..n as u32).map(|r| classify_ring(ring(r), r)).collect();
 
     let mut t = vec![
@@ -248,7 +193,7 @@ pub(super) fn contour_tree(
     // The first upper neighbour of up-slot 1 (slot 0's is the first upper
     // neighbour), NIL when there is one slot.
     let mut seed1 = vec![NIL; n];
-    let mut uf: Vec<u32> = (0..n as u32).collect();
+    let mut uf = UnionFind::new(n);
     // Join tree: the root of a sublevel component is its latest vertex.
     for v in 0..n as u32 {
         if skip(v) {
@@ -256,9 +201,9 @@ pub(super) fn contour_tree(
         }
         for &u in ring(v) {
             if u < v {
-                let r = find(&mut uf, u);
+                let r = uf.find(u);
                 if r != v {
-                    uf[r as usize] = v;
+                    uf.link(r, v);
                     t[r as usize].jt_parent = v;
                     t[v as usize].jt_xor ^= r;
                     t[v as usize].jt_down += 1;
@@ -266,9 +211,7 @@ pub(super) fn contour_tree(
             }
         }
     }
-    for (i, p) in uf.iter_mut().enumerate() {
-        *p = i as u32;
-    }
+    uf.reset(n);
     // Split tree, slots in the order of their first upper neighbour.
     for v in (0..n as u32).rev() {
         if skip(v) {
@@ -276,7 +219,7 @@ pub(super) fn contour_tree(
         }
         for &w in ring(v) {
             if w > v {
-                let r = find(&mut uf, w);
+                let r = uf.find(w);
                 if r != v {
                     let s = t[v as usize].st_up;
                     if s >= 2 {
@@ -288,7 +231,7 @@ pub(super) fn contour_tree(
                     if s == 1 {
                         seed1[v as usize] = w;
                     }
-                    uf[r as usize] = v;
+                    uf.link(r, v);
                     t[r as usize].st_parent = v;
                     t[r as usize].slot = s;
                     t[v as usize].st_xor ^= r;
@@ -456,8 +399,8 @@ pub(super) fn contour_tree(
         a.to = NodeId(node_of[a.to.idx()]);
     }
     let working_bytes = t_bytes.max(faces_bytes)
-        + start.capacity() * 4
-        + nbr.capacity() * 4
+        + rings.start.capacity() * 4
+        + rings.items.capacity() * 4
         + seed1.capacity() * 4
         + up.capacity() * 4
         + ct_down.capacity() * 2

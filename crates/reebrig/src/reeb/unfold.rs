@@ -17,6 +17,7 @@
 
 use crate::field::ScalarField;
 use crate::field::critical::Critical;
+use crate::mesh::adjacency::ring_of_fan;
 use crate::mesh::{ManifoldMesh, TopologyError, VertexId};
 
 /// An unfolded mesh and its order.
@@ -97,7 +98,7 @@ pub(super) fn unfold_faces(
         })
         .collect();
     for &v in &multi {
-        let (mut ring, mut fan) = ring_from_faces(&faces, v as u32, &fans[&(v as u32)]);
+        let (mut ring, mut fan) = ring_of_fan(&faces, v as u32, &fans[&(v as u32)]);
         let mut center = v as u32;
         let mut cluster = vec![v as u32];
         loop {
@@ -169,33 +170,4 @@ pub(super) fn unfold_faces(
         origin,
         copy,
     })
-}
-
-/// The ring of interior vertex `c` (counter-clockwise) and the face between
-/// `ring[i]` and `ring[i + 1]`, from the faces around it.
-fn ring_from_faces(faces: &[[u32; 3]], c: u32, fan: &[usize]) -> (Vec<u32>, Vec<usize>) {
-    let mut e: Vec<(u32, u32, usize)> = fan
-        .iter()
-        .map(|&fi| {
-            let t = faces[fi];
-            let k = (0..3).find(|&k| t[k] == c).unwrap_or(0);
-            (t[(k + 1) % 3], t[(k + 2) % 3], fi)
-        })
-        .collect();
-    e.sort_unstable();
-    let mut ring = Vec::with_capacity(e.len());
-    let mut out = Vec::with_capacity(e.len());
-    let mut i = 0;
-    for _ in 0..e.len() {
-        ring.push(e[i].0);
-        out.push(e[i].2);
-        match e.binary_search_by_key(&e[i].1, |x| x.0) {
-            Ok(j) => i = j,
-            Err(_) => break,
-        }
-        if i == 0 {
-            break;
-        }
-    }
-    (ring, out)
 }

@@ -28,6 +28,13 @@ impl UnionFind {
         self.parent.extend(0..n as u32);
     }
 
+    /// Adds singletons up to `n` elements (no change when it has as many).
+    #[cfg(test)]
+    pub(crate) fn grow(&mut self, n: usize) {
+        let len = self.parent.len() as u32;
+        self.parent.extend(len..n as u32);
+    }
+
     /// The number of elements.
     #[allow(dead_code)]
     pub(crate) fn len(&self) -> usize {
@@ -58,7 +65,6 @@ impl UnionFind {
 
     /// Hangs the root `root` under `into` (both must be roots; the caller
     /// decides which one represents the joined set).
-    #[allow(dead_code)]
     pub(crate) fn link(&mut self, root: u32, into: u32) {
         debug_assert_eq!(self.parent[root as usize], root);
         debug_assert_eq!(self.parent[into as usize], into);

@@ -57,6 +57,7 @@
 use super::FieldError;
 use super::distance::EdgeGraph;
 use crate::mesh::{ManifoldMesh, VertexId, vec3};
+use crate::union_find::UnionFind;
 
 /// How automatic tips are found.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -247,23 +248,12 @@ pub(crate) fn max_persistence(graph: &EdgeGraph, d: &[f64], vs: &[u32]) -> Vec<(
         let (ka, kb) = (key(*a), key(*b));
         kb.0.total_cmp(&ka.0).then(kb.1.cmp(&ka.1))
     });
-    const UNSEEN: u32 = u32::MAX;
     // Union-find over the whole index space (vertices outside `vs` stay
-    // UNSEEN); per root: the maximum of its component.
-    let mut parent = vec![UNSEEN; d.len()];
-    let mut top = vec![UNSEEN; d.len()];
-    fn find(parent: &mut [u32], mut v: u32) -> u32 {
-        let mut root = v;
-        while parent[root as usize] != root {
-            root = parent[root as usize];
-        }
-        while parent[v as usize] != root {
-            let next = parent[v as usize];
-            parent[v as usize] = root;
-            v = next;
-        }
-        root
-    }
+    // unseen); per root: the maximum of its component. The root of a
+    // merged set is the root of the component with the highest maximum.
+    let mut uf = UnionFind::new(d.len());
+    let mut seen = vec![false; d.len()];
+    let mut top = vec![u32::MAX; d.len()];
     let higher = |a: u32, b: u32| {
         d[a as usize]
             .total_cmp(&d[b as usize])
@@ -273,11 +263,11 @@ pub(crate) fn max_persistence(graph: &EdgeGraph, d: &[f64], vs: &[u32]) -> Vec<(
     let mut out = Vec::new();
     let mut roots: Vec<u32> = Vec::new();
     for &v in &order {
-        parent[v as usize] = v;
+        seen[v as usize] = true;
         roots.clear();
         for (w, _) in graph.neighbours(v) {
-            if parent[w as usize] != UNSEEN && w != v {
-                let r = find(&mut parent, w);
+            if seen[w as usize] && w != v {
+                let r = uf.find(w);
                 if !roots.contains(&r) {
                     roots.push(r);
                 }
@@ -298,13 +288,13 @@ pub(crate) fn max_persistence(graph: &EdgeGraph, d: &[f64], vs: &[u32]) -> Vec<(
             if r != best {
                 let m = top[r as usize];
                 out.push((m, d[m as usize] - d[v as usize]));
-                parent[r as usize] = best;
+                uf.link(r, best);
             }
         }
-        parent[v as usize] = best;
+        uf.link(v, best);
     }
     // Survivors: one per connected piece.
-    let mut roots: Vec<u32> = order.iter().map(|v| find(&mut parent, *v)).collect();
+    let mut roots: Vec<u32> = order.iter().map(|v| uf.find(*v)).collect();
     roots.sort_unstable();
     roots.dedup();
     for r in roots {

@@ -465,6 +465,18 @@ fn merge(
 }
 
 impl ReebGraph {
+    /// Bytes held by the graph itself: the places, the arcs with their
+    /// vertex lists, the nodes (capacities, as allocated).
+    pub(crate) fn output_bytes(&self) -> usize {
+        self.vertex_arc.capacity() * std::mem::size_of::<Place>()
+            + self
+                .arcs
+                .iter()
+                .map(|a| a.vertices.capacity() * 4 + std::mem::size_of::<Arc>())
+                .sum::<usize>()
+            + self.nodes.capacity() * std::mem::size_of::<Node>()
+    }
+
     /// The node with this id.
     pub fn node(&self, n: NodeId) -> &Node {
         &self.nodes[n.idx()]
@@ -518,23 +530,9 @@ impl ReebGraph {
 
     /// Connected components of the graph itself, by union-find over arcs.
     pub fn graph_components(&self) -> usize {
-        let mut parent: Vec<u32> = (0..self.nodes.len() as u32).collect();
-        fn find(p: &mut [u32], mut x: u32) -> u32 {
-            while p[x as usize] != x {
-                p[x as usize] = p[p[x as usize] as usize];
-                x = p[x as usize];
-            }
-            x
-        }
-        let mut count = self.nodes.len();
-        for a in &self.arcs {
-            let (x, y) = (find(&mut parent, a.from.0), find(&mut parent, a.to.0));
-            if x != y {
-                parent[x as usize] = y;
-                count -= 1;
-            }
-        }
-        count
+        let mut uf = crate::union_find::UnionFind::new(self.nodes.len());
+        let joins = self.arcs.iter().filter(|a| uf.union(a.from.0, a.to.0)).count();
+        self.nodes.len() - joins
     }
 
     /// The cheap checks run on every graph (module doc, "Checks"), with the

@@ -15,6 +15,7 @@
 use crate::field::ScalarField;
 use crate::field::critical::{CriticalKind, classify_all};
 use crate::mesh::{ManifoldMesh, VertexId};
+use crate::union_find::UnionFind;
 
 use super::{Place, ReebGraph};
 
@@ -63,26 +64,6 @@ pub fn labelled(g: &ReebGraph) -> LabelledGraph {
     LabelledGraph { nodes, arcs }
 }
 
-struct Uf(Vec<u32>);
-impl Uf {
-    fn new(n: usize) -> Self {
-        Uf((0..n as u32).collect())
-    }
-    fn find(&mut self, mut x: u32) -> u32 {
-        while self.0[x as usize] != x {
-            self.0[x as usize] = self.0[self.0[x as usize] as usize];
-            x = self.0[x as usize];
-        }
-        x
-    }
-    fn union(&mut self, a: u32, b: u32) {
-        let (a, b) = (self.find(a), self.find(b));
-        if a != b {
-            self.0[a as usize] = b;
-        }
-    }
-}
-
 const NIL: u32 = u32::MAX;
 
 /// The reference graph of `f` on `mesh`. Panics when its own consistency
@@ -128,7 +109,7 @@ pub fn reference_graph(mesh: &ManifoldMesh, f: &ScalarField) -> LabelledGraph {
     }
 
     // Interval components get global ids; `classes` unions them.
-    let mut classes = Uf::new(0);
+    let mut classes = UnionFind::new(0);
     let mut starts: Vec<u32> = Vec::new(); // per component: start vertex or NIL
     let mut ends: Vec<u32> = Vec::new();
     let mut members: Vec<Vec<u32>> = Vec::new(); // regular vertices per component
@@ -140,7 +121,7 @@ pub fn reference_graph(mesh: &ManifoldMesh, f: &ScalarField) -> LabelledGraph {
         let mut cur = vec![NIL; ne];
         if j + 1 < k {
             let (lo, hi) = (cr[j], cr[j + 1]);
-            let mut uf = Uf::new(ne);
+            let mut uf = UnionFind::new(ne);
             for &(x, y, b, d) in &junctions {
                 if b < hi && d > lo {
                     uf.union(x, y);
@@ -159,9 +140,7 @@ pub fn reference_graph(mesh: &ManifoldMesh, f: &ScalarField) -> LabelledGraph {
                     cur[e] = id_of_root[root];
                 }
             }
-            classes
-                .0
-                .extend(classes.0.len() as u32..starts.len() as u32);
+            classes.grow(starts.len());
             // Regular vertices strictly inside the interval.
             for r in lo + 1..hi {
                 let v = by_rank[r as usize];

@@ -365,24 +365,16 @@ fn level_components(
             id.insert(*e, n);
         }
     }
-    let mut parent: Vec<u32> = (0..id.len() as u32).collect();
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            x = p[x as usize];
-        }
-        x
-    }
+    let mut uf = crate::union_find::UnionFind::new(id.len());
     for t in m.faces() {
         let c: Vec<u32> = (0..3)
             .filter_map(|k| id.get(&key(t[k], t[(k + 1) % 3])).copied())
             .collect();
         if c.len() == 2 {
-            let (a, b) = (find(&mut parent, c[0]), find(&mut parent, c[1]));
-            parent[a as usize] = b;
+            uf.union(c[0], c[1]);
         }
     }
-    id.into_iter()
-        .map(|(e, i)| (e, find(&mut parent, i)))
+    id.into_iter().map(|(e, i)| (e, uf.find(i)))
         .collect()
 }
 

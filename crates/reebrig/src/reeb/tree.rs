@@ -110,74 +110,162 @@ fn classify_ring(ring: &[u32], r: u32) -> Critical {
 /// With `keep` (per component of `mesh`), only the kept components are in
 /// the graph (they must be closed of genus 0), and the other vertices'
 /// places are left as `Place::Node(NodeId(u32::MAX))`.
+///
+/// Steps: the order and the rings in rank space, the join and split
+/// trees, their merge by peeling leaves, then the labelling.
 pub(super) fn contour_tree(
     mesh: &ManifoldMesh,
     f: &ScalarField,
     unfolded: Option<&UnfoldedFaces>,
     keep: Option<&[bool]>,
 ) -> Result<(ReebGraph, SweepStats), ReebError> {
-    let origin = unfolded.map(|u| u.origin.as_slice());
-    let n = origin.map_or(mesh.num_vertices(), <[VertexId]>::len);
-    // The order: an unfolded vertex's copies come right after it.
-    let (sorted_u, rank_u);
-    let (sorted, rank): (&[VertexId], &[u32]) = match unfolded {
-        None => (f.sorted(), f.ranks()),
-        Some(u) => {
-            let m = mesh.num_vertices();
-            // Copies of each vertex: consecutive ids from its first copy.
-            let mut first_copy = vec![NIL; m];
-            for (i, (o, &c)) in u.origin.iter().zip(&u.copy).enumerate() {
-                if c == 1 {
-                    first_copy[o.idx()] = i as u32;
-                }
-            }
-            let mut s: Vec<VertexId> = Vec::with_capacity(n);
-            for &v in f.sorted() {
-                s.push(v);
-                let mut c = first_copy[v.idx()];
-                while c != NIL && (c as usize) < n && u.origin[c as usize] == v {
-                    s.push(VertexId(c));
-                    c += 1;
-                }
-            }
-            if s.len() != n {
-                return Err(ReebError::internal(
-                    "the copies of unfolded saddles are not consecutive",
-                ));
-            }
-            let mut r = vec![0u32; n];
-            for (i, v) in s.iter().enumerate() {
-                r[v.idx()] = i as u32;
-            }
-            sorted_u = s;
-            rank_u = r;
-            (&sorted_u, &rank_u)
-        }
-    };
-    // The caller's vertex of rank r, and whether it is not a copy.
-    let out = |r: u32| {
-        let v = sorted[r as usize];
-        origin.map_or(v, |m| m[v.idx()])
-    };
-    let is_original = |r: u32| {
-        let v = sorted[r as usize];
-        origin.is_none_or(|m| m[v.idx()] == v)
-    };
-    let faces = unfolded.map_or(mesh.faces(), |u| u.faces.as_slice());
-    let faces_r: Vec<[u32; 3]> = faces.iter().map(|t| t.map(|v| rank[v as usize])).collect();
-    // Per rank: left out (a component not kept).
-    let skipped: Vec<bool> = keep.map_or_else(Vec::new, |k| {
-        (0..n as u32)
-            .map(|r| !k[mesh.component_of(out(r))])
-            .collect()
-    });
-    let skip = |r: u32| !skipped.is_empty() && skipped[r as usize];
-    let rings = rings(n, &faces_r, |r| skip(r as u32))?;
-    let faces_bytes = faces_r.capacity() * 12;
-    drop(faces_r);
-    let ring = |v: u32| rings.bucket(v as usize);
-    let crit: Vec<Critical> = (0..n as u32).map(|r| classify_ring(ring(r), r)).collect();
+    let (space, faces_bytes) = RankSpace::new(mesh, f, unfolded, keep)?;
+    let n = space.n();
+    let mut trees = join_tree(&space);
+    let seed1 = split_tree(&space, &mut trees)?;
+    let t_bytes = std::mem::size_of_val(trees.as_slice());
+    let ct = peel_leaves(&space, trees)?;
+    let graph = label(mesh, f, &space, &ct, &seed1)?;
+    let working_bytes = t_bytes.max(faces_bytes)
+        + space.rings.start.capacity() * 4
+        + space.rings.items.capacity() * 4
+        + seed1.capacity() * 4
+        + ct.up.capacity() * 4
+        + ct.down.capacity() * 2
+        + n * 4
+        + std::mem::size_of_val(space.crit.as_slice())
+        + unfolded.map_or(0, |_| 8 * n)
+        + space.skipped.capacity()
+        + graph.output_bytes();
+    Ok((graph, SweepStats { working_bytes }))
+}
 
+/// The vertices in rank space: the order (with the copies of unfolded
+/// saddles right after their vertex), the rings and the classification
+/// of every rank, and which ranks are left out.
+struct RankSpace<'a> {
+    /// Per rank: its vertex (of the unfolded mesh when there is one).
+    sorted: std::borrow::Cow<'a, [VertexId]>,
+    /// Per vertex of the unfolded mesh: the caller's vertex.
+    origin: Option<&'a [VertexId]>,
+    /// Per rank: left out (a component not kept); empty when none is.
+    skipped: Vec<bool>,
+    /// Per rank: its neighbours' ranks, counter-clockwise.
+    rings: Csr<u32>,
+    /// Per rank: its link classification.
+    crit: Vec<Critical>,
+}
+
+impl<'a> RankSpace<'a> {
+    /// The rank space of `f` on `mesh` (unfolded by `unfolded`), and the
+    /// bytes its faces in rank space took while the rings were built.
+    fn new(
+        mesh: &ManifoldMesh,
+        f: &'a ScalarField,
+        unfolded: Option<&'a UnfoldedFaces>,
+        keep: Option<&[bool]>,
+    ) -> Result<(Self, usize), ReebError> {
+        let origin = unfolded.map(|u| u.origin.as_slice());
+        let n = origin.map_or(mesh.num_vertices(), <[VertexId]>::len);
+        let (sorted, rank_u) = match unfolded {
+            None => (std::borrow::Cow::Borrowed(f.sorted()), None),
+            Some(u) => {
+                let (s, r) = order_with_copies(mesh, f, u)?;
+                (std::borrow::Cow::Owned(s), Some(r))
+            }
+        };
+        let rank: &[u32] = rank_u.as_deref().unwrap_or(f.ranks());
+        let mut space = RankSpace {
+            sorted,
+            origin,
+            skipped: Vec::new(),
+            rings: Csr::default(),
+            crit: Vec::new(),
+        };
+        let faces = unfolded.map_or(mesh.faces(), |u| u.faces.as_slice());
+        let faces_r: Vec<[u32; 3]> = faces.iter().map(|t| t.map(|v| rank[v as usize])).collect();
+        space.skipped = keep.map_or_else(Vec::new, |k| {
+            (0..n as u32)
+                .map(|r| !k[mesh.component_of(space.out(r))])
+                .collect()
+        });
+        space.rings = rings(n, &faces_r, |r| space.skip(r as u32))?;
+        let faces_bytes = faces_r.capacity() * 12;
+        drop(faces_r);
+        space.crit = (0..n as u32)
+            .map(|r| classify_ring(space.ring(r), r))
+            .collect();
+        Ok((space, faces_bytes))
+    }
+
+    /// The number of ranks.
+    fn n(&self) -> usize {
+        self.sorted.len()
+    }
+    /// The caller's vertex of rank `r`.
+    fn out(&self, r: u32) -> VertexId {
+        let v = self.sorted[r as usize];
+        self.origin.map_or(v, |m| m[v.idx()])
+    }
+    /// Whether rank `r` is no copy of an unfolded saddle.
+    fn is_original(&self, r: u32) -> bool {
+        let v = self.sorted[r as usize];
+        self.origin.is_none_or(|m| m[v.idx()] == v)
+    }
+    /// Whether rank `r` is left out.
+    fn skip(&self, r: u32) -> bool {
+        !self.skipped.is_empty() && self.skipped[r as usize]
+    }
+    /// The ring of rank `r`.
+    fn ring(&self, r: u32) -> &[u32] {
+        self.rings.bucket(r as usize)
+    }
+}
+
+/// The order of the unfolded mesh (an unfolded vertex's copies come right
+/// after it) as (vertex per rank, rank per vertex).
+///
+/// # Errors
+/// [`ReebError::Internal`] when the copies are not numbered consecutively.
+fn order_with_copies(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    u: &UnfoldedFaces,
+) -> Result<(Vec<VertexId>, Vec<u32>), ReebError> {
+    let n = u.origin.len();
+    let m = mesh.num_vertices();
+    // Copies of each vertex: consecutive ids from its first copy.
+    let mut first_copy = vec![NIL; m];
+    for (i, (o, &c)) in u.origin.iter().zip(&u.copy).enumerate() {
+        if c == 1 {
+            first_copy[o.idx()] = i as u32;
+        }
+    }
+    let mut s: Vec<VertexId> = Vec::with_capacity(n);
+    for &v in f.sorted() {
+        s.push(v);
+        let mut c = first_copy[v.idx()];
+        while c != NIL && (c as usize) < n && u.origin[c as usize] == v {
+            s.push(VertexId(c));
+            c += 1;
+        }
+    }
+    if s.len() != n {
+        return Err(ReebError::internal(
+            "the copies of unfolded saddles are not consecutive",
+        ));
+    }
+    let mut r = vec![0u32; n];
+    for (i, v) in s.iter().enumerate() {
+        r[v.idx()] = i as u32;
+    }
+    Ok((s, r))
+}
+
+/// The join tree: the root of a sublevel component is its latest vertex
+/// (a union-find whose root the caller picks).
+fn join_tree(space: &RankSpace<'_>) -> Vec<Vtx> {
+    let n = space.n();
     let mut t = vec![
         Vtx {
             jt_parent: NIL,
@@ -190,16 +278,12 @@ pub(super) fn contour_tree(
         };
         n
     ];
-    // The first upper neighbour of up-slot 1 (slot 0's is the first upper
-    // neighbour), NIL when there is one slot.
-    let mut seed1 = vec![NIL; n];
     let mut uf = UnionFind::new(n);
-    // Join tree: the root of a sublevel component is its latest vertex.
     for v in 0..n as u32 {
-        if skip(v) {
+        if space.skip(v) {
             continue;
         }
-        for &u in ring(v) {
+        for &u in space.ring(v) {
             if u < v {
                 let r = uf.find(u);
                 if r != v {
@@ -211,13 +295,24 @@ pub(super) fn contour_tree(
             }
         }
     }
-    uf.reset(n);
-    // Split tree, slots in the order of their first upper neighbour.
+    t
+}
+
+/// The split tree into `t`, slots in the order of their first upper
+/// neighbour. Returns, per rank, the first upper neighbour of up-slot 1
+/// (slot 0's is the first upper neighbour), NIL when there is one slot.
+///
+/// # Errors
+/// [`ReebError::Internal`] when a vertex has more than two contours above.
+fn split_tree(space: &RankSpace<'_>, t: &mut [Vtx]) -> Result<Vec<u32>, ReebError> {
+    let n = space.n();
+    let mut seed1 = vec![NIL; n];
+    let mut uf = UnionFind::new(n);
     for v in (0..n as u32).rev() {
-        if skip(v) {
+        if space.skip(v) {
             continue;
         }
-        for &w in ring(v) {
+        for &w in space.ring(v) {
             if w > v {
                 let r = uf.find(w);
                 if r != v {
@@ -225,7 +320,7 @@ pub(super) fn contour_tree(
                     if s >= 2 {
                         return Err(ReebError::internal(format!(
                             "{} has more than two contours above it on a genus-0 surface",
-                            out(v)
+                            space.out(v)
                         )));
                     }
                     if s == 1 {
@@ -240,22 +335,36 @@ pub(super) fn contour_tree(
             }
         }
     }
-    drop(uf);
-    // Merge by peeling leaves. `up[2v + s]`: the contour-tree neighbour
-    // above `v` in slot `s`; `ct_down[v]`: neighbours below.
+    Ok(seed1)
+}
+
+/// The contour tree as the merge of the join and split trees leaves it.
+struct ContourTree {
+    /// `up[2v + s]`: the contour-tree neighbour above `v` in slot `s`.
+    up: Vec<u32>,
+    /// Per rank: its number of neighbours below.
+    down: Vec<u16>,
+}
+
+/// Merges the join and split trees `t` by peeling leaves.
+///
+/// # Errors
+/// [`ReebError::Internal`] for a leaf without a parent.
+fn peel_leaves(space: &RankSpace<'_>, mut t: Vec<Vtx>) -> Result<ContourTree, ReebError> {
+    let n = space.n();
     let mut up = vec![NIL; 2 * n];
     let mut ct_down = vec![0u16; n];
     let leaf = |x: &Vtx| (x.st_up == 0 && x.jt_down == 1) || (x.st_up == 1 && x.jt_down == 0);
     let mut queue: Vec<u32> = (0..n as u32).filter(|&x| leaf(&t[x as usize])).collect();
     while let Some(x) = queue.pop() {
         let tx = t[x as usize];
-        if tx.st_up == 0 && tx.jt_down == 1 {
+        let y = if tx.st_up == 0 && tx.jt_down == 1 {
             // Upper leaf: its edge goes down to its split-tree parent.
             let y = tx.st_parent;
             if y == NIL {
                 return Err(ReebError::internal(format!(
                     "upper leaf {} has no split-tree parent",
-                    out(x)
+                    space.out(x)
                 )));
             }
             up[2 * y as usize + tx.slot as usize] = x;
@@ -269,11 +378,7 @@ pub(super) fn contour_tree(
             if tx.jt_parent != NIL {
                 t[tx.jt_parent as usize].jt_xor ^= x ^ c;
             }
-            t[x as usize].jt_down = 0;
-            t[x as usize].st_up = 0;
-            if leaf(&t[y as usize]) {
-                queue.push(y);
-            }
+            y
         } else if tx.st_up == 1 && tx.jt_down == 0 {
             // Lower leaf: its edge goes up to its join-tree parent, in the
             // slot of its remaining split-tree child.
@@ -281,7 +386,7 @@ pub(super) fn contour_tree(
             if y == NIL {
                 return Err(ReebError::internal(format!(
                     "lower leaf {} has no join-tree parent",
-                    out(x)
+                    space.out(x)
                 )));
             }
             let c = tx.st_xor;
@@ -296,20 +401,36 @@ pub(super) fn contour_tree(
             if tx.st_parent != NIL {
                 t[tx.st_parent as usize].st_xor ^= x ^ c;
             }
-            t[x as usize].jt_down = 0;
-            t[x as usize].st_up = 0;
-            if leaf(&t[y as usize]) {
-                queue.push(y);
-            }
+            y
+        } else {
+            continue;
+        };
+        t[x as usize].jt_down = 0;
+        t[x as usize].st_up = 0;
+        if leaf(&t[y as usize]) {
+            queue.push(y);
         }
     }
-    let t_bytes = std::mem::size_of_val(t.as_slice());
-    drop(t);
+    Ok(ContourTree { up, down: ct_down })
+}
 
-    // Labelling: nodes in increasing order, arcs as chains above each node.
-    // A tree per component: fewer arcs than nodes.
+/// The labelling: nodes in increasing order, arcs as the chains of regular
+/// vertices above each node (a tree per component: fewer arcs than nodes).
+///
+/// # Errors
+/// [`ReebError::Internal`] where the tree disagrees with the link
+/// classification.
+fn label(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    space: &RankSpace<'_>,
+    ct: &ContourTree,
+    seed1: &[u32],
+) -> Result<ReebGraph, ReebError> {
+    let n = space.n();
+    let (crit, up) = (&space.crit, &ct.up);
     let ncrit = (0..n as u32)
-        .filter(|&r| !skip(r) && crit[r as usize].kind != CriticalKind::Regular)
+        .filter(|&r| !space.skip(r) && crit[r as usize].kind != CriticalKind::Regular)
         .count();
     let mut nodes: Vec<Node> = Vec::with_capacity(ncrit);
     let mut arcs: Vec<Arc> = Vec::with_capacity(ncrit);
@@ -317,13 +438,13 @@ pub(super) fn contour_tree(
     let mut node_of = vec![NIL; n];
     let mut chain: Vec<VertexId> = Vec::new();
     for v in 0..n as u32 {
-        if skip(v) {
+        if space.skip(v) {
             continue;
         }
         let vi = v as usize;
         let c = &crit[vi];
         let slots = u32::from(up[2 * vi] != NIL) + u32::from(up[2 * vi + 1] != NIL);
-        let down = u32::from(ct_down[vi]);
+        let down = u32::from(ct.down[vi]);
         let consistent = match c.kind {
             CriticalKind::Minimum => down == 0 && slots == 1,
             CriticalKind::Maximum => slots == 0 && down == 1,
@@ -333,11 +454,11 @@ pub(super) fn contour_tree(
         if !consistent || (slots == 2) != (seed1[vi] != NIL) || (slots > 0 && up[2 * vi] == NIL) {
             return Err(ReebError::internal(format!(
                 "{} is classified {:?} but the contour tree has {down} arcs below and {slots} above",
-                out(v),
+                space.out(v),
                 c.kind
             )));
         }
-        let ov = out(v);
+        let ov = space.out(v);
         if c.kind == CriticalKind::Regular {
             if !matches!(vertex_arc[ov.idx()], Place::Arc(_)) {
                 return Err(ReebError::internal(format!(
@@ -359,12 +480,12 @@ pub(super) fn contour_tree(
             value: f.value(ov),
             component: mesh.component_of(ov) as u32,
         });
-        if is_original(v) {
+        if space.is_original(v) {
             vertex_arc[ov.idx()] = Place::Node(node);
         }
         for s in 0..slots as usize {
             let w = if s == 0 {
-                ring(v).iter().copied().find(|&w| w > v).unwrap_or(NIL)
+                space.ring(v).iter().copied().find(|&w| w > v).unwrap_or(NIL)
             } else {
                 seed1[vi]
             };
@@ -380,7 +501,7 @@ pub(super) fn contour_tree(
                 if crit[x as usize].kind != CriticalKind::Regular {
                     break;
                 }
-                let ox = out(x);
+                let ox = space.out(x);
                 chain.push(ox);
                 vertex_arc[ox.idx()] = Place::Arc(ArcId(a));
                 x = up[2 * x as usize];
@@ -391,36 +512,17 @@ pub(super) fn contour_tree(
                 to: NodeId(x),
                 // One allocation of the exact size per arc.
                 vertices: chain.to_vec(),
-                seed: [ov, out(w)],
+                seed: [ov, space.out(w)],
             });
         }
     }
     for a in &mut arcs {
         a.to = NodeId(node_of[a.to.idx()]);
     }
-    let working_bytes = t_bytes.max(faces_bytes)
-        + rings.start.capacity() * 4
-        + rings.items.capacity() * 4
-        + seed1.capacity() * 4
-        + up.capacity() * 4
-        + ct_down.capacity() * 2
-        + node_of.capacity() * 4
-        + std::mem::size_of_val(crit.as_slice())
-        + unfolded.map_or(0, |_| 8 * n)
-        + skipped.capacity()
-        + vertex_arc.capacity() * std::mem::size_of::<Place>()
-        + arcs
-            .iter()
-            .map(|a| a.vertices.capacity() * 4 + std::mem::size_of::<Arc>())
-            .sum::<usize>()
-        + nodes.capacity() * std::mem::size_of::<Node>();
-    Ok((
-        ReebGraph {
-            nodes,
-            arcs,
-            vertex_arc,
-            components: mesh.components().len(),
-        },
-        SweepStats { working_bytes },
-    ))
+    Ok(ReebGraph {
+        nodes,
+        arcs,
+        vertex_arc,
+        components: mesh.components().len(),
+    })
 }

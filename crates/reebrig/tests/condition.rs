@@ -26,10 +26,15 @@ impl Lcg {
 }
 
 fn soup(m: &ManifoldMesh) -> RawMesh {
-    RawMesh {
-        positions: m.positions().to_vec(),
-        faces: m.faces().to_vec(),
-        non_triangle_faces: 0,
+    RawMesh::from(m)
+}
+
+/// The topology error that conditioning `raw` with `opts` leaves (a step
+/// switched off); panics on any other result.
+fn topology_error(raw: &RawMesh, opts: &ConditionOptions) -> TopologyError {
+    match condition(raw, opts) {
+        Err(ConditionError::Topology(e)) => e,
+        other => panic!("expected a topology error, got {other:?}"),
     }
 }
 
@@ -549,20 +554,16 @@ fn bad_input_and_switched_off_steps_give_named_errors() {
         ..Default::default()
     };
     assert!(matches!(
-        condition(&raw, &off),
-        Err(ConditionError::Topology(
-            TopologyError::DegenerateFace { .. }
-        ))
+        topology_error(&raw, &off),
+        TopologyError::DegenerateFace { .. }
     ));
     let off = ConditionOptions {
         split_non_manifold: false,
         ..Default::default()
     };
     assert!(matches!(
-        condition(&bow_tie(2), &off),
-        Err(ConditionError::Topology(
-            TopologyError::NonManifoldVertex { .. }
-        ))
+        topology_error(&bow_tie(2), &off),
+        TopologyError::NonManifoldVertex { .. }
     ));
     let mut flipped = soup(&icosphere(1.0, 0));
     flipped.faces[0].swap(1, 2);
@@ -571,9 +572,7 @@ fn bad_input_and_switched_off_steps_give_named_errors() {
         ..Default::default()
     };
     assert!(matches!(
-        condition(&flipped, &off),
-        Err(ConditionError::Topology(
-            TopologyError::InconsistentOrientation { .. }
-        ))
+        topology_error(&flipped, &off),
+        TopologyError::InconsistentOrientation { .. }
     ));
 }

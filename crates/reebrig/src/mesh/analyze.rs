@@ -167,11 +167,78 @@ pub fn analyze(raw: &RawMesh) -> TopologyReport {
         .filter(|t| t.iter().all(|&v| (v as usize) < nv))
         .collect();
     let nf = faces.len();
+    let VertexComponents {
+        referenced,
+        comp_of,
+        mut comps,
+    } = vertex_components(&faces, nv);
+    let groups = EdgeGroups::new(&faces);
+    let edges = count_edges(&faces, &groups, &comp_of, &mut comps);
+    let loops_of = boundary_loops(nv, &edges.boundary_graph, &comp_of, comps.len());
+    let nmv = non_manifold_vertices(&faces, nv);
+    for &v in &nmv {
+        comps[comp_of[v as usize] as usize].non_manifold_vertices += 1;
+    }
+    for f in non_orientable_faces(&faces, &groups) {
+        comps[comp_of[faces[f as usize][0] as usize] as usize].orientable = false;
+    }
+    for (c, l) in comps.iter_mut().zip(&loops_of) {
+        c.boundary_loops = *l as usize;
+        c.closed = c.boundary_edges == 0 && c.non_manifold_edges == 0;
+        c.euler_characteristic = c.vertices as i64 - c.edges as i64 + c.faces as i64;
+        let manifold = c.non_manifold_edges == 0 && c.non_manifold_vertices == 0;
+        c.genus = (manifold && c.orientable)
+            .then(|| (2 - c.boundary_loops as i64 - c.euler_characteristic) / 2);
+    }
 
-    // Vertex components (union-find over face corners).
+    let referenced_count = referenced.iter().filter(|&&r| r).count();
+    let why = genus_undefined(nf, &edges, !nmv.is_empty(), &comps);
+    let genus = why
+        .is_empty()
+        .then(|| comps.iter().map(|c| c.genus.unwrap_or(0)).sum());
+    TopologyReport {
+        vertices: nv,
+        faces: raw.faces.len(),
+        edges: edges.edges,
+        non_triangle_faces: raw.non_triangle_faces,
+        unreferenced_vertices: nv - referenced_count,
+        components: comps.len(),
+        boundary_loops: loops_of.iter().sum::<i64>() as usize,
+        boundary_edges: edges.boundary,
+        non_manifold_edges: edges.non_manifold,
+        non_manifold_vertices: nmv.len(),
+        inconsistent_edges: edges.inconsistent,
+        non_orientable_components: comps.iter().filter(|c| !c.orientable).count(),
+        duplicate_positions: duplicate_positions(&raw.positions),
+        degenerate_faces: raw
+            .faces
+            .iter()
+            .filter(|t| is_degenerate(&raw.positions, t))
+            .count(),
+        closed: edges.boundary == 0 && edges.non_manifold == 0,
+        euler_characteristic: referenced_count as i64 - edges.edges as i64 + nf as i64,
+        genus,
+        genus_undefined: why,
+        per_component: comps,
+    }
+}
+
+/// The components of a soup through shared vertex indices.
+struct VertexComponents {
+    /// Per vertex (#V): used by a face.
+    referenced: Vec<bool>,
+    /// Per vertex (#V): its component, NONE when unreferenced.
+    comp_of: Vec<u32>,
+    /// Per component, ordered by smallest vertex: its vertex and face
+    /// counts (the rest filled in later).
+    comps: Vec<ComponentReport>,
+}
+
+/// Vertex components by union-find over face corners.
+fn vertex_components(faces: &[[u32; 3]], nv: usize) -> VertexComponents {
     let mut uf = UnionFind::new(nv);
     let mut referenced = vec![false; nv];
-    for t in &faces {
+    for t in faces {
         for &v in t {
             referenced[v as usize] = true;
         }
@@ -206,45 +273,77 @@ pub fn analyze(raw: &RawMesh) -> TopologyReport {
         comp_of[v] = c;
         comps[c as usize].vertices += 1;
     }
-    for t in &faces {
+    for t in faces {
         comps[comp_of[t[0] as usize] as usize].faces += 1;
     }
+    VertexComponents {
+        referenced,
+        comp_of,
+        comps,
+    }
+}
 
-    // Edges: sort half-edges by undirected key.
-    let groups = EdgeGroups::new(&faces);
-    let mut boundary_graph: Vec<[u32; 2]> = Vec::new();
-    let mut n_edges = 0;
-    let mut n_boundary = 0;
-    let mut n_nonmanifold = 0;
-    let mut n_inconsistent = 0;
+/// The edge counts of a soup (see the module doc for each kind).
+struct EdgeCounts {
+    edges: usize,
+    boundary: usize,
+    non_manifold: usize,
+    inconsistent: usize,
+    /// The boundary edges.
+    boundary_graph: Vec<[u32; 2]>,
+}
+
+/// Counts the edges of each kind, over the soup and into each component.
+fn count_edges(
+    faces: &[[u32; 3]],
+    groups: &EdgeGroups,
+    comp_of: &[u32],
+    comps: &mut [ComponentReport],
+) -> EdgeCounts {
+    let mut n = EdgeCounts {
+        edges: 0,
+        boundary: 0,
+        non_manifold: 0,
+        inconsistent: 0,
+        boundary_graph: Vec::new(),
+    };
     for g in groups.iter() {
         let [a, b] = groups.key(g);
         let c = &mut comps[comp_of[a as usize] as usize];
-        n_edges += 1;
+        n.edges += 1;
         c.edges += 1;
         match g.len() {
             1 => {
-                n_boundary += 1;
+                n.boundary += 1;
                 c.boundary_edges += 1;
-                boundary_graph.push([a, b]);
+                n.boundary_graph.push([a, b]);
             }
             2 => {
-                if from(&faces, g[0].1) == from(&faces, g[1].1) {
-                    n_inconsistent += 1;
+                if from(faces, g[0].1) == from(faces, g[1].1) {
+                    n.inconsistent += 1;
                 }
             }
             _ => {
-                n_nonmanifold += 1;
+                n.non_manifold += 1;
                 c.non_manifold_edges += 1;
             }
         }
     }
+    n
+}
 
-    // Boundary loops: cycle rank of the boundary graph, per component.
+/// Boundary loops per component (#components): the cycle rank
+/// `E_b - V_b + C_b` of the boundary graph.
+fn boundary_loops(
+    nv: usize,
+    boundary_graph: &[[u32; 2]],
+    comp_of: &[u32],
+    ncomps: usize,
+) -> Vec<i64> {
     let mut buf = UnionFind::new(nv);
     let mut on_boundary = vec![false; nv];
-    let mut loops_of = vec![0i64; comps.len()];
-    for &[a, b] in &boundary_graph {
+    let mut loops_of = vec![0i64; ncomps];
+    for &[a, b] in boundary_graph {
         let c = comp_of[a as usize] as usize;
         loops_of[c] += 1; // + E_b
         for v in [a, b] {
@@ -260,74 +359,33 @@ pub fn analyze(raw: &RawMesh) -> TopologyReport {
             loops_of[comp_of[v] as usize] += 1; // + C_b
         }
     }
+    loops_of
+}
 
-    // Non-manifold vertices: fans through edges at the vertex.
-    let nmv = non_manifold_vertices(&faces, nv);
-    for &v in &nmv {
-        comps[comp_of[v as usize] as usize].non_manifold_vertices += 1;
-    }
-
-    // Orientability: BFS over faces across edges with exactly 2 faces.
-    for f in non_orientable_faces(&faces, &groups) {
-        comps[comp_of[faces[f as usize][0] as usize] as usize].orientable = false;
-    }
-
-    for (c, l) in comps.iter_mut().zip(&loops_of) {
-        c.boundary_loops = *l as usize;
-        c.closed = c.boundary_edges == 0 && c.non_manifold_edges == 0;
-        c.euler_characteristic = c.vertices as i64 - c.edges as i64 + c.faces as i64;
-        let manifold = c.non_manifold_edges == 0 && c.non_manifold_vertices == 0;
-        c.genus = (manifold && c.orientable)
-            .then(|| (2 - c.boundary_loops as i64 - c.euler_characteristic) / 2);
-    }
-
-    let referenced_count = referenced.iter().filter(|&&r| r).count();
-    let closed = n_boundary == 0 && n_nonmanifold == 0;
+/// Why the total genus is undefined (empty when it is defined).
+fn genus_undefined(
+    nf: usize,
+    edges: &EdgeCounts,
+    non_manifold_vertices: bool,
+    comps: &[ComponentReport],
+) -> Vec<&'static str> {
     let mut why = Vec::new();
     if nf == 0 {
         why.push("no faces");
     }
-    if n_boundary > 0 {
+    if edges.boundary > 0 {
         why.push("boundary");
     }
-    if n_nonmanifold > 0 {
+    if edges.non_manifold > 0 {
         why.push("non-manifold edges");
     }
-    if !nmv.is_empty() {
+    if non_manifold_vertices {
         why.push("non-manifold vertices");
     }
     if comps.iter().any(|c| !c.orientable) {
         why.push("non-orientable");
     }
-    let genus = why
-        .is_empty()
-        .then(|| comps.iter().map(|c| c.genus.unwrap_or(0)).sum());
-
-    TopologyReport {
-        vertices: nv,
-        faces: raw.faces.len(),
-        edges: n_edges,
-        non_triangle_faces: raw.non_triangle_faces,
-        unreferenced_vertices: nv - referenced_count,
-        components: comps.len(),
-        boundary_loops: loops_of.iter().sum::<i64>() as usize,
-        boundary_edges: n_boundary,
-        non_manifold_edges: n_nonmanifold,
-        non_manifold_vertices: nmv.len(),
-        inconsistent_edges: n_inconsistent,
-        non_orientable_components: comps.iter().filter(|c| !c.orientable).count(),
-        duplicate_positions: duplicate_positions(&raw.positions),
-        degenerate_faces: raw
-            .faces
-            .iter()
-            .filter(|t| is_degenerate(&raw.positions, t))
-            .count(),
-        closed,
-        euler_characteristic: referenced_count as i64 - n_edges as i64 + nf as i64,
-        genus,
-        genus_undefined: why,
-        per_component: comps,
-    }
+    why
 }
 
 /// True when the face repeats an index or has exactly zero area. Faces with
@@ -478,6 +536,15 @@ mod tests {
     use super::*;
     use crate::shapes::{icosphere, torus};
 
+    /// A soup of these positions and faces, as a reader gives it.
+    fn soup(positions: Vec<[f64; 3]>, faces: Vec<[u32; 3]>) -> RawMesh {
+        RawMesh {
+            positions,
+            faces,
+            non_triangle_faces: 0,
+        }
+    }
+
     #[test]
     fn agrees_with_manifold_mesh_on_clean_shapes() {
         for m in [icosphere(1.0, 2), torus(2.0, 0.5, 24, 12)] {
@@ -509,11 +576,7 @@ mod tests {
             f.push([a, b, c]);
             f.push([a, c, d]);
         }
-        let r = analyze(&RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        });
+        let r = analyze(&soup(p, f));
         assert_eq!(r.boundary_edges, 8);
         assert_eq!(r.boundary_loops, 1);
         assert_eq!(r.euler_characteristic, 1);
@@ -544,11 +607,7 @@ mod tests {
             f.push([a, c, d]);
             f.push([a, d, b]);
         }
-        let r = analyze(&RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        });
+        let r = analyze(&soup(p, f));
         assert_eq!(r.non_orientable_components, 1);
         assert_eq!(r.boundary_loops, 1);
         assert_eq!(r.euler_characteristic, 0);
@@ -570,11 +629,7 @@ mod tests {
         for t in a.faces() {
             f.push(t.map(|v| if v == 0 { 0 } else { v + n }));
         }
-        let r = analyze(&RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        });
+        let r = analyze(&soup(p, f));
         assert_eq!(r.components, 1);
         assert_eq!(r.unreferenced_vertices, 1);
         assert_eq!(r.non_manifold_vertices, 1);
@@ -595,11 +650,7 @@ mod tests {
             [0., 0., 1.],
         ];
         let f = vec![[0, 1, 2], [1, 0, 3], [0, 1, 4], [0, 0, 1], [0, 1, 5]];
-        let r = analyze(&RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        });
+        let r = analyze(&soup(p, f));
         assert_eq!(r.non_manifold_edges, 1);
         assert_eq!(r.duplicate_positions, 1);
         assert_eq!(r.degenerate_faces, 1);

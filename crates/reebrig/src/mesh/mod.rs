@@ -218,6 +218,12 @@ pub mod vec3 {
         (add(add(a, scale(ab, v)), scale(ac, w)), [1.0 - v - w, v, w])
     }
 
+    /// Distance from `p` to the triangle `abc`: the distance to
+    /// [`closest_on_triangle`].
+    pub fn point_triangle_distance(p: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
+        dist(p, closest_on_triangle(p, a, b, c).0)
+    }
+
     /// Distance from `x` to the segment `[a, b]` (a point when `a == b`).
     pub fn point_segment_distance(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
         let ab = sub(b, a);

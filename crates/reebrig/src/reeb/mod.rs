@@ -531,7 +531,11 @@ impl ReebGraph {
     /// Connected components of the graph itself, by union-find over arcs.
     pub fn graph_components(&self) -> usize {
         let mut uf = crate::union_find::UnionFind::new(self.nodes.len());
-        let joins = self.arcs.iter().filter(|a| uf.union(a.from.0, a.to.0)).count();
+        let joins = self
+            .arcs
+            .iter()
+            .filter(|a| uf.union(a.from.0, a.to.0))
+            .count();
         self.nodes.len() - joins
     }
 

@@ -66,6 +66,174 @@ pub fn labelled(g: &ReebGraph) -> LabelledGraph {
 
 const NIL: u32 = u32::MAX;
 
+/// The mesh as the reference sees it: every edge with the ranks of its
+/// ends, every junction with the ranks it lives between, the edges of
+/// every vertex.
+struct Pieces {
+    /// Per edge: (lower rank, upper rank, end, end).
+    edges: Vec<(u32, u32, u32, u32)>,
+    /// Per face, two junctions: (edge, edge, birth rank, death rank).
+    junctions: Vec<(u32, u32, u32, u32)>,
+    /// Per vertex: its incident edges.
+    inc: Vec<Vec<u32>>,
+}
+
+impl Pieces {
+    fn new(mesh: &ManifoldMesh, rank: &[u32]) -> Self {
+        let edges: Vec<(u32, u32, u32, u32)> = mesh
+            .edges()
+            .iter()
+            .map(|e| {
+                let (ra, rb) = (rank[e[0] as usize], rank[e[1] as usize]);
+                (ra.min(rb), ra.max(rb), e[0], e[1])
+            })
+            .collect();
+        let edge_index = |a: u32, b: u32| -> u32 {
+            mesh.edges()
+                .binary_search(&[a.min(b), a.max(b)])
+                .expect("face edge") as u32
+        };
+        let mut junctions = Vec::new();
+        for t in mesh.faces() {
+            let mut c = *t;
+            c.sort_by_key(|&v| rank[v as usize]);
+            let (a, b, cc) = (c[0], c[1], c[2]);
+            let (ra, rb, rc) = (rank[a as usize], rank[b as usize], rank[cc as usize]);
+            junctions.push((edge_index(a, b), edge_index(a, cc), ra, rb));
+            junctions.push((edge_index(a, cc), edge_index(b, cc), rb, rc));
+        }
+        let mut inc: Vec<Vec<u32>> = vec![Vec::new(); mesh.num_vertices()];
+        for (i, e) in edges.iter().enumerate() {
+            inc[e.2 as usize].push(i as u32);
+            inc[e.3 as usize].push(i as u32);
+        }
+        Pieces {
+            edges,
+            junctions,
+            inc,
+        }
+    }
+}
+
+/// The components of every interval so far (global ids) and the classes
+/// they are matched into.
+#[derive(Default)]
+struct Intervals {
+    /// Unions the components of one arc.
+    classes: UnionFind,
+    /// Per component: the vertex it starts at, or NIL.
+    starts: Vec<u32>,
+    /// Per component: the vertex it ends at, or NIL.
+    ends: Vec<u32>,
+    /// Per component: its regular vertices.
+    members: Vec<Vec<u32>>,
+}
+
+impl Intervals {
+    /// The components of the open interval `(lo, hi)` of ranks: per edge
+    /// (#E), the id of its component, NIL for the edges not alive in it.
+    fn components(&mut self, p: &Pieces, by_rank: &[VertexId], lo: u32, hi: u32) -> Vec<u32> {
+        let ne = p.edges.len();
+        let mut cur = vec![NIL; ne];
+        let mut uf = UnionFind::new(ne);
+        for &(x, y, b, d) in &p.junctions {
+            if b < hi && d > lo {
+                uf.union(x, y);
+            }
+        }
+        let mut id_of_root = vec![NIL; ne];
+        for (e, &(r0, r1, _, _)) in p.edges.iter().enumerate() {
+            if r0 < hi && r1 > lo {
+                let root = uf.find(e as u32) as usize;
+                if id_of_root[root] == NIL {
+                    id_of_root[root] = self.starts.len() as u32;
+                    self.starts.push(NIL);
+                    self.ends.push(NIL);
+                    self.members.push(Vec::new());
+                }
+                cur[e] = id_of_root[root];
+            }
+        }
+        self.classes.grow(self.starts.len());
+        // Regular vertices strictly inside the interval.
+        for r in lo + 1..hi {
+            let v = by_rank[r as usize];
+            let ids: Vec<u32> = p.inc[v.idx()].iter().map(|&e| cur[e as usize]).collect();
+            assert!(ids.iter().all(|&x| x == ids[0] && x != NIL));
+            self.members[ids[0] as usize].push(v.0);
+        }
+        cur
+    }
+
+    /// Across critical vertex `c` of rank `rc`: the components below
+    /// (`prev`) and above (`cur`) that touch `c` end, resp. start, there;
+    /// the others are matched through the edges that cross the level.
+    fn cross(&mut self, p: &Pieces, c: VertexId, rc: u32, prev: &[u32], cur: &[u32]) {
+        let mut marked_prev = Vec::new();
+        let mut marked_cur = Vec::new();
+        for &e in &p.inc[c.idx()] {
+            let (r0, _, _, _) = p.edges[e as usize];
+            if r0 < rc {
+                marked_prev.push(prev[e as usize]);
+            } else {
+                marked_cur.push(cur[e as usize]);
+            }
+        }
+        for &x in &marked_prev {
+            assert!(x != NIL);
+            assert!(self.ends[x as usize] == NIL || self.ends[x as usize] == c.0);
+            self.ends[x as usize] = c.0;
+        }
+        for &y in &marked_cur {
+            assert!(y != NIL);
+            self.starts[y as usize] = c.0;
+        }
+        for (e, &(r0, r1, _, _)) in p.edges.iter().enumerate() {
+            if r0 < rc && rc < r1 {
+                let (x, y) = (prev[e], cur[e]);
+                let mx = marked_prev.contains(&x);
+                let my = marked_cur.contains(&y);
+                assert_eq!(mx, my, "a contour touches {c} on one side only");
+                if !mx {
+                    assert!(x != NIL && y != NIL);
+                    self.classes.union(x, y);
+                }
+            }
+        }
+    }
+
+    /// The arcs: each class, with one start, one end and its members.
+    fn arcs(mut self) -> Vec<(VertexId, VertexId, Vec<VertexId>)> {
+        let n = self.starts.len();
+        let mut from = vec![NIL; n];
+        let mut to = vec![NIL; n];
+        let mut verts: Vec<Vec<VertexId>> = vec![Vec::new(); n];
+        for i in 0..n {
+            let r = self.classes.find(i as u32) as usize;
+            if self.starts[i] != NIL {
+                assert_eq!(from[r], NIL, "an arc starts twice");
+                from[r] = self.starts[i];
+            }
+            if self.ends[i] != NIL {
+                assert_eq!(to[r], NIL, "an arc ends twice");
+                to[r] = self.ends[i];
+            }
+            verts[r].extend(self.members[i].iter().map(|&v| VertexId(v)));
+        }
+        let mut arcs = Vec::new();
+        for i in 0..n {
+            if self.classes.find(i as u32) as usize == i {
+                assert!(from[i] != NIL && to[i] != NIL, "an arc without an end");
+                let mut vs = std::mem::take(&mut verts[i]);
+                vs.sort();
+                arcs.push((VertexId(from[i]), VertexId(to[i]), vs));
+            }
+        }
+        arcs.sort();
+        arcs
+    }
+}
+
 /// The reference graph of `f` on `mesh`. Panics when its own consistency
 /// assertions fail (test code).
 pub fn reference_graph(mesh: &ManifoldMesh, f: &ScalarField) -> LabelledGraph {
@@ -77,139 +245,22 @@ pub fn reference_graph(mesh: &ManifoldMesh, f: &ScalarField) -> LabelledGraph {
         .collect();
     cr.sort();
     let by_rank = f.sorted();
-    let edges: Vec<(u32, u32, u32, u32)> = mesh
-        .edges()
-        .iter()
-        .map(|e| {
-            let (ra, rb) = (rank[e[0] as usize], rank[e[1] as usize]);
-            (ra.min(rb), ra.max(rb), e[0], e[1])
-        })
-        .collect();
-    let edge_index = |a: u32, b: u32| -> u32 {
-        mesh.edges()
-            .binary_search(&[a.min(b), a.max(b)])
-            .expect("face edge") as u32
-    };
-    // Junctions: (edge, edge, birth rank, death rank).
-    let mut junctions = Vec::new();
-    for t in mesh.faces() {
-        let mut c = *t;
-        c.sort_by_key(|&v| rank[v as usize]);
-        let (a, b, cc) = (c[0], c[1], c[2]);
-        let (ra, rb, rc) = (rank[a as usize], rank[b as usize], rank[cc as usize]);
-        junctions.push((edge_index(a, b), edge_index(a, cc), ra, rb));
-        junctions.push((edge_index(a, cc), edge_index(b, cc), rb, rc));
-    }
-    let ne = edges.len();
-    // Per-vertex incident edges.
-    let mut inc: Vec<Vec<u32>> = vec![Vec::new(); mesh.num_vertices()];
-    for (i, e) in edges.iter().enumerate() {
-        inc[e.2 as usize].push(i as u32);
-        inc[e.3 as usize].push(i as u32);
-    }
-
-    // Interval components get global ids; `classes` unions them.
-    let mut classes = UnionFind::new(0);
-    let mut starts: Vec<u32> = Vec::new(); // per component: start vertex or NIL
-    let mut ends: Vec<u32> = Vec::new();
-    let mut members: Vec<Vec<u32>> = Vec::new(); // regular vertices per component
+    let pieces = Pieces::new(mesh, rank);
+    let ne = pieces.edges.len();
+    let mut intervals = Intervals::default();
     let mut prev: Vec<u32> = vec![NIL; ne];
     let k = cr.len();
     for j in 0..k {
         let c = by_rank[cr[j] as usize];
-        // Components of interval (cr[j], cr[j+1]).
-        let mut cur = vec![NIL; ne];
-        if j + 1 < k {
-            let (lo, hi) = (cr[j], cr[j + 1]);
-            let mut uf = UnionFind::new(ne);
-            for &(x, y, b, d) in &junctions {
-                if b < hi && d > lo {
-                    uf.union(x, y);
-                }
-            }
-            let mut id_of_root = vec![NIL; ne];
-            for (e, &(r0, r1, _, _)) in edges.iter().enumerate() {
-                if r0 < hi && r1 > lo {
-                    let root = uf.find(e as u32) as usize;
-                    if id_of_root[root] == NIL {
-                        id_of_root[root] = starts.len() as u32;
-                        starts.push(NIL);
-                        ends.push(NIL);
-                        members.push(Vec::new());
-                    }
-                    cur[e] = id_of_root[root];
-                }
-            }
-            classes.grow(starts.len());
-            // Regular vertices strictly inside the interval.
-            for r in lo + 1..hi {
-                let v = by_rank[r as usize];
-                let ids: Vec<u32> = inc[v.idx()].iter().map(|&e| cur[e as usize]).collect();
-                assert!(ids.iter().all(|&x| x == ids[0] && x != NIL));
-                members[ids[0] as usize].push(v.0);
-            }
-        }
-        // Across c: mark, then match what does not touch c.
-        let mut marked_prev = Vec::new();
-        let mut marked_cur = Vec::new();
-        for &e in &inc[c.idx()] {
-            let (r0, _, _, _) = edges[e as usize];
-            if r0 < cr[j] {
-                marked_prev.push(prev[e as usize]);
-            } else {
-                marked_cur.push(cur[e as usize]);
-            }
-        }
-        for &x in &marked_prev {
-            assert!(x != NIL);
-            assert!(ends[x as usize] == NIL || ends[x as usize] == c.0);
-            ends[x as usize] = c.0;
-        }
-        for &y in &marked_cur {
-            assert!(y != NIL);
-            starts[y as usize] = c.0;
-        }
-        for (e, &(r0, r1, _, _)) in edges.iter().enumerate() {
-            if r0 < cr[j] && cr[j] < r1 {
-                let (x, y) = (prev[e], cur[e]);
-                let mx = marked_prev.contains(&x);
-                let my = marked_cur.contains(&y);
-                assert_eq!(mx, my, "a contour touches {c} on one side only");
-                if !mx {
-                    assert!(x != NIL && y != NIL);
-                    classes.union(x, y);
-                }
-            }
-        }
+        let cur = if j + 1 < k {
+            intervals.components(&pieces, by_rank, cr[j], cr[j + 1])
+        } else {
+            vec![NIL; ne]
+        };
+        intervals.cross(&pieces, c, cr[j], &prev, &cur);
         prev = cur;
     }
-    // Each class: one start, one end, its members.
-    let n = starts.len();
-    let mut from = vec![NIL; n];
-    let mut to = vec![NIL; n];
-    let mut verts: Vec<Vec<VertexId>> = vec![Vec::new(); n];
-    for i in 0..n {
-        let r = classes.find(i as u32) as usize;
-        if starts[i] != NIL {
-            assert_eq!(from[r], NIL, "an arc starts twice");
-            from[r] = starts[i];
-        }
-        if ends[i] != NIL {
-            assert_eq!(to[r], NIL, "an arc ends twice");
-            to[r] = ends[i];
-        }
-        verts[r].extend(members[i].iter().map(|&v| VertexId(v)));
-    }
-    let mut arcs = Vec::new();
-    for i in 0..n {
-        if classes.find(i as u32) as usize == i {
-            assert!(from[i] != NIL && to[i] != NIL, "an arc without an end");
-            let mut vs = std::mem::take(&mut verts[i]);
-            vs.sort();
-            arcs.push((VertexId(from[i]), VertexId(to[i]), vs));
-        }
-    }
-    arcs.sort();
+    let arcs = intervals.arcs();
     let mut nodes: Vec<VertexId> = cr.iter().map(|&r| by_rank[r as usize]).collect();
     nodes.sort();
     LabelledGraph { nodes, arcs }
@@ -223,19 +274,24 @@ pub fn reference_unfolded(mesh: &ManifoldMesh, f: &ScalarField) -> LabelledGraph
         return reference_graph(mesh, f);
     };
     let u = u.expect("unfolded mesh is manifold");
-    let g = reference_graph(&u.mesh, &u.order);
-    let o = |v: VertexId| u.origin[v.idx()];
-    let mut nodes: Vec<VertexId> = g.nodes.iter().map(|&v| o(v)).collect();
-    nodes.sort();
-    let mut arcs: Vec<_> = g
-        .arcs
-        .iter()
-        .map(|(a, b, vs)| {
-            let mut vs: Vec<VertexId> = vs.iter().map(|&v| o(v)).collect();
-            vs.sort();
-            (o(*a), o(*b), vs)
-        })
-        .collect();
-    arcs.sort();
-    LabelledGraph { nodes, arcs }
+    reference_graph(&u.mesh, &u.order).mapped(|v| u.origin[v.idx()])
+}
+
+impl LabelledGraph {
+    /// The graph with every vertex `v` renamed `to(v)`, sorted again.
+    pub fn mapped(&self, to: impl Fn(VertexId) -> VertexId) -> LabelledGraph {
+        let mut nodes: Vec<VertexId> = self.nodes.iter().map(|&v| to(v)).collect();
+        nodes.sort();
+        let mut arcs: Vec<_> = self
+            .arcs
+            .iter()
+            .map(|(a, b, vs)| {
+                let mut vs: Vec<VertexId> = vs.iter().map(|&v| to(v)).collect();
+                vs.sort();
+                (to(*a), to(*b), vs)
+            })
+            .collect();
+        arcs.sort();
+        LabelledGraph { nodes, arcs }
+    }
 }

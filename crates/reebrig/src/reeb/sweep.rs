@@ -277,7 +277,10 @@ fn update_forest(forest: &mut Forest<'_>, v: VertexId) -> Result<(), ReebError> 
     let position = |h: crate::mesh::HalfEdge, default: usize| {
         let fi = h.0 as usize / 3;
         let s = sorted_corners(&faces[fi], rank);
-        (fi, (0..3).find(|&k| faces[fi][s[k]] == v.0).unwrap_or(default))
+        (
+            fi,
+            (0..3).find(|&k| faces[fi][s[k]] == v.0).unwrap_or(default),
+        )
     };
     for h in mesh.outgoing(v) {
         match position(h, 0) {

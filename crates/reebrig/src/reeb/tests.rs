@@ -317,22 +317,9 @@ fn graph_is_invariant_under_reindexing() {
         for v in 0..n {
             inv[perm[v] as usize] = v as u32;
         }
-        let back = |x: VertexId| VertexId(inv[x.idx()]);
-        let l1 = labelled(&g1);
-        let mut nodes: Vec<_> = l1.nodes.iter().map(|&x| back(x)).collect();
-        nodes.sort();
-        let mut arcs: Vec<_> = l1
-            .arcs
-            .iter()
-            .map(|(a, b, vs)| {
-                let mut vs: Vec<_> = vs.iter().map(|&x| back(x)).collect();
-                vs.sort();
-                (back(*a), back(*b), vs)
-            })
-            .collect();
-        arcs.sort();
-        assert_eq!(nodes, g0.nodes, "{name}");
-        assert_eq!(arcs, g0.arcs, "{name}");
+        let back = labelled(&g1).mapped(|x| VertexId(inv[x.idx()]));
+        assert_eq!(back.nodes, g0.nodes, "{name}");
+        assert_eq!(back.arcs, g0.arcs, "{name}");
     }
 }
 
@@ -374,8 +361,7 @@ fn level_components(
             uf.union(c[0], c[1]);
         }
     }
-    id.into_iter().map(|(e, i)| (e, uf.find(i)))
-        .collect()
+    id.into_iter().map(|(e, i)| (e, uf.find(i))).collect()
 }
 
 #[test]

@@ -485,7 +485,12 @@ fn label(
         }
         for s in 0..slots as usize {
             let w = if s == 0 {
-                space.ring(v).iter().copied().find(|&w| w > v).unwrap_or(NIL)
+                space
+                    .ring(v)
+                    .iter()
+                    .copied()
+                    .find(|&w| w > v)
+                    .unwrap_or(NIL)
             } else {
                 seed1[vi]
             };

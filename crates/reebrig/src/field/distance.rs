@@ -47,9 +47,9 @@
 //! | [`HeatOptions::laplacian`] | `Cotan` (default, most accurate on good meshes) or a robust kind on bad ones |
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > t)` is the NaN-safe test
 
-use super::FieldError;
 use super::harmonic::HarmonicSolver;
 use super::laplacian::{Laplacian, LaplacianKind};
+use super::{FieldError, check_vertex};
 use crate::mesh::adjacency::{Csr, vertex_neighbours};
 use crate::mesh::{ManifoldMesh, VertexId, vec3};
 use std::cmp::Ordering;
@@ -132,13 +132,7 @@ impl EdgeGraph {
         let mut d = vec![f64::INFINITY; n];
         let mut heap = BinaryHeap::new();
         for (k, s) in sources.iter().enumerate() {
-            if s.idx() >= n {
-                return Err(FieldError::FeatureOutOfRange {
-                    index: k,
-                    vertex: s.0 as u64,
-                    vertices: n,
-                });
-            }
+            check_vertex(k, *s, n)?;
             d[s.idx()] = 0.0;
             heap.push(Item(0.0, s.0));
         }
@@ -307,13 +301,7 @@ impl HeatSolver {
         let n = self.positions.len();
         let mut delta = vec![0.0; n];
         for (k, s) in sources.iter().enumerate() {
-            if s.idx() >= n {
-                return Err(FieldError::FeatureOutOfRange {
-                    index: k,
-                    vertex: s.0 as u64,
-                    vertices: n,
-                });
-            }
+            check_vertex(k, *s, n)?;
             delta[s.idx()] = 1.0;
         }
         let u = self.heat.solve_poisson(&[], &delta)?;

@@ -54,8 +54,8 @@
 //! | [`FeatureOptions::min_persistence`] (0.02) | bumps of the body become tips | short limbs are missed |
 #![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > t)` is the NaN-safe test
 
-use super::FieldError;
 use super::distance::EdgeGraph;
+use super::{FieldError, check_vertex};
 use crate::mesh::{ManifoldMesh, VertexId, vec3};
 use crate::union_find::UnionFind;
 
@@ -140,13 +140,7 @@ impl FeatureSet {
         };
         let mut out: Vec<(VertexId, f64)> = self.sources.iter().map(|s| (*s, 0.0)).collect();
         for (k, t) in self.tips.iter().enumerate() {
-            if t.idx() >= mesh.num_vertices() {
-                return Err(FieldError::FeatureOutOfRange {
-                    index: self.sources.len() + k,
-                    vertex: t.0 as u64,
-                    vertices: mesh.num_vertices(),
-                });
-            }
+            check_vertex(self.sources.len() + k, *t, mesh.num_vertices())?;
             let v = match &d {
                 Some(d) => d[t.idx()],
                 None => 1.0,
@@ -316,14 +310,8 @@ pub fn auto_features(
     opts: &FeatureOptions,
 ) -> Result<FeatureSet, FieldError> {
     let n = mesh.num_vertices();
-    if let Some(s) = source
-        && s.idx() >= n
-    {
-        return Err(FieldError::FeatureOutOfRange {
-            index: 0,
-            vertex: s.0 as u64,
-            vertices: n,
-        });
+    if let Some(s) = source {
+        check_vertex(0, s, n)?;
     }
     let graph = EdgeGraph::new(mesh);
     let r = opts.cluster_radius.max(0.0) * mesh.diagonal();
@@ -384,13 +372,7 @@ pub fn user_features(
     let n = mesh.num_vertices();
     let mut seen = std::collections::HashMap::new();
     for (k, v) in vertices.iter().enumerate() {
-        if v.idx() >= n {
-            return Err(FieldError::FeatureOutOfRange {
-                index: k,
-                vertex: v.0 as u64,
-                vertices: n,
-            });
-        }
+        check_vertex(k, *v, n)?;
         if let Some(first) = seen.insert(*v, k) {
             return Err(FieldError::DuplicateFeature {
                 vertex: v.0,
@@ -399,14 +381,8 @@ pub fn user_features(
             });
         }
     }
-    if let Some(s) = source
-        && s.idx() >= n
-    {
-        return Err(FieldError::FeatureOutOfRange {
-            index: vertices.len(),
-            vertex: s.0 as u64,
-            vertices: n,
-        });
+    if let Some(s) = source {
+        check_vertex(vertices.len(), s, n)?;
     }
     let nc = mesh.components().len();
     let mut src: Vec<Option<VertexId>> = vec![None; nc];

@@ -48,7 +48,7 @@
 
 use super::cholesky::{FactorError, SpdFactor, lower_from_edges};
 use super::laplacian::{Laplacian, LaplacianKind};
-use super::{FieldError, ScalarField};
+use super::{FieldError, ScalarField, check_vertex};
 use crate::mesh::{ManifoldMesh, VertexId};
 use std::time::Instant;
 
@@ -95,13 +95,7 @@ pub(crate) fn check_constraints(
     let n = mesh.num_vertices();
     let mut slot = vec![u32::MAX; n];
     for (k, v) in constrained.iter().enumerate() {
-        if v.idx() >= n {
-            return Err(FieldError::FeatureOutOfRange {
-                index: k,
-                vertex: v.0 as u64,
-                vertices: n,
-            });
-        }
+        check_vertex(k, *v, n)?;
         if slot[v.idx()] != u32::MAX {
             return Err(FieldError::DuplicateFeature {
                 vertex: v.0,

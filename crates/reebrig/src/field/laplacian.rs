@@ -32,8 +32,8 @@
 //!
 //! The default ([`LaplacianKind::default`]) is [`LaplacianKind::ClampedCotan`]:
 //! on the shared closed meshes it leaves no spurious extremum, like the
-//! intrinsic Delaunay variant, at a third of the cost (see the notes of the
-//! field issue for the table).
+//! intrinsic Delaunay variant, at a third of the cost (the measurements
+//! are in `docs/decisions.md`).
 //!
 //! # Degenerate faces
 //! A face whose doubled area is below `1e-14 * (longest side)^2` has no

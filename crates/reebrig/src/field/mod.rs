@@ -101,6 +101,19 @@ pub enum FieldError {
     Internal(String),
 }
 
+/// [`FieldError::FeatureOutOfRange`] when `v`, entry `index` of a list of
+/// vertices, is not one of the `n` vertices of the mesh.
+pub(crate) fn check_vertex(index: usize, v: VertexId, n: usize) -> Result<(), FieldError> {
+    if v.idx() >= n {
+        return Err(FieldError::FeatureOutOfRange {
+            index,
+            vertex: v.0 as u64,
+            vertices: n,
+        });
+    }
+    Ok(())
+}
+
 /// One value per vertex with the total order (value, then vertex id).
 ///
 /// ```

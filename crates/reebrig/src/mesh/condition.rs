@@ -62,13 +62,12 @@
 //! hash table, half-edges and duplicate faces by counting sorts on their
 //! smaller vertex, and the half-edge buckets glued in step 5 renumbered
 //! for the [`ManifoldMesh`] when no vertex is split (sorted again only
-//! otherwise). Under the earlier estimate of 150 bytes per face at peak
-//! besides the result (the half-edge buckets take 24 bytes per face).
+//! otherwise). At most about 150 bytes per face at peak besides the
+//! result (the half-edge buckets take 24 bytes per face).
 //! `examples/condition_speed`: the koala split to 3.6M vertices in 2.2 s on
-//! one core of a lightly loaded machine (0.60 us per vertex; 2.5 s before
-//! these changes), the largest parts being the orientation search, the
-//! fan union-find, the half-edge buckets and their pairing (0.25-0.35 s
-//! each).
+//! one core of a lightly loaded machine (0.60 us per vertex), the largest
+//! parts being the orientation search, the fan union-find, the half-edge
+//! buckets and their pairing (0.25-0.35 s each).
 //!
 //! ```
 //! use reebrig::mesh::{RawMesh, condition, ConditionOptions};

@@ -182,6 +182,23 @@ pub struct Node {
     pub component: u32,
 }
 
+impl Node {
+    /// The node of critical vertex `vertex` classified `c` (not regular).
+    pub(crate) fn critical(vertex: VertexId, c: &Critical, value: f64, component: u32) -> Node {
+        Node {
+            vertex,
+            kind: match c.kind {
+                critical::CriticalKind::Minimum => NodeKind::Minimum,
+                critical::CriticalKind::Maximum => NodeKind::Maximum,
+                _ => NodeKind::Saddle,
+            },
+            multiplicity: c.multiplicity(),
+            value,
+            component,
+        }
+    }
+}
+
 /// An arc: the contours between two nodes.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Arc {

@@ -8,7 +8,7 @@
 //! The key of a junction is the rank at which it dies (`b`, resp. `c`).
 
 use super::lct::{LinkCut, NIL};
-use super::{Arc, ArcId, Node, NodeId, NodeKind, Place, ReebError, ReebGraph, SweepStats};
+use super::{Arc, ArcId, Node, NodeId, Place, ReebError, ReebGraph, SweepStats};
 use crate::field::ScalarField;
 use crate::field::critical::{Critical, CriticalKind};
 use crate::mesh::{ManifoldMesh, VertexId};
@@ -396,17 +396,9 @@ impl Labels<'_> {
     ) {
         let ov = self.o(v);
         let node = NodeId(self.nodes.len() as u32);
-        self.nodes.push(Node {
-            vertex: ov,
-            kind: match c.kind {
-                CriticalKind::Minimum => NodeKind::Minimum,
-                CriticalKind::Maximum => NodeKind::Maximum,
-                _ => NodeKind::Saddle,
-            },
-            multiplicity: c.multiplicity(),
-            value: self.f.value(ov),
-            component: mesh.component_of(v) as u32,
-        });
+        let component = mesh.component_of(v) as u32;
+        self.nodes
+            .push(Node::critical(ov, c, self.f.value(ov), component));
         if ov == v {
             self.vertex_arc[v.idx()] = Place::Node(node);
         }

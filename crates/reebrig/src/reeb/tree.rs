@@ -25,7 +25,7 @@
 
 use super::lct::NIL;
 use super::unfold::UnfoldedFaces;
-use super::{Arc, ArcId, Node, NodeId, NodeKind, Place, ReebError, ReebGraph, SweepStats};
+use super::{Arc, ArcId, Node, NodeId, Place, ReebError, ReebGraph, SweepStats};
 use crate::field::ScalarField;
 use crate::field::critical::{Critical, CriticalKind};
 use crate::mesh::adjacency::{Csr, RingError, rings_from_faces};
@@ -469,17 +469,8 @@ fn label(
         }
         let node = NodeId(nodes.len() as u32);
         node_of[vi] = node.0;
-        nodes.push(Node {
-            vertex: ov,
-            kind: match c.kind {
-                CriticalKind::Minimum => NodeKind::Minimum,
-                CriticalKind::Maximum => NodeKind::Maximum,
-                _ => NodeKind::Saddle,
-            },
-            multiplicity: c.multiplicity(),
-            value: f.value(ov),
-            component: mesh.component_of(ov) as u32,
-        });
+        let component = mesh.component_of(ov) as u32;
+        nodes.push(Node::critical(ov, c, f.value(ov), component));
         if space.is_original(v) {
             vertex_arc[ov.idx()] = Place::Node(node);
         }

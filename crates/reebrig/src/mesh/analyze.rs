@@ -75,10 +75,9 @@
 //! ```
 
 use super::RawMesh;
+use super::adjacency::{EdgeGroups, NONE, corners_by_vertex, half_edge_from as from};
 use crate::union_find::UnionFind;
 use serde::Serialize;
-
-const NONE: u32 = u32::MAX;
 
 /// The topology of a triangle soup as read (see the module doc for every
 /// definition). Serialized as the JSON of `reebrig info`.
@@ -168,11 +167,78 @@ pub fn analyze(raw: &RawMesh) -> TopologyReport {
         .filter(|t| t.iter().all(|&v| (v as usize) < nv))
         .collect();
     let nf = faces.len();
+    let VertexComponents {
+        referenced,
+        comp_of,
+        mut comps,
+    } = vertex_components(&faces, nv);
+    let groups = EdgeGroups::new(&faces);
+    let edges = count_edges(&faces, &groups, &comp_of, &mut comps);
+    let loops_of = boundary_loops(nv, &edges.boundary_graph, &comp_of, comps.len());
+    let nmv = non_manifold_vertices(&faces, nv);
+    for &v in &nmv {
+        comps[comp_of[v as usize] as usize].non_manifold_vertices += 1;
+    }
+    for f in non_orientable_faces(&faces, &groups) {
+        comps[comp_of[faces[f as usize][0] as usize] as usize].orientable = false;
+    }
+    for (c, l) in comps.iter_mut().zip(&loops_of) {
+        c.boundary_loops = *l as usize;
+        c.closed = c.boundary_edges == 0 && c.non_manifold_edges == 0;
+        c.euler_characteristic = c.vertices as i64 - c.edges as i64 + c.faces as i64;
+        let manifold = c.non_manifold_edges == 0 && c.non_manifold_vertices == 0;
+        c.genus = (manifold && c.orientable)
+            .then(|| (2 - c.boundary_loops as i64 - c.euler_characteristic) / 2);
+    }
 
-    // Vertex components (union-find over face corners).
+    let referenced_count = referenced.iter().filter(|&&r| r).count();
+    let why = genus_undefined(nf, &edges, !nmv.is_empty(), &comps);
+    let genus = why
+        .is_empty()
+        .then(|| comps.iter().map(|c| c.genus.unwrap_or(0)).sum());
+    TopologyReport {
+        vertices: nv,
+        faces: raw.faces.len(),
+        edges: edges.edges,
+        non_triangle_faces: raw.non_triangle_faces,
+        unreferenced_vertices: nv - referenced_count,
+        components: comps.len(),
+        boundary_loops: loops_of.iter().sum::<i64>() as usize,
+        boundary_edges: edges.boundary,
+        non_manifold_edges: edges.non_manifold,
+        non_manifold_vertices: nmv.len(),
+        inconsistent_edges: edges.inconsistent,
+        non_orientable_components: comps.iter().filter(|c| !c.orientable).count(),
+        duplicate_positions: duplicate_positions(&raw.positions),
+        degenerate_faces: raw
+            .faces
+            .iter()
+            .filter(|t| is_degenerate(&raw.positions, t))
+            .count(),
+        closed: edges.boundary == 0 && edges.non_manifold == 0,
+        euler_characteristic: referenced_count as i64 - edges.edges as i64 + nf as i64,
+        genus,
+        genus_undefined: why,
+        per_component: comps,
+    }
+}
+
+/// The components of a soup through shared vertex indices.
+struct VertexComponents {
+    /// Per vertex (#V): used by a face.
+    referenced: Vec<bool>,
+    /// Per vertex (#V): its component, NONE when unreferenced.
+    comp_of: Vec<u32>,
+    /// Per component, ordered by smallest vertex: its vertex and face
+    /// counts (the rest filled in later).
+    comps: Vec<ComponentReport>,
+}
+
+/// Vertex components by union-find over face corners.
+fn vertex_components(faces: &[[u32; 3]], nv: usize) -> VertexComponents {
     let mut uf = UnionFind::new(nv);
     let mut referenced = vec![false; nv];
-    for t in &faces {
+    for t in faces {
         for &v in t {
             referenced[v as usize] = true;
         }
@@ -207,45 +273,77 @@ pub fn analyze(raw: &RawMesh) -> TopologyReport {
         comp_of[v] = c;
         comps[c as usize].vertices += 1;
     }
-    for t in &faces {
+    for t in faces {
         comps[comp_of[t[0] as usize] as usize].faces += 1;
     }
+    VertexComponents {
+        referenced,
+        comp_of,
+        comps,
+    }
+}
 
-    // Edges: sort half-edges by undirected key.
-    let groups = EdgeGroups::new(&faces);
-    let mut boundary_graph: Vec<[u32; 2]> = Vec::new();
-    let mut n_edges = 0;
-    let mut n_boundary = 0;
-    let mut n_nonmanifold = 0;
-    let mut n_inconsistent = 0;
+/// The edge counts of a soup (see the module doc for each kind).
+struct EdgeCounts {
+    edges: usize,
+    boundary: usize,
+    non_manifold: usize,
+    inconsistent: usize,
+    /// The boundary edges.
+    boundary_graph: Vec<[u32; 2]>,
+}
+
+/// Counts the edges of each kind, over the soup and into each component.
+fn count_edges(
+    faces: &[[u32; 3]],
+    groups: &EdgeGroups,
+    comp_of: &[u32],
+    comps: &mut [ComponentReport],
+) -> EdgeCounts {
+    let mut n = EdgeCounts {
+        edges: 0,
+        boundary: 0,
+        non_manifold: 0,
+        inconsistent: 0,
+        boundary_graph: Vec::new(),
+    };
     for g in groups.iter() {
         let [a, b] = groups.key(g);
         let c = &mut comps[comp_of[a as usize] as usize];
-        n_edges += 1;
+        n.edges += 1;
         c.edges += 1;
         match g.len() {
             1 => {
-                n_boundary += 1;
+                n.boundary += 1;
                 c.boundary_edges += 1;
-                boundary_graph.push([a, b]);
+                n.boundary_graph.push([a, b]);
             }
             2 => {
-                if from(&faces, g[0].1) == from(&faces, g[1].1) {
-                    n_inconsistent += 1;
+                if from(faces, g[0].1) == from(faces, g[1].1) {
+                    n.inconsistent += 1;
                 }
             }
             _ => {
-                n_nonmanifold += 1;
+                n.non_manifold += 1;
                 c.non_manifold_edges += 1;
             }
         }
     }
+    n
+}
 
-    // Boundary loops: cycle rank of the boundary graph, per component.
+/// Boundary loops per component (#components): the cycle rank
+/// `E_b - V_b + C_b` of the boundary graph.
+fn boundary_loops(
+    nv: usize,
+    boundary_graph: &[[u32; 2]],
+    comp_of: &[u32],
+    ncomps: usize,
+) -> Vec<i64> {
     let mut buf = UnionFind::new(nv);
     let mut on_boundary = vec![false; nv];
-    let mut loops_of = vec![0i64; comps.len()];
-    for &[a, b] in &boundary_graph {
+    let mut loops_of = vec![0i64; ncomps];
+    for &[a, b] in boundary_graph {
         let c = comp_of[a as usize] as usize;
         loops_of[c] += 1; // + E_b
         for v in [a, b] {
@@ -261,74 +359,33 @@ pub fn analyze(raw: &RawMesh) -> TopologyReport {
             loops_of[comp_of[v] as usize] += 1; // + C_b
         }
     }
+    loops_of
+}
 
-    // Non-manifold vertices: fans through edges at the vertex.
-    let nmv = non_manifold_vertices(&faces, nv);
-    for &v in &nmv {
-        comps[comp_of[v as usize] as usize].non_manifold_vertices += 1;
-    }
-
-    // Orientability: BFS over faces across edges with exactly 2 faces.
-    for f in non_orientable_faces(&faces, &groups) {
-        comps[comp_of[faces[f as usize][0] as usize] as usize].orientable = false;
-    }
-
-    for (c, l) in comps.iter_mut().zip(&loops_of) {
-        c.boundary_loops = *l as usize;
-        c.closed = c.boundary_edges == 0 && c.non_manifold_edges == 0;
-        c.euler_characteristic = c.vertices as i64 - c.edges as i64 + c.faces as i64;
-        let manifold = c.non_manifold_edges == 0 && c.non_manifold_vertices == 0;
-        c.genus = (manifold && c.orientable)
-            .then(|| (2 - c.boundary_loops as i64 - c.euler_characteristic) / 2);
-    }
-
-    let referenced_count = referenced.iter().filter(|&&r| r).count();
-    let closed = n_boundary == 0 && n_nonmanifold == 0;
+/// Why the total genus is undefined (empty when it is defined).
+fn genus_undefined(
+    nf: usize,
+    edges: &EdgeCounts,
+    non_manifold_vertices: bool,
+    comps: &[ComponentReport],
+) -> Vec<&'static str> {
     let mut why = Vec::new();
     if nf == 0 {
         why.push("no faces");
     }
-    if n_boundary > 0 {
+    if edges.boundary > 0 {
         why.push("boundary");
     }
-    if n_nonmanifold > 0 {
+    if edges.non_manifold > 0 {
         why.push("non-manifold edges");
     }
-    if !nmv.is_empty() {
+    if non_manifold_vertices {
         why.push("non-manifold vertices");
     }
     if comps.iter().any(|c| !c.orientable) {
         why.push("non-orientable");
     }
-    let genus = why
-        .is_empty()
-        .then(|| comps.iter().map(|c| c.genus.unwrap_or(0)).sum());
-
-    TopologyReport {
-        vertices: nv,
-        faces: raw.faces.len(),
-        edges: n_edges,
-        non_triangle_faces: raw.non_triangle_faces,
-        unreferenced_vertices: nv - referenced_count,
-        components: comps.len(),
-        boundary_loops: loops_of.iter().sum::<i64>() as usize,
-        boundary_edges: n_boundary,
-        non_manifold_edges: n_nonmanifold,
-        non_manifold_vertices: nmv.len(),
-        inconsistent_edges: n_inconsistent,
-        non_orientable_components: comps.iter().filter(|c| !c.orientable).count(),
-        duplicate_positions: duplicate_positions(&raw.positions),
-        degenerate_faces: raw
-            .faces
-            .iter()
-            .filter(|t| is_degenerate(&raw.positions, t))
-            .count(),
-        closed,
-        euler_characteristic: referenced_count as i64 - n_edges as i64 + nf as i64,
-        genus,
-        genus_undefined: why,
-        per_component: comps,
-    }
+    why
 }
 
 /// True when the face repeats an index or has exactly zero area. Faces with
@@ -396,126 +453,15 @@ fn duplicate_positions(p: &[[f64; 3]]) -> usize {
         .count()
 }
 
-#[inline]
-fn from(faces: &[[u32; 3]], h: u32) -> u32 {
-    faces[h as usize / 3][h as usize % 3]
-}
-
-/// Half-edges grouped by undirected edge: a sorted list of (key, half-edge).
-/// Sides with two equal corners are left out.
-pub(crate) struct EdgeGroups {
-    keyed: Vec<(u64, u32)>,
-    starts: Vec<u32>,
-}
-
-/// The half-edges `3 f + k` of `faces` (side `k` from corner `k` to
-/// corner `k + 1`) keyed by their undirected edge `(lo << 32) | hi`,
-/// sorted by (key, half-edge); sides with two equal corners left out.
-/// The same list as [`sorted_edge_buckets`], spelled out.
-pub(crate) fn sorted_edge_keys(faces: &[[u32; 3]]) -> Vec<(u64, u32)> {
-    let (start, entries) = sorted_edge_buckets(faces);
-    let mut keyed = Vec::with_capacity(entries.len());
-    for lo in 0..start.len() - 1 {
-        for &e in &entries[start[lo] as usize..start[lo + 1] as usize] {
-            keyed.push((((lo as u64) << 32) | (e >> 32), e as u32));
-        }
-    }
-    keyed
-}
-
-/// The half-edges of [`sorted_edge_keys`] in buckets by their smaller end
-/// `lo`: CSR `(start, entries)`, bucket `lo` being
-/// `entries[start[lo]..start[lo + 1]]`, each entry `(hi << 32) | half-edge`,
-/// sorted (so by (hi, half-edge)); `start` has (largest vertex + 2)
-/// entries. Half the memory of the spelled-out keys.
-///
-/// Built in O(F): a counting sort on the smaller end (the half-edges
-/// arrive in increasing order), then a sort of each end's few entries.
-pub(crate) fn sorted_edge_buckets(faces: &[[u32; 3]]) -> (Vec<u32>, Vec<u64>) {
-    let nv = faces
-        .iter()
-        .flat_map(|t| t.iter())
-        .max()
-        .map_or(0, |&m| m as usize + 1);
-    let mut start = vec![0u32; nv + 1];
-    for t in faces {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            if a != b {
-                start[a.min(b) as usize + 1] += 1;
-            }
-        }
-    }
-    for v in 0..nv {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut entries = vec![0u64; start[nv] as usize];
-    for (f, t) in faces.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            if a == b {
-                continue;
-            }
-            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-            let slot = &mut fill[lo as usize];
-            entries[*slot as usize] = ((hi as u64) << 32) | (3 * f + k) as u64;
-            *slot += 1;
-        }
-    }
-    for v in 0..nv {
-        let bucket = &mut entries[start[v] as usize..start[v + 1] as usize];
-        // Insertion sort: a vertex has a handful of edges (a sort for the
-        // hub of a fan).
-        if bucket.len() > 32 {
-            bucket.sort_unstable();
-            continue;
-        }
-        for i in 1..bucket.len() {
-            let mut j = i;
-            while j > 0 && bucket[j - 1] > bucket[j] {
-                bucket.swap(j - 1, j);
-                j -= 1;
-            }
-        }
-    }
-    (start, entries)
-}
-
-impl EdgeGroups {
-    pub(crate) fn new(faces: &[[u32; 3]]) -> Self {
-        let keyed = sorted_edge_keys(faces);
-        let mut starts = Vec::new();
-        for i in 0..keyed.len() {
-            if i == 0 || keyed[i].0 != keyed[i - 1].0 {
-                starts.push(i as u32);
-            }
-        }
-        starts.push(keyed.len() as u32);
-        EdgeGroups { keyed, starts }
-    }
-    /// Each group: the (key, half-edge) entries of one undirected edge, in
-    /// increasing half-edge order.
-    pub(crate) fn iter(&self) -> impl Iterator<Item = &[(u64, u32)]> + '_ {
-        self.starts
-            .windows(2)
-            .map(|w| &self.keyed[w[0] as usize..w[1] as usize])
-    }
-    pub(crate) fn key(&self, g: &[(u64, u32)]) -> [u32; 2] {
-        let k = g[0].0;
-        [(k >> 32) as u32, k as u32]
-    }
-}
-
 /// Vertices with more than one fan (faces joined through shared edges at the
 /// vertex), in increasing order.
 fn non_manifold_vertices(faces: &[[u32; 3]], nv: usize) -> Vec<u32> {
-    let (start, corners) = super::condition::corners_by_vertex(faces, nv);
+    let corners = corners_by_vertex(faces, nv);
     let mut out = Vec::new();
     let mut pairs: Vec<(u32, u32)> = Vec::new();
     let mut local = UnionFind::new(0);
     for v in 0..nv {
-        let fs = &corners[start[v] as usize..start[v + 1] as usize];
+        let fs = corners.bucket(v);
         if fs.len() < 2 {
             continue;
         }
@@ -587,38 +533,17 @@ fn non_orientable_faces(faces: &[[u32; 3]], groups: &EdgeGroups) -> Vec<u32> {
 
 #[cfg(test)]
 mod tests {
-
-    /// The counting sort gives the list that sorting every (key,
-    /// half-edge) pair gives: on a torus, an open sphere, a soup with
-    /// repeated corners, and a fan whose hub has more than 32 edges.
-    #[test]
-    fn sorted_edge_keys_equal_a_full_sort() {
-        let brute = |faces: &[[u32; 3]]| {
-            let mut keyed = Vec::new();
-            for (f, t) in faces.iter().enumerate() {
-                for k in 0..3 {
-                    let (a, b) = (t[k], t[(k + 1) % 3]);
-                    if a != b {
-                        let (lo, hi) = (a.min(b), a.max(b));
-                        keyed.push((((lo as u64) << 32) | hi as u64, (3 * f + k) as u32));
-                    }
-                }
-            }
-            keyed.sort();
-            keyed
-        };
-        let torus = crate::shapes::torus(1.0, 0.3, 24, 12).into_parts().1;
-        let open = crate::shapes::sphere_with_holes(3, 3).into_parts().1;
-        let soup: Vec<[u32; 3]> = vec![[0, 1, 2], [2, 1, 0], [3, 3, 1], [4, 0, 4], [1, 2, 0]];
-        let fan: Vec<[u32; 3]> = (0..50).map(|i| [0, 1 + i, 1 + (i + 1) % 50]).collect();
-        for faces in [&torus[..], &open[..], &soup[..], &fan[..]] {
-            assert_eq!(sorted_edge_keys(faces), brute(faces));
-        }
-        assert!(sorted_edge_keys(&[]).is_empty());
-    }
-
     use super::*;
     use crate::shapes::{icosphere, torus};
+
+    /// A soup of these positions and faces, as a reader gives it.
+    fn soup(positions: Vec<[f64; 3]>, faces: Vec<[u32; 3]>) -> RawMesh {
+        RawMesh {
+            positions,
+            faces,
+            non_triangle_faces: 0,
+        }
+    }
 
     #[test]
     fn agrees_with_manifold_mesh_on_clean_shapes() {
@@ -651,11 +576,7 @@ mod tests {
             f.push([a, b, c]);
             f.push([a, c, d]);
         }
-        let r = analyze(&RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        });
+        let r = analyze(&soup(p, f));
         assert_eq!(r.boundary_edges, 8);
         assert_eq!(r.boundary_loops, 1);
         assert_eq!(r.euler_characteristic, 1);
@@ -686,11 +607,7 @@ mod tests {
             f.push([a, c, d]);
             f.push([a, d, b]);
         }
-        let r = analyze(&RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        });
+        let r = analyze(&soup(p, f));
         assert_eq!(r.non_orientable_components, 1);
         assert_eq!(r.boundary_loops, 1);
         assert_eq!(r.euler_characteristic, 0);
@@ -712,11 +629,7 @@ mod tests {
         for t in a.faces() {
             f.push(t.map(|v| if v == 0 { 0 } else { v + n }));
         }
-        let r = analyze(&RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        });
+        let r = analyze(&soup(p, f));
         assert_eq!(r.components, 1);
         assert_eq!(r.unreferenced_vertices, 1);
         assert_eq!(r.non_manifold_vertices, 1);
@@ -737,11 +650,7 @@ mod tests {
             [0., 0., 1.],
         ];
         let f = vec![[0, 1, 2], [1, 0, 3], [0, 1, 4], [0, 0, 1], [0, 1, 5]];
-        let r = analyze(&RawMesh {
-            positions: p,
-            faces: f,
-            non_triangle_faces: 0,
-        });
+        let r = analyze(&soup(p, f));
         assert_eq!(r.non_manifold_edges, 1);
         assert_eq!(r.duplicate_positions, 1);
         assert_eq!(r.degenerate_faces, 1);

@@ -25,24 +25,12 @@
 
 use super::lct::NIL;
 use super::unfold::UnfoldedFaces;
-use super::{Arc, ArcId, Node, NodeId, NodeKind, Place, ReebError, ReebGraph, SweepStats};
+use super::{Arc, ArcId, Node, NodeId, Place, ReebError, ReebGraph, SweepStats};
 use crate::field::ScalarField;
 use crate::field::critical::{Critical, CriticalKind};
+use crate::mesh::adjacency::{Csr, RingError, rings_from_faces};
 use crate::mesh::{ManifoldMesh, VertexId};
-
-/// Root of `x` with path halving.
-#[inline]
-fn find(p: &mut [u32], mut x: u32) -> u32 {
-    loop {
-        let px = p[x as usize];
-        if px == x {
-            return x;
-        }
-        let ppx = p[px as usize];
-        p[x as usize] = ppx;
-        x = ppx;
-    }
-}
+use crate::union_find::UnionFind;
 
 /// Per-vertex tree state of the merge, kept together for locality.
 #[derive(Clone, Copy)]
@@ -64,62 +52,19 @@ struct Vtx {
     slot: u8,
 }
 
-/// Neighbour rings of a closed mesh given by its faces, in the order of
-/// [`ManifoldMesh::outgoing`] (counter-clockwise from the corner of the
-/// vertex's lowest face), as CSR: `(start, nbr)`.
-/// Vertices `v` with `skip(v)` get an unspecified ring.
+/// Neighbour rings of a closed mesh given by its faces
+/// ([`rings_from_faces`]), a ring that is not a closed fan being a bug.
 fn rings(
     n: usize,
     faces: &[[u32; 3]],
     skip: impl Fn(usize) -> bool,
-) -> Result<(Vec<u32>, Vec<u32>), ReebError> {
-    let mut start = vec![0u32; n + 1];
-    for t in faces {
-        for &v in t {
-            start[v as usize + 1] += 1;
-        }
-    }
-    for v in 0..n {
-        start[v + 1] += start[v];
-    }
-    // Per corner, in face order: the successor pair (next, after) of its
-    // vertex's ring.
-    let mut fill = start.clone();
-    let mut pairs = vec![[0u32; 2]; 3 * faces.len()];
-    for t in faces {
-        for k in 0..3 {
-            let v = t[k] as usize;
-            pairs[fill[v] as usize] = [t[(k + 1) % 3], t[(k + 2) % 3]];
-            fill[v] += 1;
-        }
-    }
-    drop(fill);
-    let mut nbr = vec![0u32; 3 * faces.len()];
-    for v in 0..n {
-        if skip(v) {
-            continue;
-        }
-        let (s, e) = (start[v] as usize, start[v + 1] as usize);
-        let p = &pairs[s..e];
-        let mut w = p.first().map_or(0, |q| q[0]);
-        for slot in &mut nbr[s..e] {
-            *slot = w;
-            match p.iter().find(|q| q[0] == w) {
-                Some(q) => w = q[1],
-                None => {
-                    return Err(ReebError::internal(format!(
-                        "the ring of v{v} is not a cycle on a closed mesh"
-                    )));
-                }
-            }
-        }
-        if p.first().is_some_and(|q| q[0] != w) {
-            return Err(ReebError::internal(format!(
-                "the ring of v{v} does not close up"
-            )));
-        }
-    }
-    Ok((start, nbr))
+) -> Result<Csr<u32>, ReebError> {
+    rings_from_faces(n, faces, skip).map_err(|e| {
+        ReebError::internal(match e {
+            RingError::NotACycle(v) => format!("the ring of v{v} is not a cycle on a closed mesh"),
+            RingError::Open(v) => format!("the ring of v{v} does not close up"),
+        })
+    })
 }
 
 /// Link classification of an interior vertex `r` from its ring, in rank
@@ -165,74 +110,162 @@ fn classify_ring(ring: &[u32], r: u32) -> Critical {
 /// With `keep` (per component of `mesh`), only the kept components are in
 /// the graph (they must be closed of genus 0), and the other vertices'
 /// places are left as `Place::Node(NodeId(u32::MAX))`.
+///
+/// Steps: the order and the rings in rank space, the join and split
+/// trees, their merge by peeling leaves, then the labelling.
 pub(super) fn contour_tree(
     mesh: &ManifoldMesh,
     f: &ScalarField,
     unfolded: Option<&UnfoldedFaces>,
     keep: Option<&[bool]>,
 ) -> Result<(ReebGraph, SweepStats), ReebError> {
-    let origin = unfolded.map(|u| u.origin.as_slice());
-    let n = origin.map_or(mesh.num_vertices(), <[VertexId]>::len);
-    // The order: an unfolded vertex's copies come right after it.
-    let (sorted_u, rank_u);
-    let (sorted, rank): (&[VertexId], &[u32]) = match unfolded {
-        None => (f.sorted(), f.ranks()),
-        Some(u) => {
-            let m = mesh.num_vertices();
-            // Copies of each vertex: consecutive ids from its first copy.
-            let mut first_copy = vec![NIL; m];
-            for (i, (o, &c)) in u.origin.iter().zip(&u.copy).enumerate() {
-                if c == 1 {
-                    first_copy[o.idx()] = i as u32;
-                }
-            }
-            let mut s: Vec<VertexId> = Vec::with_capacity(n);
-            for &v in f.sorted() {
-                s.push(v);
-                let mut c = first_copy[v.idx()];
-                while c != NIL && (c as usize) < n && u.origin[c as usize] == v {
-                    s.push(VertexId(c));
-                    c += 1;
-                }
-            }
-            if s.len() != n {
-                return Err(ReebError::internal(
-                    "the copies of unfolded saddles are not consecutive",
-                ));
-            }
-            let mut r = vec![0u32; n];
-            for (i, v) in s.iter().enumerate() {
-                r[v.idx()] = i as u32;
-            }
-            sorted_u = s;
-            rank_u = r;
-            (&sorted_u, &rank_u)
-        }
-    };
-    // The caller's vertex of rank r, and whether it is not a copy.
-    let out = |r: u32| {
-        let v = sorted[r as usize];
-        origin.map_or(v, |m| m[v.idx()])
-    };
-    let is_original = |r: u32| {
-        let v = sorted[r as usize];
-        origin.is_none_or(|m| m[v.idx()] == v)
-    };
-    let faces = unfolded.map_or(mesh.faces(), |u| u.faces.as_slice());
-    let faces_r: Vec<[u32; 3]> = faces.iter().map(|t| t.map(|v| rank[v as usize])).collect();
-    // Per rank: left out (a component not kept).
-    let skipped: Vec<bool> = keep.map_or_else(Vec::new, |k| {
-        (0..n as u32)
-            .map(|r| !k[mesh.component_of(out(r))])
-            .collect()
-    });
-    let skip = |r: u32| !skipped.is_empty() && skipped[r as usize];
-    let (start, nbr) = rings(n, &faces_r, |r| skip(r as u32))?;
-    let faces_bytes = faces_r.capacity() * 12;
-    drop(faces_r);
-    let ring = |v: u32| &nbr[start[v as usize] as usize..start[v as usize + 1] as usize];
-    let crit: Vec<Critical> = (0..n as u32).map(|r| classify_ring(ring(r), r)).collect();
+    let (space, faces_bytes) = RankSpace::new(mesh, f, unfolded, keep)?;
+    let n = space.n();
+    let mut trees = join_tree(&space);
+    let seed1 = split_tree(&space, &mut trees)?;
+    let t_bytes = std::mem::size_of_val(trees.as_slice());
+    let ct = peel_leaves(&space, trees)?;
+    let graph = label(mesh, f, &space, &ct, &seed1)?;
+    let working_bytes = t_bytes.max(faces_bytes)
+        + space.rings.start.capacity() * 4
+        + space.rings.items.capacity() * 4
+        + seed1.capacity() * 4
+        + ct.up.capacity() * 4
+        + ct.down.capacity() * 2
+        + n * 4
+        + std::mem::size_of_val(space.crit.as_slice())
+        + unfolded.map_or(0, |_| 8 * n)
+        + space.skipped.capacity()
+        + graph.output_bytes();
+    Ok((graph, SweepStats { working_bytes }))
+}
 
+/// The vertices in rank space: the order (with the copies of unfolded
+/// saddles right after their vertex), the rings and the classification
+/// of every rank, and which ranks are left out.
+struct RankSpace<'a> {
+    /// Per rank: its vertex (of the unfolded mesh when there is one).
+    sorted: std::borrow::Cow<'a, [VertexId]>,
+    /// Per vertex of the unfolded mesh: the caller's vertex.
+    origin: Option<&'a [VertexId]>,
+    /// Per rank: left out (a component not kept); empty when none is.
+    skipped: Vec<bool>,
+    /// Per rank: its neighbours' ranks, counter-clockwise.
+    rings: Csr<u32>,
+    /// Per rank: its link classification.
+    crit: Vec<Critical>,
+}
+
+impl<'a> RankSpace<'a> {
+    /// The rank space of `f` on `mesh` (unfolded by `unfolded`), and the
+    /// bytes its faces in rank space took while the rings were built.
+    fn new(
+        mesh: &ManifoldMesh,
+        f: &'a ScalarField,
+        unfolded: Option<&'a UnfoldedFaces>,
+        keep: Option<&[bool]>,
+    ) -> Result<(Self, usize), ReebError> {
+        let origin = unfolded.map(|u| u.origin.as_slice());
+        let n = origin.map_or(mesh.num_vertices(), <[VertexId]>::len);
+        let (sorted, rank_u) = match unfolded {
+            None => (std::borrow::Cow::Borrowed(f.sorted()), None),
+            Some(u) => {
+                let (s, r) = order_with_copies(mesh, f, u)?;
+                (std::borrow::Cow::Owned(s), Some(r))
+            }
+        };
+        let rank: &[u32] = rank_u.as_deref().unwrap_or(f.ranks());
+        let mut space = RankSpace {
+            sorted,
+            origin,
+            skipped: Vec::new(),
+            rings: Csr::default(),
+            crit: Vec::new(),
+        };
+        let faces = unfolded.map_or(mesh.faces(), |u| u.faces.as_slice());
+        let faces_r: Vec<[u32; 3]> = faces.iter().map(|t| t.map(|v| rank[v as usize])).collect();
+        space.skipped = keep.map_or_else(Vec::new, |k| {
+            (0..n as u32)
+                .map(|r| !k[mesh.component_of(space.out(r))])
+                .collect()
+        });
+        space.rings = rings(n, &faces_r, |r| space.skip(r as u32))?;
+        let faces_bytes = faces_r.capacity() * 12;
+        drop(faces_r);
+        space.crit = (0..n as u32)
+            .map(|r| classify_ring(space.ring(r), r))
+            .collect();
+        Ok((space, faces_bytes))
+    }
+
+    /// The number of ranks.
+    fn n(&self) -> usize {
+        self.sorted.len()
+    }
+    /// The caller's vertex of rank `r`.
+    fn out(&self, r: u32) -> VertexId {
+        let v = self.sorted[r as usize];
+        self.origin.map_or(v, |m| m[v.idx()])
+    }
+    /// Whether rank `r` is no copy of an unfolded saddle.
+    fn is_original(&self, r: u32) -> bool {
+        let v = self.sorted[r as usize];
+        self.origin.is_none_or(|m| m[v.idx()] == v)
+    }
+    /// Whether rank `r` is left out.
+    fn skip(&self, r: u32) -> bool {
+        !self.skipped.is_empty() && self.skipped[r as usize]
+    }
+    /// The ring of rank `r`.
+    fn ring(&self, r: u32) -> &[u32] {
+        self.rings.bucket(r as usize)
+    }
+}
+
+/// The order of the unfolded mesh (an unfolded vertex's copies come right
+/// after it) as (vertex per rank, rank per vertex).
+///
+/// # Errors
+/// [`ReebError::Internal`] when the copies are not numbered consecutively.
+fn order_with_copies(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    u: &UnfoldedFaces,
+) -> Result<(Vec<VertexId>, Vec<u32>), ReebError> {
+    let n = u.origin.len();
+    let m = mesh.num_vertices();
+    // Copies of each vertex: consecutive ids from its first copy.
+    let mut first_copy = vec![NIL; m];
+    for (i, (o, &c)) in u.origin.iter().zip(&u.copy).enumerate() {
+        if c == 1 {
+            first_copy[o.idx()] = i as u32;
+        }
+    }
+    let mut s: Vec<VertexId> = Vec::with_capacity(n);
+    for &v in f.sorted() {
+        s.push(v);
+        let mut c = first_copy[v.idx()];
+        while c != NIL && (c as usize) < n && u.origin[c as usize] == v {
+            s.push(VertexId(c));
+            c += 1;
+        }
+    }
+    if s.len() != n {
+        return Err(ReebError::internal(
+            "the copies of unfolded saddles are not consecutive",
+        ));
+    }
+    let mut r = vec![0u32; n];
+    for (i, v) in s.iter().enumerate() {
+        r[v.idx()] = i as u32;
+    }
+    Ok((s, r))
+}
+
+/// The join tree: the root of a sublevel component is its latest vertex
+/// (a union-find whose root the caller picks).
+fn join_tree(space: &RankSpace<'_>) -> Vec<Vtx> {
+    let n = space.n();
     let mut t = vec![
         Vtx {
             jt_parent: NIL,
@@ -245,20 +278,16 @@ pub(super) fn contour_tree(
         };
         n
     ];
-    // The first upper neighbour of up-slot 1 (slot 0's is the first upper
-    // neighbour), NIL when there is one slot.
-    let mut seed1 = vec![NIL; n];
-    let mut uf: Vec<u32> = (0..n as u32).collect();
-    // Join tree: the root of a sublevel component is its latest vertex.
+    let mut uf = UnionFind::new(n);
     for v in 0..n as u32 {
-        if skip(v) {
+        if space.skip(v) {
             continue;
         }
-        for &u in ring(v) {
+        for &u in space.ring(v) {
             if u < v {
-                let r = find(&mut uf, u);
+                let r = uf.find(u);
                 if r != v {
-                    uf[r as usize] = v;
+                    uf.link(r, v);
                     t[r as usize].jt_parent = v;
                     t[v as usize].jt_xor ^= r;
                     t[v as usize].jt_down += 1;
@@ -266,29 +295,38 @@ pub(super) fn contour_tree(
             }
         }
     }
-    for (i, p) in uf.iter_mut().enumerate() {
-        *p = i as u32;
-    }
-    // Split tree, slots in the order of their first upper neighbour.
+    t
+}
+
+/// The split tree into `t`, slots in the order of their first upper
+/// neighbour. Returns, per rank, the first upper neighbour of up-slot 1
+/// (slot 0's is the first upper neighbour), NIL when there is one slot.
+///
+/// # Errors
+/// [`ReebError::Internal`] when a vertex has more than two contours above.
+fn split_tree(space: &RankSpace<'_>, t: &mut [Vtx]) -> Result<Vec<u32>, ReebError> {
+    let n = space.n();
+    let mut seed1 = vec![NIL; n];
+    let mut uf = UnionFind::new(n);
     for v in (0..n as u32).rev() {
-        if skip(v) {
+        if space.skip(v) {
             continue;
         }
-        for &w in ring(v) {
+        for &w in space.ring(v) {
             if w > v {
-                let r = find(&mut uf, w);
+                let r = uf.find(w);
                 if r != v {
                     let s = t[v as usize].st_up;
                     if s >= 2 {
                         return Err(ReebError::internal(format!(
                             "{} has more than two contours above it on a genus-0 surface",
-                            out(v)
+                            space.out(v)
                         )));
                     }
                     if s == 1 {
                         seed1[v as usize] = w;
                     }
-                    uf[r as usize] = v;
+                    uf.link(r, v);
                     t[r as usize].st_parent = v;
                     t[r as usize].slot = s;
                     t[v as usize].st_xor ^= r;
@@ -297,22 +335,36 @@ pub(super) fn contour_tree(
             }
         }
     }
-    drop(uf);
-    // Merge by peeling leaves. `up[2v + s]`: the contour-tree neighbour
-    // above `v` in slot `s`; `ct_down[v]`: neighbours below.
+    Ok(seed1)
+}
+
+/// The contour tree as the merge of the join and split trees leaves it.
+struct ContourTree {
+    /// `up[2v + s]`: the contour-tree neighbour above `v` in slot `s`.
+    up: Vec<u32>,
+    /// Per rank: its number of neighbours below.
+    down: Vec<u16>,
+}
+
+/// Merges the join and split trees `t` by peeling leaves.
+///
+/// # Errors
+/// [`ReebError::Internal`] for a leaf without a parent.
+fn peel_leaves(space: &RankSpace<'_>, mut t: Vec<Vtx>) -> Result<ContourTree, ReebError> {
+    let n = space.n();
     let mut up = vec![NIL; 2 * n];
     let mut ct_down = vec![0u16; n];
     let leaf = |x: &Vtx| (x.st_up == 0 && x.jt_down == 1) || (x.st_up == 1 && x.jt_down == 0);
     let mut queue: Vec<u32> = (0..n as u32).filter(|&x| leaf(&t[x as usize])).collect();
     while let Some(x) = queue.pop() {
         let tx = t[x as usize];
-        if tx.st_up == 0 && tx.jt_down == 1 {
+        let y = if tx.st_up == 0 && tx.jt_down == 1 {
             // Upper leaf: its edge goes down to its split-tree parent.
             let y = tx.st_parent;
             if y == NIL {
                 return Err(ReebError::internal(format!(
                     "upper leaf {} has no split-tree parent",
-                    out(x)
+                    space.out(x)
                 )));
             }
             up[2 * y as usize + tx.slot as usize] = x;
@@ -326,11 +378,7 @@ pub(super) fn contour_tree(
             if tx.jt_parent != NIL {
                 t[tx.jt_parent as usize].jt_xor ^= x ^ c;
             }
-            t[x as usize].jt_down = 0;
-            t[x as usize].st_up = 0;
-            if leaf(&t[y as usize]) {
-                queue.push(y);
-            }
+            y
         } else if tx.st_up == 1 && tx.jt_down == 0 {
             // Lower leaf: its edge goes up to its join-tree parent, in the
             // slot of its remaining split-tree child.
@@ -338,7 +386,7 @@ pub(super) fn contour_tree(
             if y == NIL {
                 return Err(ReebError::internal(format!(
                     "lower leaf {} has no join-tree parent",
-                    out(x)
+                    space.out(x)
                 )));
             }
             let c = tx.st_xor;
@@ -353,20 +401,36 @@ pub(super) fn contour_tree(
             if tx.st_parent != NIL {
                 t[tx.st_parent as usize].st_xor ^= x ^ c;
             }
-            t[x as usize].jt_down = 0;
-            t[x as usize].st_up = 0;
-            if leaf(&t[y as usize]) {
-                queue.push(y);
-            }
+            y
+        } else {
+            continue;
+        };
+        t[x as usize].jt_down = 0;
+        t[x as usize].st_up = 0;
+        if leaf(&t[y as usize]) {
+            queue.push(y);
         }
     }
-    let t_bytes = std::mem::size_of_val(t.as_slice());
-    drop(t);
+    Ok(ContourTree { up, down: ct_down })
+}
 
-    // Labelling: nodes in increasing order, arcs as chains above each node.
-    // A tree per component: fewer arcs than nodes.
+/// The labelling: nodes in increasing order, arcs as the chains of regular
+/// vertices above each node (a tree per component: fewer arcs than nodes).
+///
+/// # Errors
+/// [`ReebError::Internal`] where the tree disagrees with the link
+/// classification.
+fn label(
+    mesh: &ManifoldMesh,
+    f: &ScalarField,
+    space: &RankSpace<'_>,
+    ct: &ContourTree,
+    seed1: &[u32],
+) -> Result<ReebGraph, ReebError> {
+    let n = space.n();
+    let (crit, up) = (&space.crit, &ct.up);
     let ncrit = (0..n as u32)
-        .filter(|&r| !skip(r) && crit[r as usize].kind != CriticalKind::Regular)
+        .filter(|&r| !space.skip(r) && crit[r as usize].kind != CriticalKind::Regular)
         .count();
     let mut nodes: Vec<Node> = Vec::with_capacity(ncrit);
     let mut arcs: Vec<Arc> = Vec::with_capacity(ncrit);
@@ -374,13 +438,13 @@ pub(super) fn contour_tree(
     let mut node_of = vec![NIL; n];
     let mut chain: Vec<VertexId> = Vec::new();
     for v in 0..n as u32 {
-        if skip(v) {
+        if space.skip(v) {
             continue;
         }
         let vi = v as usize;
         let c = &crit[vi];
         let slots = u32::from(up[2 * vi] != NIL) + u32::from(up[2 * vi + 1] != NIL);
-        let down = u32::from(ct_down[vi]);
+        let down = u32::from(ct.down[vi]);
         let consistent = match c.kind {
             CriticalKind::Minimum => down == 0 && slots == 1,
             CriticalKind::Maximum => slots == 0 && down == 1,
@@ -390,11 +454,11 @@ pub(super) fn contour_tree(
         if !consistent || (slots == 2) != (seed1[vi] != NIL) || (slots > 0 && up[2 * vi] == NIL) {
             return Err(ReebError::internal(format!(
                 "{} is classified {:?} but the contour tree has {down} arcs below and {slots} above",
-                out(v),
+                space.out(v),
                 c.kind
             )));
         }
-        let ov = out(v);
+        let ov = space.out(v);
         if c.kind == CriticalKind::Regular {
             if !matches!(vertex_arc[ov.idx()], Place::Arc(_)) {
                 return Err(ReebError::internal(format!(
@@ -405,23 +469,19 @@ pub(super) fn contour_tree(
         }
         let node = NodeId(nodes.len() as u32);
         node_of[vi] = node.0;
-        nodes.push(Node {
-            vertex: ov,
-            kind: match c.kind {
-                CriticalKind::Minimum => NodeKind::Minimum,
-                CriticalKind::Maximum => NodeKind::Maximum,
-                _ => NodeKind::Saddle,
-            },
-            multiplicity: c.multiplicity(),
-            value: f.value(ov),
-            component: mesh.component_of(ov) as u32,
-        });
-        if is_original(v) {
+        let component = mesh.component_of(ov) as u32;
+        nodes.push(Node::critical(ov, c, f.value(ov), component));
+        if space.is_original(v) {
             vertex_arc[ov.idx()] = Place::Node(node);
         }
         for s in 0..slots as usize {
             let w = if s == 0 {
-                ring(v).iter().copied().find(|&w| w > v).unwrap_or(NIL)
+                space
+                    .ring(v)
+                    .iter()
+                    .copied()
+                    .find(|&w| w > v)
+                    .unwrap_or(NIL)
             } else {
                 seed1[vi]
             };
@@ -437,7 +497,7 @@ pub(super) fn contour_tree(
                 if crit[x as usize].kind != CriticalKind::Regular {
                     break;
                 }
-                let ox = out(x);
+                let ox = space.out(x);
                 chain.push(ox);
                 vertex_arc[ox.idx()] = Place::Arc(ArcId(a));
                 x = up[2 * x as usize];
@@ -448,36 +508,17 @@ pub(super) fn contour_tree(
                 to: NodeId(x),
                 // One allocation of the exact size per arc.
                 vertices: chain.to_vec(),
-                seed: [ov, out(w)],
+                seed: [ov, space.out(w)],
             });
         }
     }
     for a in &mut arcs {
         a.to = NodeId(node_of[a.to.idx()]);
     }
-    let working_bytes = t_bytes.max(faces_bytes)
-        + start.capacity() * 4
-        + nbr.capacity() * 4
-        + seed1.capacity() * 4
-        + up.capacity() * 4
-        + ct_down.capacity() * 2
-        + node_of.capacity() * 4
-        + std::mem::size_of_val(crit.as_slice())
-        + unfolded.map_or(0, |_| 8 * n)
-        + skipped.capacity()
-        + vertex_arc.capacity() * std::mem::size_of::<Place>()
-        + arcs
-            .iter()
-            .map(|a| a.vertices.capacity() * 4 + std::mem::size_of::<Arc>())
-            .sum::<usize>()
-        + nodes.capacity() * std::mem::size_of::<Node>();
-    Ok((
-        ReebGraph {
-            nodes,
-            arcs,
-            vertex_arc,
-            components: mesh.components().len(),
-        },
-        SweepStats { working_bytes },
-    ))
+    Ok(ReebGraph {
+        nodes,
+        arcs,
+        vertex_arc,
+        components: mesh.components().len(),
+    })
 }

@@ -87,10 +87,23 @@ pub fn euler_zxy_degrees(q: [f64; 4]) -> [f64; 3] {
     [z.to_degrees(), x.to_degrees(), y.to_degrees()]
 }
 
+/// Writes `v` with 6 decimals, `0.000000` for anything that would print as
+/// `-0.000000`.
 fn f6(out: &mut String, v: f64) {
-    // Avoid "-0.000000".
     let v = if v.abs() < 5e-7 { 0.0 } else { v };
     let _ = write!(out, "{v:.6}");
+}
+
+/// Writes `v` as three 6-decimal numbers separated by spaces, then a line
+/// break.
+fn f6_line(out: &mut String, v: [f64; 3]) {
+    for (k, c) in v.iter().enumerate() {
+        if k > 0 {
+            out.push(' ');
+        }
+        f6(out, *c);
+    }
+    out.push('\n');
 }
 
 /// The BVH text of a rig's skeleton (the mesh and weights are not used
@@ -104,17 +117,25 @@ pub fn bvh_string(
     bvh: &BvhOptions,
 ) -> Result<String, ExportError> {
     let framed = rig.framed(opts)?;
-    let s = rig.skeleton;
-    let order = depth_first_order(s);
-    let p = &framed.joints;
+    let mut out = String::from("HIERARCHY\n");
+    write_hierarchy(&mut out, rig.skeleton, &framed.joints);
+    let frames = frames(rig.skeleton, &framed.joints, bvh);
+    write_motion(&mut out, framed.joints[0], &frames, bvh.frame_time);
+    Ok(out)
+}
+
+/// Writes the `HIERARCHY` block (after its keyword): every joint depth-first
+/// from the root with its offset and channels, and an `End Site` on each
+/// leaf (see the module doc). `p` is the joint positions in the export frame.
+fn write_hierarchy(out: &mut String, s: &Skeleton, p: &[[f64; 3]]) {
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); s.len()];
     for (i, j) in s.joints().iter().enumerate() {
         if let Some(q) = j.parent {
             children[q.idx()].push(i);
         }
     }
-    let mut out = String::from("HIERARCHY\n");
-    // Recursive writer by explicit stack: (joint, depth, closing?).
+    // Recursive writer by explicit stack: open a joint at a depth, or
+    // close the brace of a depth.
     enum Step {
         Open(usize, usize),
         Close(usize),
@@ -123,56 +144,7 @@ pub fn bvh_string(
     while let Some(step) = stack.pop() {
         match step {
             Step::Open(i, d) => {
-                let ind = "  ".repeat(d);
-                let j = &s.joints()[i];
-                let off = match j.parent {
-                    None => p[i],
-                    Some(q) => vec3::sub(p[i], p[q.idx()]),
-                };
-                let _ = writeln!(
-                    out,
-                    "{ind}{} {}",
-                    if d == 0 { "ROOT" } else { "JOINT" },
-                    bvh_name(&j.name)
-                );
-                let _ = writeln!(out, "{ind}{{");
-                out.push_str(&ind);
-                out.push_str("  OFFSET ");
-                for (k, c) in off.iter().enumerate() {
-                    if k > 0 {
-                        out.push(' ');
-                    }
-                    f6(&mut out, *c);
-                }
-                out.push('\n');
-                if d == 0 {
-                    let _ = writeln!(
-                        out,
-                        "{ind}  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
-                    );
-                } else {
-                    let _ = writeln!(out, "{ind}  CHANNELS 3 Zrotation Xrotation Yrotation");
-                }
-                if children[i].is_empty() {
-                    let tail = match j.parent {
-                        Some(q) if vec3::norm(vec3::sub(p[i], p[q.idx()])) > 0.0 => {
-                            vec3::scale(vec3::sub(p[i], p[q.idx()]), 0.25)
-                        }
-                        _ => [0.0, 0.1, 0.0],
-                    };
-                    let _ = writeln!(out, "{ind}  End Site");
-                    let _ = writeln!(out, "{ind}  {{");
-                    out.push_str(&ind);
-                    out.push_str("    OFFSET ");
-                    for (k, c) in tail.iter().enumerate() {
-                        if k > 0 {
-                            out.push(' ');
-                        }
-                        f6(&mut out, *c);
-                    }
-                    out.push('\n');
-                    let _ = writeln!(out, "{ind}  }}");
-                }
+                write_joint(out, s, p, i, d, children[i].is_empty());
                 stack.push(Step::Close(d));
                 for &c in children[i].iter().rev() {
                     stack.push(Step::Open(c, d + 1));
@@ -183,11 +155,58 @@ pub fn bvh_string(
             }
         }
     }
+}
 
-    // Frames: per joint in depth-first order, its ZXY angles.
+/// Writes joint `i` at depth `d` up to its closing brace: the `ROOT` or
+/// `JOINT` line, `OFFSET`, `CHANNELS`, and the `End Site` of a leaf.
+fn write_joint(out: &mut String, s: &Skeleton, p: &[[f64; 3]], i: usize, d: usize, leaf: bool) {
+    let ind = "  ".repeat(d);
+    let j = &s.joints()[i];
+    let off = match j.parent {
+        None => p[i],
+        Some(q) => vec3::sub(p[i], p[q.idx()]),
+    };
+    let _ = writeln!(
+        out,
+        "{ind}{} {}",
+        if d == 0 { "ROOT" } else { "JOINT" },
+        bvh_name(&j.name)
+    );
+    let _ = writeln!(out, "{ind}{{");
+    out.push_str(&ind);
+    out.push_str("  OFFSET ");
+    f6_line(out, off);
+    if d == 0 {
+        let _ = writeln!(
+            out,
+            "{ind}  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+        );
+    } else {
+        let _ = writeln!(out, "{ind}  CHANNELS 3 Zrotation Xrotation Yrotation");
+    }
+    if leaf {
+        let tail = match j.parent {
+            Some(q) if vec3::norm(vec3::sub(p[i], p[q.idx()])) > 0.0 => {
+                vec3::scale(vec3::sub(p[i], p[q.idx()]), 0.25)
+            }
+            _ => [0.0, 0.1, 0.0],
+        };
+        let _ = writeln!(out, "{ind}  End Site");
+        let _ = writeln!(out, "{ind}  {{");
+        out.push_str(&ind);
+        out.push_str("    OFFSET ");
+        f6_line(out, tail);
+        let _ = writeln!(out, "{ind}  }}");
+    }
+}
+
+/// The frames (#frames by #J): per joint in depth-first order, its ZXY
+/// angles. Frame 0 is the rest pose; the test animation, when asked for,
+/// follows it (see the module doc).
+fn frames(s: &Skeleton, p: &[[f64; 3]], bvh: &BvhOptions) -> Vec<Vec<[f64; 3]>> {
     let mut frames: Vec<Vec<[f64; 3]>> = vec![vec![[0.0; 3]; s.len()]];
     if bvh.test_animation && bvh.frames_per_bend > 0 {
-        for (k, &j) in order.iter().enumerate() {
+        for (k, &j) in depth_first_order(s).iter().enumerate() {
             let axis = bend_axis(s, j, p);
             let n = bvh.frames_per_bend;
             for f in (1..=n).chain((0..n).rev()) {
@@ -199,12 +218,17 @@ pub fn bvh_string(
             }
         }
     }
+    frames
+}
+
+/// Writes the `MOTION` block: the frame count and time, then per frame the
+/// root position followed by every joint's angles.
+fn write_motion(out: &mut String, root: [f64; 3], frames: &[Vec<[f64; 3]>], frame_time: f64) {
     let _ = writeln!(out, "MOTION\nFrames: {}", frames.len());
     out.push_str("Frame Time: ");
-    f6(&mut out, bvh.frame_time);
+    f6(out, frame_time);
     out.push('\n');
-    let root = p[0];
-    for fr in &frames {
+    for fr in frames {
         let mut first = true;
         let mut push = |out: &mut String, v: f64| {
             if !first {
@@ -214,16 +238,15 @@ pub fn bvh_string(
             f6(out, v);
         };
         for c in root {
-            push(&mut out, c);
+            push(out, c);
         }
         for a in fr {
             for &c in a {
-                push(&mut out, c);
+                push(out, c);
             }
         }
         out.push('\n');
     }
-    Ok(out)
 }
 
 /// A unit axis perpendicular to the joint's bone (see the module doc).

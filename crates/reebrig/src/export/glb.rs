@@ -53,23 +53,16 @@ pub fn area_weighted_normals(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> Vec<
     n
 }
 
+/// The binary chunk being written and the buffer views over it.
 struct Bin {
     data: Vec<u8>,
     views: Vec<json::buffer::View>,
 }
 
 impl Bin {
+    /// Appends the bytes `fill` writes (in place: no intermediate list) as a
+    /// new buffer view, padded to 4 bytes, and returns the view's index.
     fn view(
-        &mut self,
-        bytes: &[u8],
-        target: Option<json::buffer::Target>,
-    ) -> json::Index<json::buffer::View> {
-        self.view_from(target, |d| d.extend_from_slice(bytes))
-    }
-
-    /// [`Bin::view`] of the bytes `fill` appends (written in place: no
-    /// intermediate list).
-    fn view_from(
         &mut self,
         target: Option<json::buffer::Target>,
         fill: impl FnOnce(&mut Vec<u8>),
@@ -122,15 +115,41 @@ fn accessor(
     }
 }
 
+/// The accessor indices of the file, in the order [`write_buffers`] pushes
+/// them.
+mod slot {
+    pub const POSITION: u32 = 0;
+    pub const NORMAL: u32 = 1;
+    pub const JOINTS: u32 = 2;
+    pub const WEIGHTS: u32 = 3;
+    pub const INDICES: u32 = 4;
+    pub const INVERSE_BIND: u32 = 5;
+}
+
 /// The GLB file of a rig, as bytes (see the module doc for its layout).
 ///
 /// # Errors
 /// [`ExportError`] (rig checks, joint count, size).
 pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError> {
-    use json::accessor::{ComponentType as C, Type as T};
-    use json::buffer::Target;
     let framed = rig.framed(opts)?;
-    let nj = rig.skeleton.len();
+    let estimate = check_size(framed.positions.len(), framed.faces.len(), rig.skeleton.len())?;
+    let mut bin = Bin {
+        data: Vec::with_capacity(estimate as usize),
+        views: Vec::new(),
+    };
+    let accessors = write_buffers(&mut bin, rig, &framed);
+    let root = gltf_root(rig, &framed, accessors, &mut bin);
+    let text = json::serialize::to_vec(&root).map_err(|e| ExportError::Internal {
+        format: "glTF JSON",
+        message: e.to_string(),
+    })?;
+    pack(text, bin.data)
+}
+
+/// Refuses a rig the format cannot hold: more joints than `JOINTS_0` (u16)
+/// can name, or a file that would pass 4 GiB. Returns the estimated size of
+/// the binary chunk, to reserve it at once.
+fn check_size(nv: usize, nf: usize, nj: usize) -> Result<u64, ExportError> {
     if nj > 65536 {
         return Err(ExportError::TooManyJoints {
             joints: nj,
@@ -138,8 +157,6 @@ pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError
             max: 65536,
         });
     }
-    let nv = framed.positions.len();
-    let nf = framed.faces.len();
     let estimate = 12 * 2 * nv as u64 + 24 * nv as u64 + 12 * nf as u64 + 64 * nj as u64;
     if estimate + 1_000_000 + 200 * nj as u64 > u32::MAX as u64 {
         return Err(ExportError::TooLarge {
@@ -147,19 +164,61 @@ pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError
             bytes: estimate,
         });
     }
+    Ok(estimate)
+}
 
-    let mut bin = Bin {
-        data: Vec::with_capacity(estimate as usize),
-        views: Vec::new(),
-    };
-    let mut accessors = Vec::new();
+/// Writes the binary chunk (positions, normals, joints, weights, indices,
+/// inverse bind matrices) and returns one accessor per array, indexed as in
+/// [`slot`].
+fn write_buffers(bin: &mut Bin, rig: &Rig, framed: &super::Framed) -> Vec<json::Accessor> {
+    use json::accessor::{ComponentType as C, Type as T};
+    use json::buffer::Target;
+    let nv = framed.positions.len();
+    let mut accessors = vec![position_accessor(bin, &framed.positions)];
 
-    // POSITION with min / max of the f32 values actually written.
-    let pos32: Vec<[f32; 3]> = framed
-        .positions
-        .iter()
-        .map(|p| p.map(|c| c as f32))
-        .collect();
+    let normals = area_weighted_normals(&framed.positions, &framed.faces);
+    let v = bin.view(Some(Target::ArrayBuffer), |d| {
+        for &c in normals.iter().flatten() {
+            d.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    });
+    accessors.push(accessor(v, nv, C::F32, T::Vec3, None));
+
+    let v = bin.view(Some(Target::ArrayBuffer), |d| {
+        for &j in rig.weights.indices().iter().flatten() {
+            d.extend_from_slice(&(j as u16).to_le_bytes());
+        }
+    });
+    accessors.push(accessor(v, nv, C::U16, T::Vec4, None));
+
+    let v = bin.view(Some(Target::ArrayBuffer), |d| {
+        for w in rig.weights.weights().iter().flatten() {
+            d.extend_from_slice(&w.to_le_bytes());
+        }
+    });
+    accessors.push(accessor(v, nv, C::F32, T::Vec4, None));
+
+    let v = bin.view(Some(Target::ElementArrayBuffer), |d| {
+        for i in framed.faces.iter().flatten() {
+            d.extend_from_slice(&i.to_le_bytes());
+        }
+    });
+    accessors.push(accessor(v, 3 * framed.faces.len(), C::U32, T::Scalar, None));
+
+    let v = bin.view(None, |d| {
+        for p in &framed.joints {
+            d.extend(inverse_bind(*p).iter().flat_map(|c| c.to_le_bytes()));
+        }
+    });
+    accessors.push(accessor(v, framed.joints.len(), C::F32, T::Mat4, None));
+    accessors
+}
+
+/// The `POSITION` view and accessor, with the min / max of the f32 values
+/// actually written (the spec requires them).
+fn position_accessor(bin: &mut Bin, positions: &[[f64; 3]]) -> json::Accessor {
+    use json::accessor::{ComponentType as C, Type as T};
+    let pos32: Vec<[f32; 3]> = positions.iter().map(|p| p.map(|c| c as f32)).collect();
     let mut lo = pos32[0];
     let mut hi = pos32[0];
     for p in &pos32 {
@@ -168,81 +227,103 @@ pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError
             hi[k] = hi[k].max(p[k]);
         }
     }
-    let v = bin.view_from(Some(Target::ArrayBuffer), |d| {
+    let v = bin.view(Some(json::buffer::Target::ArrayBuffer), |d| {
         for c in pos32.iter().flatten() {
             d.extend_from_slice(&c.to_le_bytes());
         }
     });
-    accessors.push(accessor(
+    accessor(
         v,
-        nv,
+        pos32.len(),
         C::F32,
         T::Vec3,
         Some((lo.to_vec(), hi.to_vec())),
-    ));
+    )
+}
 
-    let normals = area_weighted_normals(&framed.positions, &framed.faces);
-    let v = bin.view_from(Some(Target::ArrayBuffer), |d| {
-        for &c in normals.iter().flatten() {
-            d.extend_from_slice(&(c as f32).to_le_bytes());
-        }
-    });
-    accessors.push(accessor(v, nv, C::F32, T::Vec3, None));
-
-    let v = bin.view_from(Some(Target::ArrayBuffer), |d| {
-        for &j in rig.weights.indices().iter().flatten() {
-            d.extend_from_slice(&(j as u16).to_le_bytes());
-        }
-    });
-    accessors.push(accessor(v, nv, C::U16, T::Vec4, None));
-
-    let v = bin.view_from(Some(Target::ArrayBuffer), |d| {
-        for w in rig.weights.weights().iter().flatten() {
-            d.extend_from_slice(&w.to_le_bytes());
-        }
-    });
-    accessors.push(accessor(v, nv, C::F32, T::Vec4, None));
-
-    let v = bin.view_from(Some(Target::ElementArrayBuffer), |d| {
-        for i in framed.faces.iter().flatten() {
-            d.extend_from_slice(&i.to_le_bytes());
-        }
-    });
-    accessors.push(accessor(v, 3 * nf, C::U32, T::Scalar, None));
-
-    // Inverse bind matrices: column-major translation by -p.
-    let mut bytes = Vec::with_capacity(64 * nj);
-    for p in &framed.joints {
-        let m: [f32; 16] = [
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-            0.0,
-            -p[0] as f32,
-            -p[1] as f32,
-            -p[2] as f32,
-            1.0,
-        ];
-        bytes.extend(m.iter().flat_map(|c| c.to_le_bytes()));
+/// The inverse bind matrix of a joint at world position `p` in the rest
+/// pose: the translation by `-p`, column-major.
+fn inverse_bind(p: [f64; 3]) -> [f32; 16] {
+    let mut m = [0.0f32; 16];
+    for k in 0..4 {
+        m[5 * k] = 1.0;
     }
-    let v = bin.view(&bytes, None);
-    accessors.push(accessor(v, nj, C::F32, T::Mat4, None));
+    m[12] = -p[0] as f32;
+    m[13] = -p[1] as f32;
+    m[14] = -p[2] as f32;
+    m
+}
 
-    let idx = |i: u32| json::Index::<json::Accessor>::new(i);
+/// The glTF JSON document: the mesh, the joint nodes, the armature and mesh
+/// nodes, the skin and the scene over the buffer views of `bin`.
+fn gltf_root(
+    rig: &Rig,
+    framed: &super::Framed,
+    accessors: Vec<json::Accessor>,
+    bin: &mut Bin,
+) -> json::Root {
+    let nj = rig.skeleton.len();
+    let skin = json::Skin {
+        extensions: None,
+        extras: Default::default(),
+        inverse_bind_matrices: Some(json::Index::new(slot::INVERSE_BIND)),
+        joints: (0..nj as u32).map(json::Index::new).collect(),
+        name: Some("skin".into()),
+        skeleton: Some(json::Index::new(0)),
+    };
+    json::Root {
+        accessors,
+        asset: json::Asset {
+            copyright: None,
+            extensions: None,
+            extras: Default::default(),
+            generator: Some(format!("reebrig {}", env!("CARGO_PKG_VERSION"))),
+            min_version: None,
+            version: "2.0".into(),
+        },
+        buffers: vec![json::Buffer {
+            byte_length: USize64(bin.data.len() as u64),
+            name: None,
+            uri: None,
+            extensions: None,
+            extras: Default::default(),
+        }],
+        buffer_views: std::mem::take(&mut bin.views),
+        meshes: vec![skinned_mesh()],
+        nodes: nodes(rig, framed),
+        scene: Some(json::Index::new(0)),
+        scenes: vec![json::Scene {
+            extensions: None,
+            extras: Default::default(),
+            name: Some("scene".into()),
+            nodes: vec![json::Index::new(nj as u32), json::Index::new(nj as u32 + 1)],
+        }],
+        skins: vec![skin],
+        ..Default::default()
+    }
+}
+
+/// The one mesh: a triangle primitive over the accessors of [`slot`].
+fn skinned_mesh() -> json::Mesh {
+    let idx = json::Index::<json::Accessor>::new;
     let mut attributes = BTreeMap::new();
-    attributes.insert(Checked::Valid(json::mesh::Semantic::Positions), idx(0));
-    attributes.insert(Checked::Valid(json::mesh::Semantic::Normals), idx(1));
-    attributes.insert(Checked::Valid(json::mesh::Semantic::Joints(0)), idx(2));
-    attributes.insert(Checked::Valid(json::mesh::Semantic::Weights(0)), idx(3));
-    let mesh = json::Mesh {
+    attributes.insert(
+        Checked::Valid(json::mesh::Semantic::Positions),
+        idx(slot::POSITION),
+    );
+    attributes.insert(
+        Checked::Valid(json::mesh::Semantic::Normals),
+        idx(slot::NORMAL),
+    );
+    attributes.insert(
+        Checked::Valid(json::mesh::Semantic::Joints(0)),
+        idx(slot::JOINTS),
+    );
+    attributes.insert(
+        Checked::Valid(json::mesh::Semantic::Weights(0)),
+        idx(slot::WEIGHTS),
+    );
+    json::Mesh {
         extensions: None,
         extras: Default::default(),
         name: Some("mesh".into()),
@@ -250,14 +331,19 @@ pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError
             attributes,
             extensions: None,
             extras: Default::default(),
-            indices: Some(idx(4)),
+            indices: Some(idx(slot::INDICES)),
             material: None,
             mode: Checked::Valid(json::mesh::Mode::Triangles),
             targets: None,
         }],
         weights: None,
-    };
+    }
+}
 
+/// The nodes: joint `j` as node `j` (translation relative to its parent),
+/// then the `"Armature"` root over joint 0, then the skinned mesh node.
+fn nodes(rig: &Rig, framed: &super::Framed) -> Vec<json::Node> {
+    let nj = rig.skeleton.len();
     let mut children: Vec<Vec<json::Index<json::Node>>> = vec![Vec::new(); nj];
     for (i, j) in rig.skeleton.joints().iter().enumerate() {
         if let Some(p) = j.parent {
@@ -293,51 +379,12 @@ pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError
         skin: Some(json::Index::new(0)),
         ..Default::default()
     });
+    nodes
+}
 
-    let skin = json::Skin {
-        extensions: None,
-        extras: Default::default(),
-        inverse_bind_matrices: Some(idx(5)),
-        joints: (0..nj as u32).map(json::Index::new).collect(),
-        name: Some("skin".into()),
-        skeleton: Some(json::Index::new(0)),
-    };
-
-    let root = json::Root {
-        accessors,
-        asset: json::Asset {
-            copyright: None,
-            extensions: None,
-            extras: Default::default(),
-            generator: Some(format!("reebrig {}", env!("CARGO_PKG_VERSION"))),
-            min_version: None,
-            version: "2.0".into(),
-        },
-        buffers: vec![json::Buffer {
-            byte_length: USize64(bin.data.len() as u64),
-            name: None,
-            uri: None,
-            extensions: None,
-            extras: Default::default(),
-        }],
-        buffer_views: std::mem::take(&mut bin.views),
-        meshes: vec![mesh],
-        nodes,
-        scene: Some(json::Index::new(0)),
-        scenes: vec![json::Scene {
-            extensions: None,
-            extras: Default::default(),
-            name: Some("scene".into()),
-            nodes: vec![json::Index::new(nj as u32), json::Index::new(nj as u32 + 1)],
-        }],
-        skins: vec![skin],
-        ..Default::default()
-    };
-    let text = json::serialize::to_vec(&root).map_err(|e| ExportError::Internal {
-        format: "glTF JSON",
-        message: e.to_string(),
-    })?;
-    let total = 12 + 8 + text.len().div_ceil(4) * 4 + 8 + bin.data.len();
+/// Packs the JSON text and the binary chunk into a GLB container.
+fn pack(text: Vec<u8>, data: Vec<u8>) -> Result<Vec<u8>, ExportError> {
+    let total = 12 + 8 + text.len().div_ceil(4) * 4 + 8 + data.len();
     if total as u64 > u32::MAX as u64 {
         return Err(ExportError::TooLarge {
             format: "GLB",
@@ -351,7 +398,7 @@ pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError
             length: total as u32,
         },
         json: std::borrow::Cow::Owned(text),
-        bin: Some(std::borrow::Cow::Owned(bin.data)),
+        bin: Some(std::borrow::Cow::Owned(data)),
     };
     glb.to_vec().map_err(|e| ExportError::Internal {
         format: "GLB",

@@ -361,6 +361,21 @@ pub(crate) mod test_rig {
     }
 
     impl Owned {
+        /// The rig of a mesh and skeleton with nearest-bone weights.
+        pub fn with_nearest_weights(
+            positions: Vec<[f64; 3]>,
+            faces: Vec<[u32; 3]>,
+            skeleton: Skeleton,
+        ) -> Owned {
+            let weights = nearest_bone_weights(&positions, &skeleton);
+            Owned {
+                positions,
+                faces,
+                skeleton,
+                weights,
+            }
+        }
+
         pub fn rig(&self) -> super::Rig<'_> {
             super::Rig {
                 positions: &self.positions,
@@ -391,13 +406,7 @@ pub(crate) mod test_rig {
             joint("head", [0.0, 2.0, 0.0], Some(1)),
         ])
         .unwrap();
-        let weights = nearest_bone_weights(&positions, &skeleton);
-        Owned {
-            positions,
-            faces,
-            skeleton,
-            weights,
-        }
+        Owned::with_nearest_weights(positions, faces, skeleton)
     }
 
     /// The procedural creatures (quadruped, biped, hand, octopus) at a low
@@ -417,13 +426,7 @@ pub(crate) mod test_rig {
                     .collect();
                 let skeleton = Skeleton::new(joints).unwrap();
                 let (positions, faces) = c.mesh.into_parts();
-                let weights = nearest_bone_weights(&positions, &skeleton);
-                Owned {
-                    positions,
-                    faces,
-                    skeleton,
-                    weights,
-                }
+                Owned::with_nearest_weights(positions, faces, skeleton)
             })
             .collect()
     }

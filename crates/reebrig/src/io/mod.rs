@@ -605,6 +605,16 @@ impl Ctx<'_> {
     }
 }
 
+/// Appends the fan triangulation of a polygon from its first corner:
+/// `corners.len() - 2` triangles (`corners` has 3 or more).
+#[inline]
+pub(crate) fn push_fan(faces: &mut Vec<[u32; 3]>, corners: &[u32]) {
+    let c0 = corners[0];
+    for w in corners[1..].windows(2) {
+        faces.push([c0, w[0], w[1]]);
+    }
+}
+
 /// Checks that a vertex position is finite.
 #[inline]
 pub(crate) fn check_finite(

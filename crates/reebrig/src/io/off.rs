@@ -14,7 +14,7 @@
 //! (a vertex line needs at least 6 bytes with its line end, a face line 8).
 
 use super::text::{Lines, Tokens, is_blank, parse_f64, parse_i64, show, strip_comment};
-use super::{Ctx, Element, Place, ReadError, check_finite};
+use super::{Ctx, Element, Place, ReadError, check_finite, push_fan};
 use crate::mesh::RawMesh;
 use std::path::Path;
 
@@ -33,6 +33,7 @@ pub(crate) fn is_off_keyword(t: &[u8]) -> bool {
     rest.is_empty()
 }
 
+/// The lines of an OFF file that hold something besides a comment.
 struct Significant<'a> {
     lines: Lines<'a>,
 }
@@ -49,6 +50,15 @@ impl<'a> Significant<'a> {
     }
 }
 
+/// What the header announces: the counts and the line they end on, and the
+/// numbers on a vertex line (for the error messages).
+struct Header {
+    vertices: u64,
+    faces: u64,
+    count_line: u64,
+    coords: usize,
+}
+
 /// Reads OFF bytes; `name` is used in error messages.
 ///
 /// # Errors
@@ -59,6 +69,19 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
     let mut sig = Significant {
         lines: Lines::new(body, 0, 0),
     };
+    let header = read_header(&ctx, &mut sig)?;
+    let positions = read_vertices(&ctx, &mut sig, &header)?;
+    let (faces, non_tri) = read_faces(&ctx, &mut sig, &header)?;
+    Ok(RawMesh {
+        positions,
+        faces,
+        non_triangle_faces: non_tri,
+    })
+}
+
+/// Reads the keyword (if any), the `nOFF` dimension and the counts, and
+/// checks them: non-negative, within what the file could hold.
+fn read_header(ctx: &Ctx, sig: &mut Significant) -> Result<Header, ReadError> {
     let Some(first) = sig.next() else {
         return Err(ReadError::Empty { path: ctx.path() });
     };
@@ -73,29 +96,8 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
         }
         let mut rest: Vec<&[u8]> = toks.collect();
         if kw.contains(&b'n') {
-            // nOFF: the dimension comes next (on this line or the next one).
-            let dim_tok = if rest.is_empty() {
-                let l = sig.next().ok_or_else(|| {
-                    ctx.truncated(Place::line(sig.lines.line), "the dimension of nOFF")
-                })?;
-                rest = Tokens::new(l).collect();
-                rest.remove(0)
-            } else {
-                rest.remove(0)
-            };
-            let dim = parse_i64(dim_tok).ok_or_else(|| {
-                ctx.syntax(
-                    Place::line(sig.lines.line),
-                    format!("nOFF dimension `{}` is not an integer", show(dim_tok)),
-                )
-            })?;
-            if !(3..=64).contains(&dim) {
-                return Err(ctx.unsupported(
-                    Place::line(sig.lines.line),
-                    format!("nOFF of dimension {dim}: reebrig reads 3-D meshes only"),
-                ));
-            }
-            coords = dim as usize + usize::from(kw.contains(&b'4'));
+            let dim = read_dimension(ctx, sig, &mut rest)?;
+            coords = dim + usize::from(kw.contains(&b'4'));
         }
         if rest.first() == Some(&&b"BINARY"[..]) {
             return Err(ctx.unsupported(
@@ -103,27 +105,17 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
                 "binary OFF is not read; convert it to ascii OFF or PLY",
             ));
         }
-        for t in rest {
-            counts.push(parse_i64(t).ok_or_else(|| {
-                ctx.syntax(
-                    Place::line(sig.lines.line),
-                    format!("count `{}` is not an integer", show(t)),
-                )
-            })?);
-        }
+        push_counts(ctx, sig.lines.line, rest, &mut counts, |t| {
+            format!("count `{}` is not an integer", show(t))
+        })?;
     } else {
         // No keyword: the first line must be the counts.
-        for t in Tokens::new(first) {
-            counts.push(parse_i64(t).ok_or_else(|| {
-                ctx.syntax(
-                    Place::line(sig.lines.line),
-                    format!(
-                        "expected the OFF keyword or the counts line, found `{}`",
-                        show(t)
-                    ),
-                )
-            })?);
-        }
+        push_counts(ctx, sig.lines.line, Tokens::new(first), &mut counts, |t| {
+            format!(
+                "expected the OFF keyword or the counts line, found `{}`",
+                show(t)
+            )
+        })?;
     }
     while counts.len() < 2 {
         let l = sig.next().ok_or_else(|| {
@@ -132,14 +124,9 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
                 "the counts line `#vertices #faces #edges`",
             )
         })?;
-        for t in Tokens::new(l) {
-            counts.push(parse_i64(t).ok_or_else(|| {
-                ctx.syntax(
-                    Place::line(sig.lines.line),
-                    format!("count `{}` is not an integer", show(t)),
-                )
-            })?);
-        }
+        push_counts(ctx, sig.lines.line, Tokens::new(l), &mut counts, |t| {
+            format!("count `{}` is not an integer", show(t))
+        })?;
     }
     let count_line = sig.lines.line;
     let (nv, nf) = (counts[0], counts[1]);
@@ -149,7 +136,66 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
             format!("negative count ({nv} vertices, {nf} faces)"),
         ));
     }
-    let (nv, nf) = (nv as u64, nf as u64);
+    Ok(Header {
+        vertices: nv as u64,
+        faces: nf as u64,
+        count_line,
+        coords,
+    })
+}
+
+/// The dimension of `nOFF`, the first of `rest` or of the next significant
+/// line (whose other tokens become `rest`); 3 to 64.
+fn read_dimension<'a>(
+    ctx: &Ctx,
+    sig: &mut Significant<'a>,
+    rest: &mut Vec<&'a [u8]>,
+) -> Result<usize, ReadError> {
+    if rest.is_empty() {
+        let l = sig
+            .next()
+            .ok_or_else(|| ctx.truncated(Place::line(sig.lines.line), "the dimension of nOFF"))?;
+        *rest = Tokens::new(l).collect();
+    }
+    let dim_tok = rest.remove(0);
+    let dim = parse_i64(dim_tok).ok_or_else(|| {
+        ctx.syntax(
+            Place::line(sig.lines.line),
+            format!("nOFF dimension `{}` is not an integer", show(dim_tok)),
+        )
+    })?;
+    if !(3..=64).contains(&dim) {
+        return Err(ctx.unsupported(
+            Place::line(sig.lines.line),
+            format!("nOFF of dimension {dim}: reebrig reads 3-D meshes only"),
+        ));
+    }
+    Ok(dim as usize)
+}
+
+/// Parses the tokens as integer counts onto `counts`; `message` says what
+/// is wrong with a token that is not one.
+fn push_counts<'a>(
+    ctx: &Ctx,
+    line: u64,
+    tokens: impl IntoIterator<Item = &'a [u8]>,
+    counts: &mut Vec<i64>,
+    message: impl Fn(&[u8]) -> String,
+) -> Result<(), ReadError> {
+    for t in tokens {
+        counts.push(parse_i64(t).ok_or_else(|| ctx.syntax(Place::line(line), message(t)))?);
+    }
+    Ok(())
+}
+
+/// Reads the announced vertex lines: the first three numbers of each, which
+/// must be finite.
+fn read_vertices(
+    ctx: &Ctx,
+    sig: &mut Significant,
+    h: &Header,
+) -> Result<Vec<[f64; 3]>, ReadError> {
+    let (nv, count_line) = (h.vertices, h.count_line);
     let cap = ctx.capacity(
         Place::line(count_line),
         nv,
@@ -178,15 +224,26 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
             let t = toks.next().ok_or_else(|| {
                 ctx.syntax(
                     place(),
-                    format!("vertex line has {k} number(s), needs {coords}"),
+                    format!("vertex line has {k} number(s), needs {}", h.coords),
                 )
             })?;
             *c = parse_f64(t)
                 .ok_or_else(|| ctx.syntax(place(), format!("`{}` is not a number", show(t))))?;
         }
-        check_finite(&ctx, p, place)?;
+        check_finite(ctx, p, place)?;
         positions.push(p);
     }
+    Ok(positions)
+}
+
+/// Reads the announced face lines, fan-triangulating polygons; returns the
+/// triangles and how many faces were not triangles.
+fn read_faces(
+    ctx: &Ctx,
+    sig: &mut Significant,
+    h: &Header,
+) -> Result<(Vec<[u32; 3]>, usize), ReadError> {
+    let (nv, nf, count_line) = (h.vertices, h.faces, h.count_line);
     let cap = ctx.capacity(
         Place::line(count_line),
         nf,
@@ -232,14 +289,7 @@ pub fn read(bytes: &[u8], name: &Path) -> Result<RawMesh, ReadError> {
         if n > 3 {
             non_tri += 1;
         }
-        let c0 = corners[0];
-        for w in corners[1..].windows(2) {
-            faces.push([c0, w[0], w[1]]);
-        }
+        push_fan(&mut faces, &corners);
     }
-    Ok(RawMesh {
-        positions,
-        faces,
-        non_triangle_faces: non_tri,
-    })
+    Ok((faces, non_tri))
 }

@@ -21,7 +21,7 @@
 //! list longer than the bytes left is reported as truncated.
 
 use super::text::{Lines, Tokens, parse_f64, parse_i64, show};
-use super::{Ctx, Element, Place, ReadError, check_finite};
+use super::{Ctx, Element, Place, ReadError, check_finite, push_fan};
 use crate::mesh::RawMesh;
 use std::path::Path;
 
@@ -681,10 +681,7 @@ fn read_record(
                     if n > 3 {
                         out.non_tri += 1;
                     }
-                    let c0 = out.corners[0];
-                    for w in out.corners[1..].windows(2) {
-                        out.faces.push([c0, w[0], w[1]]);
-                    }
+                    push_fan(&mut out.faces, &out.corners);
                 } else {
                     for _ in 0..n {
                         src.value(ctx, *item, "a list value", el)?;

@@ -346,27 +346,83 @@ struct Block {
     s: [u32; 3],
 }
 
+/// The sample lattice: sample `(i, j, k)` sits at `centre + ((i, j, k) -
+/// half) * cell`, index `i + nx * (j + ny * k)`.
+struct Lattice {
+    centre: [f64; 3],
+    cell: f64,
+    dims: [u32; 3],
+    half: [f64; 3],
+}
+
+impl Lattice {
+    /// Coordinate `k` (0 = x) of the samples with index `i` on that axis.
+    fn coord(&self, k: usize, i: u32) -> f64 {
+        self.centre[k] + (i as f64 - self.half[k]) * self.cell
+    }
+
+    /// The flat index of sample `(i, j, k)`.
+    fn at(&self, i: u32, j: u32, k: u32) -> usize {
+        let [nx, ny, _] = self.dims.map(|d| d as usize);
+        i as usize + nx * (j as usize + ny * k as usize)
+    }
+
+    /// The position of the sample of flat index `s`.
+    fn point(&self, s: usize) -> [f64; 3] {
+        let [nx, ny, _] = self.dims.map(|d| d as usize);
+        let (i, j, k) = (s % nx, (s / nx) % ny, s / (nx * ny));
+        [
+            self.coord(0, i as u32),
+            self.coord(1, j as u32),
+            self.coord(2, k as u32),
+        ]
+    }
+
+    /// The flat index of corner `q` (bit `a` set: the far side on axis `a`)
+    /// of a block.
+    fn corner(&self, b: &Block, q: u32) -> usize {
+        let c = [0, 1, 2].map(|a| b.o[a] + ((q >> a) & 1) * b.s[a]);
+        self.at(c[0], c[1], c[2])
+    }
+}
+
+/// Samples `1/2 - |w|` of the winding number of `tree` on the grid covering
+/// `lo..hi` with `resolution` cells along the longest side, adaptively (see
+/// the module doc): exact at the corners of blocks down to single cells near
+/// the surface, trilinear inside blocks that meet no triangle.
 fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta: f64) -> Sampled {
     let crate::shapes::Grid { centre, cell, dims } =
         crate::shapes::Grid::covering(lo, hi, resolution);
-    let [nx, ny, nz] = dims.map(|d| d as usize);
-    let half = dims.map(|d| (d - 1) as f64 / 2.0);
-    let coord = |k: usize, i: u32| centre[k] + (i as f64 - half[k]) * cell;
-    let at = |i: u32, j: u32, k: u32| i as usize + nx * (j as usize + ny * k as usize);
-    let point = |s: usize| {
-        let (i, j, k) = (s % nx, (s / nx) % ny, s / (nx * ny));
-        [coord(0, i as u32), coord(1, j as u32), coord(2, k as u32)]
+    let grid = Lattice {
+        centre,
+        cell,
+        dims,
+        half: dims.map(|d| (d - 1) as f64 / 2.0),
     };
-    let total = nx * ny * nz;
+    let total = dims.iter().map(|&d| d as usize).product();
     let mut val = vec![0.0f64; total];
     let mut exact = vec![false; total];
-    let mut queued = vec![false; total];
-    let mut blocks = Vec::new();
+    let (interpolated, evaluated) =
+        evaluate_near_surface(tree, &grid, beta, top_blocks(dims), &mut val, &mut exact);
+    interpolate(&grid, &interpolated, &mut val, &exact);
+    Sampled {
+        sdf: level_set(&val, dims),
+        dims,
+        centre,
+        cell,
+        evaluated,
+    }
+}
+
+/// The top-level blocks of [`BLOCK`] cells per side (smaller at the far
+/// sides) tiling the grid, z slowest.
+fn top_blocks(dims: [u32; 3]) -> Vec<Block> {
     let starts = |n: u32| {
         (0..n - 1)
             .step_by(BLOCK as usize)
             .map(move |o| (o, BLOCK.min(n - 1 - o)))
     };
+    let mut blocks = Vec::new();
     for (k, sk) in starts(dims[2]) {
         for (j, sj) in starts(dims[1]) {
             for (i, si) in starts(dims[0]) {
@@ -377,14 +433,30 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
             }
         }
     }
+    blocks
+}
+
+/// Evaluates the winding number exactly at the corners of `blocks`, then
+/// splits every block whose box (grown by [`MARGIN`] cells) meets a
+/// triangle, level by level down to single cells. Writes `val` and `exact`
+/// at the evaluated samples; returns the blocks left to interpolate and the
+/// number of samples evaluated.
+fn evaluate_near_surface(
+    tree: &Bvh,
+    grid: &Lattice,
+    beta: f64,
+    mut blocks: Vec<Block>,
+    val: &mut [f64],
+    exact: &mut [bool],
+) -> (Vec<Block>, usize) {
+    let mut queued = vec![false; val.len()];
     let mut interpolated: Vec<Block> = Vec::new();
     let mut evaluated = 0;
     while !blocks.is_empty() {
         let mut need = Vec::new();
         for b in &blocks {
             for q in 0..8u32 {
-                let c = [0, 1, 2].map(|a| b.o[a] + ((q >> a) & 1) * b.s[a]);
-                let s = at(c[0], c[1], c[2]);
+                let s = grid.corner(b, q);
                 if !queued[s] {
                     queued[s] = true;
                     need.push(s);
@@ -393,7 +465,7 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
         }
         let values: Vec<f64> = need
             .par_iter()
-            .map(|&s| tree.winding(point(s), beta).abs())
+            .map(|&s| tree.winding(grid.point(s), beta).abs())
             .collect();
         evaluated += need.len();
         for (&s, &v) in need.iter().zip(&values) {
@@ -405,45 +477,53 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
             if b.s.iter().all(|&s| s <= 1) {
                 continue;
             }
-            let blo = [0, 1, 2].map(|a| coord(a, b.o[a]) - MARGIN * cell);
-            let bhi = [0, 1, 2].map(|a| coord(a, b.o[a] + b.s[a]) + MARGIN * cell);
-            if !tree.any_in_box(blo, bhi) {
+            let blo = [0, 1, 2].map(|a| grid.coord(a, b.o[a]) - MARGIN * grid.cell);
+            let bhi = [0, 1, 2].map(|a| grid.coord(a, b.o[a] + b.s[a]) + MARGIN * grid.cell);
+            if tree.any_in_box(blo, bhi) {
+                split(b, &mut next);
+            } else {
                 interpolated.push(*b);
-                continue;
-            }
-            let halves = |a: usize| -> Vec<(u32, u32)> {
-                let (o, s) = (b.o[a], b.s[a]);
-                if s > 1 {
-                    vec![(o, s / 2), (o + s / 2, s - s / 2)]
-                } else {
-                    vec![(o, s)]
-                }
-            };
-            for &(ok, sk) in &halves(2) {
-                for &(oj, sj) in &halves(1) {
-                    for &(oi, si) in &halves(0) {
-                        next.push(Block {
-                            o: [oi, oj, ok],
-                            s: [si, sj, sk],
-                        });
-                    }
-                }
             }
         }
         blocks = next;
     }
-    for b in &interpolated {
-        let c: [f64; 8] = std::array::from_fn(|q| {
-            let q = q as u32;
-            let c = [0, 1, 2].map(|a| b.o[a] + ((q >> a) & 1) * b.s[a]);
-            val[at(c[0], c[1], c[2])]
-        });
+    (interpolated, evaluated)
+}
+
+/// Appends the halves of a block along every axis longer than one cell (up
+/// to 8 blocks, z slowest).
+fn split(b: &Block, out: &mut Vec<Block>) {
+    let halves = |a: usize| -> Vec<(u32, u32)> {
+        let (o, s) = (b.o[a], b.s[a]);
+        if s > 1 {
+            vec![(o, s / 2), (o + s / 2, s - s / 2)]
+        } else {
+            vec![(o, s)]
+        }
+    };
+    for &(ok, sk) in &halves(2) {
+        for &(oj, sj) in &halves(1) {
+            for &(oi, si) in &halves(0) {
+                out.push(Block {
+                    o: [oi, oj, ok],
+                    s: [si, sj, sk],
+                });
+            }
+        }
+    }
+}
+
+/// Fills the samples of each block not evaluated exactly with the trilinear
+/// interpolation of the block's corners.
+fn interpolate(grid: &Lattice, blocks: &[Block], val: &mut [f64], exact: &[bool]) {
+    for b in blocks {
+        let c: [f64; 8] = std::array::from_fn(|q| val[grid.corner(b, q as u32)]);
         for k in b.o[2]..=b.o[2] + b.s[2] {
             let z = (k - b.o[2]) as f64 / b.s[2] as f64;
             for j in b.o[1]..=b.o[1] + b.s[1] {
                 let y = (j - b.o[1]) as f64 / b.s[1] as f64;
                 for i in b.o[0]..=b.o[0] + b.s[0] {
-                    let s = at(i, j, k);
+                    let s = grid.at(i, j, k);
                     if exact[s] {
                         continue;
                     }
@@ -458,6 +538,12 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
             }
         }
     }
+}
+
+/// The surface nets input of the winding numbers `val`: `0.501 - w`,
+/// forced outside on the border samples.
+fn level_set(val: &[f64], dims: [u32; 3]) -> Vec<f32> {
+    let [nx, ny, nz] = dims.map(|d| d as usize);
     // The level 1/2 + 1e-3: a sample exactly on a flat sheet sees 1/2 up
     // to rounding and must not count as inside.
     let mut sdf: Vec<f32> = val.iter().map(|&w| (0.501 - w) as f32).collect();
@@ -474,13 +560,7 @@ fn sample_winding(tree: &Bvh, lo: [f64; 3], hi: [f64; 3], resolution: u32, beta:
             }
         }
     }
-    Sampled {
-        sdf,
-        dims,
-        centre,
-        cell,
-        evaluated,
-    }
+    sdf
 }
 
 /// Drops the components with less than `fraction` of the largest

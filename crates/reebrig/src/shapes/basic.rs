@@ -96,15 +96,28 @@ pub fn torus(major: f64, minor: f64, n_major: u32, n_minor: u32) -> ManifoldMesh
         }
     }
     let id = |i: u32, j: u32| (i % n_major) * n_minor + (j % n_minor);
-    let mut f = Vec::with_capacity((2 * n_major * n_minor) as usize);
-    for i in 0..n_major {
-        for j in 0..n_minor {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+    let f = quad_faces(n_major, n_minor, |i, j| {
+        [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]
+    });
+    ManifoldMesh::new(p, f).expect("torus is a closed manifold")
+}
+
+/// The triangles `abc`, `acd` of each quad `[a, b, c, d] = quad(o, i)` of
+/// a grid, for `o in 0..n_outer` (slowest) and `i in 0..n_inner`.
+pub(super) fn quad_faces(
+    n_outer: u32,
+    n_inner: u32,
+    quad: impl Fn(u32, u32) -> [u32; 4],
+) -> Vec<[u32; 3]> {
+    let mut f = Vec::with_capacity((2 * n_outer * n_inner) as usize);
+    for o in 0..n_outer {
+        for i in 0..n_inner {
+            let [a, b, c, d] = quad(o, i);
             f.push([a, b, c]);
             f.push([a, c, d]);
         }
     }
-    ManifoldMesh::new(p, f).expect("torus is a closed manifold")
+    f
 }
 
 #[cfg(test)]

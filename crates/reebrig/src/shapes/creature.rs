@@ -208,7 +208,14 @@ impl Default for CreatureParams {
     }
 }
 
+/// `x` clamped to `lo..=hi`, or `fallback` when it is not finite.
+fn clamp_or(x: f64, lo: f64, hi: f64, fallback: f64) -> f64 {
+    if x.is_finite() { x.clamp(lo, hi) } else { fallback }
+}
+
 impl CreatureParams {
+    /// The parameters brought into the ranges the generators are built
+    /// for (non-finite values take the defaults).
     fn clamped(&self) -> CreatureParams {
         CreatureParams {
             resolution: self.resolution.clamp(16, 512),
@@ -217,21 +224,9 @@ impl CreatureParams {
             } else {
                 1.0
             },
-            limb_length: if self.limb_length.is_finite() {
-                self.limb_length.clamp(0.6, 1.6)
-            } else {
-                1.0
-            },
-            limb_thickness: if self.limb_thickness.is_finite() {
-                self.limb_thickness.clamp(0.75, 1.3)
-            } else {
-                1.0
-            },
-            blend: if self.blend.is_finite() {
-                self.blend.clamp(0.0, 0.08)
-            } else {
-                0.04
-            },
+            limb_length: clamp_or(self.limb_length, 0.6, 1.6, 1.0),
+            limb_thickness: clamp_or(self.limb_thickness, 0.75, 1.3, 1.0),
+            blend: clamp_or(self.blend, 0.0, 0.08, 0.04),
             tail: self.tail,
         }
     }
@@ -819,7 +814,7 @@ mod tests {
         let s = &c.skeleton;
         let longest = longest_edge(&c.mesh);
         for (i, &j) in s.joints.iter().enumerate() {
-            let w = winding_number(&c.mesh, j);
+            let w = crate::mesh::winding_number(c.mesh.positions(), c.mesh.faces(), j);
             assert!(
                 (w - 1.0).abs() < 1e-6,
                 "{:?} {}: winding {w}",

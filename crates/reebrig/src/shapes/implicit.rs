@@ -523,10 +523,54 @@ const CUBE_EDGES: [[usize; 2]; 12] = [
 ///
 /// Precondition: inside samples have indices in `1..=n-3` on every axis.
 fn surface_nets(sdf: &[f32], dims: [u32; 3], mirror_z: bool) -> Nets {
-    let [nx, ny, nz] = dims.map(|d| d as usize);
-    let nxy = nx * ny;
-    let strides = [1, nx, nxy];
-    // Sign-changing edges (lower sample, axis), in sample order.
+    let g = NetsGrid::new(dims);
+    let edges = sign_changing_edges(sdf, &g);
+    let (vertex_of, cells) = net_cells(&g, &edges, sdf.len());
+    let mut positions = cell_positions(sdf, &g, &cells);
+    let mirror = mirror_z.then(|| mirror_map(&g, &cells, &vertex_of));
+    if let Some(m) = &mirror {
+        symmetrize(&mut positions, m);
+    }
+    let faces = split_quads(sdf, &g, &edges, &vertex_of, &positions);
+    Nets {
+        cells,
+        mirror,
+        positions,
+        faces,
+    }
+}
+
+/// The sample grid of [`surface_nets`]: sizes, index strides per axis and
+/// the centre (in sample units) that positions are measured from.
+struct NetsGrid {
+    n: [usize; 3],
+    strides: [usize; 3],
+    half: [f64; 3],
+}
+
+impl NetsGrid {
+    fn new(dims: [u32; 3]) -> NetsGrid {
+        let n = dims.map(|d| d as usize);
+        NetsGrid {
+            n,
+            strides: [1, n[0], n[0] * n[1]],
+            half: dims.map(|d| (d - 1) as f64 / 2.0),
+        }
+    }
+
+    /// The four cells around an edge along axis A, counter-clockwise about
+    /// +A: min corners s, s - B, s - B - C, s - C with (A, B, C) cyclic.
+    fn around(&self, s: usize, axis: usize) -> [usize; 4] {
+        let b = self.strides[(axis + 1) % 3];
+        let c = self.strides[(axis + 2) % 3];
+        [s, s - b, s - b - c, s - c]
+    }
+}
+
+/// The sign-changing edges (lower sample, axis), in sample order.
+fn sign_changing_edges(sdf: &[f32], g: &NetsGrid) -> Vec<(usize, usize)> {
+    let [nx, ny, nz] = g.n;
+    let nxy = g.strides[2];
     let mut edges: Vec<(usize, usize)> = Vec::new();
     for k in 0..nz - 1 {
         for j in 0..ny - 1 {
@@ -545,26 +589,34 @@ fn surface_nets(sdf: &[f32], dims: [u32; 3], mirror_z: bool) -> Nets {
             }
         }
     }
-    // The four cells around an edge along axis A, counter-clockwise about
-    // +A: min corners s, s - B, s - B - C, s - C with (A, B, C) cyclic.
-    let around = |s: usize, axis: usize| {
-        let b = strides[(axis + 1) % 3];
-        let c = strides[(axis + 2) % 3];
-        [s, s - b, s - b - c, s - c]
-    };
-    let mut vertex_of = vec![u32::MAX; sdf.len()];
+    edges
+}
+
+/// The cells around the edges, numbered in the order first met: returns
+/// the vertex of each cell (`u32::MAX` for none, indexed by the cell's min
+/// sample) and the cell of each vertex.
+fn net_cells(g: &NetsGrid, edges: &[(usize, usize)], samples: usize) -> (Vec<u32>, Vec<usize>) {
+    let mut vertex_of = vec![u32::MAX; samples];
     let mut cells = Vec::new();
-    for &(s, axis) in &edges {
-        for c in around(s, axis) {
+    for &(s, axis) in edges {
+        for c in g.around(s, axis) {
             if vertex_of[c] == u32::MAX {
                 vertex_of[c] = cells.len() as u32;
                 cells.push(c);
             }
         }
     }
+    (vertex_of, cells)
+}
+
+/// The vertex of each cell: the mean of the linear zero crossings on its
+/// sign-changing edges, in sample units about the grid's centre.
+fn cell_positions(sdf: &[f32], g: &NetsGrid, cells: &[usize]) -> Vec<[f64; 3]> {
+    let [nx, ny, _] = g.n;
+    let nxy = g.strides[2];
+    let half = g.half;
     let corner = |c: usize, q: usize| c + (q & 1) + ((q >> 1) & 1) * nx + (q >> 2) * nxy;
-    let half = dims.map(|d| (d - 1) as f64 / 2.0);
-    let positions: Vec<[f64; 3]> = cells
+    cells
         .iter()
         .map(|&c| {
             let v: [f64; 8] = std::array::from_fn(|q| f64::from(sdf[corner(c, q)]));
@@ -588,31 +640,48 @@ fn surface_nets(sdf: &[f32], dims: [u32; 3], mirror_z: bool) -> Nets {
                 k as f64 - half[2] + sum[2] / count,
             ]
         })
-        .collect();
-    let mirror = mirror_z.then(|| {
-        cells
-            .iter()
-            .map(|&c| {
-                let (ij, k) = (c % nxy, c / nxy);
-                let m = vertex_of[ij + (nz - 2 - k) * nxy];
-                assert!(
-                    m != u32::MAX,
-                    "mirror_z needs a symmetric grid (this is a bug)"
-                );
-                m
-            })
-            .collect::<Vec<u32>>()
-    });
-    let mut positions = positions;
-    if let Some(m) = &mirror {
-        symmetrize(&mut positions, m);
-    }
+        .collect()
+}
+
+/// The mirror partner (about z = 0) of each vertex.
+///
+/// # Panics
+/// When a cell has no mirror cell: the grid was not symmetric (a bug of
+/// the caller).
+fn mirror_map(g: &NetsGrid, cells: &[usize], vertex_of: &[u32]) -> Vec<u32> {
+    let nxy = g.strides[2];
+    let nz = g.n[2];
+    cells
+        .iter()
+        .map(|&c| {
+            let (ij, k) = (c % nxy, c / nxy);
+            let m = vertex_of[ij + (nz - 2 - k) * nxy];
+            assert!(
+                m != u32::MAX,
+                "mirror_z needs a symmetric grid (this is a bug)"
+            );
+            m
+        })
+        .collect()
+}
+
+/// Two triangles per sign-changing edge: the quad of the four cells around
+/// it, oriented with the outside on its normal's side, split along its
+/// shorter diagonal (ties broken by mirror-invariant keys).
+fn split_quads(
+    sdf: &[f32],
+    g: &NetsGrid,
+    edges: &[(usize, usize)],
+    vertex_of: &[u32],
+    positions: &[[f64; 3]],
+) -> Vec<[u32; 3]> {
+    let nxy = g.strides[2];
     let mut faces = Vec::with_capacity(2 * edges.len());
-    for &(s, axis) in &edges {
-        let mut q = around(s, axis).map(|c| vertex_of[c]);
+    for &(s, axis) in edges {
+        let mut q = g.around(s, axis).map(|c| vertex_of[c]);
         // The quad is counter-clockwise about +A; the outside must be on
         // the side the normal points to.
-        if sdf[s + strides[axis]] < 0.0 {
+        if sdf[s + g.strides[axis]] < 0.0 {
             q.reverse();
         }
         let d = |a: u32, b: u32| {
@@ -624,7 +693,7 @@ fn surface_nets(sdf: &[f32], dims: [u32; 3], mirror_z: bool) -> Nets {
         // plane the edge is on (so a quad and its mirror image decide
         // alike), sign-normalized.
         let side = {
-            let zc = (s / nxy) as f64 - half[2] + if axis == 2 { 0.5 } else { 0.0 };
+            let zc = (s / nxy) as f64 - g.half[2] + if axis == 2 { 0.5 } else { 0.0 };
             if zc > 0.0 { 1.0 } else { -1.0 }
         };
         let key = |a: u32, b: u32| {
@@ -649,12 +718,7 @@ fn surface_nets(sdf: &[f32], dims: [u32; 3], mirror_z: bool) -> Nets {
             faces.push([q[1], q[3], q[0]]);
         }
     }
-    Nets {
-        cells,
-        mirror,
-        positions,
-        faces,
-    }
+    faces
 }
 
 /// Makes positions (centred, so the mirror is z -> -z) exactly symmetric:

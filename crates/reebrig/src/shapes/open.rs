@@ -143,14 +143,9 @@ pub fn open_cylinder(radius: f64, height: f64, around: u32, along: u32) -> Manif
         }
     }
     let id = |i: u32, j: u32| j * around + i % around;
-    let mut f = Vec::with_capacity((2 * around * along) as usize);
-    for j in 0..along {
-        for i in 0..around {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            f.push([a, b, c]);
-            f.push([a, c, d]);
-        }
-    }
+    let f = super::basic::quad_faces(along, around, |j, i| {
+        [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]
+    });
     ManifoldMesh::new(p, f).expect("an open cylinder is a manifold")
 }
 

@@ -15,66 +15,6 @@ pub fn volume(m: &ManifoldMesh) -> f64 {
         .sum()
 }
 
-/// Generalized winding number of a closed mesh around `p` (1 inside,
-/// 0 outside for an outward mesh): sum of signed solid angles / 4 pi
-/// (Van Oosterom and Strackee).
-pub fn winding_number(m: &ManifoldMesh, p: [f64; 3]) -> f64 {
-    let mut total = 0.0;
-    for t in m.faces() {
-        let [a, b, c] = t.map(|i| vec3::sub(m.positions()[i as usize], p));
-        let (la, lb, lc) = (vec3::norm(a), vec3::norm(b), vec3::norm(c));
-        let num = vec3::dot(a, vec3::cross(b, c));
-        let den = la * lb * lc + vec3::dot(a, b) * lc + vec3::dot(b, c) * la + vec3::dot(c, a) * lb;
-        total += 2.0 * num.atan2(den);
-    }
-    total / (4.0 * std::f64::consts::PI)
-}
-
-/// Distance from `p` to the triangle `abc` (Ericson, Real-Time Collision
-/// Detection, 5.1.5).
-pub fn point_triangle_distance(p: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
-    use vec3::{add, dist, dot, scale, sub};
-    let ab = sub(b, a);
-    let ac = sub(c, a);
-    let ap = sub(p, a);
-    let d1 = dot(ab, ap);
-    let d2 = dot(ac, ap);
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return dist(p, a);
-    }
-    let bp = sub(p, b);
-    let d3 = dot(ab, bp);
-    let d4 = dot(ac, bp);
-    if d3 >= 0.0 && d4 <= d3 {
-        return dist(p, b);
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let v = d1 / (d1 - d3);
-        return dist(p, add(a, scale(ab, v)));
-    }
-    let cp = sub(p, c);
-    let d5 = dot(ab, cp);
-    let d6 = dot(ac, cp);
-    if d6 >= 0.0 && d5 <= d6 {
-        return dist(p, c);
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let w = d2 / (d2 - d6);
-        return dist(p, add(a, scale(ac, w)));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return dist(p, add(b, scale(sub(c, b), w)));
-    }
-    let denom = 1.0 / (va + vb + vc);
-    let v = vb * denom;
-    let w = vc * denom;
-    dist(p, add(a, add(scale(ab, v), scale(ac, w))))
-}
-
 /// Length of the longest edge.
 pub fn longest_edge(m: &ManifoldMesh) -> f64 {
     let pos = m.positions();
@@ -96,7 +36,7 @@ pub fn distance_to_surface(m: &ManifoldMesh, p: [f64; 3], longest: f64) -> f64 {
         .filter(|t| t.iter().any(|&v| d[v as usize] <= nearest + longest))
         .map(|t| {
             let [a, b, c] = t.map(|i| pos[i as usize]);
-            point_triangle_distance(p, a, b, c)
+            vec3::dist(p, vec3::closest_on_triangle(p, a, b, c).0)
         })
         .fold(f64::INFINITY, f64::min)
 }

@@ -364,6 +364,27 @@ pub(crate) fn triangle_meets_box(t: &[[f64; 3]; 3], centre: [f64; 3], half: [f64
     true
 }
 
+/// First and second moments of a node's triangle normals about its centre:
+/// `moment[i][j] = sum n_i r_j`, `moment2[i][j][k] = sum n_i (r_j r_k +
+/// spread_jk)` over its triangles (`n` the area-weighted normal, `r` the
+/// centroid minus the centre).
+type Moments = ([[f64; 3]; 3], [[[f64; 3]; 3]; 3]);
+
+/// Bounds and centre of a set of triangles.
+struct Extent {
+    /// The box of the triangles.
+    lo: [f64; 3],
+    hi: [f64; 3],
+    /// The box of their centroids (the split axis is its longest side).
+    clo: [f64; 3],
+    chi: [f64; 3],
+    /// The sum of their area-weighted normals.
+    normal: [f64; 3],
+    /// The area-weighted mean of their centroids (the box centre when the
+    /// area is zero): the expansion centre of the far field.
+    centre: [f64; 3],
+}
+
 /// Builds the subtree of `order[..]` (a sub-slice starting at `offset`
 /// in the full order), returns its node index.
 fn build(
@@ -373,6 +394,57 @@ fn build(
     centroids: &[[f64; 3]],
     tris: &[[[f64; 3]; 3]],
 ) -> u32 {
+    let x = extent(order, centroids, tris);
+    let centre = x.centre;
+    let leaf = order.len() <= LEAF_SIZE;
+    // Leaves sum their triangles; an inner node shifts its children's
+    // moments to its centre once they are built (below): O(n) per node
+    // made the build 30 % of a whole rig.
+    let moments = if leaf {
+        leaf_moments(order, centroids, tris, centre)
+    } else {
+        ([[0.0; 3]; 3], [[[0.0; 3]; 3]; 3])
+    };
+    let mut radius: f64 = 0.0;
+    for &f in order.iter() {
+        for p in &tris[f as usize] {
+            radius = radius.max(norm(sub(*p, centre)));
+        }
+    }
+    let id = nodes.len() as u32;
+    let mut node = Node {
+        lo: x.lo,
+        hi: x.hi,
+        centre,
+        normal: x.normal,
+        moment: [[0.0; 3]; 3],
+        moment2: [[[0.0; 3]; 3]; 3],
+        trace: 0.0,
+        contracted: [0.0; 3],
+        radius,
+        start: offset as u32,
+        count: order.len() as u32,
+        children: [0, 0],
+    };
+    set_moments(&mut node, moments);
+    nodes.push(node);
+    if leaf {
+        return id;
+    }
+    let mid = split_at_median(order, centroids, sub(x.chi, x.clo));
+    let (left, right) = order.split_at_mut(mid);
+    let l = build(nodes, left, offset, centroids, tris);
+    let r = build(nodes, right, offset + mid, centroids, tris);
+    let moments = shifted_child_moments(nodes, [l, r], centre);
+    let node = &mut nodes[id as usize];
+    node.count = 0;
+    node.children = [l, r];
+    set_moments(node, moments);
+    id
+}
+
+/// The [`Extent`] of the triangles `order`.
+fn extent(order: &[u32], centroids: &[[f64; 3]], tris: &[[[f64; 3]; 3]]) -> Extent {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     let mut clo = [f64::INFINITY; 3];
@@ -404,13 +476,26 @@ fn build(
     } else {
         scale(add(lo, hi), 0.5)
     };
-    let leaf = order.len() <= LEAF_SIZE;
+    Extent {
+        lo,
+        hi,
+        clo,
+        chi,
+        normal,
+        centre,
+    }
+}
+
+/// The [`Moments`] of a leaf's triangles about `centre`, summed directly.
+fn leaf_moments(
+    order: &[u32],
+    centroids: &[[f64; 3]],
+    tris: &[[[f64; 3]; 3]],
+    centre: [f64; 3],
+) -> Moments {
     let mut moment = [[0.0; 3]; 3];
     let mut moment2 = [[[0.0; 3]; 3]; 3];
-    // Leaves sum their triangles; an inner node shifts its children's
-    // moments to its centre once they are built (below): O(n) per node
-    // made the build 30 % of a whole rig.
-    for &f in order.iter().filter(|_| leaf) {
+    for &f in order.iter() {
         let t = &tris[f as usize];
         let n = scale(cross(sub(t[1], t[0]), sub(t[2], t[0])), 0.5);
         let g = centroids[f as usize];
@@ -428,56 +513,19 @@ fn build(
             }
         }
     }
-    let mut radius: f64 = 0.0;
-    for &f in order.iter() {
-        for p in &tris[f as usize] {
-            radius = radius.max(norm(sub(*p, centre)));
-        }
-    }
-    let id = nodes.len() as u32;
-    nodes.push(Node {
-        lo,
-        hi,
-        centre,
-        normal,
-        moment,
-        moment2,
-        trace: moment[0][0] + moment[1][1] + moment[2][2],
-        contracted: std::array::from_fn(|k| {
-            (0..3)
-                .map(|j| 6.0 * moment2[j][j][k] + 3.0 * moment2[k][j][j])
-                .sum()
-        }),
-        radius,
-        start: offset as u32,
-        count: order.len() as u32,
-        children: [0, 0],
-    });
-    if leaf {
-        return id;
-    }
-    let ext = sub(chi, clo);
-    let axis = if ext[0] >= ext[1] && ext[0] >= ext[2] {
-        0
-    } else if ext[1] >= ext[2] {
-        1
-    } else {
-        2
-    };
-    let mid = order.len() / 2;
-    order.select_nth_unstable_by(mid, |&a, &b| {
-        centroids[a as usize][axis]
-            .total_cmp(&centroids[b as usize][axis])
-            .then(a.cmp(&b))
-    });
-    let (left, right) = order.split_at_mut(mid);
-    let l = build(nodes, left, offset, centroids, tris);
-    let r = build(nodes, right, offset + mid, centroids, tris);
-    // With r = r' + d (d the child's centre minus this one's):
-    // sum n_i r_j = M1'_ij + N'_i d_j and
-    // sum n_i r_j r_k = M2'_ijk + M1'_ij d_k + M1'_ik d_j + N'_i d_j d_k
-    // (the triangles' spread terms do not depend on the centre).
-    for child in [l, r] {
+    (moment, moment2)
+}
+
+/// The [`Moments`] of an inner node about `centre`, from its children's.
+///
+/// With r = r' + d (d the child's centre minus this one's):
+/// sum n_i r_j = M1'_ij + N'_i d_j and
+/// sum n_i r_j r_k = M2'_ijk + M1'_ij d_k + M1'_ik d_j + N'_i d_j d_k
+/// (the triangles' spread terms do not depend on the centre).
+fn shifted_child_moments(nodes: &[Node], children: [u32; 2], centre: [f64; 3]) -> Moments {
+    let mut moment = [[0.0; 3]; 3];
+    let mut moment2 = [[[0.0; 3]; 3]; 3];
+    for child in children {
         let c = &nodes[child as usize];
         let d = sub(c.centre, centre);
         for i in 0..3 {
@@ -492,9 +540,12 @@ fn build(
             }
         }
     }
-    let node = &mut nodes[id as usize];
-    node.count = 0;
-    node.children = [l, r];
+    (moment, moment2)
+}
+
+/// Stores the moments in a node with the two contractions the far field
+/// reads: the trace of the first and `6 M2_jjk + 3 M2_kjj` of the second.
+fn set_moments(node: &mut Node, (moment, moment2): Moments) {
     node.moment = moment;
     node.moment2 = moment2;
     node.trace = moment[0][0] + moment[1][1] + moment[2][2];
@@ -503,7 +554,26 @@ fn build(
             .map(|j| 6.0 * moment2[j][j][k] + 3.0 * moment2[k][j][j])
             .sum()
     });
-    id
+}
+
+/// Puts the median triangle by centroid along the longest side of the
+/// centroid box `ext` (ties by triangle index) at `order.len() / 2`, the
+/// smaller ones before it; returns that split point.
+fn split_at_median(order: &mut [u32], centroids: &[[f64; 3]], ext: [f64; 3]) -> usize {
+    let axis = if ext[0] >= ext[1] && ext[0] >= ext[2] {
+        0
+    } else if ext[1] >= ext[2] {
+        1
+    } else {
+        2
+    };
+    let mid = order.len() / 2;
+    order.select_nth_unstable_by(mid, |&a, &b| {
+        centroids[a as usize][axis]
+            .total_cmp(&centroids[b as usize][axis])
+            .then(a.cmp(&b))
+    });
+    mid
 }
 
 /// Squared distance from `q` to a node's box.

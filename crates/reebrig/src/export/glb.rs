@@ -132,7 +132,11 @@ mod slot {
 /// [`ExportError`] (rig checks, joint count, size).
 pub fn glb_bytes(rig: &Rig, opts: &ExportOptions) -> Result<Vec<u8>, ExportError> {
     let framed = rig.framed(opts)?;
-    let estimate = check_size(framed.positions.len(), framed.faces.len(), rig.skeleton.len())?;
+    let estimate = check_size(
+        framed.positions.len(),
+        framed.faces.len(),
+        rig.skeleton.len(),
+    )?;
     let mut bin = Bin {
         data: Vec::with_capacity(estimate as usize),
         views: Vec::new(),

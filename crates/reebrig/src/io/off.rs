@@ -190,11 +190,7 @@ fn push_counts<'a>(
 
 /// Reads the announced vertex lines: the first three numbers of each, which
 /// must be finite.
-fn read_vertices(
-    ctx: &Ctx,
-    sig: &mut Significant,
-    h: &Header,
-) -> Result<Vec<[f64; 3]>, ReadError> {
+fn read_vertices(ctx: &Ctx, sig: &mut Significant, h: &Header) -> Result<Vec<[f64; 3]>, ReadError> {
     let (nv, count_line) = (h.vertices, h.count_line);
     let cap = ctx.capacity(
         Place::line(count_line),

@@ -44,6 +44,70 @@ fn msg(e: &ReadError) -> String {
     e.to_string()
 }
 
+/// Where a reader error must point.
+#[derive(Clone, Copy, Debug)]
+enum At {
+    /// This line (1-based).
+    Line(u64),
+    /// This byte offset.
+    Byte(u64),
+    /// Some line.
+    SomeLine,
+    /// Some byte offset.
+    SomeByte,
+    /// The place is not checked.
+    Any,
+}
+
+/// The place an error names, if it names one.
+fn place_of(e: &ReadError) -> Option<&Place> {
+    use ReadError as E;
+    match e {
+        E::Truncated { place, .. }
+        | E::TooLarge { place, .. }
+        | E::Syntax { place, .. }
+        | E::IndexOutOfRange { place, .. }
+        | E::NonFinite { place, .. }
+        | E::TooFewCorners { place, .. }
+        | E::Unsupported { place, .. }
+        | E::TooManyVertices { place, .. } => Some(place),
+        _ => None,
+    }
+}
+
+/// Reads `bytes` as the file `name`, which must fail with the variant
+/// `kind` (its name as `Debug` prints it) at `at`, naming `element` when
+/// one is given. Returns the error for the checks particular to a case.
+#[track_caller]
+fn fails(
+    bytes: impl AsRef<[u8]>,
+    name: &str,
+    kind: &str,
+    at: At,
+    element: Option<Element>,
+) -> ReadError {
+    let e = read_mesh_bytes(bytes.as_ref(), name.as_ref(), None).unwrap_err();
+    let debug = format!("{e:?}");
+    assert!(
+        debug.strip_prefix(kind).is_some_and(|r| r.starts_with(' ')),
+        "expected {kind}, got {debug}"
+    );
+    let place = place_of(&e);
+    let (line, byte) = (place.and_then(|p| p.line), place.and_then(|p| p.byte));
+    let ok = match at {
+        At::Line(n) => line == Some(n),
+        At::Byte(n) => byte == Some(n),
+        At::SomeLine => line.is_some(),
+        At::SomeByte => byte.is_some(),
+        At::Any => true,
+    };
+    assert!(ok, "expected the place {at:?}, got {debug}");
+    if let Some(el) = element {
+        assert_eq!(place.and_then(|p| p.element), Some(el), "{debug}");
+    }
+    e
+}
+
 pub(crate) fn off_text(p: &[[f64; 3]], f: &[[u32; 3]]) -> String {
     let mut s = format!("OFF\n{} {} 0\n", p.len(), f.len());
     for q in p {
@@ -104,102 +168,68 @@ fn obj_forward_reference_is_tolerated() {
 
 #[test]
 fn obj_errors_name_line_and_element() {
-    let e = read_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "a.obj").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::IndexOutOfRange {
-                index: 4,
-                vertices: 3,
-                place: Place {
-                    line: Some(4),
-                    element: Some(Element::Face(0)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    use Element::{Face, Vertex};
+    let bad = |text: &str, kind, at, element| fails(text, "a.obj", kind, at, element);
+    let e = bad(
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",
+        "IndexOutOfRange",
+        At::Line(4),
+        Some(Face(0)),
     );
+    assert!(matches!(
+        e,
+        ReadError::IndexOutOfRange {
+            index: 4,
+            vertices: 3,
+            ..
+        }
+    ));
     assert!(
         msg(&e).starts_with("a.obj: line 4, face 0: vertex index 4 out of range"),
         "{}",
         msg(&e)
     );
-
-    let e = read_str("v 0 0 0\nv 1 0 0\nf 1 2 -3\n", "a.obj").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::IndexOutOfRange {
-                index: -3,
-                vertices: 2,
-                ..
-            }
-        ),
-        "{e:?}"
+    let e = bad(
+        "v 0 0 0\nv 1 0 0\nf 1 2 -3\n",
+        "IndexOutOfRange",
+        At::Line(3),
+        None,
     );
-    assert!(msg(&e).contains("line 3"));
-
-    let e = read_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "a.obj").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::Syntax {
-                place: Place { line: Some(4), .. },
-                ..
-            }
-        ),
-        "{e:?}"
+    assert!(matches!(
+        e,
+        ReadError::IndexOutOfRange {
+            index: -3,
+            vertices: 2,
+            ..
+        }
+    ));
+    bad(
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
+        "Syntax",
+        At::Line(4),
+        None,
     );
-
-    let e = read_str("v 0 0 0\nv 1 nan 0\n", "a.obj").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::NonFinite {
-                place: Place {
-                    line: Some(2),
-                    element: Some(Element::Vertex(1)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    bad(
+        "v 0 0 0\nv 1 nan 0\n",
+        "NonFinite",
+        At::Line(2),
+        Some(Vertex(1)),
     );
-    let e = read_str("v 0 0 0\nv 1 0 -inf\n", "a.obj").unwrap_err();
+    let e = bad("v 0 0 0\nv 1 0 -inf\n", "NonFinite", At::Any, None);
     assert!(
         matches!(e, ReadError::NonFinite { value, .. } if value == f64::NEG_INFINITY),
         "{e:?}"
     );
-
-    let e = read_str("v 0 0 0\nv 1 0 0\nf 1 2\n", "a.obj").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::TooFewCorners {
-                corners: 2,
-                place: Place { line: Some(3), .. },
-                ..
-            }
-        ),
-        "{e:?}"
+    let e = bad(
+        "v 0 0 0\nv 1 0 0\nf 1 2\n",
+        "TooFewCorners",
+        At::Line(3),
+        None,
     );
-
+    assert!(matches!(e, ReadError::TooFewCorners { corners: 2, .. }));
     // Truncated in the middle of a line.
-    let e = read_str("v 0 0 0\nv 1 0", "a.obj").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::Syntax {
-                place: Place { line: Some(2), .. },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let e = read_str("v 0 0 0\nv 1 x 0\n", "a.obj").unwrap_err();
+    bad("v 0 0 0\nv 1 0", "Syntax", At::Line(2), None);
+    let e = bad("v 0 0 0\nv 1 x 0\n", "Syntax", At::Any, None);
     assert!(msg(&e).contains("`x` is not a number"), "{}", msg(&e));
 }
 
@@ -233,100 +263,73 @@ fn off_variants_comments_colours() {
 
 #[test]
 fn off_errors() {
-    let e = read_str("OFF\n3 1 0\n0 0 0\n1 0 0\n", "t.off").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::Truncated {
-                place: Place {
-                    element: Some(Element::Vertex(2)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    use Element::{Face, Vertex};
+    let bad = |text: &str, kind, at, element| fails(text, "t.off", kind, at, element);
+    let verts = "0 0 0\n1 0 0\n0 1 0\n";
+    let tri = format!("OFF\n3 1 0\n{verts}");
+    bad(
+        "OFF\n3 1 0\n0 0 0\n1 0 0\n",
+        "Truncated",
+        At::Any,
+        Some(Vertex(2)),
     );
-    let e = read_str("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "t.off").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::Truncated {
-                place: Place {
-                    element: Some(Element::Face(1)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    bad(
+        &format!("OFF\n3 2 0\n{verts}3 0 1 2\n"),
+        "Truncated",
+        At::Any,
+        Some(Face(1)),
     );
-    let e = read_str("OFF\n1000000000000 1 0\n0 0 0\n", "t.off").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::TooLarge {
-                claimed: 1_000_000_000_000,
-                place: Place { line: Some(2), .. },
-                ..
-            }
-        ),
-        "{e:?}"
+    let e = bad(
+        "OFF\n1000000000000 1 0\n0 0 0\n",
+        "TooLarge",
+        At::Line(2),
+        None,
     );
-    let e = read_str(
+    assert!(matches!(
+        e,
+        ReadError::TooLarge {
+            claimed: 1_000_000_000_000,
+            ..
+        }
+    ));
+    bad(
         "OFF\n3 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
-        "t.off",
-    )
-    .unwrap_err();
-    assert!(matches!(e, ReadError::TooLarge { .. }), "{e:?}");
-    let e = read_str("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "t.off").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::IndexOutOfRange {
-                index: 3,
-                vertices: 3,
-                place: Place {
-                    line: Some(6),
-                    element: Some(Element::Face(0)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+        "TooLarge",
+        At::Any,
+        None,
     );
-    let e = read_str("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n", "t.off").unwrap_err();
-    assert!(
-        matches!(e, ReadError::IndexOutOfRange { index: -1, .. }),
-        "{e:?}"
+    let e = bad(
+        &format!("{tri}3 0 1 3\n"),
+        "IndexOutOfRange",
+        At::Line(6),
+        Some(Face(0)),
     );
-    let e = read_str("OFF\n3 1 0\n0 0 0\n1 NaN 0\n0 1 0\n3 0 1 2\n", "t.off").unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::NonFinite {
-                place: Place {
-                    line: Some(4),
-                    element: Some(Element::Vertex(1)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    assert!(matches!(
+        e,
+        ReadError::IndexOutOfRange {
+            index: 3,
+            vertices: 3,
+            ..
+        }
+    ));
+    let e = bad(
+        &format!("{tri}3 0 1 -1\n"),
+        "IndexOutOfRange",
+        At::Any,
+        None,
     );
-    let e = read_str("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "t.off").unwrap_err();
-    assert!(
-        matches!(e, ReadError::TooFewCorners { corners: 2, .. }),
-        "{e:?}"
+    assert!(matches!(e, ReadError::IndexOutOfRange { index: -1, .. }));
+    bad(
+        "OFF\n3 1 0\n0 0 0\n1 NaN 0\n0 1 0\n3 0 1 2\n",
+        "NonFinite",
+        At::Line(4),
+        Some(Vertex(1)),
     );
-    let e = read_str("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n", "t.off").unwrap_err();
-    assert!(matches!(e, ReadError::Syntax { .. }), "{e:?}");
-    let e = read_str("OFF BINARY\n", "t.off").unwrap_err();
-    assert!(matches!(e, ReadError::Unsupported { .. }), "{e:?}");
-    let e = read_str("OFF\n", "t.off").unwrap_err();
-    assert!(matches!(e, ReadError::Truncated { .. }), "{e:?}");
+    let e = bad(&format!("{tri}2 0 1\n"), "TooFewCorners", At::Any, None);
+    assert!(matches!(e, ReadError::TooFewCorners { corners: 2, .. }));
+    bad(&format!("{tri}4 0 1 2\n"), "Syntax", At::Any, None);
+    bad("OFF BINARY\n", "Unsupported", At::Any, None);
+    bad("OFF\n", "Truncated", At::Any, None);
 }
 
 // ---------- detection, empty, unknown ----------
@@ -569,57 +572,38 @@ fn ply_writer_round_trips_with_scalar_and_colours() {
 
 #[test]
 fn ply_errors() {
+    use Element::{Face, Vertex};
     let (p, f) = small_polys();
-    let name: &Path = "e.ply".as_ref();
-    let rd = |b: &[u8]| read_mesh_bytes(b, name, None).unwrap_err();
+    let bad = |b: &[u8], kind, at, element| fails(b, "e.ply", kind, at, element);
     // Unknown property type, named with its header line.
-    let e = rd(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n1\n");
-    assert!(
-        matches!(
-            e,
-            ReadError::Unsupported {
-                place: Place { line: Some(4), .. },
-                ..
-            }
-        ),
-        "{e:?}"
+    let e = bad(
+        b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n1\n",
+        "Unsupported",
+        At::Line(4),
+        None,
     );
     assert!(msg(&e).contains("float128"));
     // Header announcing 10^12 vertices.
-    let e = rd(b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0");
-    assert!(
-        matches!(
-            e,
-            ReadError::TooLarge {
-                claimed: 1_000_000_000_000,
-                place: Place { line: Some(3), .. },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let e = rd(b"ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n");
-    assert!(matches!(e, ReadError::TooLarge { .. }), "{e:?}");
+    let e = bad(b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0", "TooLarge", At::Line(3), None);
+    assert!(matches!(
+        e,
+        ReadError::TooLarge {
+            claimed: 1_000_000_000_000,
+            ..
+        }
+    ));
+    bad(b"ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n", "TooLarge", At::Any, None);
     // Truncated binary, in the faces: byte offset and face index.
     let full = ply_bytes("binary_little_endian", &p, &f, "float", "uchar", "int");
-    let e = rd(&full[..full.len() - 3]);
-    assert!(
-        matches!(
-            e,
-            ReadError::Truncated {
-                place: Place {
-                    byte: Some(_),
-                    element: Some(Element::Face(1)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    bad(
+        &full[..full.len() - 3],
+        "Truncated",
+        At::SomeByte,
+        Some(Face(1)),
     );
     // Truncated binary in the vertices.
     let hdr_end = full.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
-    let e = rd(&full[..hdr_end + 20]);
+    let e = read_mesh_bytes(&full[..hdr_end + 20], "e.ply".as_ref(), None).unwrap_err();
     assert!(
         matches!(e, ReadError::Truncated { .. } | ReadError::TooLarge { .. }),
         "{e:?}"
@@ -627,57 +611,28 @@ fn ply_errors() {
     assert!(msg(&e).contains("truncated"));
     // Truncated ascii.
     let full = ply_bytes("ascii", &p, &f, "float", "uchar", "int");
-    let e = rd(&full[..full.len() - 4]);
-    assert!(
-        matches!(
-            e,
-            ReadError::Truncated {
-                place: Place {
-                    line: Some(_),
-                    element: Some(Element::Face(1)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    bad(
+        &full[..full.len() - 4],
+        "Truncated",
+        At::SomeLine,
+        Some(Face(1)),
     );
     // Index out of range.
-    let bad = ply_bytes(
-        "binary_big_endian",
-        &p,
-        &[vec![0, 1, 5]],
-        "double",
-        "uchar",
-        "int",
-    );
-    let e = rd(&bad);
-    assert!(
-        matches!(
-            e,
-            ReadError::IndexOutOfRange {
-                index: 5,
-                vertices: 5,
-                place: Place {
-                    element: Some(Element::Face(0)),
-                    byte: Some(_),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let bad = ply_bytes("ascii", &p, &[vec![0, 1, 5]], "double", "uchar", "int");
+    let out = [vec![0, 1, 5]];
+    let b = ply_bytes("binary_big_endian", &p, &out, "double", "uchar", "int");
+    let e = bad(&b, "IndexOutOfRange", At::SomeByte, Some(Face(0)));
     assert!(matches!(
-        rd(&bad),
+        e,
         ReadError::IndexOutOfRange {
-            place: Place { line: Some(_), .. },
+            index: 5,
+            vertices: 5,
             ..
         }
     ));
+    let b = ply_bytes("ascii", &p, &out, "double", "uchar", "int");
+    bad(&b, "IndexOutOfRange", At::SomeLine, None);
     // Face with 2 corners.
-    let bad = ply_bytes(
+    let b = ply_bytes(
         "binary_little_endian",
         &p,
         &[vec![0, 1]],
@@ -685,63 +640,30 @@ fn ply_errors() {
         "uchar",
         "int",
     );
-    assert!(matches!(
-        rd(&bad),
-        ReadError::TooFewCorners { corners: 2, .. }
-    ));
+    let e = bad(&b, "TooFewCorners", At::Any, None);
+    assert!(matches!(e, ReadError::TooFewCorners { corners: 2, .. }));
     // NaN and infinite coordinates.
     let mut q = p.clone();
     q[3][1] = f64::NAN;
-    let e = rd(&ply_bytes(
-        "binary_little_endian",
-        &q,
-        &f,
-        "float",
-        "uchar",
-        "int",
-    ));
-    assert!(
-        matches!(
-            e,
-            ReadError::NonFinite {
-                place: Place {
-                    element: Some(Element::Vertex(3)),
-                    byte: Some(_),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    let b = ply_bytes("binary_little_endian", &q, &f, "float", "uchar", "int");
+    bad(&b, "NonFinite", At::SomeByte, Some(Vertex(3)));
     q[3][1] = f64::INFINITY;
-    let e = rd(&ply_bytes("ascii", &q, &f, "double", "uchar", "int"));
-    assert!(
-        matches!(
-            e,
-            ReadError::NonFinite {
-                place: Place {
-                    element: Some(Element::Vertex(3)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    let b = ply_bytes("ascii", &q, &f, "double", "uchar", "int");
+    bad(&b, "NonFinite", At::Any, Some(Vertex(3)));
     // Header problems.
-    assert!(matches!(
-        rd(b"ply\nformat ascii 1.0\nelement vertex 0\n"),
-        ReadError::Truncated { .. }
-    ));
-    assert!(matches!(rd(b"ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"), ReadError::Syntax { .. }));
-    assert!(matches!(
-        rd(b"ply\nformat binary_middle_endian 1.0\nend_header\n"),
-        ReadError::Unsupported {
-            place: Place { line: Some(2), .. },
-            ..
-        }
-    ));
+    bad(
+        b"ply\nformat ascii 1.0\nelement vertex 0\n",
+        "Truncated",
+        At::Any,
+        None,
+    );
+    bad(b"ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n", "Syntax", At::Any, None);
+    bad(
+        b"ply\nformat binary_middle_endian 1.0\nend_header\n",
+        "Unsupported",
+        At::Line(2),
+        None,
+    );
 }
 
 // ---------- STL ----------
@@ -805,90 +727,36 @@ fn stl_binary_and_ascii_give_the_soup() {
 #[test]
 fn stl_errors() {
     let (p, f) = sphere();
-    let rd = |b: &[u8]| read_mesh_bytes(b, "e.stl".as_ref(), None).unwrap_err();
+    let bad = |b: &[u8], kind, at, element| fails(b, "e.stl", kind, at, element);
     let b = stl_binary(&p, &f, b"bin");
-    let e = rd(&b[..b.len() - 10]);
-    assert!(
-        matches!(
-            e,
-            ReadError::Truncated {
-                place: Place {
-                    byte: Some(_),
-                    element: Some(Element::Face(_)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let e = rd(&b[..50]);
-    assert!(matches!(e, ReadError::Truncated { .. }), "{e:?}");
+    let e = bad(&b[..b.len() - 10], "Truncated", At::SomeByte, None);
+    assert!(matches!(
+        place_of(&e).and_then(|p| p.element),
+        Some(Element::Face(_))
+    ));
+    bad(&b[..50], "Truncated", At::Any, None);
     let mut big = b[..84 + 50].to_vec();
     big[80..84].copy_from_slice(&u32::MAX.to_le_bytes());
-    assert!(matches!(rd(&big), ReadError::TooLarge { .. }));
+    bad(&big, "TooLarge", At::Any, None);
     let mut nan = b.clone();
     nan[84 + 50 * 3 + 12 + 4..84 + 50 * 3 + 12 + 8].copy_from_slice(&f32::NAN.to_le_bytes());
-    let e = rd(&nan);
-    assert!(
-        matches!(
-            e,
-            ReadError::NonFinite {
-                place: Place {
-                    element: Some(Element::Vertex(9)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    bad(&nan, "NonFinite", At::Any, Some(Element::Vertex(9)));
     let s = stl_ascii(&p, &f);
     let cut = s.find("endloop").unwrap();
-    let e = rd(&s.as_bytes()[..cut]);
-    assert!(
-        matches!(
-            e,
-            ReadError::Truncated {
-                place: Place { line: Some(_), .. },
-                ..
-            }
-        ),
-        "{e:?}"
+    bad(&s.as_bytes()[..cut], "Truncated", At::SomeLine, None);
+    let e = bad(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid x\n", "TooFewCorners", At::Line(7), None);
+    assert!(matches!(e, ReadError::TooFewCorners { corners: 2, .. }));
+    bad(
+        b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 inf 0\n",
+        "NonFinite",
+        At::Line(5),
+        None,
     );
-    let e = rd(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid x\n");
-    assert!(
-        matches!(
-            e,
-            ReadError::TooFewCorners {
-                corners: 2,
-                place: Place { line: Some(7), .. },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let e = rd(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 inf 0\n");
-    assert!(
-        matches!(
-            e,
-            ReadError::NonFinite {
-                place: Place { line: Some(5), .. },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let e = rd(b"solid x\nfacet normal 0 0 1\nbanana\n");
-    assert!(
-        matches!(
-            e,
-            ReadError::Syntax {
-                place: Place { line: Some(3), .. },
-                ..
-            }
-        ),
-        "{e:?}"
+    bad(
+        b"solid x\nfacet normal 0 0 1\nbanana\n",
+        "Syntax",
+        At::Line(3),
+        None,
     );
 }
 
@@ -1029,92 +897,45 @@ fn glb_gltf_data_uri_and_external_buffer() {
 
 #[test]
 fn gltf_errors() {
+    use Element::{Accessor, Buffer};
     let buf = quad_buffer([0, 1, 2, 0, 2, 3]);
     let rd = |b: &[u8]| read_mesh_bytes(b, "e.glb".as_ref(), None).unwrap_err();
+    let bad = |b: &[u8], kind, at, element| fails(b, "e.glb", kind, at, element);
     // Accessor larger than its view.
-    let e = rd(&glb(&quad_json("", 400), &buf));
-    assert!(
-        matches!(
-            e,
-            ReadError::Syntax {
-                place: Place {
-                    element: Some(Element::Accessor(0)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    bad(
+        &glb(&quad_json("", 400), &buf),
+        "Syntax",
+        At::Any,
+        Some(Accessor(0)),
     );
     // An accessor announcing 10^12 elements: refused, nothing allocated.
-    let e = rd(&glb(&quad_json("", 1_000_000_000_000), &buf));
-    assert!(
-        matches!(
-            e,
-            ReadError::Syntax {
-                place: Place {
-                    element: Some(Element::Accessor(0)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    let huge = glb(&quad_json("", 1_000_000_000_000), &buf);
+    bad(&huge, "Syntax", At::Any, Some(Accessor(0)));
     // Index out of range.
-    let e = rd(&glb(&quad_json("", 4), &quad_buffer([0, 1, 2, 0, 2, 7])));
-    assert!(
-        matches!(
-            e,
-            ReadError::IndexOutOfRange {
-                index: 7,
-                vertices: 4,
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    let out = glb(&quad_json("", 4), &quad_buffer([0, 1, 2, 0, 2, 7]));
+    let e = bad(&out, "IndexOutOfRange", At::Any, None);
+    assert!(matches!(
+        e,
+        ReadError::IndexOutOfRange {
+            index: 7,
+            vertices: 4,
+            ..
+        }
+    ));
     // Buffer shorter than declared.
-    let e = rd(&glb(&quad_json("", 4), &buf[..40]));
-    assert!(
-        matches!(
-            e,
-            ReadError::Truncated {
-                place: Place {
-                    element: Some(Element::Buffer(0)),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
+    bad(
+        &glb(&quad_json("", 4), &buf[..40]),
+        "Truncated",
+        At::Any,
+        Some(Buffer(0)),
     );
     // Truncated GLB container, malformed JSON.
     let g = glb(&quad_json("", 4), &buf);
     let _ = rd(&g[..g.len() / 2]);
-    let e = read_mesh_bytes(
-        b"{\"asset\":{\"version\":\"2.0\"},\n\"nodes\":[{]}",
-        "e.gltf".as_ref(),
-        None,
-    )
-    .unwrap_err();
-    assert!(
-        matches!(
-            e,
-            ReadError::Syntax {
-                place: Place { line: Some(2), .. },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
-    let e = read_mesh_bytes(
-        b"{\"asset\":{\"version\":\"2.0\"},\n\"nodes\":[",
-        "e.gltf".as_ref(),
-        None,
-    )
-    .unwrap_err();
-    assert!(matches!(e, ReadError::Truncated { .. }), "{e:?}");
+    let json = b"{\"asset\":{\"version\":\"2.0\"},\n\"nodes\":[{]}";
+    fails(json, "e.gltf", "Syntax", At::Line(2), None);
+    let json = b"{\"asset\":{\"version\":\"2.0\"},\n\"nodes\":[";
+    fails(json, "e.gltf", "Truncated", At::Any, None);
     // Regression (fuzz_gltf): a POSITION accessor index out of range made
     // gltf-json's validation panic.
     let j = quad_json("", 4).replace(
@@ -1122,34 +943,16 @@ fn gltf_errors() {
         r#"{"attributes":{"POSITION":5},"mode":5}"#,
     );
     assert!(j.contains("\"POSITION\":5"));
-    let e = rd(&glb(&j, &buf));
-    assert!(
-        matches!(
-            e,
-            ReadError::Syntax {
-                place: Place {
-                    element: Some(Element::Primitive {
-                        mesh: 2,
-                        primitive: 0
-                    }),
-                    ..
-                },
-                ..
-            }
-        ),
-        "{e:?}"
-    );
+    let primitive = Element::Primitive {
+        mesh: 2,
+        primitive: 0,
+    };
+    bad(&glb(&j, &buf), "Syntax", At::Any, Some(primitive));
     // Regression (fuzz_gltf): a GLB header length below 12 overflowed in
     // the gltf crate's GLB splitter.
     let mut g = glb(&quad_json("", 4), &buf);
     g[8..12].copy_from_slice(&2u32.to_le_bytes());
-    assert!(matches!(
-        rd(&g),
-        ReadError::Syntax {
-            place: Place { byte: Some(8), .. },
-            ..
-        }
-    ));
+    bad(&g, "Syntax", At::Byte(8), None);
     let g = glb(&quad_json("", 4), &buf);
     for cut in [0, 5, 11, 12, 19, 20, 40, g.len() - 1] {
         let _ = rd(&g[..cut.max(4)]);
@@ -1157,8 +960,7 @@ fn gltf_errors() {
     // NaN position.
     let mut nan = buf.clone();
     nan[16..20].copy_from_slice(&f32::NAN.to_le_bytes());
-    let e = rd(&glb(&quad_json("", 4), &nan));
-    assert!(matches!(e, ReadError::NonFinite { .. }), "{e:?}");
+    bad(&glb(&quad_json("", 4), &nan), "NonFinite", At::Any, None);
 }
 
 // ---------- no panic on any input ----------

@@ -210,7 +210,11 @@ impl Default for CreatureParams {
 
 /// `x` clamped to `lo..=hi`, or `fallback` when it is not finite.
 fn clamp_or(x: f64, lo: f64, hi: f64, fallback: f64) -> f64 {
-    if x.is_finite() { x.clamp(lo, hi) } else { fallback }
+    if x.is_finite() {
+        x.clamp(lo, hi)
+    } else {
+        fallback
+    }
 }
 
 impl CreatureParams {

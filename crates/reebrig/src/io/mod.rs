@@ -366,18 +366,27 @@ pub enum ReadError {
 impl ReadError {
     /// The file the error is about.
     pub fn path(&self) -> &Path {
+        self.parts().0
+    }
+
+    /// The place at fault in the file, for the errors that name one.
+    pub fn place(&self) -> Option<&Place> {
+        self.parts().1
+    }
+
+    /// The file and, for the errors that name one, the place.
+    fn parts(&self) -> (&Path, Option<&Place>) {
+        use ReadError as E;
         match self {
-            ReadError::Io { path, .. }
-            | ReadError::UnknownFormat { path, .. }
-            | ReadError::Empty { path }
-            | ReadError::Truncated { path, .. }
-            | ReadError::TooLarge { path, .. }
-            | ReadError::Syntax { path, .. }
-            | ReadError::IndexOutOfRange { path, .. }
-            | ReadError::NonFinite { path, .. }
-            | ReadError::TooFewCorners { path, .. }
-            | ReadError::Unsupported { path, .. }
-            | ReadError::TooManyVertices { path, .. } => path,
+            E::Io { path, .. } | E::UnknownFormat { path, .. } | E::Empty { path } => (path, None),
+            E::Truncated { path, place, .. }
+            | E::TooLarge { path, place, .. }
+            | E::Syntax { path, place, .. }
+            | E::IndexOutOfRange { path, place, .. }
+            | E::NonFinite { path, place, .. }
+            | E::TooFewCorners { path, place, .. }
+            | E::Unsupported { path, place, .. }
+            | E::TooManyVertices { path, place, .. } => (path, Some(place)),
         }
     }
 }

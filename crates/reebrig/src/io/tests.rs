@@ -59,18 +59,12 @@ enum At {
     Any,
 }
 
-/// The place an error names, if it names one.
-fn place_of(e: &ReadError) -> Option<&Place> {
-    use ReadError as E;
+/// The index and the vertex count of an index-out-of-range error.
+fn index_and_count(e: &ReadError) -> Option<(i64, u64)> {
     match e {
-        E::Truncated { place, .. }
-        | E::TooLarge { place, .. }
-        | E::Syntax { place, .. }
-        | E::IndexOutOfRange { place, .. }
-        | E::NonFinite { place, .. }
-        | E::TooFewCorners { place, .. }
-        | E::Unsupported { place, .. }
-        | E::TooManyVertices { place, .. } => Some(place),
+        ReadError::IndexOutOfRange {
+            index, vertices, ..
+        } => Some((*index, *vertices)),
         _ => None,
     }
 }
@@ -92,7 +86,7 @@ fn fails(
         debug.strip_prefix(kind).is_some_and(|r| r.starts_with(' ')),
         "expected {kind}, got {debug}"
     );
-    let place = place_of(&e);
+    let place = e.place();
     let (line, byte) = (place.and_then(|p| p.line), place.and_then(|p| p.byte));
     let ok = match at {
         At::Line(n) => line == Some(n),
@@ -176,14 +170,7 @@ fn obj_errors_name_line_and_element() {
         At::Line(4),
         Some(Face(0)),
     );
-    assert!(matches!(
-        e,
-        ReadError::IndexOutOfRange {
-            index: 4,
-            vertices: 3,
-            ..
-        }
-    ));
+    assert_eq!(index_and_count(&e), Some((4, 3)));
     assert!(
         msg(&e).starts_with("a.obj: line 4, face 0: vertex index 4 out of range"),
         "{}",
@@ -195,14 +182,7 @@ fn obj_errors_name_line_and_element() {
         At::Line(3),
         None,
     );
-    assert!(matches!(
-        e,
-        ReadError::IndexOutOfRange {
-            index: -3,
-            vertices: 2,
-            ..
-        }
-    ));
+    assert_eq!(index_and_count(&e), Some((-3, 2)));
     bad(
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
         "Syntax",
@@ -304,14 +284,7 @@ fn off_errors() {
         At::Line(6),
         Some(Face(0)),
     );
-    assert!(matches!(
-        e,
-        ReadError::IndexOutOfRange {
-            index: 3,
-            vertices: 3,
-            ..
-        }
-    ));
+    assert_eq!(index_and_count(&e), Some((3, 3)));
     let e = bad(
         &format!("{tri}3 0 1 -1\n"),
         "IndexOutOfRange",
@@ -621,14 +594,7 @@ fn ply_errors() {
     let out = [vec![0, 1, 5]];
     let b = ply_bytes("binary_big_endian", &p, &out, "double", "uchar", "int");
     let e = bad(&b, "IndexOutOfRange", At::SomeByte, Some(Face(0)));
-    assert!(matches!(
-        e,
-        ReadError::IndexOutOfRange {
-            index: 5,
-            vertices: 5,
-            ..
-        }
-    ));
+    assert_eq!(index_and_count(&e), Some((5, 5)));
     let b = ply_bytes("ascii", &p, &out, "double", "uchar", "int");
     bad(&b, "IndexOutOfRange", At::SomeLine, None);
     // Face with 2 corners.
@@ -731,7 +697,7 @@ fn stl_errors() {
     let b = stl_binary(&p, &f, b"bin");
     let e = bad(&b[..b.len() - 10], "Truncated", At::SomeByte, None);
     assert!(matches!(
-        place_of(&e).and_then(|p| p.element),
+        e.place().and_then(|p| p.element),
         Some(Element::Face(_))
     ));
     bad(&b[..50], "Truncated", At::Any, None);
@@ -914,14 +880,7 @@ fn gltf_errors() {
     // Index out of range.
     let out = glb(&quad_json("", 4), &quad_buffer([0, 1, 2, 0, 2, 7]));
     let e = bad(&out, "IndexOutOfRange", At::Any, None);
-    assert!(matches!(
-        e,
-        ReadError::IndexOutOfRange {
-            index: 7,
-            vertices: 4,
-            ..
-        }
-    ));
+    assert_eq!(index_and_count(&e), Some((7, 4)));
     // Buffer shorter than declared.
     bad(
         &glb(&quad_json("", 4), &buf[..40]),

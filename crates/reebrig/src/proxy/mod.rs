@@ -27,11 +27,12 @@
 //!   the skeleton. Nothing is ever joined by it. Near the sheets, tunnels
 //!   are closed with twice the radius, unless that encloses a cavity.
 //!
-//! On the 26 clean closed shared meshes at 128 cells, the proxy had the
-//! mesh's genus on 17 before these repairs and on 25 after (cragl_pjump's
-//! arm touches its body within a cell, which closes a real handle); the
-//! farthest vertex of the elephant from its proxy went from 18.4 cells
-//! (ears lost) to 5.9, its 99th percentile from 11.7 to 1.3 cells.
+//! Why both: on the 26 clean closed shared meshes at 128 cells, the proxy
+//! has the mesh's genus on 25 with them and on 17 without (on the 26th,
+//! cragl_pjump, the arm touches the body within a cell, which closes a
+//! real handle); the farthest vertex of the elephant from its proxy is 5.9
+//! cells with them and 18.4 without (ears lost), its 99th percentile 1.3
+//! and 11.7 cells.
 //!
 //! Sampling is adaptive: blocks of 8 cells whose box (grown by half a
 //! cell) meets no triangle (separating-axis test) take the trilinear interpolation of
@@ -56,7 +57,7 @@
 //! soup clustered at half a cell (`proxy/cluster.rs`: vertex clustering, the
 //! faces kept), not of the soup as read: the tree, the samples and the
 //! sheet search then cost O(proxy) instead of O(F) (a 2.7M-vertex scan:
-//! 5.2 s of tree alone before, 0.2 s with the clustered soup).
+//! 5.2 s for the tree of the soup as read, 0.2 s for the clustered soup).
 //!
 //! Policy ([`choose_path`], used by `rig` and `reebrig info` alike):
 //! under [`ProxyPolicy::Auto`] the proxy is taken when the conditioned

@@ -1,6 +1,7 @@
 //! Capsule creatures with a known skeleton: the ground truth of the
-//! skeleton stages (issue 5: chamfer distance of our joints to the true
-//! bones, one branch per limb, left/right twins, rotational classes).
+//! skeleton stages (their tests measure the chamfer distance of the rigged
+//! joints to the true bones, one branch per limb, left/right twins,
+//! rotational classes).
 //!
 //! A creature is the smooth union of tapered capsules along its bones
 //! (plus a rounded box for the hand's palm), meshed by surface nets (see

@@ -1,7 +1,7 @@
 //! Midpoint subdivision of a triangle list: every triangle split 1-to-4
 //! at its edge midpoints (shared between the two faces of an edge), the
 //! shape unchanged. Makes large meshes of any procedural or read shape
-//! for the large-mesh benchmark and example (issue 7).
+//! for the large-mesh benchmark and example.
 
 use std::collections::HashMap;
 

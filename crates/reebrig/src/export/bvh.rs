@@ -416,6 +416,15 @@ mod tests {
         }
     }
 
+    /// The rotation `Rz(z) Rx(x) Ry(y)` of ZXY angles in degrees.
+    fn from_zxy_degrees([z, x, y]: [f64; 3]) -> [f64; 4] {
+        let about = |axis, deg: f64| quat::from_axis_angle(axis, deg.to_radians()).unwrap();
+        let qz = about([0.0, 0.0, 1.0], z);
+        let qx = about([1.0, 0.0, 0.0], x);
+        let qy = about([0.0, 1.0, 0.0], y);
+        quat::mul(quat::mul(qz, qx), qy)
+    }
+
     #[test]
     fn test_animation_bends_every_joint_in_turn() {
         let o = test_rig::branching();
@@ -432,11 +441,7 @@ mod tests {
             let fr = &b.frames[1 + 20 * k + 9];
             for m in 0..n {
                 let a = &fr[3 + 3 * m..6 + 3 * m];
-                let (z, x, y) = (a[0].to_radians(), a[1].to_radians(), a[2].to_radians());
-                let qz = quat::from_axis_angle([0.0, 0.0, 1.0], z).unwrap();
-                let qx = quat::from_axis_angle([1.0, 0.0, 0.0], x).unwrap();
-                let qy = quat::from_axis_angle([0.0, 1.0, 0.0], y).unwrap();
-                let q = quat::mul(quat::mul(qz, qx), qy);
+                let q = from_zxy_degrees([a[0], a[1], a[2]]);
                 let angle = 2.0 * q[3].abs().min(1.0).acos().to_degrees();
                 if m == k {
                     assert!((angle - 60.0).abs() < 1e-3, "joint {k}: {angle}");
@@ -461,13 +466,7 @@ mod tests {
         for _ in 0..200 {
             let q = quat::from_axis_angle([next(), next(), next()], next() * 3.0).unwrap();
             let [z, x, y] = euler_zxy_degrees(q);
-            let r = quat::mul(
-                quat::mul(
-                    quat::from_axis_angle([0.0, 0.0, 1.0], z.to_radians()).unwrap(),
-                    quat::from_axis_angle([1.0, 0.0, 0.0], x.to_radians()).unwrap(),
-                ),
-                quat::from_axis_angle([0.0, 1.0, 0.0], y.to_radians()).unwrap(),
-            );
+            let r = from_zxy_degrees([z, x, y]);
             let d = (q[0] * r[0] + q[1] * r[1] + q[2] * r[2] + q[3] * r[3]).abs();
             assert!((d - 1.0).abs() < 1e-9, "{q:?} -> {z} {x} {y}");
         }

@@ -102,17 +102,8 @@ fn overlapping_and_separate_components_fuse_and_small_ones_drop() {
     let a = icosphere(1.0, 3);
     let mut p = a.positions().to_vec();
     let mut f = a.faces().to_vec();
-    let add = |p: &mut Vec<[f64; 3]>, f: &mut Vec<[u32; 3]>, s: f64, o: [f64; 3]| {
-        let n = p.len() as u32;
-        p.extend(
-            a.positions()
-                .iter()
-                .map(|q| [q[0] * s + o[0], q[1] * s + o[1], q[2] * s + o[2]]),
-        );
-        f.extend(a.faces().iter().map(|t| t.map(|i| i + n)));
-    };
-    add(&mut p, &mut f, 0.8, [1.2, 0.0, 0.0]);
-    add(&mut p, &mut f, 0.15, [3.5, 0.0, 0.0]);
+    crate::shapes::append_copy(&mut p, &mut f, &a, 0.8, [1.2, 0.0, 0.0]);
+    crate::shapes::append_copy(&mut p, &mut f, &a, 0.15, [3.5, 0.0, 0.0]);
     let fused = build_proxy(&p, &f, &opts(64)).unwrap();
     assert_eq!(fused.mesh.components().len(), 1);
     assert_eq!(fused.parts_dropped, 1);

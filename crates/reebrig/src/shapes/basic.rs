@@ -102,6 +102,36 @@ pub fn torus(major: f64, minor: f64, n_major: u32, n_minor: u32) -> ManifoldMesh
     ManifoldMesh::new(p, f).expect("torus is a closed manifold")
 }
 
+/// Appends to the soup `positions`, `faces` a copy of `mesh` scaled by
+/// `scale` about the origin and moved by `offset` (its vertices after the
+/// soup's, its faces renumbered): overlapping or separate parts in one
+/// soup, for the tests of the proxy and of the piece handling.
+///
+/// ```
+/// let ball = reebrig::shapes::icosphere(1.0, 1);
+/// let (mut p, mut f) = (ball.positions().to_vec(), ball.faces().to_vec());
+/// reebrig::shapes::append_copy(&mut p, &mut f, &ball, 0.5, [3.0, 0.0, 0.0]);
+/// assert_eq!(p.len(), 2 * ball.num_vertices());
+/// assert_eq!(f.len(), 2 * ball.faces().len());
+/// ```
+pub fn append_copy(
+    positions: &mut Vec<[f64; 3]>,
+    faces: &mut Vec<[u32; 3]>,
+    mesh: &ManifoldMesh,
+    scale: f64,
+    offset: [f64; 3],
+) {
+    let n = positions.len() as u32;
+    positions.extend(mesh.positions().iter().map(|q| {
+        [
+            q[0] * scale + offset[0],
+            q[1] * scale + offset[1],
+            q[2] * scale + offset[2],
+        ]
+    }));
+    faces.extend(mesh.faces().iter().map(|t| t.map(|i| i + n)));
+}
+
 /// The triangles `abc`, `acd` of each quad `[a, b, c, d] = quad(o, i)` of
 /// a grid, for `o in 0..n_outer` (slowest) and `i in 0..n_inner`.
 pub(super) fn quad_faces(

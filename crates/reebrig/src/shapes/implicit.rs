@@ -881,14 +881,22 @@ mod tests {
         assert_eq!(smin(0.0, 1.0, 0.2), 0.0);
     }
 
+    /// Samples of a grid: -1 at `inside`, 1 elsewhere.
+    fn grid_with_inside(dims: [u32; 3], inside: &[[usize; 3]]) -> Vec<f32> {
+        let [nx, ny, nz] = dims.map(|d| d as usize);
+        let mut sdf = vec![1.0f32; nx * ny * nz];
+        for &[i, j, k] in inside {
+            sdf[i + nx * (j + ny * k)] = -1.0;
+        }
+        sdf
+    }
+
     #[test]
     fn well_composed_repair_removes_a_diagonal_pair() {
         // 4x4x3 grid, all outside but two diagonal samples of one square.
         let dims = [4u32, 4, 3];
-        let mut sdf = vec![1.0f32; 48];
+        let mut sdf = grid_with_inside(dims, &[[1, 1, 1], [2, 2, 1]]);
         let at = |i: usize, j: usize, k: usize| i + 4 * (j + 4 * k);
-        sdf[at(1, 1, 1)] = -1.0;
-        sdf[at(2, 2, 1)] = -1.0;
         sdf[at(2, 1, 1)] = 0.5;
         let moved = make_well_composed(&mut sdf, dims);
         assert_eq!(moved, 1);
@@ -905,10 +913,7 @@ mod tests {
     #[test]
     fn antipodal_pair_is_repaired() {
         let dims = [5u32, 5, 5];
-        let mut sdf = vec![1.0f32; 125];
-        let at = |i: usize, j: usize, k: usize| i + 5 * (j + 5 * k);
-        sdf[at(1, 1, 1)] = -1.0;
-        sdf[at(2, 2, 2)] = -1.0;
+        let mut sdf = grid_with_inside(dims, &[[1, 1, 1], [2, 2, 2]]);
         let moved = make_well_composed(&mut sdf, dims);
         assert!(moved >= 2);
         // Meshing the repaired grid must give a manifold.
@@ -921,10 +926,7 @@ mod tests {
     fn unrepaired_antipodal_pair_is_not_manifold() {
         // The reason the repair exists: surface nets alone fails here.
         let dims = [5u32, 5, 5];
-        let mut sdf = vec![1.0f32; 125];
-        let at = |i: usize, j: usize, k: usize| i + 5 * (j + 5 * k);
-        sdf[at(1, 1, 1)] = -1.0;
-        sdf[at(2, 2, 2)] = -1.0;
+        let sdf = grid_with_inside(dims, &[[1, 1, 1], [2, 2, 2]]);
         assert!(nets_mesh(&sdf, dims).is_err());
     }
 

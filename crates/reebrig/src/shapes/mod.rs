@@ -13,6 +13,7 @@
 //! | [`plane_grid`] | unit square grid in z = 0 | 1 boundary loop, chi = 1 |
 //! | [`quadruped`], [`biped`], [`hand`], [`octopus`], [`demo`] | capsule [`Creature`]s with a [`TrueSkeleton`] | closed, genus 0 |
 //! | [`subdivide`] | any triangle list split 1-to-4 (large meshes) | that of its input |
+//! | [`append_copy`] | a scaled, moved copy of a mesh added to a soup | parts that overlap or not |
 //!
 //! Every function returns a consistently oriented [`crate::mesh::ManifoldMesh`] (closed
 //! ones outward, open ones as documented) with one connected component, and
@@ -56,7 +57,7 @@ mod subdivide;
 #[cfg(test)]
 pub(crate) mod testutil;
 
-pub use basic::{icosphere, torus};
+pub use basic::{append_copy, icosphere, torus};
 pub use creature::{
     Creature, CreatureKind, CreatureParams, TrueSkeleton, biped, creature, demo, hand, octopus,
     quadruped,

@@ -36,6 +36,9 @@ enum Command {
     Field(cmd::field::Args),
     /// The Reeb graph of a field on a mesh (JSON, SVG picture).
     Graph(cmd::graph::Args),
+    /// Compare a rig with a reference rig (RigNet's measures), or rig and
+    /// compare every character of a folder.
+    Eval(cmd::eval::Args),
     /// Deform a skinned GLB by joint rotations and write the posed mesh (OBJ).
     Pose(cmd::pose::Args),
     /// Write a procedural demo rig (GLB, BVH, JSON, PLY) for development.
@@ -86,6 +89,7 @@ fn main() -> ExitCode {
         Command::Field(args) => cmd::field::run(args),
         Command::Graph(args) => cmd::graph::run(args),
         Command::Pose(args) => cmd::pose::run(args),
+        Command::Eval(args) => cmd::eval::run(args),
         Command::DemoRig(args) => cmd::demo_rig::run(args),
     };
     match result {

@@ -33,6 +33,7 @@
 #![warn(missing_docs)]
 
 pub mod embed;
+pub mod eval;
 pub mod export;
 pub mod field;
 pub mod io;

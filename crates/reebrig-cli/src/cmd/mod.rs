@@ -3,6 +3,7 @@
 pub mod batch;
 pub mod demo;
 pub mod demo_rig;
+pub mod eval;
 pub mod field;
 pub mod graph;
 pub mod info;

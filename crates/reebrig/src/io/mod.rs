@@ -66,6 +66,7 @@ pub mod gltf;
 pub mod obj;
 pub mod off;
 pub mod ply;
+pub mod rignet;
 pub mod stl;
 mod text;
 mod write;

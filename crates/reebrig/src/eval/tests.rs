@@ -15,6 +15,11 @@ fn rig(
     .unwrap()
 }
 
+/// A rig of one bone, joints "a" (the root) and "b".
+fn bone(a: [f64; 3], b: [f64; 3]) -> SkeletonRig {
+    rig(&[("a", a, None), ("b", b, Some(0))], None)
+}
+
 /// The unit cube [0, 1]^3, outward oriented; corner `x + 2y + 4z`.
 fn cube() -> RawMesh {
     let positions = (0..8)
@@ -69,20 +74,8 @@ fn close(a: f64, b: f64) -> bool {
 
 #[test]
 fn parallel_bones_one_apart() {
-    let a = rig(
-        &[
-            ("a", [0.0, 0.0, 0.0], None),
-            ("b", [0.0, 1.0, 0.0], Some(0)),
-        ],
-        None,
-    );
-    let b = rig(
-        &[
-            ("a", [1.0, 0.0, 0.0], None),
-            ("b", [1.0, 1.0, 0.0], Some(0)),
-        ],
-        None,
-    );
+    let a = bone([0.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+    let b = bone([1.0, 0.0, 0.0], [1.0, 1.0, 0.0]);
     let m = evaluate(&a, &b, None).unwrap();
     assert_eq!(m.length, 1.0);
     assert!(close(m.cd_j2j, 1.0));
@@ -97,13 +90,7 @@ fn parallel_bones_one_apart() {
 fn hand_computed_chamfers() {
     // PRED: one bone (0,0,0)-(0,2,0). REF: (0,0,0)-(0,1,0)-(1,1,0), whose
     // joints span a unit box.
-    let a = rig(
-        &[
-            ("a", [0.0, 0.0, 0.0], None),
-            ("b", [0.0, 2.0, 0.0], Some(0)),
-        ],
-        None,
-    );
+    let a = bone([0.0, 0.0, 0.0], [0.0, 2.0, 0.0]);
     let b = rig(
         &[
             ("p", [0.0, 0.0, 0.0], None),
@@ -123,13 +110,7 @@ fn hand_computed_chamfers() {
 
 #[test]
 fn bone_samples_every_half_percent() {
-    let a = rig(
-        &[
-            ("a", [0.0, 0.0, 0.0], None),
-            ("b", [0.5, 0.0, 0.0], Some(0)),
-        ],
-        None,
-    );
+    let a = bone([0.0, 0.0, 0.0], [0.5, 0.0, 0.0]);
     let s = bone_samples(&a, 1.0);
     assert_eq!(s.len(), 101);
     assert_eq!(s[0], [0.0, 0.0, 0.0]);
@@ -143,29 +124,11 @@ fn bone_through_and_outside_a_cube() {
     let mesh = cube();
     // From the centre out along +x: 10 % (x = 0.7) inside, 30 % (1.1) and
     // beyond outside.
-    let through = rig(
-        &[
-            ("a", [0.5, 0.5, 0.5], None),
-            ("b", [2.5, 0.5, 0.5], Some(0)),
-        ],
-        None,
-    );
+    let through = bone([0.5, 0.5, 0.5], [2.5, 0.5, 0.5]);
     assert!(close(bones_inside(&through, &mesh).unwrap(), 0.2));
-    let inside = rig(
-        &[
-            ("a", [0.2, 0.5, 0.5], None),
-            ("b", [0.8, 0.5, 0.5], Some(0)),
-        ],
-        None,
-    );
+    let inside = bone([0.2, 0.5, 0.5], [0.8, 0.5, 0.5]);
     assert_eq!(bones_inside(&inside, &mesh), Some(1.0));
-    let outside = rig(
-        &[
-            ("a", [2.0, 0.5, 0.5], None),
-            ("b", [3.0, 0.5, 0.5], Some(0)),
-        ],
-        None,
-    );
+    let outside = bone([2.0, 0.5, 0.5], [3.0, 0.5, 0.5]);
     assert_eq!(bones_inside(&outside, &mesh), Some(0.0));
     let m = evaluate(&through, &inside, Some(&mesh)).unwrap();
     assert_eq!(m.length, 1.0);

@@ -539,7 +539,7 @@ fn rig_records(text: &str) -> Result<RigRecords<'_>, RigTextError> {
             Some("root") => return Err(fields(line, "root", "NAME")),
             Some("hier") if t.len() == 3 => r.hier.push((line, t[1], t[2])),
             Some("hier") => return Err(fields(line, "hier", "PARENT CHILD")),
-            Some("skin") if t.len() % 2 == 0 => r.skin.push((line, t[1..].to_vec())),
+            Some("skin") if t.len().is_multiple_of(2) => r.skin.push((line, t[1..].to_vec())),
             Some("skin") => return Err(fields(line, "skin", "V followed by JOINT W pairs")),
             Some(other) => {
                 return Err(RigTextError::Syntax {
@@ -552,6 +552,26 @@ fn rig_records(text: &str) -> Result<RigRecords<'_>, RigTextError> {
         }
     }
     Ok(r)
+}
+
+/// Makes `p` the parent of `c` (a bone read on `line`), refusing a second
+/// parent; `lines[c]` becomes that line.
+fn set_parent(
+    parents: &mut [Option<u32>],
+    lines: &mut [usize],
+    names: &[String],
+    (p, c): (u32, u32),
+    line: usize,
+) -> Result<(), RigTextError> {
+    if parents[c as usize].is_some() {
+        return Err(RigTextError::TwoParents {
+            line,
+            name: names[c as usize].clone(),
+        });
+    }
+    parents[c as usize] = Some(p);
+    lines[c as usize] = line;
+    Ok(())
 }
 
 /// Parses RigNet's rig text. With `vertices` (the mesh's vertex count),
@@ -582,14 +602,7 @@ pub fn parse_rig_text(text: &str, vertices: Option<usize>) -> Result<SkeletonRig
     let mut parents = vec![None; names.len()];
     for &(line, p, c) in &r.hier {
         let (p, c) = (named.get(p, line)?, named.get(c, line)?);
-        if parents[c as usize].is_some() {
-            return Err(RigTextError::TwoParents {
-                line,
-                name: names[c as usize].clone(),
-            });
-        }
-        parents[c as usize] = Some(p);
-        lines[c as usize] = line;
+        set_parent(&mut parents, &mut lines, &names, (p, c), line)?;
     }
     check_tree(&names, &parents, &lines, root, r.last_line)?;
     let weights = if r.skin.is_empty() {
@@ -699,14 +712,7 @@ pub fn parse_tgf(text: &str) -> Result<SkeletonRig, RigTextError> {
                 })
         };
         let (p, c) = (id(t[0])?, id(t[1])?);
-        if parents[c as usize].is_some() {
-            return Err(RigTextError::TwoParents {
-                line,
-                name: names[c as usize].clone(),
-            });
-        }
-        parents[c as usize] = Some(p);
-        lines[c as usize] = line;
+        set_parent(&mut parents, &mut lines, &names, (p, c), line)?;
     }
     NamedJoints::new(&names, &lines)?;
     check_tree(&names, &parents, &lines, None, last_line)?;

@@ -23,7 +23,7 @@
 //! | [`proxy`] | a closed manifold volumetric proxy of any soup (fast winding number, surface nets), the path policy, weight transfer |
 //! | [`pose`] | posing: joint rotations, linear blend and dual quaternion skinning |
 //! | [`export`] | skinned GLB, BVH, JSON and coloured PLY files, written atomically |
-//! | [`picture`] | SVG pictures: the skeleton over the silhouette in three views |
+//! | [`view`] | SVG pictures: the skeleton over the silhouette in three views, the Reeb graph of a field |
 //! | [`rig`] | the whole pipeline in one call, options of every stage |
 //! | [`shapes`] | procedural test shapes (spheres, tori, genus-g surfaces, creatures) |
 //!
@@ -47,5 +47,6 @@ pub mod shapes;
 pub mod simplify;
 pub mod skeleton;
 pub mod skin;
+pub mod view;
 pub(crate) mod spatial;
 pub(crate) mod union_find;

@@ -2,7 +2,7 @@
 //! rig.ply] [--svg rig.svg] [pipeline options] [--quiet]`: the main job.
 
 use super::pipeline::PipelineArgs;
-use super::skeleton::skeleton_json;
+use super::skeleton::{skeleton_json, write_skeleton_svg};
 use crate::Failure;
 use indicatif::{ProgressBar, ProgressStyle};
 use reebrig::export::{ExportOptions, Rig as ExportRig, bvh, glb, json, ply};
@@ -117,14 +117,7 @@ pub fn write_outputs(
         ply::write_ply(p, &er, eo).map_err(Failure::output)?;
     }
     if let Some(p) = &extra.svg {
-        let svg = reebrig::picture::skeleton_svg(
-            r.mesh().positions(),
-            r.mesh().faces(),
-            r.skeleton(),
-            &Default::default(),
-        );
-        reebrig::io::atomic_write(p, |w| std::io::Write::write_all(w, svg.as_bytes()))
-            .map_err(Failure::output)?;
+        write_skeleton_svg(p, r)?;
     }
     Ok(())
 }

@@ -4,7 +4,7 @@ use super::pipeline::PipelineArgs;
 use crate::Failure;
 use reebrig::rig::{Rig, rig};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `reebrig skeleton`.
 #[derive(clap::Args)]
@@ -62,20 +62,26 @@ pub fn skeleton_json(r: &Rig) -> serde_json::Value {
     })
 }
 
+/// Writes the picture of the rig's skeleton over its mesh in three views
+/// (SVG, atomically; exit code 4 when it cannot be written).
+pub fn write_skeleton_svg(path: &Path, r: &Rig) -> Result<(), Failure> {
+    let svg = reebrig::view::skeleton_svg(
+        r.mesh().positions(),
+        r.mesh().faces(),
+        r.skeleton(),
+        &Default::default(),
+    );
+    reebrig::io::atomic_write(path, |w| std::io::Write::write_all(w, svg.as_bytes()))
+        .map_err(Failure::output)
+}
+
 /// Runs `reebrig skeleton`.
 pub fn run(args: Args) -> Result<(), Failure> {
     let opts = args.pipeline.options()?;
     let (raw, name) = args.pipeline.load()?;
     let r = rig(&raw, &opts, &mut |_| {}).map_err(Failure::input)?;
     if let Some(out) = &args.output {
-        let svg = reebrig::picture::skeleton_svg(
-            r.mesh().positions(),
-            r.mesh().faces(),
-            r.skeleton(),
-            &Default::default(),
-        );
-        reebrig::io::atomic_write(out, |w| std::io::Write::write_all(w, svg.as_bytes()))
-            .map_err(Failure::output)?;
+        write_skeleton_svg(out, &r)?;
     }
     if args.json {
         println!(

@@ -66,10 +66,12 @@ pub mod gltf;
 pub mod obj;
 pub mod off;
 pub mod ply;
+pub mod skinned;
 pub mod stl;
 mod text;
 mod write;
 
+pub use skinned::{SkinnedGlbError, SkinnedRig, read_skinned_glb};
 pub use write::{
     PlyEncoding, WriteError, atomic_write, write_obj, write_obj_to, write_ply, write_ply_to,
 };

@@ -3,9 +3,13 @@
 //! Exit codes: 0 success; 1 internal error (a bug: please report it);
 //! 2 bad command line; 3 bad input (a file that cannot be read or used);
 //! 4 output could not be written.
+//!
+//! Every subcommand takes `-q/--quiet`: nothing on standard output but what
+//! `--json` asks for (batch: its one summary line), no progress bar.
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
+use std::time::Instant;
 
 mod cmd;
 
@@ -17,6 +21,9 @@ mod cmd;
 #[derive(Parser)]
 #[command(name = "reebrig", version, about, long_about)]
 struct Cli {
+    /// Print nothing but errors (and the JSON asked for with --json).
+    #[arg(short, long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -41,6 +48,15 @@ enum Command {
     /// Write a procedural demo rig (GLB, BVH, JSON, PLY) for development.
     #[command(hide = true)]
     DemoRig(cmd::demo_rig::Args),
+}
+
+/// What every subcommand is given besides its own arguments.
+pub struct Ctx {
+    /// `-q/--quiet`: print nothing but errors and the JSON asked for.
+    pub quiet: bool,
+    /// When the command started (the first thing `main` does): summaries
+    /// report the wall time since.
+    pub start: Instant,
 }
 
 /// An error with the exit code it maps to.
@@ -77,16 +93,22 @@ impl Failure {
 }
 
 fn main() -> ExitCode {
+    let start = Instant::now();
+    // A bad command line exits here with code 2, naming what is expected.
     let cli = Cli::parse();
+    let ctx = Ctx {
+        quiet: cli.quiet,
+        start,
+    };
     let result = match cli.command {
-        Command::Rig(args) => cmd::rig::run(args),
-        Command::Batch(args) => cmd::batch::run(args),
-        Command::Info(args) => cmd::info::run(args),
-        Command::Skeleton(args) => cmd::skeleton::run(args),
-        Command::Field(args) => cmd::field::run(args),
-        Command::Graph(args) => cmd::graph::run(args),
-        Command::Pose(args) => cmd::pose::run(args),
-        Command::DemoRig(args) => cmd::demo_rig::run(args),
+        Command::Rig(args) => cmd::rig::run(args, &ctx),
+        Command::Batch(args) => cmd::batch::run(args, &ctx),
+        Command::Info(args) => cmd::info::run(args, &ctx),
+        Command::Skeleton(args) => cmd::skeleton::run(args, &ctx),
+        Command::Field(args) => cmd::field::run(args, &ctx),
+        Command::Graph(args) => cmd::graph::run(args, &ctx),
+        Command::Pose(args) => cmd::pose::run(args, &ctx),
+        Command::DemoRig(args) => cmd::demo_rig::run(args, &ctx),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -47,6 +47,6 @@ pub mod shapes;
 pub mod simplify;
 pub mod skeleton;
 pub mod skin;
-pub mod view;
 pub(crate) mod spatial;
 pub(crate) mod union_find;
+pub mod view;

@@ -2,7 +2,7 @@
 //! in parallel, never stopping at a bad file; a TSV and a JSON report.
 
 use super::pipeline::read;
-use crate::Failure;
+use crate::{Ctx, Failure};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
@@ -23,9 +23,6 @@ pub struct Args {
     /// Meshes rigged at once. Default: the number of cores.
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Print nothing but the summary line.
-    #[arg(short, long)]
-    pub quiet: bool,
 }
 
 const EXTENSIONS: [&str; 6] = ["obj", "off", "ply", "stl", "gltf", "glb"];
@@ -95,7 +92,8 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
 }
 
 /// Runs `reebrig batch`.
-pub fn run(args: Args) -> Result<(), Failure> {
+/// With `--quiet`: no progress bar, only the summary line.
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(&args.dir)
         .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", args.dir.display())))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -109,7 +107,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     files.sort();
     std::fs::create_dir_all(&args.output)
         .map_err(|e| Failure::output(anyhow::anyhow!("{}: {e}", args.output.display())))?;
-    let bar = if !args.quiet && std::io::stderr().is_terminal() {
+    let bar = if !ctx.quiet && std::io::stderr().is_terminal() {
         let b = ProgressBar::new(files.len() as u64);
         b.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}]")

@@ -15,7 +15,7 @@
 //!   their true skeletons ([`skeleton_from_true`]) and the same blended
 //!   weights (blend width 3 % of the bounding-box diagonal).
 
-use crate::Failure;
+use crate::{Ctx, Failure};
 use reebrig::export::{ExportOptions, Rig, bvh, glb, json, ply};
 use reebrig::skeleton::{Joint, JointId, JointOrigin, Side, Skeleton};
 use std::path::PathBuf;
@@ -162,7 +162,7 @@ pub fn blended_bone_weights(
     reebrig::skin::SkinWeights::from_sparse(&sparse, skeleton.len())
 }
 
-fn rig_files(args: &Args) -> Result<(), Failure> {
+fn rig_files(args: &Args, ctx: &Ctx) -> Result<(), Failure> {
     let mut failed = 0;
     for path in &args.mesh {
         let stem = path
@@ -186,6 +186,7 @@ fn rig_files(args: &Args) -> Result<(), Failure> {
             Ok(r.skeleton().len())
         })();
         match result {
+            Ok(_) if ctx.quiet => {}
             Ok(n) => eprintln!("{}: {n} joints -> {stem}.glb", path.display()),
             Err(f) => {
                 eprintln!("{}: {:#}", path.display(), f.error);
@@ -203,9 +204,9 @@ fn rig_files(args: &Args) -> Result<(), Failure> {
 }
 
 /// Runs `reebrig demo-rig`.
-pub fn run(args: Args) -> Result<(), Failure> {
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     if !args.mesh.is_empty() {
-        return rig_files(&args);
+        return rig_files(&args, ctx);
     }
     if args.subdivisions > 7 {
         return Err(Failure::input(anyhow::anyhow!(

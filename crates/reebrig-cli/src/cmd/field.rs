@@ -15,7 +15,8 @@
 //! `spurious_extrema` (minima and maxima that are not feature points;
 //! for the harmonic kind), `range` ([min, max]), `seconds` (per step).
 
-use crate::Failure;
+use super::pipeline::LaplacianArg;
+use crate::{Ctx, Failure};
 use anyhow::anyhow;
 use reebrig::field::ScalarField;
 use reebrig::field::critical::{CriticalKind, classify_all, count};
@@ -41,17 +42,6 @@ pub enum Kind {
     Height,
 }
 
-/// Which Laplacian.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Lap {
-    /// Plain cotangent weights.
-    Cotan,
-    /// Non-negative weights (clamped cotangent): no spurious extremum.
-    Robust,
-    /// Intrinsic Delaunay weights on the original edges.
-    Idt,
-}
-
 /// Boundary values at the tips.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Values {
@@ -71,8 +61,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Kind::Harmonic)]
     pub kind: Kind,
     /// Edge weights of the harmonic field.
-    #[arg(long, value_enum, default_value_t = Lap::Robust)]
-    pub laplacian: Lap,
+    #[arg(long, value_enum, default_value_t = LaplacianArg::Robust)]
+    pub laplacian: LaplacianArg,
     /// Feature points: `auto` (local maxima of the distance from the
     /// source), `diameter` (extremal for both ends of the diameter), or a
     /// comma-separated list of vertex ids.
@@ -146,8 +136,7 @@ fn color(t: f64) -> [u8; 3] {
 }
 
 /// Runs `reebrig field`.
-pub fn run(args: Args) -> Result<(), Failure> {
-    let t_all = Instant::now();
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     let mut seconds = serde_json::Map::new();
     fn step(seconds: &mut serde_json::Map<String, serde_json::Value>, name: &str, t: Instant) {
         seconds.insert(name.into(), serde_json::json!(t.elapsed().as_secs_f64()));
@@ -158,17 +147,10 @@ pub fn run(args: Args) -> Result<(), Failure> {
             reebrig::io::read_mesh(p).map_err(Failure::input)?,
             p.display().to_string(),
         ),
-        None => {
-            let (positions, faces) = super::info::demo_mesh().into_parts();
-            (
-                RawMesh {
-                    positions,
-                    faces,
-                    non_triangle_faces: 0,
-                },
-                "(built-in demo)".into(),
-            )
-        }
+        None => (
+            RawMesh::from(&super::info::demo_mesh()),
+            "(built-in demo)".into(),
+        ),
     };
     step(&mut seconds, "read", t);
     let t = Instant::now();
@@ -245,11 +227,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
     step(&mut seconds, "features", t);
 
     // The field.
-    let lap_kind = match args.laplacian {
-        Lap::Cotan => LaplacianKind::Cotan,
-        Lap::Robust => LaplacianKind::ROBUST,
-        Lap::Idt => LaplacianKind::IntrinsicDelaunay,
-    };
+    let lap_kind: LaplacianKind = args.laplacian.into();
     let values: Vec<f64> = match args.kind {
         Kind::Harmonic => {
             let fs = feats.as_ref().expect("features computed");
@@ -342,7 +320,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         .map_err(Failure::output)?;
         step(&mut seconds, "write", t);
     }
-    seconds.insert("total".into(), t_all.elapsed().as_secs_f64().into());
+    seconds.insert("total".into(), ctx.start.elapsed().as_secs_f64().into());
 
     let ids = |v: &[VertexId]| v.iter().map(|x| back(*x)).collect::<Vec<u32>>();
     let mut features: Vec<u32> = feats.as_ref().map(|f| ids(&f.all())).unwrap_or_default();
@@ -368,7 +346,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             "{}",
             serde_json::to_string_pretty(&j).map_err(Failure::internal)?
         );
-    } else {
+    } else if !ctx.quiet {
         println!(
             "{file}: {} vertices, {:?} field",
             mesh.num_vertices(),

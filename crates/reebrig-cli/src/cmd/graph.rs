@@ -12,12 +12,12 @@
 //! `component`), `arcs` (each `id`, `from`, `to` = node ids, `vertices` =
 //! number of regular vertices on the arc), `loops`, `components`.
 
-use crate::Failure;
+use super::pipeline::LaplacianArg;
+use crate::{Ctx, Failure};
 use reebrig::field::ScalarField;
 use reebrig::field::distance::{EdgeGraph, HeightAxis, height};
 use reebrig::field::features::{BoundaryValues, FeatureOptions, auto_features, default_source};
 use reebrig::field::harmonic::{HarmonicOptions, harmonic_field};
-use reebrig::field::laplacian::LaplacianKind;
 use reebrig::mesh::{ConditionOptions, ManifoldMesh, RawMesh, VertexId, condition};
 use reebrig::reeb::{NodeKind, ReebGraph, reeb_graph};
 use reebrig::view::node_kind_name;
@@ -48,17 +48,6 @@ pub enum Axis {
     Z,
 }
 
-/// Laplacian weights of the harmonic field.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Weights {
-    /// Cotangent weights clamped non-negative (no spurious extremum).
-    Robust,
-    /// Plain cotangent weights.
-    Cotan,
-    /// Intrinsic Delaunay cotangent weights.
-    Delaunay,
-}
-
 /// Arguments of `reebrig graph`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -77,7 +66,7 @@ pub struct Args {
     pub source: Option<u32>,
     /// Laplacian weights for `--kind harmonic`. Default: robust.
     #[arg(long, value_enum, default_value = "robust")]
-    pub laplacian: Weights,
+    pub laplacian: LaplacianArg,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -87,20 +76,15 @@ pub struct Args {
 }
 
 /// Runs `reebrig graph`.
-pub fn run(args: Args) -> Result<(), Failure> {
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     let (raw, file) = match &args.mesh {
         Some(p) => (
             reebrig::io::read_mesh(p).map_err(Failure::input)?,
             p.display().to_string(),
         ),
         None => {
-            let (positions, faces) = reebrig::shapes::torus(1.0, 0.3, 48, 16).into_parts();
-            let raw = RawMesh {
-                positions,
-                faces,
-                non_triangle_faces: 0,
-            };
-            (raw, "(built-in torus)".to_string())
+            let torus = reebrig::shapes::torus(1.0, 0.3, 48, 16);
+            (RawMesh::from(&torus), "(built-in torus)".to_string())
         }
     };
     let c = condition(&raw, &ConditionOptions::default())
@@ -138,12 +122,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         reebrig::io::atomic_write(p, |w| std::io::Write::write_all(w, svg.as_bytes()))
             .map_err(Failure::output)?;
     }
-    use std::io::Write;
-    let mut stdout = std::io::stdout().lock();
-    stdout
-        .write_all(out.as_bytes())
-        .and_then(|()| stdout.flush())
-        .map_err(Failure::output)
+    super::print_report(&out, args.json, ctx)
 }
 
 fn field(
@@ -181,11 +160,7 @@ fn field(
         Kind::Harmonic => {
             let feats = auto_features(mesh, source, &FeatureOptions::default())?;
             let cons = feats.constraints(mesh, BoundaryValues::Distance)?;
-            let laplacian = match args.laplacian {
-                Weights::Robust => LaplacianKind::ROBUST,
-                Weights::Cotan => LaplacianKind::Cotan,
-                Weights::Delaunay => LaplacianKind::IntrinsicDelaunay,
-            };
+            let laplacian = args.laplacian.into();
             harmonic_field(mesh, &cons, &HarmonicOptions { laplacian })
         }
     }

@@ -14,7 +14,7 @@
 //! `--vertex-budget`, from
 //! [`reebrig::proxy::choose_path`]).
 
-use crate::Failure;
+use crate::{Ctx, Failure};
 use reebrig::mesh::{
     ConditionOptions, ConditionReport, ManifoldMesh, RawMesh, TopologyReport, analyze, condition,
 };
@@ -49,7 +49,7 @@ pub fn demo_mesh() -> ManifoldMesh {
 }
 
 /// Runs `reebrig info`.
-pub fn run(args: Args) -> Result<(), Failure> {
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     let (raw, file, format) = match &args.mesh {
         Some(p) => {
             let bytes = std::fs::read(p)
@@ -59,15 +59,11 @@ pub fn run(args: Args) -> Result<(), Failure> {
             let name = format.map_or_else(|| "unknown".to_string(), |f| f.to_string());
             (raw, p.display().to_string(), name)
         }
-        None => {
-            let (positions, faces) = demo_mesh().into_parts();
-            let raw = RawMesh {
-                positions,
-                faces,
-                non_triangle_faces: 0,
-            };
-            (raw, "(built-in demo)".to_string(), "built-in".to_string())
-        }
+        None => (
+            RawMesh::from(&demo_mesh()),
+            "(built-in demo)".to_string(),
+            "built-in".to_string(),
+        ),
     };
     let opts = ConditionOptions {
         weld_tolerance: args.weld_tolerance,
@@ -119,12 +115,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
         }
         t
     };
-    use std::io::Write;
-    let mut stdout = std::io::stdout().lock();
-    stdout
-        .write_all(out.as_bytes())
-        .and_then(|()| stdout.flush())
-        .map_err(Failure::output)
+    super::print_report(&out, args.json, ctx)
 }
 
 fn json(

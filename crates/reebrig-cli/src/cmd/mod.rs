@@ -10,3 +10,19 @@ pub mod pipeline;
 pub mod pose;
 pub mod rig;
 pub mod skeleton;
+
+use crate::{Ctx, Failure};
+
+/// Writes a report to standard output (exit code 4 when it cannot be
+/// written); with `--quiet`, only a JSON report asked for with `--json`.
+pub fn print_report(out: &str, json: bool, ctx: &Ctx) -> Result<(), Failure> {
+    if ctx.quiet && !json {
+        return Ok(());
+    }
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(out.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(Failure::output)
+}

@@ -1,5 +1,6 @@
 //! Options shared by the commands that run the pipeline (`skeleton`, `rig`):
-//! parsed by clap, validated into [`reebrig::rig::RigOptions`].
+//! parsed and checked by clap (a bad value exits 2 naming what is
+//! expected), gathered into [`reebrig::rig::RigOptions`].
 
 use crate::Failure;
 use reebrig::embed::{RootChoice, Subdivide};
@@ -10,6 +11,70 @@ use reebrig::proxy::{Pieces, ProxyPolicy};
 use reebrig::rig::{Features, RigOptions, Source};
 use std::path::{Path, PathBuf};
 
+/// `--laplacian`: the edge weights of the harmonic field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum LaplacianArg {
+    /// Cotangent weights clamped non-negative (no spurious extremum).
+    Robust,
+    /// Plain cotangent weights.
+    Cotan,
+    /// Intrinsic Delaunay cotangent weights.
+    #[value(alias = "idt")]
+    Delaunay,
+}
+
+impl From<LaplacianArg> for LaplacianKind {
+    fn from(a: LaplacianArg) -> Self {
+        match a {
+            LaplacianArg::Robust => LaplacianKind::ROBUST,
+            LaplacianArg::Cotan => LaplacianKind::Cotan,
+            LaplacianArg::Delaunay => LaplacianKind::IntrinsicDelaunay,
+        }
+    }
+}
+
+/// `--proxy`: when the skeleton is built on a volumetric proxy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ProxyArg {
+    /// When the mesh is not one clean closed manifold, or is above the budget.
+    Auto,
+    /// Always.
+    Always,
+    /// Never.
+    Never,
+}
+
+/// `--pieces`: small separate pieces on the proxy path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PiecesArg {
+    /// Each follows the body surface nearest its centre, rigidly.
+    Attach,
+    /// Left out of the proxy, bound to the root.
+    Ignore,
+}
+
+/// `--template`: the template skeleton.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TemplateArg {
+    /// By the class found (biped, quadruped, other).
+    Auto,
+    /// The quadruped template.
+    Quadruped,
+    /// The biped template.
+    Biped,
+    /// No template: the skeleton of the Reeb graph as it is.
+    None,
+}
+
+/// `--names`: the joint names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum NamesArg {
+    /// pelvis, hip.L, ...
+    Semantic,
+    /// mixamorig:Hips, ... (bipeds).
+    Mixamo,
+}
+
 /// Pipeline options (field, simplification, embedding).
 #[derive(clap::Args, Clone, Debug)]
 pub struct PipelineArgs {
@@ -18,48 +83,46 @@ pub struct PipelineArgs {
     pub mesh: Option<PathBuf>,
     /// Feature points (the limb tips): `auto`, or a comma-separated list of
     /// vertex ids of the file, or of points `x:y:z`.
-    #[arg(long, default_value = "auto")]
-    pub features: String,
+    #[arg(long, default_value = "auto", value_name = "auto|LIST", value_parser = parse_features)]
+    pub features: Features,
     /// The source (head): a vertex id, or a point `x:y:z`. Default: automatic.
-    #[arg(long)]
-    pub source: Option<String>,
-    /// Laplacian of the harmonic field: `robust` (no spurious extremum) or `cotan`.
-    #[arg(long, default_value = "robust")]
-    pub laplacian: String,
+    #[arg(long, value_name = "VERTEX|x:y:z", value_parser = parse_source)]
+    pub source: Option<Source>,
+    /// Laplacian of the harmonic field.
+    #[arg(long, value_enum, default_value_t = LaplacianArg::Robust)]
+    pub laplacian: LaplacianArg,
     /// Remove branches lighter than this (0..1 of the field range), or `auto`.
-    #[arg(long, default_value = "auto")]
-    pub alpha: String,
+    #[arg(long, default_value = "auto", value_name = "A|auto", value_parser = parse_alpha)]
+    pub alpha: Alpha,
     /// Merge saddles closer than this (0..1 of the field range): pairs of
     /// legs then hang from one joint and come out as twins.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, value_parser = parse_unit)]
     pub beta: f64,
     /// Also merge two saddles whose arc is shorter in space than this many
     /// radii of the body between them (0: off).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = parse_non_negative)]
     pub spatial_beta: f64,
-    /// Tip joints this far into their limb (fraction of the limb's range).
-    #[arg(long, default_value_t = 0.05)]
+    /// Tip joints this far into their limb (fraction of the limb's range,
+    /// in [0, 0.5)).
+    #[arg(long, default_value_t = 0.05, value_parser = parse_sigma)]
     pub sigma: f64,
     /// Extra joints: `none`, `auto` (where the limbs bend, and until every
     /// bone is inside), `gamma=G`, `joints=N`, or `arcs=I,J,...`.
-    #[arg(long, default_value = "none")]
-    pub subdivide: String,
+    #[arg(long, default_value = "none", value_name = "none|auto|gamma=G|joints=N|arcs=LIST", value_parser = parse_subdivide)]
+    pub subdivide: Subdivide,
     /// Root joint: the joint nearest this point `x:y:z`. Default: the axis
     /// joint nearest the centre of mass.
-    #[arg(long)]
-    pub root: Option<String>,
-    /// Build the skeleton on a watertight volumetric proxy: `auto` (when
-    /// the mesh is not one clean closed manifold, or is above the vertex
-    /// budget), `always` or `never`.
-    #[arg(long, default_value = "auto")]
-    pub proxy: String,
-    /// Small separate pieces on the proxy path: `attach` (each follows the
-    /// body surface nearest its centre, rigidly) or `ignore` (left out of
-    /// the proxy, bound to the root).
-    #[arg(long, default_value = "attach")]
-    pub pieces: String,
+    #[arg(long, value_name = "x:y:z", value_parser = parse_point)]
+    pub root: Option<[f64; 3]>,
+    /// Build the skeleton on a watertight volumetric proxy.
+    #[arg(long, value_enum, default_value_t = ProxyArg::Auto)]
+    pub proxy: ProxyArg,
+    /// Small separate pieces on the proxy path.
+    #[arg(long, value_enum, default_value_t = PiecesArg::Attach)]
+    pub pieces: PiecesArg,
     /// Proxy grid cells along the longest side (8..=1024).
-    #[arg(long, default_value_t = reebrig::proxy::ProxyOptions::default().resolution)]
+    #[arg(long, default_value_t = reebrig::proxy::ProxyOptions::default().resolution,
+          value_parser = clap::value_parser!(u32).range(8..=1024))]
     pub proxy_resolution: u32,
     /// Vertex budget: a mesh with more vertices than this takes the proxy
     /// path (its skeleton is built on a proxy of at most about this many
@@ -68,185 +131,174 @@ pub struct PipelineArgs {
     pub vertex_budget: usize,
     /// The head (the field's source, where the symmetry walk starts): a
     /// vertex id, or a point `x:y:z`. Default: found automatically.
-    #[arg(long, conflicts_with = "source")]
-    pub head: Option<String>,
-    /// Template skeleton: `auto` (by class), `quadruped`, `biped` or `none`.
-    #[arg(long, default_value = "auto")]
-    pub template: String,
-    /// Joint names: `semantic` (pelvis, hip.L, ...) or `mixamo` (bipeds:
-    /// mixamorig:Hips, ...).
-    #[arg(long, default_value = "semantic")]
-    pub names: String,
+    #[arg(long, conflicts_with = "source", value_name = "VERTEX|x:y:z", value_parser = parse_source)]
+    pub head: Option<Source>,
+    /// Template skeleton.
+    #[arg(long, value_enum, default_value_t = TemplateArg::Auto)]
+    pub template: TemplateArg,
+    /// Joint names.
+    #[arg(long, value_enum, default_value_t = NamesArg::Semantic)]
+    pub names: NamesArg,
 }
 
-fn point(s: &str) -> Option<[f64; 3]> {
-    let v: Vec<f64> = s
-        .split(':')
-        .map(|x| x.trim().parse().ok())
-        .collect::<Option<_>>()?;
-    (v.len() == 3 && v.iter().all(|x| x.is_finite())).then(|| [v[0], v[1], v[2]])
+/// `--alpha`: a threshold in [0, 1], or automatic (`None`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Alpha(pub Option<f64>);
+
+/// A point `x:y:z` of three finite numbers.
+pub fn parse_point(s: &str) -> Result<[f64; 3], String> {
+    let v: Option<Vec<f64>> = s.split(':').map(|x| x.trim().parse().ok()).collect();
+    match v.as_deref() {
+        Some(&[x, y, z]) if [x, y, z].iter().all(|c| c.is_finite()) => Ok([x, y, z]),
+        _ => Err(format!("{s:?} is not a point x:y:z")),
+    }
 }
 
-fn usage(msg: String) -> Failure {
-    Failure {
-        code: 2,
-        error: anyhow::anyhow!(msg),
+/// A comma-separated list of items parsed by `item`.
+fn parse_list<T>(s: &str, item: impl Fn(&str) -> Result<T, String>) -> Result<Vec<T>, String> {
+    s.split(',').map(|p| item(p.trim())).collect()
+}
+
+/// A vertex id.
+fn parse_vertex(s: &str) -> Result<u32, String> {
+    s.trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a vertex id"))
+}
+
+/// `auto`, a list of vertex ids, or a list of points `x:y:z`.
+pub fn parse_features(s: &str) -> Result<Features, String> {
+    match s.trim() {
+        "auto" => Ok(Features::Auto),
+        list if list.contains(':') => parse_list(list, parse_point).map(Features::Points),
+        list => parse_list(list, parse_vertex).map(Features::Vertices),
+    }
+}
+
+/// A vertex id or a point `x:y:z`.
+pub fn parse_source(s: &str) -> Result<Source, String> {
+    if s.contains(':') {
+        parse_point(s).map(Source::Point)
+    } else {
+        parse_vertex(s)
+            .map(Source::Vertex)
+            .map_err(|_| format!("{s:?} is not a vertex id or a point x:y:z"))
+    }
+}
+
+/// `auto` or a number in [0, 1].
+pub fn parse_alpha(s: &str) -> Result<Alpha, String> {
+    if s == "auto" {
+        return Ok(Alpha(None));
+    }
+    s.parse::<f64>()
+        .ok()
+        .filter(|x| (0.0..=1.0).contains(x))
+        .map(|a| Alpha(Some(a)))
+        .ok_or_else(|| format!("{s:?}: use auto or a number in [0, 1]"))
+}
+
+/// A number in [0, 1].
+pub fn parse_unit(s: &str) -> Result<f64, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|x| (0.0..=1.0).contains(x))
+        .ok_or_else(|| format!("{s:?}: use a number in [0, 1]"))
+}
+
+/// A finite number >= 0.
+pub fn parse_non_negative(s: &str) -> Result<f64, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|x| *x >= 0.0 && x.is_finite())
+        .ok_or_else(|| format!("{s:?}: use a number >= 0"))
+}
+
+/// A number in [0, 0.5).
+fn parse_sigma(s: &str) -> Result<f64, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|x| (0.0..0.5).contains(x))
+        .ok_or_else(|| format!("{s:?}: use a number in [0, 0.5)"))
+}
+
+/// `none`, `auto`, `gamma=G` (G in (0, 1]), `joints=N` (N up to 10000) or
+/// `arcs=I,J,...`.
+pub fn parse_subdivide(s: &str) -> Result<Subdivide, String> {
+    let sub = s.trim();
+    if sub == "none" {
+        Ok(Subdivide::None)
+    } else if sub == "auto" {
+        Ok(Subdivide::Auto)
+    } else if let Some(g) = sub.strip_prefix("gamma=") {
+        g.parse::<f64>()
+            .ok()
+            .filter(|x| *x > 0.0 && *x <= 1.0)
+            .map(Subdivide::Gamma)
+            .ok_or_else(|| format!("gamma={g}: use a number in (0, 1]"))
+    } else if let Some(n) = sub.strip_prefix("joints=") {
+        n.parse()
+            .ok()
+            .filter(|&x: &usize| x <= 10_000)
+            .map(Subdivide::Joints)
+            .ok_or_else(|| format!("joints={n}: use a count up to 10000"))
+    } else if let Some(list) = sub.strip_prefix("arcs=") {
+        parse_list(list, |a| {
+            a.parse()
+                .map_err(|_| format!("arcs: {a:?} is not an arc id"))
+        })
+        .map(Subdivide::Arcs)
+    } else {
+        Err(format!(
+            "{sub:?}: use none, auto, gamma=G, joints=N or arcs=I,J"
+        ))
     }
 }
 
 impl PipelineArgs {
-    /// Validates the flags into options.
-    // Each flag sets one field of the defaults, in flag order: clearer than
-    // one struct literal with a computation per field.
+    /// The library's options from the (already checked) flags: each flag
+    /// sets one field of the defaults.
     #[allow(clippy::field_reassign_with_default)]
-    pub fn options(&self) -> Result<RigOptions, Failure> {
+    pub fn options(&self) -> RigOptions {
         let mut o = RigOptions::default();
-        o.features = match self.features.trim() {
-            "auto" => Features::Auto,
-            list if list.contains(':') => Features::Points(
-                list.split(',')
-                    .map(|p| {
-                        point(p)
-                            .ok_or_else(|| usage(format!("--features: {p:?} is not a point x:y:z")))
-                    })
-                    .collect::<Result<_, _>>()?,
-            ),
-            list => Features::Vertices(
-                list.split(',')
-                    .map(|p| {
-                        p.trim()
-                            .parse()
-                            .map_err(|_| usage(format!("--features: {p:?} is not a vertex id")))
-                    })
-                    .collect::<Result<_, _>>()?,
-            ),
-        };
-        for (flag, value) in [("--source", &self.source), ("--head", &self.head)] {
-            let Some(s) = value else { continue };
-            o.source = if s.contains(':') {
-                Source::Point(
-                    point(s).ok_or_else(|| usage(format!("{flag}: {s:?} is not a point x:y:z")))?,
-                )
-            } else {
-                Source::Vertex(
-                    s.trim().parse().map_err(|_| {
-                        usage(format!("{flag}: {s:?} is not a vertex id or a point"))
-                    })?,
-                )
-            };
+        o.features = self.features.clone();
+        if let Some(s) = self.source.as_ref().or(self.head.as_ref()) {
+            o.source = s.clone();
         }
         if self.head.is_some() {
             o.morphology.head = HeadChoice::Source;
         }
-        o.morphology.template = match self.template.as_str() {
-            "auto" => Template::Auto,
-            "quadruped" => Template::Quadruped,
-            "biped" => Template::Biped,
-            "none" => Template::None,
-            other => {
-                return Err(usage(format!(
-                    "--template {other:?}: use auto, quadruped, biped or none"
-                )));
-            }
+        o.morphology.template = match self.template {
+            TemplateArg::Auto => Template::Auto,
+            TemplateArg::Quadruped => Template::Quadruped,
+            TemplateArg::Biped => Template::Biped,
+            TemplateArg::None => Template::None,
         };
-        o.morphology.names = match self.names.as_str() {
-            "semantic" => NameStyle::Semantic,
-            "mixamo" => NameStyle::Mixamo,
-            other => return Err(usage(format!("--names {other:?}: use semantic or mixamo"))),
+        o.morphology.names = match self.names {
+            NamesArg::Semantic => NameStyle::Semantic,
+            NamesArg::Mixamo => NameStyle::Mixamo,
         };
-        o.harmonic.laplacian = match self.laplacian.as_str() {
-            "robust" => LaplacianKind::ROBUST,
-            "cotan" => LaplacianKind::Cotan,
-            "delaunay" => LaplacianKind::IntrinsicDelaunay,
-            other => {
-                return Err(usage(format!(
-                    "--laplacian: {other:?}: use robust, cotan or delaunay"
-                )));
-            }
-        };
-        o.simplify.alpha = match self.alpha.as_str() {
-            "auto" => None,
-            a => Some(
-                a.parse::<f64>()
-                    .ok()
-                    .filter(|x| (0.0..=1.0).contains(x))
-                    .ok_or_else(|| {
-                        usage(format!("--alpha: {a:?}: use auto or a number in [0, 1]"))
-                    })?,
-            ),
-        };
-        if !(0.0..=1.0).contains(&self.beta) {
-            return Err(usage("--beta must be in [0, 1]".into()));
-        }
+        o.harmonic.laplacian = self.laplacian.into();
+        o.simplify.alpha = self.alpha.0;
         o.simplify.beta = self.beta;
-        if !(self.spatial_beta >= 0.0 && self.spatial_beta.is_finite()) {
-            return Err(usage("--spatial-beta must be a number >= 0".into()));
-        }
         o.simplify.spatial_beta = self.spatial_beta;
-        if !(0.0..0.5).contains(&self.sigma) {
-            return Err(usage("--sigma must be in [0, 0.5)".into()));
-        }
         o.embed.sigma = self.sigma;
-        let sub = self.subdivide.trim();
-        o.embed.subdivide =
-            if sub == "none" {
-                Subdivide::None
-            } else if sub == "auto" {
-                Subdivide::Auto
-            } else if let Some(g) = sub.strip_prefix("gamma=") {
-                Subdivide::Gamma(
-                    g.parse::<f64>()
-                        .ok()
-                        .filter(|x| *x > 0.0 && *x <= 1.0)
-                        .ok_or_else(|| {
-                            usage(format!("--subdivide gamma={g}: use a number in (0, 1]"))
-                        })?,
-                )
-            } else if let Some(n) = sub.strip_prefix("joints=") {
-                Subdivide::Joints(n.parse().ok().filter(|&x: &usize| x <= 10_000).ok_or_else(
-                    || usage(format!("--subdivide joints={n}: use a count up to 10000")),
-                )?)
-            } else if let Some(list) = sub.strip_prefix("arcs=") {
-                Subdivide::Arcs(
-                    list.split(',')
-                        .map(|a| {
-                            a.trim().parse().map_err(|_| {
-                                usage(format!("--subdivide arcs: {a:?} is not an arc id"))
-                            })
-                        })
-                        .collect::<Result<_, _>>()?,
-                )
-            } else {
-                return Err(usage(format!(
-                    "--subdivide {sub:?}: use none, auto, gamma=G, joints=N or arcs=I,J"
-                )));
-            };
-        if let Some(r) = &self.root {
-            o.embed.root = RootChoice::Near(
-                point(r).ok_or_else(|| usage(format!("--root: {r:?} is not a point x:y:z")))?,
-            );
+        o.embed.subdivide = self.subdivide.clone();
+        if let Some(r) = self.root {
+            o.embed.root = RootChoice::Near(r);
         }
-        o.proxy = match self.proxy.as_str() {
-            "auto" => ProxyPolicy::Auto,
-            "always" => ProxyPolicy::Always,
-            "never" => ProxyPolicy::Never,
-            other => {
-                return Err(usage(format!(
-                    "--proxy {other:?}: use auto, always or never"
-                )));
-            }
+        o.proxy = match self.proxy {
+            ProxyArg::Auto => ProxyPolicy::Auto,
+            ProxyArg::Always => ProxyPolicy::Always,
+            ProxyArg::Never => ProxyPolicy::Never,
         };
-        o.pieces = match self.pieces.as_str() {
-            "attach" => Pieces::Attach,
-            "ignore" => Pieces::Ignore,
-            other => return Err(usage(format!("--pieces {other:?}: use attach or ignore"))),
+        o.pieces = match self.pieces {
+            PiecesArg::Attach => Pieces::Attach,
+            PiecesArg::Ignore => Pieces::Ignore,
         };
-        if !(8..=1024).contains(&self.proxy_resolution) {
-            return Err(usage("--proxy-resolution must be in 8..=1024".into()));
-        }
         o.proxy_options.resolution = self.proxy_resolution;
         o.proxy_options.vertex_budget = self.vertex_budget;
-        Ok(o)
+        o
     }
 
     /// Reads the mesh, or builds the demo.

@@ -10,7 +10,7 @@
 //! axis in the file's frame; several `--rotate` on one joint compose in
 //! order.
 
-use crate::Failure;
+use crate::{Ctx, Failure};
 use anyhow::{anyhow, bail};
 use reebrig::io::read_skinned_glb;
 use reebrig::pose::{Pose, deform_dqs, deform_lbs};
@@ -98,7 +98,8 @@ fn read_file(path: &Path) -> Result<Vec<u8>, Failure> {
 }
 
 /// Runs `reebrig pose`.
-pub fn run(args: Args) -> Result<(), Failure> {
+/// Prints nothing (so `--quiet` changes nothing).
+pub fn run(args: Args, _ctx: &Ctx) -> Result<(), Failure> {
     let bytes = read_file(&args.rig)?;
     let rig = read_skinned_glb(&bytes)
         .map_err(|e| Failure::input(anyhow!(e).context(args.rig.display().to_string())))?;

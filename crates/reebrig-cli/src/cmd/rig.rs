@@ -3,7 +3,7 @@
 
 use super::pipeline::PipelineArgs;
 use super::skeleton::{skeleton_json, write_skeleton_svg};
-use crate::Failure;
+use crate::{Ctx, Failure};
 use indicatif::{ProgressBar, ProgressStyle};
 use reebrig::export::{ExportOptions, Rig as ExportRig, bvh, glb, json, ply};
 use reebrig::mesh::RawMesh;
@@ -38,21 +38,43 @@ pub struct Args {
     /// Also write a picture of the skeleton in three views (SVG).
     #[arg(long)]
     pub svg: Option<PathBuf>,
-    /// Skin weights: `heat` (diffusion from the bones, seeded by the sweep:
-    /// the smallest tears), `blend` (the sweep's binding blended along the
-    /// field across each joint) or `rigid` (each vertex follows one joint).
-    #[arg(long, default_value = "heat")]
-    pub weights: String,
-    /// The mesh's up axis: `y` (glTF's, written as is) or `z` (rotated to
-    /// +Y up in the files written).
-    #[arg(long, default_value = "y")]
-    pub up: String,
+    /// Skin weights.
+    #[arg(long, value_enum, default_value_t = WeightsArg::Heat)]
+    pub weights: WeightsArg,
+    /// The mesh's up axis.
+    #[arg(long, value_enum, default_value_t = UpArg::Y)]
+    pub up: UpArg,
     /// Scale applied to the files written (0.01 turns centimetres into metres).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = parse_scale)]
     pub scale: f64,
-    /// Print nothing but errors.
-    #[arg(short, long)]
-    pub quiet: bool,
+}
+
+/// `--weights`: how the skin weights are computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum WeightsArg {
+    /// Diffusion from the bones, seeded by the sweep (the smallest tears).
+    Heat,
+    /// The sweep's binding blended along the field across each joint.
+    Blend,
+    /// Each vertex follows one joint.
+    Rigid,
+}
+
+/// `--up`: the mesh's up axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum UpArg {
+    /// +Y (glTF's): written as is.
+    Y,
+    /// +Z: rotated to +Y up in the files written.
+    Z,
+}
+
+/// A finite number > 0.
+fn parse_scale(s: &str) -> Result<f64, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .ok_or_else(|| format!("{s:?}: use a positive number"))
 }
 
 /// The rig's weights as the export type.
@@ -60,28 +82,15 @@ pub fn export_weights(r: &Rig) -> Result<SkinWeights, Failure> {
     SkinWeights::from_sparse(&r.weights, r.skeleton().len()).map_err(Failure::internal)
 }
 
-/// The file frame from `--up` and `--scale` (exit code 2 when invalid).
-pub fn export_options(args: &Args) -> Result<ExportOptions, Failure> {
-    Ok(ExportOptions {
-        transform: match args.up.as_str() {
-            "y" => None,
-            "z" => Some(reebrig::export::Z_UP_TO_Y_UP),
-            other => {
-                return Err(Failure {
-                    code: 2,
-                    error: anyhow::anyhow!("--up {other:?}: use y or z"),
-                });
-            }
+/// The file frame from `--up` and `--scale`.
+pub fn export_options(args: &Args) -> ExportOptions {
+    ExportOptions {
+        transform: match args.up {
+            UpArg::Y => None,
+            UpArg::Z => Some(reebrig::export::Z_UP_TO_Y_UP),
         },
-        scale: if args.scale.is_finite() && args.scale > 0.0 {
-            args.scale
-        } else {
-            return Err(Failure {
-                code: 2,
-                error: anyhow::anyhow!("--scale must be a positive number"),
-            });
-        },
-    })
+        scale: args.scale,
+    }
 }
 
 /// Writes every file asked for; the GLB always.
@@ -149,8 +158,8 @@ pub fn run_pipeline(raw: &RawMesh, opts: &RigOptions, show: bool) -> Result<Rig,
     result.map_err(Failure::input)
 }
 
-/// The one-paragraph summary.
-pub fn summary(name: &str, r: &Rig, out: &Path) -> String {
+/// The one-paragraph summary; `seconds`: the wall time of the command.
+pub fn summary(name: &str, r: &Rig, out: &Path, seconds: f64) -> String {
     let sk = r.skeleton();
     let times: Vec<String> = r
         .timings
@@ -165,7 +174,7 @@ pub fn summary(name: &str, r: &Rig, out: &Path) -> String {
         sk.leaves().len(),
         sk.joints().iter().filter(|j| j.twin.is_some()).count() / 2,
         r.graph.loops(),
-        r.total_seconds(),
+        seconds,
         times.join(", "),
         out.display()
     );
@@ -198,18 +207,12 @@ pub fn summary(name: &str, r: &Rig, out: &Path) -> String {
 }
 
 /// Runs `reebrig rig`.
-pub fn run(mut args: Args) -> Result<(), Failure> {
-    let mut opts = args.pipeline.options()?;
-    opts.weights = match args.weights.as_str() {
-        "heat" => WeightMethod::Heat,
-        "blend" => WeightMethod::Blend,
-        "rigid" => WeightMethod::Rigid,
-        other => {
-            return Err(Failure {
-                code: 2,
-                error: anyhow::anyhow!("--weights {other:?}: use heat, blend or rigid"),
-            });
-        }
+pub fn run(mut args: Args, ctx: &Ctx) -> Result<(), Failure> {
+    let mut opts = args.pipeline.options();
+    opts.weights = match args.weights {
+        WeightsArg::Heat => WeightMethod::Heat,
+        WeightsArg::Blend => WeightMethod::Blend,
+        WeightsArg::Rigid => WeightMethod::Rigid,
     };
     let (raw, name) = args.pipeline.load()?;
     let out = args.output.take().unwrap_or_else(|| {
@@ -222,13 +225,13 @@ pub fn run(mut args: Args) -> Result<(), Failure> {
             .unwrap_or_else(|| "demo".into());
         PathBuf::from(format!("{stem}.glb"))
     });
-    // The frame flags are checked before the pipeline runs.
-    let eo = export_options(&args)?;
-    let show = !args.quiet && std::io::stderr().is_terminal();
+    let eo = export_options(&args);
+    let show = !ctx.quiet && std::io::stderr().is_terminal();
     let r = run_pipeline(&raw, &opts, show)?;
     write_outputs(&raw, &r, &out, &args, &eo)?;
-    if !args.quiet {
-        println!("{}", summary(&name, &r, &out));
+    if !ctx.quiet {
+        let seconds = ctx.start.elapsed().as_secs_f64();
+        println!("{}", summary(&name, &r, &out, seconds));
     }
     Ok(())
 }

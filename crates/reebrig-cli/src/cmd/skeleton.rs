@@ -1,7 +1,7 @@
 //! `reebrig skeleton MESH [pipeline options] [--json] [-o skeleton.svg]`.
 
 use super::pipeline::PipelineArgs;
-use crate::Failure;
+use crate::{Ctx, Failure};
 use reebrig::rig::{Rig, rig};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -76,8 +76,8 @@ pub fn write_skeleton_svg(path: &Path, r: &Rig) -> Result<(), Failure> {
 }
 
 /// Runs `reebrig skeleton`.
-pub fn run(args: Args) -> Result<(), Failure> {
-    let opts = args.pipeline.options()?;
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
+    let opts = args.pipeline.options();
     let (raw, name) = args.pipeline.load()?;
     let r = rig(&raw, &opts, &mut |_| {}).map_err(Failure::input)?;
     if let Some(out) = &args.output {
@@ -88,7 +88,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             "{}",
             serde_json::to_string_pretty(&skeleton_json(&r)).map_err(Failure::internal)?
         );
-    } else {
+    } else if !ctx.quiet {
         let sk = r.skeleton();
         println!(
             "{name}: {} joints, {} bones, {} tips, {} twin pairs, {:.3} s, {} path ({})",
@@ -96,7 +96,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             sk.bones().len(),
             sk.leaves().len(),
             sk.joints().iter().filter(|j| j.twin.is_some()).count() / 2,
-            r.total_seconds(),
+            ctx.start.elapsed().as_secs_f64(),
             r.path.kind.name(),
             r.path.reason
         );

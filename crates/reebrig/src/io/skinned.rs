@@ -114,6 +114,9 @@ pub enum SkinnedGlbError {
 
 type Result<T> = std::result::Result<T, SkinnedGlbError>;
 
+/// Positions (#V by 3) and triangles (#F by 3).
+type Triangles = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// A column-major 4 by 4 matrix as glTF stores it: `m[col][row]`.
 type Mat4 = [[f32; 4]; 4];
 
@@ -320,8 +323,8 @@ fn skin_joints(
             skin.index()
         )));
     }
-    let ibm = ibm
-        .ok_or_else(|| SkinnedGlbError::Skin("cannot read the inverse bind matrices".into()))?;
+    let ibm =
+        ibm.ok_or_else(|| SkinnedGlbError::Skin("cannot read the inverse bind matrices".into()))?;
     if ibm.len() != nj {
         return Err(SkinnedGlbError::Skin(format!(
             "skin {}: {} inverse bind matrices for {nj} joints",
@@ -378,7 +381,9 @@ fn rest_position(w: &Mat4, ibm: &Mat4) -> std::result::Result<[f64; 3], &'static
         for (row, &x) in c.iter().enumerate() {
             let e = if col == row { 1.0 } else { 0.0 };
             if (x - e).abs() > 1e-4 * scale {
-                return Err("has an inverse bind matrix that is not the inverse of its rest transform");
+                return Err(
+                    "has an inverse bind matrix that is not the inverse of its rest transform",
+                );
             }
         }
     }
@@ -432,7 +437,7 @@ fn parent_first_skeleton(j: &SkinJoints) -> Result<(Skeleton, Vec<JointId>)> {
 /// accessor means consecutive triples).
 fn read_triangles<'a, 's, F>(
     r: &gltf::mesh::Reader<'a, 's, F>,
-) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>)>
+) -> Result<Triangles>
 where
     F: Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
 {
@@ -535,7 +540,10 @@ mod tests {
             assert_eq!(a.name, b.name);
             assert!((0..3).all(|c| (a.position[c] - b.position[c]).abs() < 1e-6));
             let parent = |s: &Skeleton, p: Option<JointId>| p.map(|p| s.joint(p).name.clone());
-            assert_eq!(parent(&back.skeleton, a.parent), parent(&o.skeleton, b.parent));
+            assert_eq!(
+                parent(&back.skeleton, a.parent),
+                parent(&o.skeleton, b.parent)
+            );
         }
         for v in 0..o.positions.len() {
             let mut a: Vec<(String, f32)> = back
@@ -552,7 +560,10 @@ mod tests {
             b.sort_by(|x, y| x.0.cmp(&y.0));
             assert_eq!(a.len(), b.len(), "vertex {v}");
             for (x, y) in a.iter().zip(&b) {
-                assert!(x.0 == y.0 && (x.1 - y.1).abs() < 1e-6, "vertex {v}: {x:?} {y:?}");
+                assert!(
+                    x.0 == y.0 && (x.1 - y.1).abs() < 1e-6,
+                    "vertex {v}: {x:?} {y:?}"
+                );
             }
         }
     }

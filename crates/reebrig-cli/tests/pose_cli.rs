@@ -1,7 +1,7 @@
 //! `reebrig demo-rig` and `reebrig pose` end to end.
 
 mod common;
-use common::{RunOk, reebrig, tmp_dir};
+use common::{reebrig, tmp_dir};
 
 use std::path::Path;
 
@@ -178,64 +178,22 @@ fn pose_errors_exit_codes_and_no_partial_output() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
-/// Re-packs a GLB with its JSON chunk edited.
-fn edit_glb_json(bytes: &[u8], edit: impl Fn(&str) -> String) -> Vec<u8> {
-    let jlen = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    let json = std::str::from_utf8(&bytes[20..20 + jlen]).unwrap();
-    let mut j = edit(json).into_bytes();
-    while !j.len().is_multiple_of(4) {
-        j.push(b' ');
-    }
-    let bin = &bytes[20 + jlen..];
-    let mut out = Vec::new();
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&((12 + 8 + j.len() + bin.len()) as u32).to_le_bytes());
-    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&j);
-    out.extend_from_slice(bin);
-    out
-}
-
+/// A rig pose cannot read (no skin) is refused with exit code 3 and a
+/// message that says so; what the reader refuses and why is tested in the
+/// library (`reebrig::io::skinned`).
 #[test]
-fn rigs_pose_cannot_read_are_refused_with_the_joint_named() {
+fn rigs_pose_cannot_read_are_refused() {
     let d = tmp_dir("foreign");
     demo(&d);
     let bytes = std::fs::read(d.join("demo.glb")).unwrap();
     let out = d.join("x.obj");
-    // The unedited re-pack is read fine (the helper is right).
-    std::fs::write(d.join("same.glb"), edit_glb_json(&bytes, |s| s.to_string())).unwrap();
-    reebrig()
-        .arg("pose")
-        .arg(d.join("same.glb"))
-        .arg("-o")
-        .arg(&out)
-        .run_ok();
-    // A rest rotation on a joint.
-    let rotated = edit_glb_json(&bytes, |s| {
-        s.replace(
-            r#""name":"middle","translation""#,
-            r#""name":"middle","rotation":[0.0,0.0,0.38268343,0.9238795],"translation""#,
-        )
-    });
-    assert_ne!(rotated, bytes);
-    std::fs::write(d.join("rot.glb"), rotated).unwrap();
-    let o = reebrig()
-        .arg("pose")
-        .arg(d.join("rot.glb"))
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(3));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        err.contains("middle") && err.contains("rest rotation"),
-        "{err}"
-    );
-    // No skin at all.
-    let unskinned = edit_glb_json(&bytes, |s| s.replace(r#","skin":0"#, ""));
+    // Blank out the skin reference in place: the JSON chunk keeps its length.
+    let at = bytes
+        .windows(9)
+        .position(|w| w == br#","skin":0"#)
+        .expect("the demo mesh node has a skin");
+    let mut unskinned = bytes.clone();
+    unskinned[at..at + 9].fill(b' ');
     std::fs::write(d.join("noskin.glb"), unskinned).unwrap();
     let o = reebrig()
         .arg("pose")
@@ -246,5 +204,6 @@ fn rigs_pose_cannot_read_are_refused_with_the_joint_named() {
         .unwrap();
     assert_eq!(o.status.code(), Some(3));
     assert!(String::from_utf8_lossy(&o.stderr).contains("skin"));
+    assert!(!out.exists());
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -28,7 +28,7 @@ use reebrig::field::features::{
 use reebrig::field::harmonic::HarmonicSolver;
 use reebrig::field::laplacian::{Laplacian, LaplacianKind};
 use reebrig::mesh::{ConditionOptions, ManifoldMesh, RawMesh, VertexId, condition};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Which function.
@@ -135,14 +135,22 @@ fn color(t: f64) -> [u8; 3] {
     [r, g, b].map(|c| (c * 255.0).round() as u8)
 }
 
-/// Runs `reebrig field`.
-pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
-    let mut seconds = serde_json::Map::new();
-    fn step(seconds: &mut serde_json::Map<String, serde_json::Value>, name: &str, t: Instant) {
-        seconds.insert(name.into(), serde_json::json!(t.elapsed().as_secs_f64()));
-    }
-    let t = Instant::now();
-    let (raw, file) = match &args.mesh {
+/// Seconds per step, reported under `seconds` in the JSON.
+type Seconds = serde_json::Map<String, serde_json::Value>;
+
+/// Records the time since `t` as step `name`.
+fn step(seconds: &mut Seconds, name: &str, t: Instant) {
+    seconds.insert(name.into(), serde_json::json!(t.elapsed().as_secs_f64()));
+}
+
+/// A library error about the mesh as bad input, prefixed with the file.
+fn bad(file: &str, e: impl std::fmt::Display) -> Failure {
+    Failure::input(anyhow!("{file}: {e}"))
+}
+
+/// Reads the mesh, or builds the demo shape; returns it and its name.
+fn load(args: &Args) -> Result<(RawMesh, String), Failure> {
+    Ok(match &args.mesh {
         Some(p) => (
             reebrig::io::read_mesh(p).map_err(Failure::input)?,
             p.display().to_string(),
@@ -151,120 +159,157 @@ pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
             RawMesh::from(&super::info::demo_mesh()),
             "(built-in demo)".into(),
         ),
-    };
-    step(&mut seconds, "read", t);
-    let t = Instant::now();
-    let cond = condition(&raw, &ConditionOptions::default())
-        .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
-    let mesh: &ManifoldMesh = &cond.mesh;
-    step(&mut seconds, "condition", t);
-    let n_raw = raw.positions.len();
-    let mut to_new = vec![u32::MAX; n_raw];
-    for (v, o) in cond.original_vertex.iter().enumerate() {
-        if to_new[*o as usize] == u32::MAX {
-            to_new[*o as usize] = v as u32;
+    })
+}
+
+/// Vertex ids of the file against those of the conditioned mesh.
+struct Ids<'a> {
+    file: &'a str,
+    raw: &'a RawMesh,
+    mesh: &'a ManifoldMesh,
+    /// Per file vertex: the first conditioned vertex made from it (u32::MAX: none).
+    to_new: Vec<u32>,
+    /// Per conditioned vertex: its file vertex.
+    original: &'a [u32],
+}
+
+impl<'a> Ids<'a> {
+    fn new(file: &'a str, raw: &'a RawMesh, mesh: &'a ManifoldMesh, original: &'a [u32]) -> Self {
+        let mut to_new = vec![u32::MAX; raw.positions.len()];
+        for (v, o) in original.iter().enumerate() {
+            if to_new[*o as usize] == u32::MAX {
+                to_new[*o as usize] = v as u32;
+            }
+        }
+        Ids {
+            file,
+            raw,
+            mesh,
+            to_new,
+            original,
         }
     }
-    let map_id = |id: u32, what: &str| -> Result<VertexId, Failure> {
-        let k = id as usize;
+
+    /// The conditioned vertex of file vertex `id` (`what` names it in
+    /// errors); a vertex merged away maps to the vertex at its position.
+    fn map(&self, id: u32, what: &str) -> Result<VertexId, Failure> {
+        let (file, n_raw, k) = (self.file, self.to_new.len(), id as usize);
         if k >= n_raw {
             return Err(Failure::input(anyhow!(
                 "{file}: {what} {id} is not a vertex (the file has {n_raw})"
             )));
         }
-        if to_new[k] != u32::MAX {
-            return Ok(VertexId(to_new[k]));
+        if self.to_new[k] != u32::MAX {
+            return Ok(VertexId(self.to_new[k]));
         }
-        let v = snap_points(mesh, &[raw.positions[k]], 1e-9)
+        let v = snap_points(self.mesh, &[self.raw.positions[k]], 1e-9)
             .map_err(|e| Failure::input(anyhow!("{file}: {what} {id}: {e}")))?;
         Ok(v[0])
-    };
-    let back = |v: VertexId| cond.original_vertex[v.idx()];
-    let source = args.source.map(|s| map_id(s, "source")).transpose()?;
+    }
 
-    // Feature points.
-    let t = Instant::now();
-    let needs_features = args.kind != Kind::Height;
-    let feats: Option<FeatureSet> = if !needs_features {
-        None
-    } else {
-        let mut listed: Vec<VertexId> = Vec::new();
-        let auto = match args.features.trim() {
-            "auto" => Some(FeatureMethod::LocalMaxima),
-            "diameter" => Some(FeatureMethod::Diameter),
-            list => {
-                for tok in list.split(',').filter(|t| !t.trim().is_empty()) {
-                    let id: u32 = tok.trim().parse().map_err(|e| {
-                        Failure::input(anyhow!("--features: {tok:?} is not a vertex id ({e})"))
-                    })?;
-                    listed.push(map_id(id, "feature")?);
-                }
-                None
+    /// The file ids of conditioned vertices.
+    fn back(&self, v: &[VertexId]) -> Vec<u32> {
+        v.iter().map(|x| self.original[x.idx()]).collect()
+    }
+}
+
+/// The feature points (none for the height field): automatic, listed by
+/// `--features`, and/or `--points` snapped to the surface.
+fn features(
+    args: &Args,
+    ids: &Ids,
+    source: Option<VertexId>,
+) -> Result<Option<FeatureSet>, Failure> {
+    if args.kind == Kind::Height {
+        return Ok(None);
+    }
+    let (mesh, file) = (ids.mesh, ids.file);
+    let mut listed: Vec<VertexId> = Vec::new();
+    let auto = match args.features.trim() {
+        "auto" => Some(FeatureMethod::LocalMaxima),
+        "diameter" => Some(FeatureMethod::Diameter),
+        list => {
+            for tok in list.split(',').filter(|t| !t.trim().is_empty()) {
+                let id: u32 = tok.trim().parse().map_err(|e| {
+                    Failure::input(anyhow!("--features: {tok:?} is not a vertex id ({e})"))
+                })?;
+                listed.push(ids.map(id, "feature")?);
             }
-        };
-        if let Some(p) = &args.points {
-            let pts = parse_triples(p, "--points")?;
-            listed.extend(
-                snap_points(mesh, &pts, args.snap_tolerance)
-                    .map_err(|e| Failure::input(anyhow!("{file}: --points: {e}")))?,
-            );
+            None
         }
-        let fs = match auto {
-            Some(method) if args.points.is_none() => auto_features(
-                mesh,
-                source,
-                &FeatureOptions {
-                    method,
-                    cluster_radius: args.cluster_radius,
-                    min_persistence: args.min_persistence,
-                },
-            ),
-            _ => user_features(mesh, &listed, source),
-        }
-        .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
-        Some(fs)
     };
-    step(&mut seconds, "features", t);
+    if let Some(p) = &args.points {
+        let pts = parse_triples(p, "--points")?;
+        listed.extend(
+            snap_points(mesh, &pts, args.snap_tolerance)
+                .map_err(|e| Failure::input(anyhow!("{file}: --points: {e}")))?,
+        );
+    }
+    let fs = match auto {
+        Some(method) if args.points.is_none() => auto_features(
+            mesh,
+            source,
+            &FeatureOptions {
+                method,
+                cluster_radius: args.cluster_radius,
+                min_persistence: args.min_persistence,
+            },
+        ),
+        _ => user_features(mesh, &listed, source),
+    }
+    .map_err(|e| bad(file, e))?;
+    Ok(Some(fs))
+}
 
-    // The field.
-    let lap_kind: LaplacianKind = args.laplacian.into();
-    let values: Vec<f64> = match args.kind {
-        Kind::Harmonic => {
-            let fs = feats.as_ref().expect("features computed");
-            let bv = match args.values {
-                Values::Distance => BoundaryValues::Distance,
-                Values::Ones => BoundaryValues::Ones,
-            };
-            let cons = fs
-                .constraints(mesh, bv)
-                .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
-            let t = Instant::now();
-            let lap = Laplacian::new(mesh, lap_kind);
-            step(&mut seconds, "laplacian", t);
-            let vs: Vec<VertexId> = cons.iter().map(|c| c.0).collect();
-            let vals: Vec<f64> = cons.iter().map(|c| c.1).collect();
-            let solver = HarmonicSolver::new(mesh, &lap, &vs)
-                .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
-            seconds.insert("assembly".into(), solver.timings.assembly.into());
-            seconds.insert("symbolic".into(), solver.timings.symbolic.into());
-            seconds.insert("numeric".into(), solver.timings.numeric.into());
-            let t = Instant::now();
-            let f = solver
-                .solve(&vals)
-                .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
-            seconds.insert("solve".into(), t.elapsed().as_secs_f64().into());
-            f.values().to_vec()
-        }
+/// The harmonic field pinned at the features (seed 2.3.3), timing the
+/// Laplacian, the factorization and the solve.
+fn harmonic(
+    mesh: &ManifoldMesh,
+    file: &str,
+    fs: &FeatureSet,
+    args: &Args,
+    seconds: &mut Seconds,
+) -> Result<Vec<f64>, Failure> {
+    let bv = match args.values {
+        Values::Distance => BoundaryValues::Distance,
+        Values::Ones => BoundaryValues::Ones,
+    };
+    let cons = fs.constraints(mesh, bv).map_err(|e| bad(file, e))?;
+    let t = Instant::now();
+    let lap = Laplacian::new(mesh, args.laplacian.into());
+    step(seconds, "laplacian", t);
+    let vs: Vec<VertexId> = cons.iter().map(|c| c.0).collect();
+    let vals: Vec<f64> = cons.iter().map(|c| c.1).collect();
+    let solver = HarmonicSolver::new(mesh, &lap, &vs).map_err(|e| bad(file, e))?;
+    seconds.insert("assembly".into(), solver.timings.assembly.into());
+    seconds.insert("symbolic".into(), solver.timings.symbolic.into());
+    seconds.insert("numeric".into(), solver.timings.numeric.into());
+    let t = Instant::now();
+    let f = solver.solve(&vals).map_err(|e| bad(file, e))?;
+    seconds.insert("solve".into(), t.elapsed().as_secs_f64().into());
+    Ok(f.values().to_vec())
+}
+
+/// The values of the field asked for by `--kind`.
+fn values(
+    mesh: &ManifoldMesh,
+    file: &str,
+    feats: Option<&FeatureSet>,
+    args: &Args,
+    seconds: &mut Seconds,
+) -> Result<Vec<f64>, Failure> {
+    Ok(match args.kind {
+        Kind::Harmonic => harmonic(mesh, file, feats.expect("features computed"), args, seconds)?,
         Kind::Distance => {
             let t = Instant::now();
-            let fs = feats.as_ref().expect("features computed");
+            let fs = feats.expect("features computed");
             let d = if args.heat {
                 heat_geodesic(mesh, &fs.sources, &HeatOptions::default())
             } else {
                 EdgeGraph::new(mesh).dijkstra(&fs.sources)
             }
-            .map_err(|e| Failure::input(anyhow!("{file}: {e}")))?;
-            step(&mut seconds, "distance", t);
+            .map_err(|e| bad(file, e))?;
+            step(seconds, "distance", t);
             d
         }
         Kind::Height => {
@@ -280,11 +325,105 @@ pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
                 }
             };
             let h = height(mesh, axis).map_err(|e| Failure::input(anyhow!("{e}")))?;
-            step(&mut seconds, "height", t);
+            step(seconds, "height", t);
             h
         }
-    };
-    let field = ScalarField::new(values).map_err(Failure::internal)?;
+    })
+}
+
+/// Writes the field as PLY: `quality` the value, colours blue to red.
+fn write_field_ply(path: &Path, mesh: &ManifoldMesh, field: &ScalarField) -> Result<(), Failure> {
+    let (lo, hi) = field.range();
+    let span = if hi > lo { hi - lo } else { 1.0 };
+    let colors: Vec<[u8; 3]> = field
+        .values()
+        .iter()
+        .map(|x| color((x - lo) / span))
+        .collect();
+    reebrig::io::write_ply(
+        path,
+        mesh.positions(),
+        mesh.faces(),
+        Some(field.values()),
+        Some(&colors),
+        reebrig::io::PlyEncoding::BinaryLittleEndian,
+    )
+    .map_err(Failure::output)
+}
+
+/// What the report says, gathered.
+struct Report<'a> {
+    file: &'a str,
+    vertices: usize,
+    lap_kind: LaplacianKind,
+    features: Vec<u32>,
+    sources: Vec<u32>,
+    counts: reebrig::field::critical::CriticalCounts,
+    spurious: Option<usize>,
+    range: (f64, f64),
+    seconds: Seconds,
+}
+
+/// Prints the report (JSON with `--json`; text unless `--quiet`).
+fn print(args: &Args, r: Report, ctx: &Ctx) -> Result<(), Failure> {
+    if args.json {
+        let j = serde_json::json!({
+            "file": r.file,
+            "kind": format!("{:?}", args.kind).to_lowercase(),
+            "laplacian": format!("{:?}", r.lap_kind),
+            "vertices": r.vertices,
+            "features": r.features,
+            "source": r.sources.first(),
+            "sources": r.sources,
+            "minima": r.counts.minima,
+            "maxima": r.counts.maxima,
+            "saddles": r.counts.saddles,
+            "spurious_extrema": r.spurious,
+            "range": [r.range.0, r.range.1],
+            "seconds": r.seconds,
+        });
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&j).map_err(Failure::internal)?
+        );
+    } else if !ctx.quiet {
+        println!("{}: {} vertices, {:?} field", r.file, r.vertices, args.kind);
+        println!("features {:?} source {:?}", r.features, r.sources);
+        println!(
+            "minima {} maxima {} saddles {} spurious extrema {}",
+            r.counts.minima,
+            r.counts.maxima,
+            r.counts.saddles,
+            r.spurious.map_or("-".into(), |s| s.to_string())
+        );
+        let total = r
+            .seconds
+            .get("total")
+            .and_then(|v| v.as_f64())
+            .unwrap_or(0.0);
+        println!("{:.3} s", total);
+    }
+    Ok(())
+}
+
+/// Runs `reebrig field`.
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
+    let mut seconds = Seconds::new();
+    let t = Instant::now();
+    let (raw, file) = load(&args)?;
+    step(&mut seconds, "read", t);
+    let t = Instant::now();
+    let cond = condition(&raw, &ConditionOptions::default()).map_err(|e| bad(&file, e))?;
+    let mesh: &ManifoldMesh = &cond.mesh;
+    step(&mut seconds, "condition", t);
+    let ids = Ids::new(&file, &raw, mesh, &cond.original_vertex);
+    let source = args.source.map(|s| ids.map(s, "source")).transpose()?;
+
+    let t = Instant::now();
+    let feats = features(&args, &ids, source)?;
+    step(&mut seconds, "features", t);
+    let field = ScalarField::new(values(mesh, &file, feats.as_ref(), &args, &mut seconds)?)
+        .map_err(Failure::internal)?;
 
     let t = Instant::now();
     let crit = classify_all(mesh, &field);
@@ -302,66 +441,30 @@ pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
 
     if let Some(out) = &args.output {
         let t = Instant::now();
-        let (lo, hi) = field.range();
-        let span = if hi > lo { hi - lo } else { 1.0 };
-        let colors: Vec<[u8; 3]> = field
-            .values()
-            .iter()
-            .map(|x| color((x - lo) / span))
-            .collect();
-        reebrig::io::write_ply(
-            out,
-            mesh.positions(),
-            mesh.faces(),
-            Some(field.values()),
-            Some(&colors),
-            reebrig::io::PlyEncoding::BinaryLittleEndian,
-        )
-        .map_err(Failure::output)?;
+        write_field_ply(out, mesh, &field)?;
         step(&mut seconds, "write", t);
     }
     seconds.insert("total".into(), ctx.start.elapsed().as_secs_f64().into());
 
-    let ids = |v: &[VertexId]| v.iter().map(|x| back(*x)).collect::<Vec<u32>>();
-    let mut features: Vec<u32> = feats.as_ref().map(|f| ids(&f.all())).unwrap_or_default();
+    let mut features: Vec<u32> = feats
+        .as_ref()
+        .map(|f| ids.back(&f.all()))
+        .unwrap_or_default();
     features.sort_unstable();
-    let sources: Vec<u32> = feats.as_ref().map(|f| ids(&f.sources)).unwrap_or_default();
-    if args.json {
-        let j = serde_json::json!({
-            "file": file,
-            "kind": format!("{:?}", args.kind).to_lowercase(),
-            "laplacian": format!("{lap_kind:?}"),
-            "vertices": mesh.num_vertices(),
-            "features": features,
-            "source": sources.first(),
-            "sources": sources,
-            "minima": counts.minima,
-            "maxima": counts.maxima,
-            "saddles": counts.saddles,
-            "spurious_extrema": spurious,
-            "range": [field.range().0, field.range().1],
-            "seconds": seconds,
-        });
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&j).map_err(Failure::internal)?
-        );
-    } else if !ctx.quiet {
-        println!(
-            "{file}: {} vertices, {:?} field",
-            mesh.num_vertices(),
-            args.kind
-        );
-        println!("features {features:?} source {sources:?}");
-        println!(
-            "minima {} maxima {} saddles {} spurious extrema {}",
-            counts.minima,
-            counts.maxima,
-            counts.saddles,
-            spurious.map_or("-".into(), |s| s.to_string())
-        );
-        let total = seconds.get("total").and_then(|v| v.as_f64()).unwrap_or(0.0);
-        println!("{:.3} s", total);
-    }
-    Ok(())
+    let sources: Vec<u32> = feats
+        .as_ref()
+        .map(|f| ids.back(&f.sources))
+        .unwrap_or_default();
+    let report = Report {
+        file: &file,
+        vertices: mesh.num_vertices(),
+        lap_kind: args.laplacian.into(),
+        features,
+        sources,
+        counts,
+        spurious,
+        range: field.range(),
+        seconds,
+    };
+    print(&args, report, ctx)
 }

@@ -435,9 +435,7 @@ fn parent_first_skeleton(j: &SkinJoints) -> Result<(Skeleton, Vec<JointId>)> {
 
 /// The primitive's positions and triangles (indices checked; no index
 /// accessor means consecutive triples).
-fn read_triangles<'a, 's, F>(
-    r: &gltf::mesh::Reader<'a, 's, F>,
-) -> Result<Triangles>
+fn read_triangles<'a, 's, F>(r: &gltf::mesh::Reader<'a, 's, F>) -> Result<Triangles>
 where
     F: Clone + Fn(gltf::Buffer<'a>) -> Option<&'s [u8]>,
 {

@@ -13,7 +13,7 @@
 //! the run goes on. The skin measures are left out in dataset mode: our
 //! joints and the artist's have different names.
 
-use crate::Failure;
+use crate::{Ctx, Failure};
 use anyhow::anyhow;
 use reebrig::eval::{RigMetrics, evaluate};
 use reebrig::io::rignet::{SkeletonRig, read_skeleton};
@@ -43,16 +43,13 @@ pub struct Args {
     /// Write the measures as JSON to FILE, or to stdout alone with `-`.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
-    /// Print nothing but errors.
-    #[arg(short, long)]
-    pub quiet: bool,
 }
 
 /// Runs `reebrig eval`.
-pub fn run(args: Args) -> Result<(), Failure> {
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     match &args.dataset {
-        Some(dir) => run_dataset(dir, &args),
-        None => run_pair(&args),
+        Some(dir) => run_dataset(dir, &args, ctx.quiet),
+        None => run_pair(&args, ctx.quiet),
     }
 }
 
@@ -62,7 +59,7 @@ fn read_mesh(path: &Path) -> Result<RawMesh, Failure> {
 }
 
 /// Compares the two rigs of the command line.
-fn run_pair(args: &Args) -> Result<(), Failure> {
+fn run_pair(args: &Args, quiet: bool) -> Result<(), Failure> {
     let (Some(pred), Some(reference)) = (&args.pred, &args.reference) else {
         return Err(Failure::input(anyhow!(
             "give PRED and REF, or --dataset DIR"
@@ -78,7 +75,7 @@ fn run_pair(args: &Args) -> Result<(), Failure> {
         let text = serde_json::to_string_pretty(&m).map_err(Failure::internal)? + "\n";
         emit_json(path, &text)?;
     }
-    if !args.quiet && !to_stdout {
+    if !quiet && !to_stdout {
         print!("{}", pair_text(&m));
     }
     Ok(())
@@ -297,7 +294,7 @@ fn table(rows: &[Row], means: &Means) -> String {
 }
 
 /// Rigs and compares every character of a dataset folder.
-fn run_dataset(dir: &Path, args: &Args) -> Result<(), Failure> {
+fn run_dataset(dir: &Path, args: &Args, quiet: bool) -> Result<(), Failure> {
     let names = dataset_names(dir)?;
     if names.is_empty() {
         return Err(Failure::input(anyhow!(
@@ -338,7 +335,7 @@ fn run_dataset(dir: &Path, args: &Args) -> Result<(), Failure> {
         let text = serde_json::to_string_pretty(&value).map_err(Failure::internal)? + "\n";
         emit_json(path, &text)?;
     }
-    if !args.quiet && !to_stdout {
+    if !quiet && !to_stdout {
         print!("{}", table(&rows, &means));
     }
     Ok(())

@@ -1,10 +1,10 @@
 //! `reebrig skeleton MESH [pipeline options] [--json] [-o skeleton.svg]`.
 
 use super::pipeline::PipelineArgs;
-use crate::Failure;
+use crate::{Ctx, Failure};
 use reebrig::rig::{Rig, rig};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `reebrig skeleton`.
 #[derive(clap::Args)]
@@ -62,27 +62,33 @@ pub fn skeleton_json(r: &Rig) -> serde_json::Value {
     })
 }
 
+/// Writes the picture of the rig's skeleton over its mesh in three views
+/// (SVG, atomically; exit code 4 when it cannot be written).
+pub fn write_skeleton_svg(path: &Path, r: &Rig) -> Result<(), Failure> {
+    let svg = reebrig::view::skeleton_svg(
+        r.mesh().positions(),
+        r.mesh().faces(),
+        r.skeleton(),
+        &Default::default(),
+    );
+    reebrig::io::atomic_write(path, |w| std::io::Write::write_all(w, svg.as_bytes()))
+        .map_err(Failure::output)
+}
+
 /// Runs `reebrig skeleton`.
-pub fn run(args: Args) -> Result<(), Failure> {
-    let opts = args.pipeline.options()?;
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
+    let opts = args.pipeline.options();
     let (raw, name) = args.pipeline.load()?;
     let r = rig(&raw, &opts, &mut |_| {}).map_err(Failure::input)?;
     if let Some(out) = &args.output {
-        let svg = reebrig::picture::skeleton_svg(
-            r.mesh().positions(),
-            r.mesh().faces(),
-            r.skeleton(),
-            &Default::default(),
-        );
-        reebrig::io::atomic_write(out, |w| std::io::Write::write_all(w, svg.as_bytes()))
-            .map_err(Failure::output)?;
+        write_skeleton_svg(out, &r)?;
     }
     if args.json {
         println!(
             "{}",
             serde_json::to_string_pretty(&skeleton_json(&r)).map_err(Failure::internal)?
         );
-    } else {
+    } else if !ctx.quiet {
         let sk = r.skeleton();
         println!(
             "{name}: {} joints, {} bones, {} tips, {} twin pairs, {:.3} s, {} path ({})",
@@ -90,7 +96,7 @@ pub fn run(args: Args) -> Result<(), Failure> {
             sk.bones().len(),
             sk.leaves().len(),
             sk.joints().iter().filter(|j| j.twin.is_some()).count() / 2,
-            r.total_seconds(),
+            ctx.start.elapsed().as_secs_f64(),
             r.path.kind.name(),
             r.path.reason
         );

@@ -1,0 +1,123 @@
+//! The stages after the head is known: morphology (class, template) and
+//! skin weights, of the pass the rig keeps.
+
+use super::base::Base;
+use super::front::Front;
+use super::shape::{Shape, with_morphology_input};
+use super::transfer::weights_as_read;
+use super::{RigError, RigOptions, WeightMethod};
+use crate::embed::Embedded;
+use crate::mesh::RawMesh;
+use crate::morphology::{HeadChoice, HeadReport, Morphology, Templated};
+use crate::reeb::Place;
+use crate::skeleton::JointId;
+use crate::skin::heat::{HeatWeightOptions, heat_weights};
+use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
+
+/// The morphology stage from a known head: the class, the template, and
+/// the template's own joints (a clavicle, a knee, the pelvis) pulled
+/// inside the mesh as read by the embedding's rule, before the rebind
+/// reads their positions. `given` says the head came from an earlier pass
+/// (it is this pass's source). Pushes the user's warnings to `warnings`.
+///
+/// # Errors
+/// [`RigError::Morphology`] and [`RigError::Embed`] (bugs).
+pub(crate) fn morphology_stage(
+    base: &Base,
+    front: &Front,
+    shape: &Shape,
+    head: HeadReport,
+    given: bool,
+    opts: &RigOptions,
+    warnings: &mut Vec<String>,
+) -> Result<(Morphology, Option<Templated>), RigError> {
+    let mut mopts = opts.morphology.clone();
+    if given {
+        mopts.head = HeadChoice::Source;
+    }
+    let (morphology, mut templated) = with_morphology_input(base, front, shape, opts, |input| {
+        crate::morphology::morphology(input, head, &mopts)
+    })?;
+    if let Some(t) = templated.as_mut().filter(|_| opts.embed.pull_inside) {
+        let inside = |p: [f64; 3]| base.inside(p);
+        let (sk, moved) = crate::embed::pull_skeleton_inside(&t.embedded.skeleton, &inside)?;
+        t.embedded.skeleton = sk;
+        if base.proxy.is_some() && moved > 0 {
+            warnings.push(format!(
+                "{moved} template joint(s) outside the mesh as read were moved to just inside it"
+            ));
+        }
+    }
+    Ok((morphology, templated))
+}
+
+/// The skin stage: the sweep's binding (seed 6.1) on the mesh the skeleton
+/// was built on, moved onto the template's joints, vertices of other
+/// components on their nearest joint, then heat diffusion when asked;
+/// returned for the mesh as read ([`weights_as_read`]). `embedded` is the
+/// final skeleton (the template's when one applied).
+///
+/// # Errors
+/// [`RigError::Skin`] (a bug).
+pub(crate) fn skin_stage(
+    raw: &RawMesh,
+    base: &Base,
+    front: &Front,
+    shape: &Shape,
+    templated: Option<&Templated>,
+    embedded: &Embedded,
+    opts: &RigOptions,
+) -> Result<Vec<Vec<(JointId, f64)>>, RigError> {
+    let mesh = base.mesh();
+    let located: Vec<Located> = front
+        .graph
+        .vertex_arc
+        .iter()
+        .map(|p| match *p {
+            Place::Node(n) => Located::Node(n.idx()),
+            Place::Arc(a) => Located::Arc(a.idx()),
+        })
+        .collect();
+    let sweep_opts = SweepSkinOptions {
+        smooth: opts.weights == WeightMethod::Blend,
+        ..opts.skin.clone()
+    };
+    let mut weights = sweep_weights(
+        &SweepSkinInput {
+            graph: &front.contour_graph,
+            simplified: &shape.simplified,
+            embedded: &shape.embedded,
+            located: &located,
+            values: front.field.values(),
+            positions: mesh.positions(),
+        },
+        &sweep_opts,
+    );
+    // The sweep binds to the generic joints; the template's rebind moves
+    // each vertex onto the new joints of its bone.
+    if let Some(t) = templated {
+        t.rebind(&mut weights, mesh.positions());
+    }
+    // Vertices of components without a skeleton: the nearest joint.
+    let sk = &embedded.skeleton;
+    let comp = mesh.component_ids();
+    for (v, w) in weights.iter_mut().enumerate() {
+        if comp[v] as usize != front.main_component {
+            *w = vec![(sk.nearest_joint(mesh.positions()[v]), 1.0)];
+        }
+    }
+    if opts.weights == WeightMethod::Heat {
+        let seed: Vec<JointId> = weights
+            .iter()
+            .map(|w| {
+                w.iter()
+                    .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+                    .map(|x| x.0)
+                    .unwrap_or(JointId(0))
+            })
+            .collect();
+        weights = heat_weights(mesh, sk, &seed, &HeatWeightOptions::default())
+            .map_err(|e| RigError::Skin(e.to_string()))?;
+    }
+    Ok(weights_as_read(raw, base, &weights, opts.pieces, sk))
+}

@@ -1,0 +1,267 @@
+//! The stages that depend on the source: features, field and Reeb graph.
+//!
+//! A [`Front`] is computed once per source a pass runs from (the user's or
+//! automatic one, the head, a probed tip) and is what the later stages
+//! (simplify on) read. The factored field problem depends only on the set
+//! of constrained vertices, not on their values: [`Solvers`] keeps one per
+//! set, so a pass with the same feature points and another source solves
+//! again without factoring again.
+
+use super::base::Base;
+use super::tips::TIP_REACH_CELLS;
+use super::{Features, RigError, RigOptions, Source, Stage, Timer};
+use crate::field::ScalarField;
+use crate::field::features::{FeatureSet, auto_features, snap_points, user_features};
+use crate::field::harmonic::HarmonicSolver;
+use crate::field::laplacian::Laplacian;
+use crate::mesh::{RawMesh, VertexId, vec3};
+use crate::reeb::{ReebGraph, reeb_graph};
+use crate::simplify::Graph;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// The features, field and Reeb graph of one source.
+#[derive(Clone, Debug)]
+pub(crate) struct Front {
+    /// Feature points (ids of [`Base::mesh`]).
+    pub features: FeatureSet,
+    /// The source vertex of the main component.
+    pub source: VertexId,
+    /// The component the skeleton is built on.
+    pub main_component: usize,
+    /// On the proxy path: the asset's own feature point behind each proxy
+    /// feature vertex ([`TIP_REACH_CELLS`]); empty on the direct path.
+    pub tip_origin: HashMap<VertexId, [f64; 3]>,
+    /// The harmonic field (#V of [`Base::mesh`]).
+    pub field: ScalarField,
+    /// The Reeb graph.
+    pub graph: ReebGraph,
+    /// The graph handed to simplification (node values and arcs).
+    pub contour_graph: Graph,
+    /// Seconds of the features, field and Reeb stages.
+    pub timings: Vec<(Stage, f64)>,
+}
+
+/// Factored field problems, one per sorted set of constrained vertices.
+#[derive(Debug, Default)]
+pub(crate) struct Solvers {
+    factored: Vec<(Vec<u32>, Rc<HarmonicSolver>)>,
+}
+
+impl Solvers {
+    /// Forgets every factored problem (the mesh or the Laplacian changed).
+    pub fn clear(&mut self) {
+        self.factored.clear();
+    }
+}
+
+/// Runs features, field and Reeb graph from `source`, factoring the field
+/// problem only when `solvers` has none for its constrained vertices.
+///
+/// # Errors
+/// [`RigError::VertexOutOfRange`] for a user vertex id not in the mesh,
+/// [`RigError::Field`] and [`RigError::Reeb`].
+pub(crate) fn build_front(
+    raw: &RawMesh,
+    base: &Base,
+    opts: &RigOptions,
+    source: &Source,
+    solvers: &mut Solvers,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<Front, RigError> {
+    let mut timer = Timer::new();
+    progress(Stage::Features);
+    let (features, tip_origin, user_source) = features_stage(raw, base, opts, source)?;
+    let mesh = base.mesh();
+    // The main component: the user's source's, else the largest.
+    let main_component = match user_source {
+        Some(s) => mesh.component_of(s),
+        None => largest_component(mesh),
+    };
+    let main_source = features
+        .sources
+        .iter()
+        .copied()
+        .find(|&s| mesh.component_of(s) == main_component)
+        .unwrap_or(features.sources[0]);
+    timer.lap(Stage::Features);
+
+    progress(Stage::Field);
+    let field = field_stage(base, opts, &features, solvers)?;
+    timer.lap(Stage::Field);
+
+    progress(Stage::Reeb);
+    let graph = reeb_graph(mesh, &field)?;
+    let contour_graph = Graph::new(
+        graph.nodes.iter().map(|n| n.value).collect(),
+        graph
+            .arcs
+            .iter()
+            .map(|a| (a.from.idx(), a.to.idx()))
+            .collect(),
+    )?;
+    timer.lap(Stage::Reeb);
+
+    Ok(Front {
+        features,
+        source: main_source,
+        main_component,
+        tip_origin,
+        field,
+        graph,
+        contour_graph,
+        timings: timer.into_timings(),
+    })
+}
+
+/// The largest component of a mesh (the first among equals).
+fn largest_component(mesh: &crate::mesh::ManifoldMesh) -> usize {
+    (0..mesh.components().len())
+        .max_by_key(|&c| (mesh.components()[c].vertices, std::cmp::Reverse(c)))
+        .unwrap_or(0)
+}
+
+/// The features stage: the feature points on [`Base::mesh`], the tip
+/// origins (proxy path) and the user's source snapped to that mesh.
+fn features_stage(
+    raw: &RawMesh,
+    base: &Base,
+    opts: &RigOptions,
+    source: &Source,
+) -> Result<(FeatureSet, HashMap<VertexId, [f64; 3]>, Option<VertexId>), RigError> {
+    let mesh = base.mesh();
+    let user_source = match source {
+        Source::Auto => None,
+        Source::Vertex(v) => Some(to_mesh_vertex(raw, base, *v)?),
+        Source::Point(p) => Some(snap_points(mesh, &[*p], opts.snap_tolerance)?[0]),
+    };
+    let mut tip_origin = HashMap::new();
+    let features = match &opts.features {
+        Features::Auto if base.proxy.is_some() && !base.large => {
+            proxy_auto_features(base, opts, source, user_source, &mut tip_origin)?
+        }
+        Features::Auto => auto_features(mesh, user_source, &opts.feature_options)?,
+        Features::Vertices(list) => {
+            let vs = list
+                .iter()
+                .map(|&v| to_mesh_vertex(raw, base, v))
+                .collect::<Result<Vec<_>, _>>()?;
+            user_features(mesh, &vs, user_source)?
+        }
+        Features::Points(points) => {
+            let vs = snap_points(mesh, points, opts.snap_tolerance)?;
+            user_features(mesh, &vs, user_source)?
+        }
+    };
+    Ok((features, tip_origin, user_source))
+}
+
+/// A vertex id of the mesh as read, as a vertex of [`Base::mesh`]: its
+/// conditioned vertex, or on the proxy the proxy vertex nearest it.
+fn to_mesh_vertex(raw: &RawMesh, base: &Base, v: u32) -> Result<VertexId, RigError> {
+    match base.raw_map.get(v as usize) {
+        Some(&n) if n != u32::MAX && base.proxy.is_none() => Ok(VertexId(n)),
+        Some(&n) if n != u32::MAX => {
+            Ok(snap_points(base.mesh(), &[raw.positions[v as usize]], 1.0)?[0])
+        }
+        _ => Err(RigError::VertexOutOfRange {
+            vertex: v,
+            vertices: raw.positions.len(),
+        }),
+    }
+}
+
+/// Automatic feature points on the proxy path: those of the conditioned
+/// mesh (pieces left out), snapped to the proxy. The proxy's own surface
+/// has small bumps that would add tips; this keeps the limbs those of the
+/// asset. Each proxy feature vertex remembers the asset's own feature
+/// point snapped to it (the nearest within the reach) in `tip_origin`: the
+/// tips are moved by the difference after the embedding.
+fn proxy_auto_features(
+    base: &Base,
+    opts: &RigOptions,
+    source: &Source,
+    user_source: Option<VertexId>,
+    tip_origin: &mut HashMap<VertexId, [f64; 3]>,
+) -> Result<FeatureSet, RigError> {
+    let mesh = base.mesh();
+    let cm = &base.conditioned.mesh;
+    let tip_reach = TIP_REACH_CELLS * base.proxy.as_ref().map_or(0.0, |p| p.cell);
+    // The source on the conditioned mesh too: the tips are local maxima of
+    // the distance from it, as on the direct path.
+    let cm_source = match source {
+        Source::Auto => None,
+        Source::Vertex(v) => base
+            .raw_map
+            .get(*v as usize)
+            .filter(|&&n| n != u32::MAX)
+            .map(|&n| VertexId(n)),
+        Source::Point(p) => Some(snap_points(cm, &[*p], 1.0)?[0]),
+    };
+    let fs = auto_features(cm, cm_source, &opts.feature_options)?;
+    let comp = cm.component_ids();
+    let largest = largest_component(cm);
+    let points: Vec<[f64; 3]> = fs
+        .all()
+        .into_iter()
+        .filter(|v| !base.pieces[comp[v.idx()] as usize])
+        .map(|v| cm.position(v))
+        .collect();
+    let mut vs = snap_points(mesh, &points, 1.0)?;
+    for (&v, &p) in vs.iter().zip(&points) {
+        let d = vec3::dist(mesh.position(v), p);
+        if d <= tip_reach
+            && tip_origin
+                .get(&v)
+                .is_none_or(|&q| d < vec3::dist(mesh.position(v), q))
+        {
+            tip_origin.insert(v, p);
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    vs.retain(|v| seen.insert(*v));
+    let src = match user_source {
+        Some(s) => Some(s),
+        None => match fs
+            .sources
+            .iter()
+            .find(|&&v| comp[v.idx()] as usize == largest)
+        {
+            Some(&v) => Some(snap_points(mesh, &[cm.position(v)], 1.0)?[0]),
+            None => None,
+        },
+    };
+    Ok(user_features(mesh, &vs, src)?)
+}
+
+/// The field stage: the harmonic field pinned at the feature points, with
+/// the factored problem of the same constrained vertices when there is one
+/// (the same feature points with another one as the source change the
+/// values, not the matrix).
+fn field_stage(
+    base: &Base,
+    opts: &RigOptions,
+    features: &FeatureSet,
+    solvers: &mut Solvers,
+) -> Result<ScalarField, RigError> {
+    let mesh = base.mesh();
+    let constraints = features.constraints(mesh, opts.boundary_values)?;
+    let mut key: Vec<u32> = constraints.iter().map(|c| c.0.0).collect();
+    key.sort_unstable();
+    let found = solvers.factored.iter().find(|(k, _)| *k == key);
+    let solver = match found {
+        Some((_, s)) => Rc::clone(s),
+        None => {
+            let l = Laplacian::new(mesh, opts.harmonic.laplacian);
+            let vs: Vec<VertexId> = constraints.iter().map(|c| c.0).collect();
+            let s = Rc::new(HarmonicSolver::new(mesh, &l, &vs)?);
+            solvers.factored.push((key, Rc::clone(&s)));
+            s
+        }
+    };
+    // Values in the solver's order (a reused one may list the vertices in
+    // another order; the solution does not depend on it).
+    let value_of: HashMap<VertexId, f64> = constraints.iter().copied().collect();
+    let values: Vec<f64> = solver.constrained().iter().map(|v| value_of[v]).collect();
+    Ok(solver.solve(&values)?)
+}

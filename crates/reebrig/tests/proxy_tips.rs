@@ -1,4 +1,4 @@
-//! Tips through the proxy (issue 7): the proxy blunts thin limbs (a tip
+//! Tips through the proxy: the proxy blunts thin limbs (a tip
 //! loses cells at a coarse grid), and the rig's tip joints on the proxy
 //! path keep their offset from the asset's own tips, not the proxy's.
 
@@ -42,12 +42,7 @@ fn thin_tips_through_a_coarse_proxy_match_the_direct_tips() {
             ..CreatureParams::default()
         },
     );
-    let (p, f) = c.mesh.clone().into_parts();
-    let raw = RawMesh {
-        positions: p,
-        faces: f,
-        non_triangle_faces: 0,
-    };
+    let raw = RawMesh::from(&c.mesh);
     let direct = rig(&raw, &RigOptions::default(), &mut |_| {}).unwrap();
     let via = rig(
         &raw,

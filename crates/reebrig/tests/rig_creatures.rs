@@ -59,7 +59,7 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
                 c.skeleton.names[t]
             );
         }
-        // At most one extra tip (the octopus's mantle gets one today).
+        // At most one extra tip (the octopus's mantle gets one).
         assert!(
             leaves.len() <= true_leaves.len() + 1,
             "{name}: {} tips for {} limbs",
@@ -86,17 +86,17 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
                 );
             }
         }
-        // Issue 5 aims at 100 %: joints outside move along a bone, but a
-        // fork moves only a quarter of a bone towards its parent (the
-        // biped's shoulder fork stays outside today): all but one.
+        // Joints outside move along a bone, but a fork moves only a
+        // quarter of a bone towards its parent (the biped's shoulder fork
+        // stays outside): all but one.
         assert!(
             inside + 1 >= sk.len(),
             "{name}: only {inside} of {} joints inside",
             sk.len()
         );
         // Every joint is near a true bone and back (chamfer): 2 % of the
-        // diagonal is the issue's aim; 1.7-2.7 % measured each way today,
-        // 3 % here as a floor that must not regress.
+        // diagonal is the aim; 1.7-2.7 % measured each way, 3 % here as a
+        // floor that must not regress.
         let mean: f64 = sk
             .joints()
             .iter()
@@ -131,7 +131,7 @@ fn creatures_rig_with_one_leaf_per_limb_and_joints_inside() {
     }
 }
 
-/// Issue 5's aim: both pairs of legs detected as twins. The front legs
+/// Both pairs of legs detected as twins. The front legs
 /// hang from the chest beside the neck, whose weight is within the
 /// symmetry tolerance of theirs: the class of three must split into the
 /// twin legs and the neck.
@@ -218,12 +218,12 @@ fn rotating_and_reindexing_gives_the_same_skeleton() {
     }
 }
 
-/// Issue 5's aim with automatic subdivision (joints where the centroid
-/// curve bends, bones inside): the chamfer distance between our skeleton
-/// and the true one under 2 % of the diagonal (the hand: 2.6 %; its
-/// fingers branch from a chain of knuckle saddles, not from one palm
-/// joint, and the pipeline's spatial beta merges those saddles into one
-/// fork: 0.0208 before it, 0.0255 with it, session 4),
+/// With automatic subdivision (joints where the centroid curve bends,
+/// bones inside): the chamfer distance between our skeleton and the true
+/// one under 2 % of the diagonal (the hand: 2.6 %; its fingers branch from
+/// a chain of knuckle saddles, not from one palm joint, and the pipeline's
+/// spatial beta merges those saddles into one fork: 0.0208 without it,
+/// 0.0255 with it),
 /// every joint inside, and no more than twice the true joint count.
 #[test]
 fn automatic_subdivision_brings_the_chamfer_under_two_percent() {
@@ -274,9 +274,9 @@ fn automatic_subdivision_brings_the_chamfer_under_two_percent() {
 /// creature rigged as built and again split 1 -> 4 (`shapes::subdivide`:
 /// the same surface, four times the faces) has the same branching (sorted
 /// child counts) and every branching joint within 2 % of the diagonal of
-/// its partner, the same class and the same number of leaves (issue 7's
-/// SELF comparison of `examples/proxy_agreement.rs`, on shapes whose
-/// limbs are well above every threshold).
+/// its partner, the same class and the same number of leaves (the SELF
+/// comparison of `examples/proxy_agreement.rs`, on shapes whose limbs are
+/// well above every threshold).
 #[test]
 fn splitting_every_triangle_gives_the_same_skeleton() {
     let p = CreatureParams::default();

@@ -10,8 +10,8 @@ use super::{RigError, RigOptions, Stage, Timer};
 use crate::mesh::{Conditioned, ManifoldMesh, RawMesh, condition, vec3};
 use crate::proxy::{PathKind, Pieces, Proxy, ProxyPolicy, RigPath, build_proxy_with, choose_path};
 use crate::spatial::Bvh;
-use std::cell::OnceCell;
 use std::collections::HashMap;
+use std::sync::OnceLock;
 
 /// The source-independent results of one rig: the condition and proxy
 /// stages.
@@ -33,7 +33,7 @@ pub(crate) struct Base {
     /// The tree of the soup the proxy was built from (proxy path only).
     soup_tree: Option<Bvh>,
     /// The tree of the conditioned mesh (direct path), built on first use.
-    own_tree: OnceCell<Bvh>,
+    own_tree: OnceLock<Bvh>,
     /// The warnings of these stages, first in every pass's list.
     pub warnings: Vec<String>,
     /// Seconds of the condition and proxy stages.
@@ -106,7 +106,7 @@ pub(crate) fn build_base(
         large,
         proxy: None,
         soup_tree: None,
-        own_tree: OnceCell::new(),
+        own_tree: OnceLock::new(),
         warnings: Vec::new(),
         timings: Vec::new(),
     };

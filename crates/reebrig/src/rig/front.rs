@@ -18,7 +18,7 @@ use crate::mesh::{RawMesh, VertexId, vec3};
 use crate::reeb::{ReebGraph, reeb_graph};
 use crate::simplify::Graph;
 use std::collections::HashMap;
-use std::rc::Rc;
+use std::sync::Arc;
 
 /// The features, field and Reeb graph of one source.
 #[derive(Clone, Debug)]
@@ -45,7 +45,7 @@ pub(crate) struct Front {
 /// Factored field problems, one per sorted set of constrained vertices.
 #[derive(Debug, Default)]
 pub(crate) struct Solvers {
-    factored: Vec<(Vec<u32>, Rc<HarmonicSolver>)>,
+    factored: Vec<(Vec<u32>, Arc<HarmonicSolver>)>,
 }
 
 impl Solvers {
@@ -71,7 +71,11 @@ pub(crate) fn build_front(
 ) -> Result<Front, RigError> {
     let mut timer = Timer::new();
     progress(Stage::Features);
-    let (features, tip_origin, user_source) = features_stage(raw, base, opts, source)?;
+    let Found {
+        features,
+        tip_origin,
+        user_source,
+    } = features_stage(raw, base, opts, source)?;
     let mesh = base.mesh();
     // The main component: the user's source's, else the largest.
     let main_component = match user_source {
@@ -121,14 +125,23 @@ fn largest_component(mesh: &crate::mesh::ManifoldMesh) -> usize {
         .unwrap_or(0)
 }
 
-/// The features stage: the feature points on [`Base::mesh`], the tip
-/// origins (proxy path) and the user's source snapped to that mesh.
+/// What the features stage finds.
+struct Found {
+    /// The feature points on [`Base::mesh`].
+    features: FeatureSet,
+    /// The tip origins (proxy path, see [`Front::tip_origin`]).
+    tip_origin: HashMap<VertexId, [f64; 3]>,
+    /// The user's source snapped to [`Base::mesh`].
+    user_source: Option<VertexId>,
+}
+
+/// The features stage.
 fn features_stage(
     raw: &RawMesh,
     base: &Base,
     opts: &RigOptions,
     source: &Source,
-) -> Result<(FeatureSet, HashMap<VertexId, [f64; 3]>, Option<VertexId>), RigError> {
+) -> Result<Found, RigError> {
     let mesh = base.mesh();
     let user_source = match source {
         Source::Auto => None,
@@ -153,7 +166,11 @@ fn features_stage(
             user_features(mesh, &vs, user_source)?
         }
     };
-    Ok((features, tip_origin, user_source))
+    Ok(Found {
+        features,
+        tip_origin,
+        user_source,
+    })
 }
 
 /// A vertex id of the mesh as read, as a vertex of [`Base::mesh`]: its
@@ -250,12 +267,12 @@ fn field_stage(
     key.sort_unstable();
     let found = solvers.factored.iter().find(|(k, _)| *k == key);
     let solver = match found {
-        Some((_, s)) => Rc::clone(s),
+        Some((_, s)) => Arc::clone(s),
         None => {
             let l = Laplacian::new(mesh, opts.harmonic.laplacian);
             let vs: Vec<VertexId> = constraints.iter().map(|c| c.0).collect();
-            let s = Rc::new(HarmonicSolver::new(mesh, &l, &vs)?);
-            solvers.factored.push((key, Rc::clone(&s)));
+            let s = Arc::new(HarmonicSolver::new(mesh, &l, &vs)?);
+            solvers.factored.push((key, Arc::clone(&s)));
             s
         }
     };

@@ -296,9 +296,6 @@ pub enum RigError {
     /// The template broke the skeleton (a bug).
     #[error("internal error in the template skeleton: {0}; this is a bug, please report it")]
     Morphology(#[from] SkeletonError),
-    /// A broken invariant of the pipeline (a bug).
-    #[error("internal error: {0}; this is a bug, please report it")]
-    Internal(&'static str),
     /// Skin weights could not be computed (a bug).
     #[error("internal error in the skin weights: {0}; this is a bug, please report it")]
     Skin(String),

@@ -23,7 +23,7 @@ use crate::embed::Embedded;
 use crate::mesh::RawMesh;
 use crate::morphology::{Class, HeadReport, Morphology, Template, Templated};
 use std::borrow::Cow;
-use std::rc::Rc;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// The pipeline with the result of every stage kept.
@@ -50,7 +50,7 @@ pub struct Rigger<'a> {
     /// Whether the next run's first pass is the one that built the base (it
     /// reports the base's seconds; later passes report 0 for it).
     base_fresh: bool,
-    fronts: Vec<(Source, Rc<Front>)>,
+    fronts: Vec<(Source, Arc<Front>)>,
     solvers: Solvers,
     computed: [usize; Stage::ALL.len()],
 }
@@ -58,7 +58,7 @@ pub struct Rigger<'a> {
 /// One pass up to its head.
 struct Look {
     kind: PassKind,
-    front: Rc<Front>,
+    front: Arc<Front>,
     shape: Shape,
     head: HeadReport,
     warnings: Vec<String>,
@@ -86,7 +86,7 @@ impl Finished {
 /// What became of a rerun from a head.
 enum Followed {
     /// The rerun (or its retry) is the rig.
-    Kept(Finished),
+    Kept(Box<Finished>),
     /// The pass it started from stays, with a warning saying why.
     Stay(String),
 }
@@ -222,7 +222,7 @@ impl<'a> Rigger<'a> {
         self.fronts.clear();
         let (conditioned, path, proxy) = self.base.into_parts();
         Ok(kept.into_rig(conditioned, path, proxy, |f| {
-            Rc::try_unwrap(f).unwrap_or_else(|f| (*f).clone())
+            Arc::try_unwrap(f).unwrap_or_else(|f| (*f).clone())
         }))
     }
 
@@ -244,7 +244,7 @@ impl<'a> Rigger<'a> {
         let rerun_start = Instant::now();
         let (finished, wasted) = match decide(PassKind::First, auto, &first.head, &first.shape) {
             Rerun::WithHeadAsSource(head) => match self.follow_head(&first, head, progress) {
-                Followed::Kept(f) => (f, 0.0),
+                Followed::Kept(f) => (*f, 0.0),
                 Followed::Stay(warning) => {
                     let wasted = rerun_start.elapsed().as_secs_f64();
                     let mut first = first;
@@ -324,10 +324,10 @@ impl<'a> Rigger<'a> {
         source: Source,
         progress: &mut dyn FnMut(Stage),
         timings: &mut Vec<(Stage, f64)>,
-    ) -> Result<Rc<Front>, RigError> {
+    ) -> Result<Arc<Front>, RigError> {
         if let Some((_, f)) = self.fronts.iter().find(|(s, _)| *s == source) {
             timings.extend(reused(&f.timings));
-            return Ok(Rc::clone(f));
+            return Ok(Arc::clone(f));
         }
         let mut opts = self.opts.clone();
         opts.source = source.clone();
@@ -343,8 +343,8 @@ impl<'a> Rigger<'a> {
             self.computed[s as usize] += 1;
         }
         timings.extend_from_slice(&f.timings);
-        let f = Rc::new(f);
-        self.fronts.push((source, Rc::clone(&f)));
+        let f = Arc::new(f);
+        self.fronts.push((source, Arc::clone(&f)));
         Ok(f)
     }
 
@@ -372,7 +372,7 @@ impl<'a> Rigger<'a> {
     }
 
     /// A whole pass (up to its morphology) with `head` of `parent` as source.
-    fn from_head(
+    fn pass_from_head(
         &mut self,
         parent: &Look,
         head: HeadReport,
@@ -390,7 +390,7 @@ impl<'a> Rigger<'a> {
         head: HeadReport,
         progress: &mut dyn FnMut(Stage),
     ) -> Followed {
-        let rerun = match self.from_head(parent, head.clone(), progress) {
+        let rerun = match self.pass_from_head(parent, head.clone(), progress) {
             Ok(r) => r,
             Err(e) => {
                 return Followed::Stay(format!(
@@ -399,14 +399,14 @@ impl<'a> Rigger<'a> {
             }
         };
         if rerun.classifies() {
-            return Followed::Kept(rerun);
+            return Followed::Kept(Box::new(rerun));
         }
         match self.retry(parent, &head, progress) {
-            Some(r) => Followed::Kept(r),
+            Some(r) => Followed::Kept(Box::new(r)),
             // The rerun from a head barely thicker than another end is kept
             // only when it classifies: the pass from the automatic source
             // stays, which does not depend on how a near-tie fell.
-            None if head.confidence >= GUESSED_HEAD => Followed::Kept(rerun),
+            None if head.confidence >= GUESSED_HEAD => Followed::Kept(Box::new(rerun)),
             None => Followed::Stay(format!(
                 "the head is a guess (confidence {:.2}) and the pipeline from it found no class; the first source was kept",
                 head.confidence
@@ -423,7 +423,7 @@ impl<'a> Rigger<'a> {
         progress: &mut dyn FnMut(Stage),
     ) -> Option<Finished> {
         let alt = alternative_head(head, &parent.shape)?;
-        self.from_head(parent, alt, progress)
+        self.pass_from_head(parent, alt, progress)
             .ok()
             .filter(Finished::classifies)
     }
@@ -441,7 +441,7 @@ impl<'a> Rigger<'a> {
         let auto = self.opts.morphology.template != Template::None;
         match decide(PassKind::Probe, auto, &probe.head, &probe.shape) {
             Rerun::WithHeadAsSource(head) => match self.follow_head(&probe, head, progress) {
-                Followed::Kept(f) => Some(f),
+                Followed::Kept(f) => Some(*f),
                 Followed::Stay(warning) => {
                     probe.warnings.push(warning);
                     self.finish(probe).ok()
@@ -508,7 +508,7 @@ impl Kept {
         conditioned: crate::mesh::Conditioned,
         path: crate::proxy::RigPath,
         proxy: Option<crate::proxy::Proxy>,
-        own: impl FnOnce(Rc<Front>) -> Front,
+        own: impl FnOnce(Arc<Front>) -> Front,
     ) -> Rig {
         let Finished {
             look, morphology, ..

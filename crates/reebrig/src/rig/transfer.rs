@@ -10,7 +10,7 @@
 //! centroid ([`Pieces::Attach`]) or with the root ([`Pieces::Ignore`]).
 
 use super::base::Base;
-use crate::mesh::{ManifoldMesh, RawMesh, vec3};
+use crate::mesh::{RawMesh, vec3};
 use crate::proxy::{Pieces, Proxy, weights_at, weights_near};
 use crate::skeleton::{JointId, Skeleton};
 
@@ -39,34 +39,22 @@ pub(crate) fn weights_as_read(
                 }
             })
             .collect(),
-        Some(p) => transfer_from_proxy(
-            raw,
-            &base.raw_map,
-            &base.conditioned.mesh,
-            &base.pieces,
-            p,
-            weights,
-            policy,
-            sk,
-        ),
+        Some(p) => transfer_from_proxy(raw, base, p, weights, policy, sk),
     }
 }
 
 /// Proxy path: the weights of every vertex as read (see the module doc).
-#[allow(clippy::too_many_arguments)]
 fn transfer_from_proxy(
     raw: &RawMesh,
-    raw_map: &[u32],
-    cm: &ManifoldMesh,
-    pieces: &[bool],
+    base: &Base,
     proxy: &Proxy,
     proxy_weights: &[Vec<(JointId, f64)>],
     policy: Pieces,
     sk: &Skeleton,
 ) -> Sparse {
     use rayon::prelude::*;
-    let comp = cm.component_ids();
-    let piece_weights = piece_weights(cm, pieces, proxy, proxy_weights, policy, sk);
+    let comp = base.conditioned.mesh.component_ids();
+    let piece_weights = piece_weights(base, proxy, proxy_weights, policy, sk);
     // Each vertex's closest proxy point is searched from the previous
     // one's (a hint: the answer does not depend on it, so neither on the
     // thread count).
@@ -75,7 +63,7 @@ fn transfer_from_proxy(
         .map_init(
             || None,
             |hint, r| {
-                let n = raw_map[r];
+                let n = base.raw_map[r];
                 if n != u32::MAX
                     && let Some(w) = &piece_weights[comp[n as usize] as usize]
                 {
@@ -90,13 +78,13 @@ fn transfer_from_proxy(
 /// One weight list per component of the conditioned mesh that is a piece:
 /// the weights at its centroid, or the root; `None` for the others.
 fn piece_weights(
-    cm: &ManifoldMesh,
-    pieces: &[bool],
+    base: &Base,
     proxy: &Proxy,
     proxy_weights: &[Vec<(JointId, f64)>],
     policy: Pieces,
     sk: &Skeleton,
 ) -> Vec<Option<Vec<(JointId, f64)>>> {
+    let (cm, pieces) = (&base.conditioned.mesh, &base.pieces);
     let comp = cm.component_ids();
     let root = sk
         .joints()

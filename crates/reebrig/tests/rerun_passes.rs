@@ -120,27 +120,28 @@ fn a_rigger_run_again_from_simplify_is_the_full_rig() {
 }
 
 /// New simplification options (a slider moved in a front end): the rigger
-/// gives what a full rig with them gives, from the fields it kept.
+/// gives what a full rig with them gives, from the field it kept. The
+/// hand's knuckle saddles merge into one fork at the default betas and stay
+/// apart with no contraction; without a template there is one pass, so one
+/// field.
 #[test]
-fn a_rigger_with_a_new_beta_is_the_full_rig_with_it() {
-    let m = mesh_of(CreatureKind::Quadruped);
-    let opts = RigOptions::default();
+fn a_rigger_with_new_betas_is_the_full_rig_with_them() {
+    let m = mesh_of(CreatureKind::Hand);
+    let mut opts = RigOptions::default();
+    opts.morphology.template = Template::None;
     let mut moved = opts.clone();
-    moved.simplify.beta = 0.05;
-    moved.simplify.spatial_beta = 0.5;
+    moved.simplify.beta = 0.0;
+    moved.simplify.spatial_beta = 0.0;
     let full = rig(&m, &moved, &mut |_| {}).unwrap();
     let mut rigger = Rigger::new(&m, &opts, &mut |_| {}).unwrap();
     let before = rigger.run(&mut |_| {}).unwrap();
-    assert_ne!(
-        before.simplified, full.simplified,
-        "the premise: beta matters"
-    );
-    let fields = rigger.computed(Stage::Field);
+    assert_ne!(before.simplified, full.simplified, "the premise");
     let again = rigger
         .run_from(Stage::Simplify, &moved, &mut |_| {})
         .unwrap();
-    assert_same_rig(&again, &full, "new beta");
-    assert_eq!(rigger.computed(Stage::Field), fields);
+    assert_same_rig(&again, &full, "new betas");
+    assert_eq!(rigger.computed(Stage::Field), 1);
+    assert_eq!(rigger.computed(Stage::Simplify), 2);
 }
 
 /// Options of an earlier stage than the one asked for are not ignored:

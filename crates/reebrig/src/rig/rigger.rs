@@ -35,11 +35,12 @@ use std::time::Instant;
 /// let opts = RigOptions::default();
 /// let mut rigger = Rigger::new(&raw, &opts, &mut |_| {}).unwrap();
 /// let first = rigger.run(&mut |_| {}).unwrap();
-/// // A slider moved: simplify again, the field is not solved again.
+/// let fields = rigger.computed(Stage::Field);
+/// // A slider moved: simplify again, the fields kept are not solved again.
 /// let mut moved = opts.clone();
 /// moved.simplify.beta = 0.05;
 /// let again = rigger.run_from(Stage::Simplify, &moved, &mut |_| {}).unwrap();
-/// assert_eq!(rigger.computed(Stage::Field), 1);
+/// assert_eq!(rigger.computed(Stage::Field), fields);
 /// assert_eq!(again.weights.len(), first.weights.len());
 /// ```
 #[derive(Debug)]

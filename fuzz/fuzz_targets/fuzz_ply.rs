@@ -1,14 +1,10 @@
-//! Feeds arbitrary bytes to the Ply reader: it must return (Ok or Err), never
-//! panic, and whatever it accepts must be a valid RawMesh.
+//! Feeds arbitrary bytes to the Ply reader; see `common.rs` for the check.
 #![no_main]
 
-use libfuzzer_sys::fuzz_target;
-use reebrig::io::{Format, read_mesh_bytes};
+#[path = "common.rs"]
+mod common;
 
-fuzz_target!(|data: &[u8]| {
-    if let Ok(m) = read_mesh_bytes(data, "fuzz.ply".as_ref(), Some(Format::Ply)) {
-        let n = m.positions.len() as u32;
-        assert!(m.faces.iter().flatten().all(|&i| i < n));
-        assert!(m.positions.iter().flatten().all(|c| c.is_finite()));
-    }
-});
+use libfuzzer_sys::fuzz_target;
+use reebrig::io::Format;
+
+fuzz_target!(|data: &[u8]| common::check_mesh_reader(data, Format::Ply, "fuzz.ply"));

@@ -6,6 +6,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { readFile } from 'node:fs/promises';
+import { fileArgs } from './file_args.mjs';
 
 function glbJson(buf) {
   const dv = new DataView(buf.buffer, buf.byteOffset, buf.byteLength);
@@ -94,11 +95,7 @@ async function check(file) {
   );
 }
 
-const files = process.argv.slice(2);
-if (files.length === 0) {
-  console.error('usage: node three_load.mjs FILE.glb [FILE.glb ...]');
-  process.exit(2);
-}
+const files = fileArgs('node three_load.mjs FILE.glb [FILE.glb ...]');
 let bad = 0;
 for (const f of files) {
   try {

@@ -5,13 +5,10 @@
 // warning, 2 on a usage or read error.
 import validator from 'gltf-validator';
 import { readFile } from 'node:fs/promises';
+import { fileArgs } from './file_args.mjs';
 import path from 'node:path';
 
-const files = process.argv.slice(2);
-if (files.length === 0) {
-  console.error('usage: node validate_glb.mjs FILE.glb [FILE.glb ...]');
-  process.exit(2);
-}
+const files = fileArgs('node validate_glb.mjs FILE.glb [FILE.glb ...]');
 let bad = 0;
 for (const file of files) {
   let bytes;

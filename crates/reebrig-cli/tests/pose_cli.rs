@@ -1,9 +1,22 @@
 //! `reebrig demo-rig` and `reebrig pose` end to end.
 
 mod common;
-use common::{reebrig, tmp_dir};
+use common::{assert_exit, reebrig, tmp_dir};
 
 use std::path::Path;
+use std::process::Output;
+
+/// Runs `reebrig pose INPUT EXTRA... -o OUT`, whatever the exit.
+fn pose(input: impl AsRef<Path>, extra: &[&str], out: impl AsRef<Path>) -> Output {
+    reebrig()
+        .arg("pose")
+        .arg(input.as_ref())
+        .args(extra)
+        .arg("-o")
+        .arg(out.as_ref())
+        .output()
+        .unwrap()
+}
 
 fn read_obj(p: &Path) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
     let text = std::fs::read_to_string(p).unwrap();
@@ -113,15 +126,8 @@ fn pose_errors_exit_codes_and_no_partial_output() {
     demo(&d);
     let glb = d.join("demo.glb");
     let out = d.join("x.obj");
-    let o = reebrig()
-        .arg("pose")
-        .arg(&glb)
-        .args(["--rotate", "nope=z,9", "-o"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(3));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("nope"));
+    let o = pose(&glb, &["--rotate", "nope=z,9"], &out);
+    assert_exit(&o, 3, "nope");
     for bad in [
         "middle=w,9",
         "middle=z",
@@ -129,51 +135,21 @@ fn pose_errors_exit_codes_and_no_partial_output() {
         "middle=0,0,0,9",
         "middle",
     ] {
-        let o = reebrig()
-            .arg("pose")
-            .arg(&glb)
-            .args(["--rotate", bad, "-o"])
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert_eq!(o.status.code(), Some(3), "{bad}");
+        let o = pose(&glb, &["--rotate", bad], &out);
+        assert_exit(&o, 3, "");
     }
     assert!(!out.exists());
     // Not a GLB: exit 3 naming the file.
-    let o = reebrig()
-        .arg("pose")
-        .arg(d.join("demo.json"))
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(3));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("demo.json"));
+    let o = pose(d.join("demo.json"), &[], &out);
+    assert_exit(&o, 3, "demo.json");
     // A truncated GLB: exit 3, no panic.
     let bytes = std::fs::read(&glb).unwrap();
     std::fs::write(d.join("cut.glb"), &bytes[..bytes.len() / 2]).unwrap();
-    let o = reebrig()
-        .arg("pose")
-        .arg(d.join("cut.glb"))
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(3),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let o = pose(d.join("cut.glb"), &[], &out);
+    assert_exit(&o, 3, "");
     // Output directory missing: exit 4, nothing created.
-    let o = reebrig()
-        .arg("pose")
-        .arg(&glb)
-        .arg("-o")
-        .arg(d.join("no").join("x.obj"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(4));
+    let o = pose(&glb, &[], d.join("no").join("x.obj"));
+    assert_exit(&o, 4, "");
     assert!(!d.join("no").exists());
     std::fs::remove_dir_all(&d).unwrap();
 }
@@ -195,15 +171,8 @@ fn rigs_pose_cannot_read_are_refused() {
     let mut unskinned = bytes.clone();
     unskinned[at..at + 9].fill(b' ');
     std::fs::write(d.join("noskin.glb"), unskinned).unwrap();
-    let o = reebrig()
-        .arg("pose")
-        .arg(d.join("noskin.glb"))
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(3));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("skin"));
+    let o = pose(d.join("noskin.glb"), &[], &out);
+    assert_exit(&o, 3, "skin");
     assert!(!out.exists());
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -3,19 +3,23 @@
 //! partial output on failure.
 
 mod common;
-use common::{RunOk, reebrig, tmp_dir};
+use common::{RunOk, ok_in, read_json, reebrig, run_in, tmp_dir};
+use std::path::Path;
+
+/// Rigs the demo quietly in `d` (GLB at its default path), writing the
+/// skeleton JSON to `STEM.json` and the BVH to `STEM.bvh`.
+fn rig_json_bvh(d: &Path, stem: &str) {
+    let (json, bvh) = (format!("{stem}.json"), format!("{stem}.bvh"));
+    ok_in(d, &["rig", "--quiet", "--json", &json, "--bvh", &bvh]);
+}
 
 #[test]
 fn rig_writes_a_glb_and_the_json_of_the_skeleton() {
     let d = tmp_dir("demo");
-    reebrig()
-        .current_dir(&d)
-        .args(["rig", "--quiet", "--json", "demo.json", "--bvh", "demo.bvh"])
-        .run_ok();
+    rig_json_bvh(&d, "demo");
     let glb = std::fs::read(d.join("demo.glb")).unwrap();
     assert_eq!(&glb[..4], b"glTF");
-    let js: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(d.join("demo.json")).unwrap()).unwrap();
+    let js = read_json(&d.join("demo.json"));
     let joints = js["joints"].as_array().unwrap();
     assert!(
         joints.len() >= 6,
@@ -41,11 +45,7 @@ fn rig_writes_a_glb_and_the_json_of_the_skeleton() {
 fn bad_input_exits_3_and_writes_nothing() {
     let d = tmp_dir("bad");
     std::fs::write(d.join("broken.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
-    let out = reebrig()
-        .current_dir(&d)
-        .args(["rig", "broken.obj", "-o", "broken.glb"])
-        .output()
-        .unwrap();
+    let out = run_in(&d, &["rig", "broken.obj", "-o", "broken.glb"]);
     assert_eq!(out.status.code(), Some(3));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -65,10 +65,7 @@ fn bad_input_exits_3_and_writes_nothing() {
 #[test]
 fn skeleton_json_and_picture() {
     let d = tmp_dir("skeleton");
-    let out = reebrig()
-        .current_dir(&d)
-        .args(["skeleton", "--json", "-o", "s.svg"])
-        .run_ok();
+    let out = ok_in(&d, &["skeleton", "--json", "-o", "s.svg"]);
     let js: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(js["joints"].as_array().is_some_and(|j| !j.is_empty()));
     assert!(js["symmetry"]["axis"].is_array());
@@ -96,8 +93,7 @@ fn batch_goes_on_after_a_bad_file() {
         .arg(d.join("out"))
         .arg("--quiet")
         .run_ok();
-    let rep: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(d.join("out/report.json")).unwrap()).unwrap();
+    let rep = read_json(&d.join("out/report.json"));
     let files = rep["files"].as_array().unwrap();
     assert_eq!(files.len(), 2);
     let by = |n: &str| files.iter().find(|f| f["file"] == n).unwrap().clone();
@@ -120,12 +116,8 @@ fn batch_goes_on_after_a_bad_file() {
 #[test]
 fn rig_reports_the_morphology_and_names_the_joints() {
     let d = tmp_dir("morph");
-    reebrig()
-        .current_dir(&d)
-        .args(["rig", "--quiet", "--json", "q.json", "--bvh", "q.bvh"])
-        .run_ok();
-    let js: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(d.join("q.json")).unwrap()).unwrap();
+    rig_json_bvh(&d, "q");
+    let js = read_json(&d.join("q.json"));
     let m = &js["morphology"];
     assert_eq!(m["class"], "quadruped", "{m}");
     assert_eq!(m["template"], "quadruped");
@@ -148,14 +140,12 @@ fn rig_reports_the_morphology_and_names_the_joints() {
     let bvh = std::fs::read_to_string(d.join("q.bvh")).unwrap();
     assert!(bvh.contains("ROOT pelvis") && bvh.contains("JOINT hip.L"));
 
-    let out = reebrig()
-        .current_dir(&d)
-        .args(["rig", "--quiet", "--template", "none", "--json", "g.json"])
-        .output()
-        .unwrap();
+    let out = run_in(
+        &d,
+        &["rig", "--quiet", "--template", "none", "--json", "g.json"],
+    );
     assert!(out.status.success());
-    let js: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(d.join("g.json")).unwrap()).unwrap();
+    let js = read_json(&d.join("g.json"));
     assert_eq!(js["morphology"]["template"], "none");
     assert_eq!(js["morphology"]["class"], "quadruped");
     assert!(
@@ -166,32 +156,21 @@ fn rig_reports_the_morphology_and_names_the_joints() {
             .all(|j| j["name"] != "pelvis")
     );
 
-    let out = reebrig()
-        .current_dir(&d)
-        .args(["rig", "--quiet", "--template", "dragon"])
-        .output()
-        .unwrap();
+    let out = run_in(&d, &["rig", "--quiet", "--template", "dragon"]);
     assert_eq!(out.status.code(), Some(2));
 }
 
 #[test]
 fn rig_above_the_vertex_budget_takes_the_proxy_and_says_so() {
     let d = tmp_dir("budget");
-    let out = reebrig()
-        .current_dir(&d)
-        .args(["rig", "--vertex-budget", "1000", "-o", "demo.glb"])
-        .run_ok();
+    let out = ok_in(&d, &["rig", "--vertex-budget", "1000", "-o", "demo.glb"]);
     // The summary and its warnings go to standard output.
     let said = String::from_utf8(out.stdout).unwrap();
     assert!(said.contains("proxy path"), "{said}");
     assert!(said.contains("above the budget of 1000"), "{said}");
     let glb = std::fs::read(d.join("demo.glb")).unwrap();
     assert_eq!(&glb[..4], b"glTF");
-    let bad = reebrig()
-        .current_dir(&d)
-        .args(["rig", "--vertex-budget", "lots", "-o", "bad.glb"])
-        .output()
-        .unwrap();
+    let bad = run_in(&d, &["rig", "--vertex-budget", "lots", "-o", "bad.glb"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(!d.join("bad.glb").exists());
 }

@@ -5,30 +5,12 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use reebrig::export::{ExportOptions, Rig, bvh, glb, json, ply};
 use reebrig::pose::{Pose, deform_dqs, deform_lbs};
-use reebrig::skeleton::{Joint, JointId, Skeleton};
+use reebrig::skeleton::JointId;
 use std::hint::black_box;
-
-fn capsule(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
-    let (p, f) = reebrig::shapes::icosphere(0.3, subdivisions).into_parts();
-    let p = p
-        .iter()
-        .map(|q| [q[0], if q[1] > 0.0 { q[1] + 2.0 } else { q[1] }, q[2]])
-        .collect();
-    let j = |name: &str, y: f64, parent: Option<u32>| {
-        Joint::new(name, [0.0, y, 0.0], parent.map(JointId))
-    };
-    let s = Skeleton::new(vec![
-        j("a", 0.0, None),
-        j("b", 1.0, Some(0)),
-        j("c", 2.0, Some(1)),
-    ])
-    .unwrap();
-    (p, f, s)
-}
 
 fn bench(c: &mut Criterion) {
     for sub in [6u32, 7] {
-        let (p, f, s) = capsule(sub);
+        let (p, f, s) = reebrig::shapes::capsule_rig(0.3, 2.0, sub);
         let w = reebrig::skin::nearest_bone_weights(&p, &s);
         let rig = Rig {
             positions: &p,

@@ -8,7 +8,7 @@ use reebrig::mesh::{
     ConditionError, ConditionOptions, Conditioned, ManifoldMesh, RawMesh, TopologyError, analyze,
     condition, vec3,
 };
-use reebrig::shapes::{icosphere, torus};
+use reebrig::shapes::{icosphere, mobius_strip, torus};
 
 /// A small deterministic generator (64-bit LCG).
 struct Lcg(u64);
@@ -394,38 +394,10 @@ fn fin_on_an_edge_is_detached() {
     }
 }
 
-/// A strip of `n` quads closed with a half twist.
-fn mobius(n: u32) -> RawMesh {
-    let mut positions = Vec::new();
-    for i in 0..n {
-        let a = i as f64 / n as f64 * std::f64::consts::TAU;
-        let h = a / 2.0;
-        let (r, z) = (0.3 * h.cos(), 0.3 * h.sin());
-        positions.push([(1.0 - r) * a.cos(), (1.0 - r) * a.sin(), -z]);
-        positions.push([(1.0 + r) * a.cos(), (1.0 + r) * a.sin(), z]);
-    }
-    let mut faces = Vec::new();
-    for i in 0..n {
-        let (a, b) = (2 * i, 2 * i + 1);
-        let (c, d) = if i + 1 == n {
-            (1, 0)
-        } else {
-            (2 * i + 2, 2 * i + 3)
-        };
-        faces.push([a, c, d]);
-        faces.push([a, d, b]);
-    }
-    RawMesh {
-        positions,
-        faces,
-        non_triangle_faces: 0,
-    }
-}
-
 #[test]
 fn mobius_strip_is_cut_into_an_oriented_disk() {
     for n in [5, 8, 13] {
-        let raw = mobius(n);
+        let raw = mobius_strip(n);
         let r = analyze(&raw);
         assert_eq!(r.non_orientable_components, 1);
         assert_eq!(r.euler_characteristic, 0);
@@ -454,7 +426,7 @@ fn conditioning_is_idempotent_and_deterministic() {
         soups.push(shuffle(&raw, &mut rng));
     }
     soups.push(bow_tie(3));
-    soups.push(mobius(7));
+    soups.push(mobius_strip(7));
     soups.push(cap());
     let mut fin = soup(&icosphere(1.0, 1));
     let [a, b, _] = fin.faces[3];

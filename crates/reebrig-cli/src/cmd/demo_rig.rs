@@ -39,21 +39,7 @@ pub struct Args {
 
 /// The demo rig: positions, faces, skeleton.
 pub fn capsule_rig(subdivisions: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
-    let (p, faces) = reebrig::shapes::icosphere(0.2, subdivisions).into_parts();
-    let positions = p
-        .iter()
-        .map(|q| [q[0], if q[1] > 0.0 { q[1] + 1.2 } else { q[1] }, q[2]])
-        .collect();
-    let j = |name: &str, y: f64, parent: Option<u32>| {
-        Joint::new(name, [0.0, y, 0.0], parent.map(JointId))
-    };
-    let skeleton = Skeleton::new(vec![
-        j("root", 0.0, None),
-        j("middle", 0.6, Some(0)),
-        j("top", 1.2, Some(1)),
-    ])
-    .expect("a valid chain");
-    (positions, faces, skeleton)
+    reebrig::shapes::capsule_rig(0.2, 1.2, subdivisions)
 }
 
 /// The five-armed star: positions, faces, skeleton (root + 3 joints per arm).

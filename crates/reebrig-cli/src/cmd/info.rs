@@ -90,26 +90,18 @@ pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
         }
         Err(e) => (None, None, Some(e.to_string())),
     };
+    let found = Findings {
+        file: &file,
+        format: &format,
+        read: &read,
+        cond: conditioned.as_ref(),
+        report: report.as_ref(),
+        error: error.as_deref(),
+    };
     let out = if args.json {
-        json(
-            &file,
-            &format,
-            &read,
-            conditioned.as_ref(),
-            report.as_ref(),
-            error.as_deref(),
-            path.as_ref(),
-        )
-        .map_err(Failure::internal)?
+        json(&found, path.as_ref()).map_err(Failure::internal)?
     } else {
-        let mut t = text(
-            &file,
-            &format,
-            &read,
-            conditioned.as_ref(),
-            report.as_ref(),
-            error.as_deref(),
-        );
+        let mut t = text(&found);
         if let Some(p) = &path {
             t.push_str(&format!("rig path: {} ({})\n", p.kind.name(), p.reason));
         }
@@ -118,15 +110,32 @@ pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     super::print_report(&out, args.json, ctx)
 }
 
+/// What `info` found about one mesh: its name and format, its topology
+/// as read and after conditioning, and the conditioning's report or error.
+#[derive(Clone, Copy)]
+struct Findings<'a> {
+    file: &'a str,
+    format: &'a str,
+    read: &'a TopologyReport,
+    cond: Option<&'a TopologyReport>,
+    report: Option<&'a ConditionReport>,
+    error: Option<&'a str>,
+}
+
+/// The findings and the rig path as one JSON object (the topology as read
+/// at the top level).
 fn json(
-    file: &str,
-    format: &str,
-    read: &TopologyReport,
-    conditioned: Option<&TopologyReport>,
-    report: Option<&ConditionReport>,
-    error: Option<&str>,
+    found: &Findings,
     path: Option<&reebrig::proxy::RigPath>,
 ) -> Result<String, serde_json::Error> {
+    let Findings {
+        file,
+        format,
+        read,
+        cond: conditioned,
+        report,
+        error,
+    } = *found;
     let mut top = serde_json::Map::new();
     top.insert("file".into(), file.into());
     top.insert("format".into(), format.into());
@@ -144,14 +153,16 @@ fn json(
     Ok(s)
 }
 
-fn text(
-    file: &str,
-    format: &str,
-    read: &TopologyReport,
-    cond: Option<&TopologyReport>,
-    report: Option<&ConditionReport>,
-    error: Option<&str>,
-) -> String {
+/// The findings as a table (as read, conditioned) and notes for a reader.
+fn text(found: &Findings) -> String {
+    let Findings {
+        file,
+        format,
+        read,
+        cond,
+        report,
+        error,
+    } = *found;
     use std::fmt::Write;
     let mut s = String::new();
     let _ = writeln!(s, "{file} ({format})");
@@ -237,44 +248,52 @@ fn text(
     s
 }
 
+/// What each count of [`step_counts`] means, in the same order.
+const STEP_LABELS: [&str; 14] = [
+    "vertices welded (identical positions)",
+    "vertices welded (within tolerance)",
+    "faces dropped (repeated vertex)",
+    "faces dropped (zero area)",
+    "faces dropped (duplicates)",
+    "vertices dropped (used by no face)",
+    "non-manifold edges (extra faces detached)",
+    "faces detached from non-manifold edges",
+    "faces flipped to a consistent orientation",
+    "closed pieces turned outward",
+    "non-orientable pieces (cut to orient them)",
+    "edges cut to orient",
+    "edges cut to separate detached faces",
+    "vertices added by splitting non-manifold vertices",
+];
+
+/// The counts of the conditioning report in the order of [`STEP_LABELS`].
+fn step_counts(r: &ConditionReport) -> [usize; 14] {
+    [
+        r.welded_exact,
+        r.welded_tolerance,
+        r.repeated_index_faces_removed,
+        r.zero_area_faces_removed,
+        r.duplicate_faces_removed,
+        r.unreferenced_vertices_removed,
+        r.non_manifold_edges,
+        r.faces_detached,
+        r.faces_flipped,
+        r.pieces_turned_outward,
+        r.non_orientable_pieces,
+        r.orientation_cuts,
+        r.extra_cuts,
+        r.vertices_split,
+    ]
+}
+
 /// One line per conditioning step that changed something.
 fn steps(r: &ConditionReport) -> Vec<String> {
-    let mut v = Vec::new();
-    let mut line = |n: usize, what: &str| {
-        if n > 0 {
-            v.push(format!("{what}: {n}"));
-        }
-    };
-    line(r.welded_exact, "vertices welded (identical positions)");
-    line(r.welded_tolerance, "vertices welded (within tolerance)");
-    line(
-        r.repeated_index_faces_removed,
-        "faces dropped (repeated vertex)",
-    );
-    line(r.zero_area_faces_removed, "faces dropped (zero area)");
-    line(r.duplicate_faces_removed, "faces dropped (duplicates)");
-    line(
-        r.unreferenced_vertices_removed,
-        "vertices dropped (used by no face)",
-    );
-    line(
-        r.non_manifold_edges,
-        "non-manifold edges (extra faces detached)",
-    );
-    line(r.faces_detached, "faces detached from non-manifold edges");
-    line(r.faces_flipped, "faces flipped to a consistent orientation");
-    line(r.pieces_turned_outward, "closed pieces turned outward");
-    line(
-        r.non_orientable_pieces,
-        "non-orientable pieces (cut to orient them)",
-    );
-    line(r.orientation_cuts, "edges cut to orient");
-    line(r.extra_cuts, "edges cut to separate detached faces");
-    line(
-        r.vertices_split,
-        "vertices added by splitting non-manifold vertices",
-    );
-    v
+    step_counts(r)
+        .into_iter()
+        .zip(STEP_LABELS)
+        .filter(|&(n, _)| n > 0)
+        .map(|(n, what)| format!("{what}: {n}"))
+        .collect()
 }
 
 /// Advice on the problems found.

@@ -2,7 +2,7 @@
 //! crate and uses a part of them).
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The `reebrig` binary built for the tests.
@@ -17,6 +17,33 @@ pub fn tmp_dir(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("a temporary directory");
     d
+}
+
+/// Asserts that a run exited with `code` and that its stderr mentions
+/// `mentions` (pass "" to check the code alone); the message shows stderr.
+pub fn assert_exit(out: &Output, code: i32, mentions: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{err}");
+    assert!(err.contains(mentions), "no {mentions:?} in: {err}");
+}
+
+/// Runs `reebrig ARGS` in `dir` and returns its output, whatever the exit.
+pub fn run_in(dir: &Path, args: &[&str]) -> Output {
+    reebrig()
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the command runs")
+}
+
+/// Runs `reebrig ARGS` in `dir`, which must succeed (see [`RunOk`]).
+pub fn ok_in(dir: &Path, args: &[&str]) -> Output {
+    reebrig().current_dir(dir).args(args).run_ok()
+}
+
+/// The JSON in the file at `path`.
+pub fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(path).expect("the file is there")).expect("valid JSON")
 }
 
 /// Runs a command that must succeed.

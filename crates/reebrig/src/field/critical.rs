@@ -213,13 +213,8 @@ mod tests {
 
     #[test]
     fn open_square_boundary_index_sums_to_one() {
-        let p = vec![
-            [0., 0., 0.],
-            [1., 0., 0.],
-            [1., 1., 0.],
-            [0., 1., 0.],
-            [0.5, 0.5, 0.],
-        ];
+        let mut p = crate::shapes::testutil::unit_square();
+        p.push([0.5, 0.5, 0.]);
         let f = vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]];
         let m = ManifoldMesh::new(p, f).unwrap();
         for vals in [

@@ -488,13 +488,8 @@ pub(crate) fn ply_bytes(
 }
 
 fn small_polys() -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
-    let p = vec![
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [1.0, 1.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [2.0, 3.0, 4.0],
-    ];
+    let mut p = crate::shapes::testutil::unit_square();
+    p.push([2.0, 3.0, 4.0]);
     let f = vec![vec![0, 1, 2, 3], vec![1, 4, 2]];
     (p, f)
 }

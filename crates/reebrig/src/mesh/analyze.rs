@@ -588,26 +588,7 @@ mod tests {
 
     #[test]
     fn mobius_strip_is_non_orientable() {
-        // A strip of n quads whose ends are glued with a half twist.
-        let n = 6u32;
-        let mut p = Vec::new();
-        for i in 0..n {
-            let a = i as f64 / n as f64 * std::f64::consts::TAU;
-            p.push([a.cos(), a.sin(), -0.2]);
-            p.push([a.cos(), a.sin(), 0.2]);
-        }
-        let mut f = Vec::new();
-        for i in 0..n {
-            let (a, b) = (2 * i, 2 * i + 1);
-            let (c, d) = if i + 1 == n {
-                (1, 0)
-            } else {
-                (2 * i + 2, 2 * i + 3)
-            };
-            f.push([a, c, d]);
-            f.push([a, d, b]);
-        }
-        let r = analyze(&soup(p, f));
+        let r = analyze(&crate::shapes::mobius_strip(6));
         assert_eq!(r.non_orientable_components, 1);
         assert_eq!(r.boundary_loops, 1);
         assert_eq!(r.euler_characteristic, 0);

@@ -1,7 +1,40 @@
-//! Closed parametric shapes: the icosphere and the torus of revolution.
+//! Closed parametric shapes: the icosphere and the torus of revolution, and
+//! the capsule rig built on the icosphere.
 
 use crate::mesh::{ManifoldMesh, vec3};
+use crate::skeleton::{Joint, JointId, Skeleton};
 use std::collections::HashMap;
+
+/// A capsule rig for demos and benchmarks: an icosphere of `radius` whose
+/// upper half (y > 0) is moved up by `length`, with a three-joint chain
+/// `root` (y = 0), `middle` (y = length / 2), `top` (y = length) on the y
+/// axis. Returns positions, faces (outward) and the skeleton.
+///
+/// ```
+/// let (p, f, s) = reebrig::shapes::capsule_rig(0.2, 1.2, 1);
+/// assert_eq!((p.len(), f.len(), s.len()), (42, 80, 3));
+/// ```
+pub fn capsule_rig(
+    radius: f64,
+    length: f64,
+    subdivisions: u32,
+) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Skeleton) {
+    let (p, faces) = icosphere(radius, subdivisions).into_parts();
+    let positions = p
+        .iter()
+        .map(|q| [q[0], if q[1] > 0.0 { q[1] + length } else { q[1] }, q[2]])
+        .collect();
+    let j = |name: &str, y: f64, parent: Option<u32>| {
+        Joint::new(name, [0.0, y, 0.0], parent.map(JointId))
+    };
+    let skeleton = Skeleton::new(vec![
+        j("root", 0.0, None),
+        j("middle", length / 2.0, Some(0)),
+        j("top", length, Some(1)),
+    ])
+    .expect("a valid chain");
+    (positions, faces, skeleton)
+}
 
 /// An icosphere of the given radius centred at the origin: an icosahedron
 /// subdivided `subdivisions` times (each step splits every triangle in four),

@@ -11,11 +11,13 @@
 //! | [`open_cylinder`] | tube around z, both ends open | 2 boundary loops, chi = 0 |
 //! | [`disk`] | flat disk in z = 0 | 1 boundary loop, chi = 1 |
 //! | [`plane_grid`] | unit square grid in z = 0 | 1 boundary loop, chi = 1 |
+//! | [`mobius_strip`] | half-twisted band, a [`crate::mesh::RawMesh`] soup | non-orientable, 1 boundary loop, chi = 0 |
 //! | [`quadruped`], [`biped`], [`hand`], [`octopus`], [`demo`] | capsule [`Creature`]s with a [`TrueSkeleton`] | closed, genus 0 |
 //! | [`subdivide`] | any triangle list split 1-to-4 (large meshes) | that of its input |
+//! | [`capsule_rig`] | icosphere stretched along +y with a 3-joint chain | closed, genus 0 |
 //! | [`append_copy`] | a scaled, moved copy of a mesh added to a soup | parts that overlap or not |
 //!
-//! Every function returns a consistently oriented [`crate::mesh::ManifoldMesh`] (closed
+//! Every surface above but [`mobius_strip`] comes as a consistently oriented [`crate::mesh::ManifoldMesh`] (closed
 //! ones outward, open ones as documented) with one connected component, and
 //! is deterministic: the same arguments give the same vertices and faces.
 //! Nothing here fails or panics on odd arguments: counts and parameters are
@@ -57,12 +59,12 @@ mod subdivide;
 #[cfg(test)]
 pub(crate) mod testutil;
 
-pub use basic::{append_copy, icosphere, torus};
+pub use basic::{append_copy, capsule_rig, icosphere, torus};
 pub use creature::{
     Creature, CreatureKind, CreatureParams, TrueSkeleton, biped, creature, demo, hand, octopus,
     quadruped,
 };
 pub use genus::genus_surface;
 pub(crate) use implicit::{Grid, mesh_grid};
-pub use open::{disk, open_cylinder, plane_grid, sphere_with_holes};
+pub use open::{disk, mobius_strip, open_cylinder, plane_grid, sphere_with_holes};
 pub use subdivide::subdivide;

@@ -1,11 +1,12 @@
 //! Open surfaces (with boundary loops) for the tests of the stages that
-//! must handle boundaries: spheres with holes, a cylinder, a disk, a grid.
+//! must handle boundaries: spheres with holes, a cylinder, a disk, a grid,
+//! and a Möbius strip (as a raw soup).
 //!
 //! Orientation: the sphere with holes and the cylinder have outward
 //! normals; the disk and the grid lie in z = 0 with normals towards +z.
 
 use super::basic::icosphere;
-use crate::mesh::{ManifoldMesh, vec3};
+use crate::mesh::{ManifoldMesh, RawMesh, vec3};
 use std::f64::consts::TAU;
 
 /// Cap centres of [`sphere_with_holes`]: a Fibonacci lattice of `k` unit
@@ -235,6 +236,40 @@ pub fn plane_grid(nx: u32, ny: u32) -> ManifoldMesh {
         }
     }
     ManifoldMesh::new(p, f).expect("a grid is a manifold")
+}
+
+/// A Möbius strip as a triangle soup: a band of `n` quads (clamped to at
+/// least 3) around the unit circle in z = 0, 0.6 wide, turning half a turn
+/// about its centre line, its last quad glued to the first with the half
+/// twist. One component, non-orientable, one boundary loop, chi = 0: the
+/// one shape here that no [`ManifoldMesh`] can hold, hence the raw soup
+/// (for the tests of orientation checks and cuts).
+pub fn mobius_strip(n: u32) -> RawMesh {
+    let n = n.max(3);
+    let mut positions = Vec::new();
+    for i in 0..n {
+        let a = i as f64 / n as f64 * TAU;
+        let h = a / 2.0;
+        let (r, z) = (0.3 * h.cos(), 0.3 * h.sin());
+        positions.push([(1.0 - r) * a.cos(), (1.0 - r) * a.sin(), -z]);
+        positions.push([(1.0 + r) * a.cos(), (1.0 + r) * a.sin(), z]);
+    }
+    let mut faces = Vec::new();
+    for i in 0..n {
+        let (a, b) = (2 * i, 2 * i + 1);
+        let (c, d) = if i + 1 == n {
+            (1, 0)
+        } else {
+            (2 * i + 2, 2 * i + 3)
+        };
+        faces.push([a, c, d]);
+        faces.push([a, d, b]);
+    }
+    RawMesh {
+        positions,
+        faces,
+        non_triangle_faces: 0,
+    }
 }
 
 #[cfg(test)]

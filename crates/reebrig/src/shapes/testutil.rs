@@ -4,6 +4,12 @@
 use crate::mesh::{ManifoldMesh, vec3};
 use std::collections::HashMap;
 
+/// The corners of the unit square in z = 0, counter-clockwise from the
+/// origin: the start of the small hand-made meshes in the unit tests.
+pub fn unit_square() -> Vec<[f64; 3]> {
+    vec![[0., 0., 0.], [1., 0., 0.], [1., 1., 0.], [0., 1., 0.]]
+}
+
 /// Signed volume: positive when the faces point outwards.
 pub fn volume(m: &ManifoldMesh) -> f64 {
     m.faces()

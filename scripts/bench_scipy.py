@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Times scipy's sparse direct solvers on the reduced harmonic matrices
-written by the field benchmark, for comparison with faer (issue 3).
+written by the field benchmark, to compare them with
+faer, the solver the crate uses.
 
     REEBRIG_BENCH_ONESHOT=1 REEBRIG_BENCH_MTX=/tmp/mtx cargo bench --bench field
     python3 scripts/bench_scipy.py /tmp/mtx

@@ -6,7 +6,7 @@ edge_manifold=yes, one component) must have been rigged; the others are
 reported (they should rig too, through conditioning, but a failure there is
 listed, not fatal). Every rigged mesh with a volume must have at least
 INSIDE_FLOOR of its joints inside the mesh as read (the report's "inside",
-by the winding number; issue 7); a flat or open sheet, which the report
+by the winding number); a flat or open sheet, which the report
 says has "no volume", is exempt. Prints one line per failure and
 "N passed, N failed".
 
@@ -16,7 +16,7 @@ import csv
 import json
 import sys
 
-# Measured on the 40 shared meshes (session 5): the lowest is
+# On the 40 shared meshes the lowest is
 # tosca_michael0 at 0.91, whose head is open (winding number 0.2-0.4 in
 # it); all others are at 0.93 or more.
 INSIDE_FLOOR = 0.85

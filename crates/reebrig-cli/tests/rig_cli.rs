@@ -114,7 +114,7 @@ fn batch_goes_on_after_a_bad_file() {
     assert_eq!(tsv.lines().count(), 3);
 }
 
-/// Issue 8: the morphology key (class, dot products, head, proportions),
+/// The morphology key (class, dot products, head, proportions),
 /// semantic names in the JSON and the BVH, `--template none`, and a bad
 /// `--template` refused with exit code 2.
 #[test]

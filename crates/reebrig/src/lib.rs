@@ -98,6 +98,7 @@ pub use skin::SkinWeights as Weights;
 /// its weights or exporting it. Each variant wraps the error of that step,
 /// which names the culprit and says how to fix it.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A mesh file could not be read ([`read_mesh`]).
     #[error(transparent)]

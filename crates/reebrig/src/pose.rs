@@ -47,6 +47,7 @@ use crate::skin::SkinWeights;
 
 /// Why a pose cannot be applied.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PoseError {
     /// The pose does not have one rotation per joint.
     #[error("the pose has {pose} rotations but the skeleton has {joints} joints")]

@@ -23,6 +23,7 @@ impl JointId {
 /// Where a joint came from in the pipeline.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case", tag = "kind")]
+#[non_exhaustive]
 pub enum JointOrigin {
     /// A node of the simplified contour graph (an extremum or a saddle).
     Node {
@@ -43,6 +44,7 @@ pub enum JointOrigin {
 /// Which side of the symmetry plane a joint is on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Side {
     /// On the symmetry axis.
     Center,
@@ -92,6 +94,7 @@ impl Joint {
 
 /// Why a list of joints is not a skeleton.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SkeletonError {
     /// No joint at all.
     #[error("a skeleton needs at least one joint")]

@@ -11,6 +11,7 @@ pub use super::inside::pull_skeleton_inside;
 
 /// How to add joints along the arcs.
 #[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
 pub enum Subdivide {
     /// No extra joint.
     #[default]
@@ -29,6 +30,7 @@ pub enum Subdivide {
 
 /// How to choose the root joint.
 #[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
 pub enum RootChoice {
     /// The joint on the symmetry axis nearest the centre of mass (any joint
     /// when there is no axis).
@@ -96,6 +98,7 @@ pub struct EmbedInput<'a> {
 
 /// Why the embedding failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum EmbedError {
     /// The simplified graph has no node.
     #[error("the graph is empty: nothing to embed")]

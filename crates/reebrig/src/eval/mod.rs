@@ -91,6 +91,7 @@ pub struct RigMetrics {
 
 /// Why two rigs cannot be compared.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum EvalError {
     /// The normalising length is zero or not finite. Fix: give the mesh,
     /// or a reference with joints apart.

@@ -109,6 +109,7 @@ pub struct Rig<'a> {
 
 /// Why a rig could not be exported.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ExportError {
     /// The mesh has no vertex or no face (glTF needs both).
     #[error(

@@ -20,6 +20,7 @@ use crate::mesh::{ManifoldMesh, VertexId};
 /// What a vertex is for a field.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum CriticalKind {
     /// All neighbours are higher.
     Minimum,

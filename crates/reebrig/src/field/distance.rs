@@ -364,6 +364,7 @@ pub fn heat_geodesic(
 
 /// The axis of a height function.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[non_exhaustive]
 pub enum HeightAxis {
     /// A fixed direction (normalized before use).
     Direction([f64; 3]),

@@ -61,6 +61,7 @@ use crate::union_find::UnionFind;
 
 /// How automatic tips are found.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum FeatureMethod {
     /// Local maxima of the distance from the source, clustered.
     #[default]
@@ -94,6 +95,7 @@ impl Default for FeatureOptions {
 
 /// Values given to the feature points.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum BoundaryValues {
     /// 0 at the source, the tip's distance from the source elsewhere.
     #[default]

@@ -65,6 +65,7 @@ pub const WEIGHT_FLOOR: f64 = 1e-6;
 
 /// Which edge weights.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
 pub enum LaplacianKind {
     /// Plain cotangent weights (P1 finite elements); can be negative.
     Cotan,

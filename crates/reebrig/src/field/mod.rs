@@ -16,6 +16,7 @@ use crate::mesh::VertexId;
 
 /// Why a field could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum FieldError {
     /// A value is NaN or infinite.
     #[error("the field value at vertex {vertex} is not finite")]

@@ -83,6 +83,7 @@ use std::path::{Path, PathBuf};
 
 /// A mesh file format that reebrig reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Format {
     /// Wavefront OBJ (text).
     Obj,
@@ -131,6 +132,7 @@ impl fmt::Display for Format {
 /// An element of a file, for error messages (0-based, in the file's own
 /// numbering).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Element {
     /// A vertex record.
     Vertex(u64),
@@ -230,6 +232,7 @@ impl fmt::Display for Place {
 /// Why a mesh file could not be read. Every variant names the file and,
 /// where there is one, the place.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReadError {
     /// The file could not be opened or read. Fix: check the path and the
     /// permissions.

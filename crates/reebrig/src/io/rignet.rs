@@ -72,6 +72,7 @@ pub struct SkeletonRig {
 /// Why a skeleton or a rig text is not valid. `line` is 1-based (0 when
 /// the skeleton was not read from a file).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RigTextError {
     /// A line that does not follow the format. Fix: correct that line.
     #[error("line {line}: {message}")]
@@ -177,6 +178,7 @@ pub enum RigTextError {
 
 /// A skeleton file could not be read.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SkeletonFileError {
     /// Opening or reading failed. Fix: check the path and permissions.
     #[error("{path}: {source}")]
@@ -210,6 +212,7 @@ pub enum SkeletonFileError {
 
 /// The skeleton file formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum SkeletonFormat {
     /// RigNet's rig text (`.txt`).
     RigText,

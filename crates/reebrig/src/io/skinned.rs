@@ -64,6 +64,7 @@ pub struct SkinnedRig {
 /// fault; the fix is to export the rig again with reebrig (or an exporter
 /// that writes joints without rest rotation).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SkinnedGlbError {
     /// The bytes are not a GLB (bad header, chunks or JSON).
     #[error("not a valid GLB: {0}")]

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 /// A file could not be written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum WriteError {
     /// Creating, writing or renaming failed. No file was left at `path`.
     /// Fix: check that the directory exists and is writable, and the disk
@@ -90,6 +91,7 @@ where
 
 /// Encoding of a written PLY file.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum PlyEncoding {
     /// `format ascii 1.0`.
     Ascii,

@@ -199,6 +199,7 @@ pub struct Conditioned {
 
 /// Why a soup could not be conditioned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ConditionError {
     /// A vertex position is NaN or infinite. Fix: repair or re-export the file.
     #[error("vertex {vertex} has a non-finite coordinate; fix or re-export the mesh")]

@@ -11,6 +11,7 @@ use super::{FaceId, VertexId};
 /// space. [`crate::mesh`]'s conditioning removes or repairs most of these;
 /// the proxy path handles the rest.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum TopologyError {
     /// The mesh has no triangle. Fix: give a file with at least one face.
     #[error("the mesh has no triangles")]

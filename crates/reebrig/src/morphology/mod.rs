@@ -119,6 +119,7 @@ use serde::Serialize;
 /// Which template to apply.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Template {
     /// The class's template (none for "other").
     #[default]
@@ -134,6 +135,7 @@ pub enum Template {
 /// Joint naming.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum NameStyle {
     /// `pelvis`, `spine_1`, `hip.L`, ...
     #[default]
@@ -145,6 +147,7 @@ pub enum NameStyle {
 /// Who says where the head is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum HeadChoice {
     /// Found among the ends of the symmetry axis.
     #[default]
@@ -185,6 +188,7 @@ impl Default for MorphologyOptions {
 /// The class of a character.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Class {
     /// Limb triangles perpendicular to the spine.
     Biped,

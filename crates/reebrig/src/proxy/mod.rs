@@ -148,6 +148,7 @@ impl Default for ProxyOptions {
 
 /// Why no proxy could be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ProxyError {
     /// The soup has no triangle.
     #[error("the mesh has no triangle to build a proxy from")]
@@ -715,6 +716,7 @@ const TRANSFER_MIN: f64 = 0.01;
 /// When the pipeline builds the skeleton on a proxy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum ProxyPolicy {
     /// When the conditioned mesh is not one clean closed manifold, or is
     /// above the vertex budget.
@@ -731,6 +733,7 @@ pub enum ProxyPolicy {
 /// diagonal is below [`crate::rig::RigOptions::piece_size`] of the whole).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum Pieces {
     /// Part of the proxy's volume; each piece moves rigidly with the
     /// weights of the proxy surface point closest to its centroid.
@@ -743,6 +746,7 @@ pub enum Pieces {
 /// Which path the pipeline takes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum PathKind {
     /// The skeleton is built on the conditioned mesh itself.
     Direct,

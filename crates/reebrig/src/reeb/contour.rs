@@ -48,6 +48,7 @@ pub struct Contour {
 
 /// Why a contour query failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ContourError {
     /// The arc id is not in the graph.
     #[error("arc {arc} does not exist: the graph has {arcs} arcs")]

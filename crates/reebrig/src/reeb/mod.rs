@@ -157,6 +157,7 @@ impl ArcId {
 /// What a node is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum NodeKind {
     /// A contour is born (no lower neighbour).
     Minimum,
@@ -217,6 +218,7 @@ pub struct Arc {
 
 /// Where a vertex lies in the graph.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[non_exhaustive]
 pub enum Place {
     /// The vertex is this node (a critical vertex).
     Node(NodeId),
@@ -239,6 +241,7 @@ pub struct ReebGraph {
 
 /// Why a Reeb graph could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReebError {
     /// The field does not have one value per vertex. Fix: compute the field
     /// on this mesh.

@@ -101,6 +101,7 @@ use crate::skin::sweep::SweepSkinOptions;
 use std::time::Instant;
 /// Which feature points pin the harmonic field.
 #[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
 pub enum Features {
     /// Found automatically.
     #[default]
@@ -113,6 +114,7 @@ pub enum Features {
 
 /// Where the source (the root of the symmetry walk: the head) is.
 #[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
 pub enum Source {
     /// Chosen deterministically (farthest from the centroid vertex).
     #[default]
@@ -126,6 +128,7 @@ pub enum Source {
 /// How the skin weights are computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
+#[non_exhaustive]
 pub enum WeightMethod {
     /// Each vertex follows the bone of its arc and level (seed 6.1).
     Rigid,
@@ -221,6 +224,7 @@ impl Default for RigOptions {
 /// the progress callback.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Stage {
     /// Weld, clean, orient.
     Condition,
@@ -274,6 +278,7 @@ impl Stage {
 
 /// Why the pipeline failed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum RigError {
     /// Conditioning failed.
     #[error("conditioning: {0}")]

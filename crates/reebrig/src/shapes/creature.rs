@@ -137,6 +137,7 @@ impl TrueSkeleton {
 
 /// Which creature to build with [`creature`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum CreatureKind {
     /// [`quadruped`]: body, neck, head, tail, four legs.
     Quadruped,

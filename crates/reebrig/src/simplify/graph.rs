@@ -6,6 +6,7 @@ use std::cmp::Ordering;
 
 /// Why a graph could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum GraphError {
     /// An arc names a node that does not exist.
     #[error("arc {arc} refers to node {node}, but the graph has {nodes} nodes")]

@@ -115,6 +115,7 @@ impl Default for SimplifyOptions {
 /// Where an original arc went.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case", tag = "kind", content = "index")]
+#[non_exhaustive]
 pub enum Fate {
     /// Part of the chain of this simplified arc.
     Arc(usize),

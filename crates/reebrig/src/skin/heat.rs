@@ -41,6 +41,7 @@ impl Default for HeatWeightOptions {
 
 /// Why heat weights could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum HeatError {
     /// The seed binding does not have one joint per vertex.
     #[error("{binding} seed joints for {vertices} vertices")]

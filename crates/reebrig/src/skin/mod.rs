@@ -49,6 +49,7 @@ pub const SUM_TOLERANCE: f32 = 1e-5;
 
 /// Why a set of skin weights is not valid.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SkinError {
     /// The per-vertex arrays do not have the same length.
     #[error(

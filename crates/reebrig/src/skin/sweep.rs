@@ -29,6 +29,7 @@ use crate::skeleton::{JointId, JointOrigin, Skeleton};
 
 /// Where a vertex lies in the original contour graph.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Located {
     /// On this original arc.
     Arc(usize),

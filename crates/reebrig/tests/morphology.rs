@@ -1,8 +1,8 @@
 //! Morphology on the procedural creatures (whose true skeleton and sides
 //! are known): class, head, template names, left and right against the
 //! ground truth, weights on the template joints, and the same names under
-//! rotation, scale, re-indexing and a new pose. A last test reads the shared
-//! quadrupeds and bipeds (skipped without `../shared`).
+//! rotation, scale, re-indexing and a new pose. The last tests read the shared
+//! quadrupeds and bipeds (`#[ignore]`d: they need the shared mesh collection).
 
 mod common;
 
@@ -407,11 +407,9 @@ fn template_none_keeps_the_generic_skeleton_and_reports_the_class() {
 /// is right today (a floor that must not regress), and a valid named tree
 /// whenever a template applied.
 #[test]
+#[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]
 fn shared_quadrupeds_and_bipeds_classify() {
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("shared meshes not found: test skipped");
-        return;
-    };
+    let dir = common::require_shared_meshes();
     let expect = [
         ("tosca_cat0.off", Class::Quadruped),
         ("tosca_horse0.off", Class::Quadruped),
@@ -515,11 +513,9 @@ fn shared_quadrupeds_and_bipeds_classify() {
 /// face backwards when the legs' drop from the hips decides the sign of
 /// the pelvis triangle's normal, which leans along the spine).
 #[test]
+#[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]
 fn shared_bipeds_take_left_and_right_from_their_facing() {
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("shared meshes not found: test skipped");
-        return;
-    };
+    let dir = common::require_shared_meshes();
     for file in [
         "vlasic_samba.obj",
         "alec_homer.obj",

@@ -528,18 +528,16 @@ fn open_contours_end_on_the_boundary() {
     assert_eq!(open, 1);
 }
 
-/// The shared genus meshes (skipped when ../shared is absent): loops = genus
+/// The shared genus meshes: loops = genus
 /// under height, distance and harmonic fields, and the sweep equals the
 /// brute-force reference.
 #[test]
+#[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]
 fn shared_genus_meshes_have_genus_loops() {
     use crate::field::distance::{EdgeGraph, HeightAxis, height as height_field};
     use crate::field::features::{BoundaryValues, FeatureOptions, auto_features, default_source};
     use crate::field::harmonic::{HarmonicOptions, harmonic_field};
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("skipping: the shared meshes are absent");
-        return;
-    };
+    let dir = common::require_shared_meshes();
     for (file, genus) in [
         ("odedstein_torus.obj", 1),
         ("alec_rocker-arm.obj", 1),
@@ -724,13 +722,11 @@ fn contour_tree_path_matches_the_reference() {
 }
 
 #[test]
+#[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]
 fn contour_tree_path_equals_the_sweep_on_shared_genus_0_meshes() {
     use crate::field::features::{BoundaryValues, FeatureOptions, auto_features};
     use crate::field::harmonic::{HarmonicOptions, harmonic_field};
-    let Some(dir) = common::shared_meshes() else {
-        eprintln!("skipping: the shared meshes are absent");
-        return;
-    };
+    let dir = common::require_shared_meshes();
     let mut compared = 0;
     for file in [
         "alec_cow.obj",

@@ -96,6 +96,28 @@ fn bad_feature_input_exits_3_with_a_message() {
     let (code, _, err) = reebrig(&["field", "--points", "0,0,9"]);
     assert_eq!(code, 3);
     assert!(err.contains("from the surface"), "{err}");
-    let (code, _, _) = reebrig(&["field", "--features", "x"]);
-    assert_eq!(code, 3);
+}
+
+#[test]
+fn bad_feature_syntax_exits_2_saying_what_is_expected() {
+    for (args, expected) in [
+        (["--features", "x"], "not a vertex id"),
+        (["--features", "1,-2"], "not a vertex id"),
+        (["--points", "0,0"], "expected three finite numbers x,y,z"),
+        (
+            ["--points", "0,0,1;a,b,c"],
+            "expected three finite numbers x,y,z",
+        ),
+        (["--axis", "0,1,0;1,0,0"], "give one x,y,z"),
+        (["--axis", "0,inf,0"], "expected three finite numbers x,y,z"),
+    ] {
+        let mut a = vec!["field"];
+        a.extend(args);
+        let (code, _, err) = reebrig(&a);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.contains(args[0]) && err.contains(expected),
+            "{args:?}: {err}"
+        );
+    }
 }

@@ -122,12 +122,13 @@ fn pose_errors_exit_codes_and_no_partial_output() {
         .unwrap();
     assert_eq!(o.status.code(), Some(3));
     assert!(String::from_utf8_lossy(&o.stderr).contains("nope"));
-    for bad in [
-        "middle=w,9",
-        "middle=z",
-        "middle=z,abc",
-        "middle=0,0,0,9",
-        "middle",
+    // A bad syntax is a usage error: exit 2, saying what is expected.
+    for (bad, expected) in [
+        ("middle=w,9", "is not x, y, z or a,b,c"),
+        ("middle=z", "expected JOINT=AXIS,DEGREES"),
+        ("middle=z,abc", "is not a number"),
+        ("middle=0,0,0,9", "the axis is zero"),
+        ("middle", "expected JOINT=AXIS,DEGREES"),
     ] {
         let o = reebrig()
             .arg("pose")
@@ -136,7 +137,12 @@ fn pose_errors_exit_codes_and_no_partial_output() {
             .arg(&out)
             .output()
             .unwrap();
-        assert_eq!(o.status.code(), Some(3), "{bad}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {err}");
+        assert!(
+            err.contains("--rotate") && err.contains(expected),
+            "{bad}: {err}"
+        );
     }
     assert!(!out.exists());
     // Not a GLB: exit 3 naming the file.

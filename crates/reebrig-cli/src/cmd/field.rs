@@ -66,13 +66,13 @@ pub struct Args {
     /// Feature points: `auto` (local maxima of the distance from the
     /// source), `diameter` (extremal for both ends of the diameter), or a
     /// comma-separated list of vertex ids.
-    #[arg(long, default_value = "auto")]
-    pub features: String,
+    #[arg(long, default_value = "auto", value_name = "auto|diameter|LIST", value_parser = parse_feature_arg)]
+    pub features: FeatureArg,
     /// Feature points as 3-D points snapped to the surface:
     /// `x,y,z;x,y,z;...` (added to --features when that is a list;
     /// replaces `auto`).
-    #[arg(long, value_name = "POINTS")]
-    pub points: Option<String>,
+    #[arg(long, value_name = "POINTS", value_parser = parse_points)]
+    pub points: Option<Points>,
     /// The source vertex (value 0). Default: the farthest vertex from the
     /// vertex nearest the centroid (auto), or the first listed feature.
     #[arg(long)]
@@ -90,8 +90,8 @@ pub struct Args {
     #[arg(long, default_value_t = 0.02)]
     pub snap_tolerance: f64,
     /// Height axis `x,y,z` (with --kind height). Default: principal axis.
-    #[arg(long)]
-    pub axis: Option<String>,
+    #[arg(long, value_name = "x,y,z", value_parser = parse_axis)]
+    pub axis: Option<[f64; 3]>,
     /// Geodesic distance by the heat method instead of Dijkstra (--kind distance).
     #[arg(long)]
     pub heat: bool,
@@ -103,20 +103,60 @@ pub struct Args {
     pub json: bool,
 }
 
-fn parse_triples(s: &str, what: &str) -> Result<Vec<[f64; 3]>, Failure> {
+/// What `--features` names: an automatic method, or file vertex ids.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FeatureArg {
+    /// Tips found by this method.
+    Auto(FeatureMethod),
+    /// These vertices of the file.
+    Listed(Vec<u32>),
+}
+
+/// `auto`, `diameter` or a comma-separated list of vertex ids (empty items
+/// skipped).
+pub fn parse_feature_arg(s: &str) -> Result<FeatureArg, String> {
+    match s.trim() {
+        "auto" => Ok(FeatureArg::Auto(FeatureMethod::LocalMaxima)),
+        "diameter" => Ok(FeatureArg::Auto(FeatureMethod::Diameter)),
+        list => list
+            .split(',')
+            .filter(|t| !t.trim().is_empty())
+            .map(|t| {
+                t.trim().parse::<u32>().map_err(|_| {
+                    format!("{t:?} is not a vertex id (use auto, diameter or a list of vertex ids)")
+                })
+            })
+            .collect::<Result<_, _>>()
+            .map(FeatureArg::Listed),
+    }
+}
+
+/// The points of `--points`, in the file's frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Points(pub Vec<[f64; 3]>);
+
+/// `x,y,z;x,y,z;...` (empty items skipped).
+pub fn parse_points(s: &str) -> Result<Points, String> {
+    parse_triples(s).map(Points)
+}
+
+/// One direction `x,y,z`.
+pub fn parse_axis(s: &str) -> Result<[f64; 3], String> {
+    match parse_triples(s)?[..] {
+        [d] => Ok(d),
+        _ => Err(format!("{s:?}: give one x,y,z")),
+    }
+}
+
+/// Points `x,y,z` separated by `;`, each of three finite numbers.
+fn parse_triples(s: &str) -> Result<Vec<[f64; 3]>, String> {
     s.split(';')
         .filter(|t| !t.trim().is_empty())
         .map(|t| {
-            let c: Vec<f64> = t
-                .split(',')
-                .map(|x| x.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|e| Failure::input(anyhow!("{what} {t:?}: {e}")))?;
-            match c[..] {
-                [x, y, z] if c.iter().all(|v| v.is_finite()) => Ok([x, y, z]),
-                _ => Err(Failure::input(anyhow!(
-                    "{what} {t:?}: expected three finite numbers x,y,z"
-                ))),
+            let c: Option<Vec<f64>> = t.split(',').map(|x| x.trim().parse().ok()).collect();
+            match c.as_deref() {
+                Some(&[x, y, z]) if [x, y, z].iter().all(|v| v.is_finite()) => Ok([x, y, z]),
+                _ => Err(format!("{t:?}: expected three finite numbers x,y,z")),
             }
         })
         .collect()
@@ -225,23 +265,18 @@ fn features(
     }
     let (mesh, file) = (ids.mesh, ids.file);
     let mut listed: Vec<VertexId> = Vec::new();
-    let auto = match args.features.trim() {
-        "auto" => Some(FeatureMethod::LocalMaxima),
-        "diameter" => Some(FeatureMethod::Diameter),
-        list => {
-            for tok in list.split(',').filter(|t| !t.trim().is_empty()) {
-                let id: u32 = tok.trim().parse().map_err(|e| {
-                    Failure::input(anyhow!("--features: {tok:?} is not a vertex id ({e})"))
-                })?;
+    let auto = match &args.features {
+        FeatureArg::Auto(method) => Some(*method),
+        FeatureArg::Listed(list) => {
+            for &id in list {
                 listed.push(ids.map(id, "feature")?);
             }
             None
         }
     };
-    if let Some(p) = &args.points {
-        let pts = parse_triples(p, "--points")?;
+    if let Some(Points(pts)) = &args.points {
         listed.extend(
-            snap_points(mesh, &pts, args.snap_tolerance)
+            snap_points(mesh, pts, args.snap_tolerance)
                 .map_err(|e| Failure::input(anyhow!("{file}: --points: {e}")))?,
         );
     }
@@ -314,15 +349,9 @@ fn values(
         }
         Kind::Height => {
             let t = Instant::now();
-            let axis = match &args.axis {
+            let axis = match args.axis {
                 None => HeightAxis::Principal,
-                Some(a) => {
-                    let v = parse_triples(a, "--axis")?;
-                    match v[..] {
-                        [d] => HeightAxis::Direction(d),
-                        _ => return Err(Failure::input(anyhow!("--axis: give one x,y,z"))),
-                    }
-                }
+                Some(d) => HeightAxis::Direction(d),
             };
             let h = height(mesh, axis).map_err(|e| Failure::input(anyhow!("{e}")))?;
             step(seconds, "height", t);

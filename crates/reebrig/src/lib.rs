@@ -8,7 +8,7 @@
 //!
 //! ## In one call
 //! Read a mesh with [`read_mesh`] (OBJ, OFF, PLY, STL, glTF/GLB), rig it with
-//! [`rig`], write a skinned GLB with [`write_glb`]; every failure is an
+//! [`rig()`], write a skinned GLB with [`write_glb`]; every failure is an
 //! [`Error`]. To change a late stage's options and run again without
 //! solving the field again, keep a [`Rigger`].
 //!

@@ -28,7 +28,7 @@
 //! **Method.** Xu et al. 2020, "RigNet: Neural Rigging for Articulated
 //! Characters", section 6 (CD-J2J, CD-J2B, CD-B2B; skinning precision,
 //! recall and L1); the winding number is Jacobson et al. 2013's, evaluated
-//! by Barill et al. 2018's tree ([`crate::spatial`]). All distances are
+//! by Barill et al. 2018's tree (the crate's `spatial` module). All distances are
 //! brute force over the joints, bones and samples (a few thousand points).
 //!
 //! **Conventions.** Vertex rows of weights are matched by index (both rigs

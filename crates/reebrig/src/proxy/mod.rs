@@ -53,7 +53,7 @@
 //! skeleton does not see; and what bounds the resolution from below is
 //! thin parts, which a decimation would not bring back.
 //!
-//! Above the budget, [`crate::rig`] samples the winding number of the
+//! Above the budget, [`crate::rig()`] samples the winding number of the
 //! soup clustered at half a cell (`proxy/cluster.rs`: vertex clustering, the
 //! faces kept), not of the soup as read: the tree, the samples and the
 //! sheet search then cost O(proxy) instead of O(F) (a 2.7M-vertex scan:

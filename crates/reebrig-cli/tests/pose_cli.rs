@@ -128,15 +128,17 @@ fn pose_errors_exit_codes_and_no_partial_output() {
     let out = d.join("x.obj");
     let o = pose(&glb, &["--rotate", "nope=z,9"], &out);
     assert_exit(&o, 3, "nope");
-    for bad in [
-        "middle=w,9",
-        "middle=z",
-        "middle=z,abc",
-        "middle=0,0,0,9",
-        "middle",
+    // A bad syntax is a usage error: exit 2, saying what is expected.
+    for (bad, expected) in [
+        ("middle=w,9", "is not x, y, z or a,b,c"),
+        ("middle=z", "expected JOINT=AXIS,DEGREES"),
+        ("middle=z,abc", "is not a number"),
+        ("middle=0,0,0,9", "the axis is zero"),
+        ("middle", "expected JOINT=AXIS,DEGREES"),
     ] {
         let o = pose(&glb, &["--rotate", bad], &out);
-        assert_exit(&o, 3, "");
+        assert_exit(&o, 2, expected);
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--rotate"), "{bad}");
     }
     assert!(!out.exists());
     // Not a GLB: exit 3 naming the file.

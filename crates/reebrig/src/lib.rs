@@ -8,7 +8,7 @@
 //!
 //! ## In one call
 //! Read a mesh with [`read_mesh`] (OBJ, OFF, PLY, STL, glTF/GLB), rig it with
-//! [`rig`], write a skinned GLB with [`write_glb`]; every failure is an
+//! [`rig()`], write a skinned GLB with [`write_glb`]; every failure is an
 //! [`Error`]. To change a late stage's options and run again without
 //! solving the field again, keep a [`Rigger`].
 //!
@@ -98,6 +98,7 @@ pub use skin::SkinWeights as Weights;
 /// its weights or exporting it. Each variant wraps the error of that step,
 /// which names the culprit and says how to fix it.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A mesh file could not be read ([`read_mesh`]).
     #[error(transparent)]

@@ -138,7 +138,10 @@ fn pose_errors_exit_codes_and_no_partial_output() {
     ] {
         let o = pose(&glb, &["--rotate", bad], &out);
         assert_exit(&o, 2, expected);
-        assert!(String::from_utf8_lossy(&o.stderr).contains("--rotate"), "{bad}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains("--rotate"),
+            "{bad}"
+        );
     }
     assert!(!out.exists());
     // Not a GLB: exit 3 naming the file.

@@ -174,3 +174,55 @@ fn rig_above_the_vertex_budget_takes_the_proxy_and_says_so() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(!d.join("bad.glb").exists());
 }
+
+/// `--rig-txt` writes RigNet's format: the joints of the JSON in the same
+/// order, in the mesh's own units whatever `--scale` says (the JSON is
+/// scaled), one skin line per vertex with weights summing to 1, one root,
+/// and a `hier` line per other joint.
+#[test]
+fn rig_txt_lists_the_joints_in_mesh_units_and_a_skin_line_per_vertex() {
+    let d = tmp_dir("rigtxt");
+    ok_in(
+        &d,
+        &[
+            "rig",
+            "-q",
+            "--scale",
+            "2",
+            "--json",
+            "r.json",
+            "--rig-txt",
+            "r.txt",
+        ],
+    );
+    let js = read_json(&d.join("r.json"));
+    let joints = js["joints"].as_array().unwrap();
+    let text = std::fs::read_to_string(d.join("r.txt")).unwrap();
+    let lines: Vec<Vec<&str>> = text
+        .lines()
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    let txt_joints: Vec<&Vec<&str>> = lines.iter().filter(|l| l[0] == "joints").collect();
+    assert_eq!(txt_joints.len(), joints.len());
+    for (t, j) in txt_joints.iter().zip(joints) {
+        assert_eq!(t[1], j["name"].as_str().unwrap());
+        for k in 0..3 {
+            let in_mesh: f64 = t[2 + k].parse().unwrap();
+            let scaled = j["position"][k].as_f64().unwrap();
+            assert!((2.0 * in_mesh - scaled).abs() < 1e-4, "{t:?} vs {j}");
+        }
+    }
+    assert_eq!(lines.iter().filter(|l| l[0] == "root").count(), 1);
+    assert_eq!(
+        lines.iter().filter(|l| l[0] == "hier").count(),
+        joints.len() - 1
+    );
+    let skins: Vec<&Vec<&str>> = lines.iter().filter(|l| l[0] == "skin").collect();
+    let rows = js["weights"]["weights"].as_array().unwrap();
+    assert_eq!(skins.len(), rows.len(), "one skin line per vertex");
+    for (v, s) in skins.iter().enumerate() {
+        assert_eq!(s[1].parse::<usize>().unwrap(), v);
+        let sum: f64 = s[2..].chunks(2).map(|p| p[1].parse::<f64>().unwrap()).sum();
+        assert!((sum - 1.0).abs() < 1e-5, "vertex {v}: {sum}");
+    }
+}

@@ -1,11 +1,13 @@
-//! `reebrig rig MESH [-o rig.glb] [--bvh rig.bvh] [--json rig.json] [--ply
-//! rig.ply] [--svg rig.svg] [pipeline options] [--quiet]`: the main job.
+//! `reebrig rig MESH [-o rig.glb] [--bvh rig.bvh] [--json rig.json] [--rig-txt
+//! rig.txt] [--ply rig.ply] [--svg rig.svg] [pipeline options] [--quiet]`: the
+//! main job.
 
 use super::pipeline::PipelineArgs;
 use super::skeleton::{skeleton_json, write_skeleton_svg};
 use crate::{Ctx, Failure};
 use indicatif::{ProgressBar, ProgressStyle};
 use reebrig::export::{ExportOptions, Rig as ExportRig, bvh, glb, json, ply};
+use reebrig::io::rignet::{SkeletonRig, write_rig_text};
 use reebrig::mesh::RawMesh;
 use reebrig::rig::{Rig, RigOptions, Stage, WeightMethod, rig};
 use reebrig::skin::SkinWeights;
@@ -32,6 +34,11 @@ pub struct Args {
     /// Also write the skeleton and weights as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Also write the rig in RigNet's text format (joints, root, hier, one
+    /// skin line per vertex of MESH), in MESH's own coordinates and units
+    /// whatever --up and --scale say, so it overlays the mesh as read.
+    #[arg(long, value_name = "FILE")]
+    pub rig_txt: Option<PathBuf>,
     /// Also write the mesh coloured by main bone (PLY).
     #[arg(long)]
     pub ply: Option<PathBuf>,
@@ -121,6 +128,13 @@ pub fn write_outputs(
         let morph = serde_json::to_value(&r.morphology).map_err(Failure::internal)?;
         json::write_json_with(p, &er, eo, &[("symmetry", &sym), ("morphology", &morph)])
             .map_err(Failure::output)?;
+    }
+    if let Some(p) = &extra.rig_txt {
+        // The skeleton and the weights are in the mesh's own frame (one row
+        // per vertex as read); RigNet's files are read over the mesh as is.
+        let text = SkeletonRig::from_skeleton(r.skeleton(), Some(&r.weights))
+            .map_err(Failure::internal)?;
+        write_rig_text(p, &text).map_err(Failure::output)?;
     }
     if let Some(p) = &extra.ply {
         ply::write_ply(p, &er, eo).map_err(Failure::output)?;

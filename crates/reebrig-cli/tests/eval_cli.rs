@@ -3,8 +3,7 @@
 //! procedural quadruped (its true skeleton as the reference) and a broken
 //! character that must not stop the run.
 
-mod common;
-use common::{RunOk, reebrig, tmp_dir};
+use crate::common::{RunOk, reebrig, tmp_dir};
 use std::path::Path;
 
 const KEYS: [&str; 10] = [

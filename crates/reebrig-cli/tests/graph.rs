@@ -1,8 +1,7 @@
 //! `reebrig graph`: JSON keys and values on the built-in torus, the SVG
 //! file, exit codes on bad input.
 
-mod common;
-use common::{RunOk, reebrig, tmp_dir};
+use crate::common::{RunOk, reebrig, tmp_dir};
 
 #[test]
 fn graph_json_of_the_built_in_torus() {

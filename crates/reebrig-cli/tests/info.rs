@@ -1,8 +1,7 @@
 //! `reebrig info` end to end: the JSON keys, the demo shape, a soup with a
 //! bow tie written by the test, and the exit code on unreadable input.
 
-mod common;
-use common::{RunOk, reebrig};
+use crate::common::{RunOk, reebrig};
 
 const KEYS: [&str; 12] = [
     "vertices",

@@ -1,8 +1,7 @@
 //! The command line itself: a bad value exits 2 and says what is
 //! expected, `-q/--quiet` is taken by every subcommand.
 
-mod common;
-use common::{RunOk, reebrig, tmp_dir};
+use crate::common::{RunOk, reebrig, tmp_dir};
 
 /// Runs `reebrig ARGS` expecting exit code 2; returns its stderr.
 fn usage_error(args: &[&str]) -> String {

@@ -1,7 +1,6 @@
 //! `reebrig demo-rig` and `reebrig pose` end to end.
 
-mod common;
-use common::{assert_exit, reebrig, tmp_dir};
+use crate::common::{assert_exit, reebrig, tmp_dir};
 
 use std::path::Path;
 use std::process::Output;

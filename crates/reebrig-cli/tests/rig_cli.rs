@@ -2,8 +2,7 @@
 //! files written, the JSON keys outside tools read, exit codes, and no
 //! partial output on failure.
 
-mod common;
-use common::{RunOk, ok_in, read_json, reebrig, run_in, tmp_dir};
+use crate::common::{RunOk, ok_in, read_json, reebrig, run_in, tmp_dir};
 use std::path::Path;
 
 /// Rigs the demo quietly in `d` (GLB at its default path), writing the

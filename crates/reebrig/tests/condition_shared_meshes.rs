@@ -3,8 +3,9 @@
 //!
 //! Ignored: it needs the collection (`common`).
 
+use crate::common;
+
 use reebrig::mesh::{ConditionOptions, RawMesh, analyze, condition};
-mod common;
 
 #[test]
 #[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]

@@ -5,12 +5,13 @@
 //! default options; those closed after conditioning are used.
 //! Ignored: they need the collection (`common`).
 
+use crate::common;
+
 use reebrig::field::critical::{CriticalKind, classify_all};
 use reebrig::field::features::{BoundaryValues, FeatureOptions, auto_features};
 use reebrig::field::harmonic::HarmonicSolver;
 use reebrig::field::laplacian::{Laplacian, LaplacianKind};
 use reebrig::mesh::{ConditionOptions, ManifoldMesh, VertexId, condition};
-mod common;
 
 fn spurious(m: &ManifoldMesh, kind: LaplacianKind) -> Option<(usize, usize, usize)> {
     let feats = auto_features(m, None, &FeatureOptions::default()).ok()?;

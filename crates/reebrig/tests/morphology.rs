@@ -4,7 +4,7 @@
 //! rotation, scale, re-indexing and a new pose. The last tests read the shared
 //! quadrupeds and bipeds (`#[ignore]`d: they need the shared mesh collection).
 
-mod common;
+use crate::common;
 
 use reebrig::mesh::{RawMesh, vec3};
 use reebrig::morphology::{Class, NameStyle};

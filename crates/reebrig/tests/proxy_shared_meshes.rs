@@ -10,7 +10,7 @@
 //! (template), by either path, no vertex of a lower leg (its largest weight
 //! on a knee or elbow subtree) has any weight on another leg.
 
-mod common;
+use crate::common;
 
 use reebrig::proxy::ProxyPolicy;
 use reebrig::rig::{RigOptions, rig};

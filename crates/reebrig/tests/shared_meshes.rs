@@ -3,7 +3,7 @@
 //! triangles after fan triangulation, `non_tri_faces` = polygons with more
 //! than 3 corners). Ignored: it needs the collection (`common`).
 
-mod common;
+use crate::common;
 
 #[test]
 #[ignore = "needs ../shared/meshes or $REEBRIG_SHARED_MESHES: .ci/run runs it in release"]

@@ -175,11 +175,11 @@ fn rig_above_the_vertex_budget_takes_the_proxy_and_says_so() {
 }
 
 /// `--rig-txt` writes RigNet's format: the joints of the JSON in the same
-/// order, in the mesh's own units whatever `--scale` says (the JSON is
-/// scaled), one skin line per vertex with weights summing to 1, one root,
-/// and a `hier` line per other joint.
+/// order, both in the mesh's own frame whatever `--scale` and `--up` say
+/// (the JSON of the same rig without them), one skin line per vertex with
+/// weights summing to 1, one root, and a `hier` line per other joint.
 #[test]
-fn rig_txt_lists_the_joints_in_mesh_units_and_a_skin_line_per_vertex() {
+fn rig_txt_and_json_list_the_joints_in_mesh_units_and_a_skin_line_per_vertex() {
     let d = tmp_dir("rigtxt");
     ok_in(
         &d,
@@ -188,12 +188,17 @@ fn rig_txt_lists_the_joints_in_mesh_units_and_a_skin_line_per_vertex() {
             "-q",
             "--scale",
             "2",
+            "--up",
+            "z",
             "--json",
             "r.json",
             "--rig-txt",
             "r.txt",
         ],
     );
+    let plain = tmp_dir("rigtxt-plain");
+    ok_in(&plain, &["rig", "-q", "--json", "r.json"]);
+    let unframed = read_json(&plain.join("r.json"));
     let js = read_json(&d.join("r.json"));
     let joints = js["joints"].as_array().unwrap();
     let text = std::fs::read_to_string(d.join("r.txt")).unwrap();
@@ -203,12 +208,13 @@ fn rig_txt_lists_the_joints_in_mesh_units_and_a_skin_line_per_vertex() {
         .collect();
     let txt_joints: Vec<&Vec<&str>> = lines.iter().filter(|l| l[0] == "joints").collect();
     assert_eq!(txt_joints.len(), joints.len());
+    assert_eq!(js["joints"], unframed["joints"], "--up/--scale moved the JSON");
     for (t, j) in txt_joints.iter().zip(joints) {
         assert_eq!(t[1], j["name"].as_str().unwrap());
         for k in 0..3 {
-            let in_mesh: f64 = t[2 + k].parse().unwrap();
-            let scaled = j["position"][k].as_f64().unwrap();
-            assert!((2.0 * in_mesh - scaled).abs() < 1e-4, "{t:?} vs {j}");
+            let in_txt: f64 = t[2 + k].parse().unwrap();
+            let in_json = j["position"][k].as_f64().unwrap();
+            assert!((in_txt - in_json).abs() < 1e-4, "{t:?} vs {j}");
         }
     }
     assert_eq!(lines.iter().filter(|l| l[0] == "root").count(), 1);

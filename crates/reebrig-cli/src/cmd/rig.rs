@@ -31,7 +31,8 @@ pub struct Args {
     /// Add the test animation to the BVH.
     #[arg(long)]
     pub bvh_animation: bool,
-    /// Also write the skeleton and weights as JSON.
+    /// Also write the skeleton and weights as JSON, in MESH's own
+    /// coordinates and units whatever --up and --scale say (as --rig-txt).
     #[arg(long)]
     pub json: Option<PathBuf>,
     /// Also write the rig in RigNet's text format (joints, root, hier, one
@@ -48,10 +49,11 @@ pub struct Args {
     /// Skin weights.
     #[arg(long, value_enum, default_value_t = WeightsArg::Heat)]
     pub weights: WeightsArg,
-    /// The mesh's up axis.
+    /// The mesh's up axis (the GLB, BVH and PLY are turned to +Y up).
     #[arg(long, value_enum, default_value_t = UpArg::Y)]
     pub up: UpArg,
-    /// Scale applied to the files written (0.01 turns centimetres into metres).
+    /// Scale applied to the GLB, BVH and PLY (0.01 turns centimetres into
+    /// metres); --json and --rig-txt stay in MESH's units.
     #[arg(long, default_value_t = 1.0, value_parser = parse_scale)]
     pub scale: f64,
 }
@@ -126,7 +128,9 @@ pub fn write_outputs(
     if let Some(p) = &extra.json {
         let sym = skeleton_json(r)["symmetry"].clone();
         let morph = serde_json::to_value(&r.morphology).map_err(Failure::internal)?;
-        json::write_json_with(p, &er, eo, &[("symmetry", &sym), ("morphology", &morph)])
+        // As --rig-txt: in the mesh's own frame, so it overlays the mesh as
+        // read (RigNet's convention); only the GLB, BVH and PLY are framed.
+        json::write_json_with(p, &er, &ExportOptions::default(), &[("symmetry", &sym), ("morphology", &morph)])
             .map_err(Failure::output)?;
     }
     if let Some(p) = &extra.rig_txt {

@@ -208,7 +208,10 @@ fn rig_txt_and_json_list_the_joints_in_mesh_units_and_a_skin_line_per_vertex() {
         .collect();
     let txt_joints: Vec<&Vec<&str>> = lines.iter().filter(|l| l[0] == "joints").collect();
     assert_eq!(txt_joints.len(), joints.len());
-    assert_eq!(js["joints"], unframed["joints"], "--up/--scale moved the JSON");
+    assert_eq!(
+        js["joints"], unframed["joints"],
+        "--up/--scale moved the JSON"
+    );
     for (t, j) in txt_joints.iter().zip(joints) {
         assert_eq!(t[1], j["name"].as_str().unwrap());
         for k in 0..3 {

@@ -1,6 +1,6 @@
 //! Export and posing speed: GLB / BVH / JSON / PLY bytes and LBS / DQS of a
 //! capsule rig (icosphere stretched along +Y, 3-joint chain, nearest-bone
-//! weights) at 40k and 160k vertices. Run with `nice cargo bench --bench export`.
+//! weights) at 40k and 160k vertices. Run with `nice cargo bench -p reebrig --features bench --bench export`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use reebrig::export::{ExportOptions, Rig, bvh, glb, json, ply};

@@ -3,8 +3,8 @@
 //! field, on the armadillo of ../shared/meshes subdivided 0-3 times (14.6k,
 //! 58k, 233k, 932k vertices; icosphere 10k-655k when the folder is absent).
 //!
-//! - `cargo bench --bench field`: criterion on the two small sizes.
-//! - `REEBRIG_BENCH_ONESHOT=1 cargo bench --bench field`: one timed run of
+//! - `cargo bench -p reebrig --features bench --bench field`: criterion on the two small sizes.
+//! - `REEBRIG_BENCH_ONESHOT=1 cargo bench -p reebrig --features bench --bench field`: one timed run of
 //!   every step at every size (up to `REEBRIG_BENCH_MAX` vertices, default
 //!   1.1M), printed as a markdown table with the peak resident memory, and
 //!   faer's simplicial factorization beside the supernodal one.

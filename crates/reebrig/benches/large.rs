@@ -9,7 +9,7 @@
 //! `../shared`; with it, the shared elephant split to 2.7M vertices is
 //! added. Above the vertex budget every one takes the proxy path.
 //!
-//! `RAYON_NUM_THREADS=1 nice cargo bench --bench large` for the one-core
+//! `RAYON_NUM_THREADS=1 nice cargo bench -p reebrig --features bench --bench large` for the one-core
 //! figures; `REEBRIG_LARGE_SIZES=100000,2000000` picks the sizes. Each
 //! size runs once (a 2M-vertex job takes seconds); "first pass" is the
 //! pass thrown away when the morphology reruns the pipeline with the

@@ -4,7 +4,7 @@
 //! linear blend skinning, and the stretch `| |e'| / |e| - 1 |` of the mesh
 //! edges within 10 % of the bounding-box diagonal of the joint is measured.
 //!
-//! Run: `cargo bench --bench pose_stretch [-- MESH...]` (without meshes:
+//! Run: `cargo bench -p reebrig --features bench --bench pose_stretch [-- MESH...]` (without meshes:
 //! the procedural creatures). Prints a Markdown table.
 
 use reebrig::mesh::{RawMesh, vec3};

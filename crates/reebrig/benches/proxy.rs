@@ -2,7 +2,7 @@
 //! quadruped with two separate eyes, so `--proxy auto` takes the proxy)
 //! from OBJ bytes to skinned GLB bytes; the proxy alone against its grid
 //! resolution. Run with
-//! `nice cargo bench --bench proxy` (set `RAYON_NUM_THREADS=1` for the
+//! `nice cargo bench -p reebrig --features bench --bench proxy` (set `RAYON_NUM_THREADS=1` for the
 //! one-core figure). Measured on a shared 2-core machine, one thread,
 //! load 2.5: OBJ to GLB 0.56 s; the proxy alone 0.37 s at resolution 128.
 //! The proxy's time grows as about res^1.8 (4.3k / 9.5k / 16.9k / 38k /

@@ -5,7 +5,7 @@
 //! Reports vertices per second (criterion throughput) and, once per mesh,
 //! the working memory per vertex.
 //!
-//! Run: `nice cargo bench -p reebrig --bench reeb`; `REEB_BENCH_MAX=N`
+//! Run: `nice cargo bench -p reebrig --features bench --bench reeb`; `REEB_BENCH_MAX=N`
 //! skips meshes above N vertices (default 200000; the single-run table
 //! of `reeb_cpu` covers the larger ones).
 

@@ -8,7 +8,7 @@
 //! the genus-0 icospheres, the sweep on the tori), `general` forces the
 //! sweep with dynamic connectivity ([`reeb_graph_general`]).
 //!
-//! Run: `nice cargo bench -p reebrig --bench reeb_cpu`; `REEB_BENCH_MAX=N`
+//! Run: `nice cargo bench -p reebrig --features bench --bench reeb_cpu`; `REEB_BENCH_MAX=N`
 //! skips meshes above N vertices (default 3000000), `REEB_BENCH_GENERAL=0`
 //! skips the (slow) general path on the icospheres.
 

@@ -3,9 +3,9 @@
 //! when `../shared` is beside the checkout, on the 52k-vertex TOSCA
 //! michael and the 42k-vertex elephant.
 //!
-//! - `nice cargo bench --bench rig`: criterion on the whole job (load to
+//! - `nice cargo bench -p reebrig --features bench --bench rig`: criterion on the whole job (load to
 //!   GLB bytes) for the ~50k-vertex quadruped and michael.
-//! - `REEBRIG_BENCH_ONESHOT=1 nice cargo bench --bench rig`: every mesh,
+//! - `REEBRIG_BENCH_ONESHOT=1 nice cargo bench -p reebrig --features bench --bench rig`: every mesh,
 //!   the median of five runs of every stage (read, the first pass when
 //!   the morphology reran the pipeline with the head as source, the
 //!   stages of [`reebrig::rig::Rig::timings`], GLB bytes), printed as a markdown

@@ -4,7 +4,7 @@
 //! one proxy with every vertex as read skinned, the piece policies.
 
 use reebrig::mesh::RawMesh;
-use reebrig::proxy::{PathKind, Pieces, ProxyPolicy};
+use reebrig::proxy::{PathKind, Pieces, ProxyOptions, ProxyPolicy};
 use reebrig::rig::{Rig, RigOptions, rig};
 use reebrig::shapes::{CreatureParams, icosphere, quadruped, sphere_with_holes};
 use reebrig::skeleton::{JointId, Skeleton};
@@ -120,12 +120,21 @@ fn no_weight_crosses_legs(c: &reebrig::shapes::Creature, m: &RawMesh, rigs: &[&R
     }
 }
 
+/// Open and multi-component soups take the proxy (a coarse grid: what is
+/// checked is the path and the pieces, not the proxy's detail).
 #[test]
 fn open_and_multi_component_soups_rig_through_one_proxy() {
+    let coarse = RigOptions {
+        proxy_options: ProxyOptions {
+            resolution: 64,
+            ..ProxyOptions::default()
+        },
+        ..RigOptions::default()
+    };
     // A sphere with holes: open, so auto takes the proxy.
     let s = sphere_with_holes(3, 3);
     let m = RawMesh::from(&s);
-    let r = rig(&m, &RigOptions::default(), &mut |_| {}).unwrap();
+    let r = rig(&m, &coarse, &mut |_| {}).unwrap();
     assert_eq!(r.path.kind, PathKind::Proxy);
     assert!(r.path.reason.contains("boundary"), "{}", r.path.reason);
     assert!(r.warnings.iter().any(|w| w.contains("proxy path")));
@@ -150,7 +159,7 @@ fn open_and_multi_component_soups_rig_through_one_proxy() {
         non_triangle_faces: 0,
     };
     let small: Vec<usize> = (2 * a.num_vertices()..3 * a.num_vertices()).collect();
-    let r = rig(&soup, &RigOptions::default(), &mut |_| {}).unwrap();
+    let r = rig(&soup, &coarse, &mut |_| {}).unwrap();
     assert_eq!(r.path.kind, PathKind::Proxy);
     assert!(r.path.reason.contains("3 components"), "{}", r.path.reason);
     let proxy = r.proxy.as_ref().unwrap();
@@ -163,7 +172,7 @@ fn open_and_multi_component_soups_rig_through_one_proxy() {
     // Ignored piece: bound to the root, and not in the proxy.
     let opts = RigOptions {
         pieces: Pieces::Ignore,
-        ..RigOptions::default()
+        ..coarse
     };
     let ri = rig(&soup, &opts, &mut |_| {}).unwrap();
     let root = ri

@@ -130,8 +130,13 @@ pub fn write_outputs(
         let morph = serde_json::to_value(&r.morphology).map_err(Failure::internal)?;
         // As --rig-txt: in the mesh's own frame, so it overlays the mesh as
         // read (RigNet's convention); only the GLB, BVH and PLY are framed.
-        json::write_json_with(p, &er, &ExportOptions::default(), &[("symmetry", &sym), ("morphology", &morph)])
-            .map_err(Failure::output)?;
+        json::write_json_with(
+            p,
+            &er,
+            &ExportOptions::default(),
+            &[("symmetry", &sym), ("morphology", &morph)],
+        )
+        .map_err(Failure::output)?;
     }
     if let Some(p) = &extra.rig_txt {
         // The skeleton and the weights are in the mesh's own frame (one row

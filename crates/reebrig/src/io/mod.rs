@@ -45,8 +45,9 @@
 //! numbering (a face is a polygon of the file, before triangulation).
 //!
 //! **Errors.** Every [`ReadError`] names the file and a [`Place`] (line,
-//! byte offset, element) and says what to do. Bad input never panics (a
-//! proptest and one fuzz target per reader check it).
+//! byte offset, element) and says what to do. Bad input never panics (seeded
+//! random and mutated inputs in the tests, and one fuzz target per reader,
+//! check it).
 //!
 //! **Memory.** The file is read whole; a [`RawMesh`] costs 24 bytes per
 //! vertex plus 12 per triangle (about 48 bytes per vertex for a closed

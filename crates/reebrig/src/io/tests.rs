@@ -978,41 +978,66 @@ fn every_seed_reads() {
     }
 }
 
+/// Random input never panics a reader: random byte strings, and the valid
+/// seed files mutated by a few random edits (overwrite, insert or delete a
+/// byte, put a digit or a separator) and cut short. Seeded, so every run
+/// reads the same cases; the fuzz targets (`fuzz/`) search the same space
+/// without a budget.
 mod no_panic {
     use super::*;
-    use proptest::prelude::*;
+    use crate::field::testutil::Rng;
 
-    proptest! {
-        #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    /// A uniform index below `n` (`n > 0`).
+    fn below(rng: &mut Rng, n: usize) -> usize {
+        ((rng.next() * n as f64) as usize).min(n - 1)
+    }
 
-        #[test]
-        fn random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
-            read_all_ways(&bytes);
+    /// Reads `bytes` every way, naming the case and the input on a panic.
+    fn check(case: usize, bytes: &[u8]) {
+        if std::panic::catch_unwind(|| read_all_ways(bytes)).is_err() {
+            panic!(
+                "case {case}: a reader panicked on {:?}",
+                String::from_utf8_lossy(bytes)
+            );
         }
+    }
 
-        #[test]
-        fn mutated_valid_files(
-            seed in 0usize..10,
-            edits in proptest::collection::vec((any::<proptest::sample::Index>(), any::<u8>(), 0u8..4), 1..8),
-            cut in any::<proptest::sample::Index>(),
-            do_cut in any::<bool>(),
-        ) {
-            let mut b = seeds().swap_remove(seed);
-            for (at, byte, op) in edits {
-                if b.is_empty() { break; }
-                let i = at.index(b.len());
-                match op {
+    #[test]
+    fn random_bytes() {
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        for case in 0..128 {
+            let len = below(&mut rng, 600);
+            let bytes: Vec<u8> = (0..len).map(|_| below(&mut rng, 256) as u8).collect();
+            check(case, &bytes);
+        }
+    }
+
+    #[test]
+    fn mutated_valid_files() {
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let seeds = seeds();
+        for case in 0..256 {
+            let mut b = seeds[case % seeds.len()].clone();
+            for _ in 0..1 + below(&mut rng, 7) {
+                if b.is_empty() {
+                    break;
+                }
+                let i = below(&mut rng, b.len());
+                let byte = below(&mut rng, 256) as u8;
+                match below(&mut rng, 4) {
                     0 => b[i] = byte,
                     1 => b.insert(i, byte),
-                    2 => { b.remove(i); }
+                    2 => {
+                        b.remove(i);
+                    }
                     _ => b[i] = b"0123456789-. \n/e"[usize::from(byte) % 16],
                 }
             }
-            if do_cut && !b.is_empty() {
-                let n = cut.index(b.len());
+            if rng.next() < 0.5 && !b.is_empty() {
+                let n = below(&mut rng, b.len());
                 b.truncate(n);
             }
-            read_all_ways(&b);
+            check(case, &b);
         }
     }
 }

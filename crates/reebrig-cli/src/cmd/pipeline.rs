@@ -8,6 +8,10 @@ use reebrig::field::laplacian::LaplacianKind;
 use reebrig::mesh::RawMesh;
 use reebrig::morphology::{HeadChoice, NameStyle, Template};
 use reebrig::proxy::{Pieces, ProxyPolicy};
+use reebrig::rig::named::{
+    self, parse_features, parse_non_negative, parse_point, parse_sigma, parse_source,
+    parse_subdivide, parse_unit,
+};
 use reebrig::rig::{Features, RigOptions, Source};
 use std::path::{Path, PathBuf};
 
@@ -145,114 +149,9 @@ pub struct PipelineArgs {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Alpha(pub Option<f64>);
 
-/// A point `x:y:z` of three finite numbers.
-pub fn parse_point(s: &str) -> Result<[f64; 3], String> {
-    let v: Option<Vec<f64>> = s.split(':').map(|x| x.trim().parse().ok()).collect();
-    match v.as_deref() {
-        Some(&[x, y, z]) if [x, y, z].iter().all(|c| c.is_finite()) => Ok([x, y, z]),
-        _ => Err(format!("{s:?} is not a point x:y:z")),
-    }
-}
-
-/// A comma-separated list of items parsed by `item`.
-fn parse_list<T>(s: &str, item: impl Fn(&str) -> Result<T, String>) -> Result<Vec<T>, String> {
-    s.split(',').map(|p| item(p.trim())).collect()
-}
-
-/// A vertex id.
-fn parse_vertex(s: &str) -> Result<u32, String> {
-    s.trim()
-        .parse()
-        .map_err(|_| format!("{s:?} is not a vertex id"))
-}
-
-/// `auto`, a list of vertex ids, or a list of points `x:y:z`.
-pub fn parse_features(s: &str) -> Result<Features, String> {
-    match s.trim() {
-        "auto" => Ok(Features::Auto),
-        list if list.contains(':') => parse_list(list, parse_point).map(Features::Points),
-        list => parse_list(list, parse_vertex).map(Features::Vertices),
-    }
-}
-
-/// A vertex id or a point `x:y:z`.
-pub fn parse_source(s: &str) -> Result<Source, String> {
-    if s.contains(':') {
-        parse_point(s).map(Source::Point)
-    } else {
-        parse_vertex(s)
-            .map(Source::Vertex)
-            .map_err(|_| format!("{s:?} is not a vertex id or a point x:y:z"))
-    }
-}
-
-/// `auto` or a number in [0, 1].
+/// `auto` or a number in [0, 1] (the library's parser, as [`Alpha`]).
 pub fn parse_alpha(s: &str) -> Result<Alpha, String> {
-    if s == "auto" {
-        return Ok(Alpha(None));
-    }
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| (0.0..=1.0).contains(x))
-        .map(|a| Alpha(Some(a)))
-        .ok_or_else(|| format!("{s:?}: use auto or a number in [0, 1]"))
-}
-
-/// A number in [0, 1].
-pub fn parse_unit(s: &str) -> Result<f64, String> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| (0.0..=1.0).contains(x))
-        .ok_or_else(|| format!("{s:?}: use a number in [0, 1]"))
-}
-
-/// A finite number >= 0.
-pub fn parse_non_negative(s: &str) -> Result<f64, String> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| *x >= 0.0 && x.is_finite())
-        .ok_or_else(|| format!("{s:?}: use a number >= 0"))
-}
-
-/// A number in [0, 0.5).
-fn parse_sigma(s: &str) -> Result<f64, String> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| (0.0..0.5).contains(x))
-        .ok_or_else(|| format!("{s:?}: use a number in [0, 0.5)"))
-}
-
-/// `none`, `auto`, `gamma=G` (G in (0, 1]), `joints=N` (N up to 10000) or
-/// `arcs=I,J,...`.
-pub fn parse_subdivide(s: &str) -> Result<Subdivide, String> {
-    let sub = s.trim();
-    if sub == "none" {
-        Ok(Subdivide::None)
-    } else if sub == "auto" {
-        Ok(Subdivide::Auto)
-    } else if let Some(g) = sub.strip_prefix("gamma=") {
-        g.parse::<f64>()
-            .ok()
-            .filter(|x| *x > 0.0 && *x <= 1.0)
-            .map(Subdivide::Gamma)
-            .ok_or_else(|| format!("gamma={g}: use a number in (0, 1]"))
-    } else if let Some(n) = sub.strip_prefix("joints=") {
-        n.parse()
-            .ok()
-            .filter(|&x: &usize| x <= 10_000)
-            .map(Subdivide::Joints)
-            .ok_or_else(|| format!("joints={n}: use a count up to 10000"))
-    } else if let Some(list) = sub.strip_prefix("arcs=") {
-        parse_list(list, |a| {
-            a.parse()
-                .map_err(|_| format!("arcs: {a:?} is not an arc id"))
-        })
-        .map(Subdivide::Arcs)
-    } else {
-        Err(format!(
-            "{sub:?}: use none, auto, gamma=G, joints=N or arcs=I,J"
-        ))
-    }
+    named::parse_alpha(s).map(Alpha)
 }
 
 impl PipelineArgs {

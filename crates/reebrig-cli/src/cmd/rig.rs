@@ -3,12 +3,13 @@
 //! main job.
 
 use super::pipeline::PipelineArgs;
-use super::skeleton::{skeleton_json, write_skeleton_svg};
+use super::skeleton::write_skeleton_svg;
 use crate::{Ctx, Failure};
 use indicatif::{ProgressBar, ProgressStyle};
 use reebrig::export::{ExportOptions, Rig as ExportRig, bvh, glb, json, ply};
 use reebrig::io::rignet::{SkeletonRig, write_rig_text};
 use reebrig::mesh::RawMesh;
+use reebrig::rig::named::parse_scale;
 use reebrig::rig::{Rig, RigOptions, Stage, WeightMethod, rig};
 use reebrig::skin::SkinWeights;
 use std::io::IsTerminal;
@@ -76,14 +77,6 @@ pub enum UpArg {
     Z,
 }
 
-/// A finite number > 0.
-fn parse_scale(s: &str) -> Result<f64, String> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite() && *x > 0.0)
-        .ok_or_else(|| format!("{s:?}: use a positive number"))
-}
-
 /// The rig's weights as the export type.
 pub fn export_weights(r: &Rig) -> Result<SkinWeights, Failure> {
     SkinWeights::from_sparse(&r.weights, r.skeleton().len()).map_err(Failure::internal)
@@ -98,6 +91,17 @@ pub fn export_options(args: &Args) -> ExportOptions {
         },
         scale: args.scale,
     }
+}
+
+/// The library's options from the flags of `reebrig rig`.
+pub fn rig_options(args: &Args) -> RigOptions {
+    let mut opts = args.pipeline.options();
+    opts.weights = match args.weights {
+        WeightsArg::Heat => WeightMethod::Heat,
+        WeightsArg::Blend => WeightMethod::Blend,
+        WeightsArg::Rigid => WeightMethod::Rigid,
+    };
+    opts
 }
 
 /// Writes every file asked for; the GLB always.
@@ -124,7 +128,7 @@ pub fn write_outputs(
         bvh::write_bvh(p, &er, eo, &bo).map_err(Failure::output)?;
     }
     if let Some(p) = &extra.json {
-        let sym = skeleton_json(r)["symmetry"].clone();
+        let sym = r.symmetry_json();
         let morph = serde_json::to_value(&r.morphology).map_err(Failure::internal)?;
         json::write_json_with(p, &er, eo, &[("symmetry", &sym), ("morphology", &morph)])
             .map_err(Failure::output)?;
@@ -222,12 +226,7 @@ pub fn summary(name: &str, r: &Rig, out: &Path, seconds: f64) -> String {
 
 /// Runs `reebrig rig`.
 pub fn run(mut args: Args, ctx: &Ctx) -> Result<(), Failure> {
-    let mut opts = args.pipeline.options();
-    opts.weights = match args.weights {
-        WeightsArg::Heat => WeightMethod::Heat,
-        WeightsArg::Blend => WeightMethod::Blend,
-        WeightsArg::Rigid => WeightMethod::Rigid,
-    };
+    let opts = rig_options(&args);
     let (raw, name) = args.pipeline.load()?;
     let out = args.output.take().unwrap_or_else(|| {
         let stem = args
@@ -248,4 +247,60 @@ pub fn run(mut args: Args, ctx: &Ctx) -> Result<(), Failure> {
         println!("{}", summary(&name, &r, &out, seconds));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+    use reebrig::rig::named::{NamedOptions, OPTIONS};
+
+    #[derive(Parser)]
+    struct Cmd {
+        #[command(flatten)]
+        args: Args,
+    }
+
+    /// The options of `reebrig rig FLAGS` and of the library's named
+    /// options given the same names and values.
+    fn both(pairs: &[(&str, &str)]) -> ((RigOptions, ExportOptions), (RigOptions, ExportOptions)) {
+        let mut argv = vec!["rig".to_string()];
+        for (k, v) in pairs {
+            argv.push(format!("--{k}"));
+            argv.push(v.to_string());
+        }
+        let cmd = Cmd::try_parse_from(&argv).unwrap_or_else(|e| panic!("{argv:?}: {e}"));
+        let named = NamedOptions::from_pairs(pairs.iter().copied()).unwrap();
+        (
+            (rig_options(&cmd.args), export_options(&cmd.args)),
+            (named.rig, named.export),
+        )
+    }
+
+    #[test]
+    fn the_flags_and_the_named_options_agree() {
+        let (cli, lib) = both(&[]);
+        assert_eq!(cli, lib, "defaults");
+        for o in OPTIONS {
+            if let Some(d) = o.default {
+                let (cli, lib) = both(&[(o.name, d)]);
+                assert_eq!(cli, lib, "{} = {d}", o.name);
+            }
+        }
+        for pairs in [
+            &[("features", "3,1,2"), ("source", "5")][..],
+            &[("features", "0:1:2,3:4:5"), ("head", "1:1:1")],
+            &[("head", "4"), ("template", "biped"), ("names", "mixamo")],
+            &[("laplacian", "cotan"), ("alpha", "0.25"), ("beta", "0.5")],
+            &[("laplacian", "delaunay"), ("spatial-beta", "0"), ("sigma", "0.2")],
+            &[("subdivide", "gamma=0.3"), ("root", "0:-1:2")],
+            &[("subdivide", "arcs=1,4"), ("proxy", "always"), ("pieces", "ignore")],
+            &[("proxy", "never"), ("proxy-resolution", "256"), ("vertex-budget", "5")],
+            &[("template", "none"), ("weights", "blend"), ("up", "z"), ("scale", "0.01")],
+            &[("template", "quadruped"), ("weights", "rigid"), ("subdivide", "auto")],
+        ] {
+            let (cli, lib) = both(pairs);
+            assert_eq!(cli, lib, "{pairs:?}");
+        }
+    }
 }

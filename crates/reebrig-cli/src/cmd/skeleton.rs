@@ -36,25 +36,9 @@ pub fn skeleton_json(r: &Rig) -> serde_json::Value {
             })
         })
         .collect();
-    let e = &r.embedded;
-    // Symmetry in joint indices.
-    let axis: Vec<u32> = (0..sk.len() as u32)
-        .filter(|&j| {
-            let (n, a) = (e.joint_node[j as usize], e.joint_arc[j as usize]);
-            n.is_some_and(|n| e.symmetry.axis_nodes.contains(&n))
-                || a.is_some_and(|a| e.symmetry.axis_arcs.contains(&a))
-        })
-        .collect();
-    let twins: Vec<[u32; 2]> = sk
-        .joints()
-        .iter()
-        .enumerate()
-        .filter_map(|(i, j)| j.twin.filter(|t| t.idx() > i).map(|t| [i as u32, t.0]))
-        .collect();
-    let rotational: Vec<usize> = e.symmetry.rotational.iter().map(|c| c.arcs.len()).collect();
     json!({
         "joints": joints,
-        "symmetry": { "axis": axis, "twins": twins, "rotational": rotational },
+        "symmetry": r.symmetry_json(),
         "leaves": sk.leaves().len(),
         "loops": r.graph.loops(),
         "warnings": r.warnings,

@@ -80,6 +80,8 @@ mod base;
 mod finish;
 mod front;
 mod head;
+pub mod named;
+mod report;
 mod rigger;
 mod shape;
 mod tips;

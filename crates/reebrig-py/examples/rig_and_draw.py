@@ -21,7 +21,7 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 import reebrig  # noqa: E402
 
 # (title, horizontal axis, vertical axis) of each view, Y up.
-VIEWS = [("front", 0, 1), ("side", 2, 1), ("top", 0, 2)]
+VIEWS = [("front (x, y)", 0, 1), ("side (z, y)", 2, 1), ("top (x, z)", 0, 2)]
 
 
 def draw(ax, V, F, rig, title, h, v):

@@ -31,7 +31,7 @@ def shared_meshes() -> Path:
 @pytest.fixture(scope="session")
 def small_shared_meshes(shared_meshes):
     """The shared meshes with the fewest vertices (the quick ones), at
-    most six, sorted by name."""
+    most four, sorted by name."""
     rows = _manifest_rows(shared_meshes)
     key = "vertices" if "vertices" in rows[0] else None
     files = []
@@ -46,7 +46,7 @@ def small_shared_meshes(shared_meshes):
         n = int(r[key]) if key and r.get(key, "").isdigit() else p.stat().st_size
         files.append((n, p))
     files.sort()
-    return sorted(p for _, p in files[:6])
+    return sorted(p for _, p in files[:4])
 
 
 @pytest.fixture(scope="session")

@@ -3,7 +3,6 @@ rows, a mesh over the time limit stopped while the rest go on, the files
 of the CLI."""
 
 import csv
-import json
 import os
 import subprocess
 import sys
@@ -12,6 +11,7 @@ import pytest
 
 import reebrig
 from reebrig import batch
+from rigjson import read_untimed
 from shapes import star, write_obj
 
 pa = pytest.importorskip("pyarrow")  # installed with ray[data] by ci.sh
@@ -57,7 +57,7 @@ def test_batch_of_shared_meshes_and_a_broken_file(small_shared_meshes, tmp_path)
         mine = tmp_path / f"{stem}.json"
         got = reebrig.rig_file(src / r["file"])
         got.write_json(mine)
-        assert (out / f"{stem}.json").read_bytes() == mine.read_bytes(), stem
+        assert read_untimed(out / f"{stem}.json") == read_untimed(mine), stem
         assert r["class"] == got.morphology["class"]
 
 

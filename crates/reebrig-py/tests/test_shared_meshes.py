@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import reebrig
+from rigjson import untimed
 
 OPTION_SETS = [
     ({}, []),
@@ -45,9 +46,14 @@ def test_rig_equals_the_clis_files_and_json(k, small_shared_meshes, reebrig_bin,
         cli, py = tmp_path / mesh.stem / "cli", tmp_path / mesh.stem / "py"
         cli_rig(reebrig_bin, mesh, cli, flags)
         r = py_rig(mesh, py, options)
-        for name in ("r.json", "r.glb", "r.txt", "r.bvh"):
+        for name in ("r.glb", "r.txt", "r.bvh"):
             assert (cli / name).read_bytes() == (py / name).read_bytes(), f"{mesh.name} {name}"
-        d = json.loads((cli / "r.json").read_text())
+        # The JSON: the same text but for the morphology's first-pass time.
+        d, e = (untimed(json.loads((x / "r.json").read_text())) for x in (cli, py))
+        assert d == e, mesh.name
+        strip = lambda x: [l for l in (x / "r.json").read_text().splitlines()
+                           if not l.startswith('  "morphology"')]
+        assert strip(cli) == strip(py), mesh.name
         assert [j["name"] for j in d["joints"]] == r.joint_names, mesh.name
         parents = [-1 if j["parent"] is None else j["parent"] for j in d["joints"]]
         np.testing.assert_array_equal(parents, r.parents)
@@ -55,7 +61,7 @@ def test_rig_equals_the_clis_files_and_json(k, small_shared_meshes, reebrig_bin,
         np.testing.assert_array_equal(
             np.array(d["weights"]["weights"], dtype=np.float32), r.weight_values
         )
-        assert d["morphology"] == r.morphology
+        assert d["morphology"] == untimed({"morphology": r.morphology})["morphology"]
         if not options:
             # The default frame: the JSON's positions are the rig's own.
             np.testing.assert_array_equal(np.array([j["position"] for j in d["joints"]]),

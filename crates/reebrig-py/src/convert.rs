@@ -119,7 +119,11 @@ pub fn matrix<'py, T: numpy::Element>(
 ) -> PyResult<Bound<'py, PyArray2<T>>> {
     Array2::from_shape_vec((n, k), flat)
         .map(|a| PyArray2::from_owned_array(py, a))
-        .map_err(|e| bad_input(format!("internal error: {e}; this is a bug, please report it")))
+        .map_err(|e| {
+            bad_input(format!(
+                "internal error: {e}; this is a bug, please report it"
+            ))
+        })
 }
 
 /// A JSON value as the Python object `json.loads` would give.

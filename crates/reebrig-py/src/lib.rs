@@ -81,7 +81,12 @@ fn read_mesh<'py>(
 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
     let m = detached(py, || reebrig::read_mesh(&path)).map_err(read_error)?;
     let nf = m.faces.len();
-    let faces: Vec<i64> = m.faces.into_flattened().into_iter().map(i64::from).collect();
+    let faces: Vec<i64> = m
+        .faces
+        .into_flattened()
+        .into_iter()
+        .map(i64::from)
+        .collect();
     let f = PyArray1::from_vec(py, faces).reshape([nf, 3])?;
     Ok((rows_f64(py, m.positions), f))
 }

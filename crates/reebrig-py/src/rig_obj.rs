@@ -39,7 +39,11 @@ pub struct PyRig {
 impl PyRig {
     /// Keeps what the Python object needs of a library rig (the field, the
     /// graphs and the conditioned mesh are dropped).
-    pub fn new(mesh: Mesh, r: reebrig::Rig, export: ExportOptions) -> Result<PyRig, reebrig::Error> {
+    pub fn new(
+        mesh: Mesh,
+        r: reebrig::Rig,
+        export: ExportOptions,
+    ) -> Result<PyRig, reebrig::Error> {
         let weights = Weights::from_sparse(&r.weights, r.skeleton().len())?;
         let symmetry = r.symmetry_json();
         let morphology = serde_json::to_value(&r.morphology).unwrap_or(serde_json::Value::Null);
@@ -79,8 +83,15 @@ impl PyRig {
 
     /// The JSON text `write_json` writes.
     fn json_text(&self) -> Result<String, reebrig::Error> {
-        let extra = [("symmetry", &self.symmetry), ("morphology", &self.morphology)];
-        Ok(json::json_string_with(&self.export_rig(), &self.export, &extra)?)
+        let extra = [
+            ("symmetry", &self.symmetry),
+            ("morphology", &self.morphology),
+        ];
+        Ok(json::json_string_with(
+            &self.export_rig(),
+            &self.export,
+            &extra,
+        )?)
     }
 }
 
@@ -89,13 +100,20 @@ impl PyRig {
     /// Joint names (j), unique; joint 0 is the root.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.skeleton.joints().iter().map(|j| j.name.clone()).collect()
+        self.skeleton
+            .joints()
+            .iter()
+            .map(|j| j.name.clone())
+            .collect()
     }
 
     /// Joint positions, (j, 3) float64, in the mesh's coordinates.
     #[getter]
     fn joint_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        rows_f64(py, self.skeleton.joints().iter().map(|j| j.position).collect())
+        rows_f64(
+            py,
+            self.skeleton.joints().iter().map(|j| j.position).collect(),
+        )
     }
 
     /// The parent of each joint, (j,) int64, -1 at the root.

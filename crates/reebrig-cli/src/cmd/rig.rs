@@ -292,12 +292,33 @@ mod tests {
             &[("features", "0:1:2,3:4:5"), ("head", "1:1:1")],
             &[("head", "4"), ("template", "biped"), ("names", "mixamo")],
             &[("laplacian", "cotan"), ("alpha", "0.25"), ("beta", "0.5")],
-            &[("laplacian", "delaunay"), ("spatial-beta", "0"), ("sigma", "0.2")],
+            &[
+                ("laplacian", "delaunay"),
+                ("spatial-beta", "0"),
+                ("sigma", "0.2"),
+            ],
             &[("subdivide", "gamma=0.3"), ("root", "0:-1:2")],
-            &[("subdivide", "arcs=1,4"), ("proxy", "always"), ("pieces", "ignore")],
-            &[("proxy", "never"), ("proxy-resolution", "256"), ("vertex-budget", "5")],
-            &[("template", "none"), ("weights", "blend"), ("up", "z"), ("scale", "0.01")],
-            &[("template", "quadruped"), ("weights", "rigid"), ("subdivide", "auto")],
+            &[
+                ("subdivide", "arcs=1,4"),
+                ("proxy", "always"),
+                ("pieces", "ignore"),
+            ],
+            &[
+                ("proxy", "never"),
+                ("proxy-resolution", "256"),
+                ("vertex-budget", "5"),
+            ],
+            &[
+                ("template", "none"),
+                ("weights", "blend"),
+                ("up", "z"),
+                ("scale", "0.01"),
+            ],
+            &[
+                ("template", "quadruped"),
+                ("weights", "rigid"),
+                ("subdivide", "auto"),
+            ],
         ] {
             let (cli, lib) = both(pairs);
             assert_eq!(cli, lib, "{pairs:?}");

@@ -159,7 +159,11 @@ pub enum OptionError {
 }
 
 fn option_list() -> String {
-    OPTIONS.iter().map(|o| o.name).collect::<Vec<_>>().join(", ")
+    OPTIONS
+        .iter()
+        .map(|o| o.name)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The options of [`super::rig()`] and of the files written, set by name.
@@ -235,20 +239,23 @@ impl NamedOptions {
             "subdivide" => o.embed.subdivide = parse_subdivide(v)?,
             "root" => o.embed.root = RootChoice::Near(parse_point(v)?),
             "proxy" => o.proxy = parse_proxy(v)?,
-            "pieces" => o.pieces = choice(v, &[("attach", Pieces::Attach), ("ignore", Pieces::Ignore)])?,
+            "pieces" => {
+                o.pieces = choice(v, &[("attach", Pieces::Attach), ("ignore", Pieces::Ignore)])?
+            }
             "proxy-resolution" => o.proxy_options.resolution = parse_resolution(v)?,
             "vertex-budget" => o.proxy_options.vertex_budget = parse_count(v)?,
             "template" => o.morphology.template = parse_template(v)?,
             "names" => {
                 o.morphology.names = choice(
                     v,
-                    &[("semantic", NameStyle::Semantic), ("mixamo", NameStyle::Mixamo)],
+                    &[
+                        ("semantic", NameStyle::Semantic),
+                        ("mixamo", NameStyle::Mixamo),
+                    ],
                 )?
             }
             "weights" => o.weights = parse_weights(v)?,
-            "up" => {
-                self.export.transform = choice(v, &[("y", None), ("z", Some(Z_UP_TO_Y_UP))])?
-            }
+            "up" => self.export.transform = choice(v, &[("y", None), ("z", Some(Z_UP_TO_Y_UP))])?,
             "scale" => self.export.scale = parse_scale(v)?,
             _ => return Err(format!("{name}: not an option")),
         }
@@ -512,7 +519,10 @@ mod tests {
         assert_eq!(o.export.transform, Some(Z_UP_TO_Y_UP));
         assert_eq!(o.export.scale, 0.01);
         assert_eq!(
-            NamedOptions::from_pairs([("source", "7")]).unwrap().rig.source,
+            NamedOptions::from_pairs([("source", "7")])
+                .unwrap()
+                .rig
+                .source,
             Source::Vertex(7)
         );
     }
@@ -562,7 +572,10 @@ mod tests {
         };
         let p = ProxyOptions::default();
         assert_eq!(d("proxy-resolution").parse::<u32>().unwrap(), p.resolution);
-        assert_eq!(d("vertex-budget").parse::<usize>().unwrap(), p.vertex_budget);
+        assert_eq!(
+            d("vertex-budget").parse::<usize>().unwrap(),
+            p.vertex_budget
+        );
         let r = RigOptions::default();
         assert_eq!(d("beta").parse::<f64>().unwrap(), r.simplify.beta);
         assert_eq!(d("sigma").parse::<f64>().unwrap(), r.embed.sigma);

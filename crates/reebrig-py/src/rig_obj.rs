@@ -81,7 +81,8 @@ impl PyRig {
         self.mesh.positions.len()
     }
 
-    /// The JSON text `write_json` writes.
+    /// The JSON text `write_json` writes: as `reebrig rig --json`, in the
+    /// mesh's own coordinates and units whatever `up` and `scale` say.
     fn json_text(&self) -> Result<String, reebrig::Error> {
         let extra = [
             ("symmetry", &self.symmetry),
@@ -89,7 +90,7 @@ impl PyRig {
         ];
         Ok(json::json_string_with(
             &self.export_rig(),
-            &self.export,
+            &ExportOptions::default(),
             &extra,
         )?)
     }

@@ -126,12 +126,12 @@ pub const OPTIONS: &[OptionInfo] = &[
     OptionInfo {
         name: "up",
         default: Some("y"),
-        help: "the mesh's up axis: y, or z (rotated to +Y up in the GLB, BVH and JSON written)",
+        help: "the mesh's up axis: y, or z (rotated to +Y up in the GLB, BVH and PLY written; the JSON and RigNet text stay as read)",
     },
     OptionInfo {
         name: "scale",
         default: Some("1"),
-        help: "scale applied to the GLB, BVH and JSON written (0.01 turns centimetres into metres)",
+        help: "scale applied to the GLB, BVH and PLY written (0.01 turns centimetres into metres; the JSON and RigNet text stay in the mesh's units)",
     },
 ];
 

@@ -46,6 +46,8 @@ enum Command {
     /// Compare a rig with a reference rig (RigNet's measures), or rig and
     /// compare every character of a folder.
     Eval(cmd::eval::Args),
+    /// Skin weights for a skeleton you already have (a skinned GLB).
+    Skin(cmd::skin::Args),
     /// Deform a skinned GLB by joint rotations and write the posed mesh (OBJ).
     Pose(cmd::pose::Args),
     /// Write a procedural demo rig (GLB, BVH, JSON, PLY) for development.
@@ -111,6 +113,7 @@ fn main() -> ExitCode {
         Command::Field(args) => cmd::field::run(args, &ctx),
         Command::Graph(args) => cmd::graph::run(args, &ctx),
         Command::Pose(args) => cmd::pose::run(args, &ctx),
+        Command::Skin(args) => cmd::skin::run(args, &ctx),
         Command::Eval(args) => cmd::eval::run(args, &ctx),
         Command::DemoRig(args) => cmd::demo_rig::run(args, &ctx),
     };

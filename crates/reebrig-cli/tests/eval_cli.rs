@@ -7,7 +7,7 @@ mod common;
 use common::{RunOk, reebrig, tmp_dir};
 use std::path::Path;
 
-const KEYS: [&str; 10] = [
+const KEYS: [&str; 11] = [
     "cd_j2j",
     "cd_j2b",
     "cd_b2b",
@@ -18,6 +18,7 @@ const KEYS: [&str; 10] = [
     "skin_precision",
     "skin_recall",
     "skin_l1",
+    "skin_deformation",
 ];
 
 const PRED: &str = "joints a 0 0 0\njoints b 0 1 0\nroot a\nhier a b\nskin 0 a 1\nskin 1 b 1\n";

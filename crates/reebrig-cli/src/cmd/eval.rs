@@ -111,6 +111,7 @@ fn pair_text(m: &RigMetrics) -> String {
             m.skin_l1.map_or_else(|| "-".into(), |v| format!("{v:.3}")),
             "",
         ),
+        ("skin deform.", pct(m.skin_deformation), "% (random poses)"),
     ];
     let mut out = format!(
         "joints: {} predicted, {} reference; most children of one joint: {}\nlength: {}\n",

@@ -11,6 +11,7 @@ pub mod pipeline;
 pub mod pose;
 pub mod rig;
 pub mod skeleton;
+pub mod skin;
 
 use crate::{Ctx, Failure};
 

@@ -14,6 +14,7 @@
 //! | `max_children` | the most children of one joint of PRED |
 //! | `skin_precision`, `skin_recall` | with weights on both sides, over the vertices REF weights: per vertex, the joints with weight above 1e-4, PRED's matched to REF's by name; precision = shared / PRED's, recall = shared / REF's, averaged over the vertices |
 //! | `skin_l1` | the mean L1 distance of the two normalised weight rows |
+//! | `skin_deformation` | with a mesh and weights on both sides: the mean distance between the vertices posed with PRED's and REF's weights under 10 seeded random poses of REF's skeleton (every joint turned up to 45 degrees about a random axis, linear blend skinning; `eval/deform.rs`) |
 //!
 //! Distances are fractions of the normalising length (see
 //! [`RigMetrics::length`]): the longest side of the mesh's bounding box, or
@@ -46,9 +47,11 @@
 //! assert_eq!(m.max_children, 1);
 //! ```
 
+mod deform;
 mod distance;
 mod skin;
 
+pub use deform::{MAX_DEGREES, POSES, SEED};
 pub use distance::{bone_samples, bones_inside};
 
 use crate::io::rignet::SkeletonRig;
@@ -84,6 +87,11 @@ pub struct RigMetrics {
     /// Mean L1 distance of the normalised weight rows (0..2); `None` as
     /// precision.
     pub skin_l1: Option<f64>,
+    /// Mean distance between the vertices posed with PRED's weights and
+    /// with REF's under [`POSES`] random poses of REF's skeleton
+    /// (fraction of the length); `None` without a mesh or without weights
+    /// on both sides.
+    pub skin_deformation: Option<f64>,
     /// The normalising length, in the rigs' units (not written to JSON).
     #[serde(skip)]
     pub length: f64,
@@ -142,6 +150,9 @@ pub fn evaluate(
         skin_precision: skin.map(|s| s.precision),
         skin_recall: skin.map(|s| s.recall),
         skin_l1: skin.map(|s| s.l1),
+        skin_deformation: mesh
+            .and_then(|m| deform::deformation(pred, reference, &m.positions))
+            .map(|d| d / length),
         length,
     })
 }

@@ -5,7 +5,7 @@
 //! "RigNet: Neural Rigging for Articulated Characters"), [`parse_tgf`] the
 //! Trivial Graph Format of skeletons (libigl's `readTGF`), [`parse_rig_json`]
 //! what `reebrig rig --json` writes; [`read_skeleton`] reads a file of any of
-//! them, chosen by [`SkeletonFormat::from_path`] (the extension).
+//! them or the skeleton of a skinned GLB ([`super::read_skinned_glb`]), chosen by [`SkeletonFormat::from_path`] (the extension).
 //! [`rig_text_string`] and [`write_rig_text`] write the text format.
 //!
 //! **Place in the pipeline.** Input of the evaluation ([`crate::eval`]) and
@@ -196,11 +196,20 @@ pub enum SkeletonFileError {
         /// What is wrong, and where.
         source: RigTextError,
     },
+    /// A GLB that is not a skinned rig reebrig reads. Fix: export the rig
+    /// again (joints without rest rotation).
+    #[error("{path}: {source}")]
+    Glb {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, and where.
+        source: super::skinned::SkinnedGlbError,
+    },
     /// An extension that names no skeleton format read here. Fix: convert
     /// the skeleton to RigNet's text (`.txt`), TGF (`.tgf`) or reebrig's
     /// JSON (`.json`).
     #[error(
-        "{path}: unknown skeleton format (extension '{extension}'); reebrig reads RigNet's text (.txt), TGF (.tgf) and its own rig JSON (.json)"
+        "{path}: unknown skeleton format (extension '{extension}'); reebrig reads RigNet's text (.txt), TGF (.tgf), its own rig JSON (.json) and skinned GLB (.glb)"
     )]
     UnknownFormat {
         /// The file.
@@ -220,6 +229,8 @@ pub enum SkeletonFormat {
     Tgf,
     /// reebrig's rig JSON (`.json`).
     Json,
+    /// A skinned GLB (`.glb`): its skin's joints, in the skin's order.
+    Glb,
 }
 
 impl SkeletonFormat {
@@ -230,6 +241,7 @@ impl SkeletonFormat {
             "txt" => Some(SkeletonFormat::RigText),
             "tgf" => Some(SkeletonFormat::Tgf),
             "json" => Some(SkeletonFormat::Json),
+            "glb" => Some(SkeletonFormat::Glb),
             _ => None,
         }
     }
@@ -806,14 +818,30 @@ pub fn read_skeleton(
                 .map(|e| e.to_string_lossy().into_owned())
                 .unwrap_or_default(),
         })?;
-    let text = std::fs::read_to_string(path).map_err(|source| SkeletonFileError::Io {
+    let io = |source| SkeletonFileError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    };
+    if format == SkeletonFormat::Glb {
+        let bytes = std::fs::read(path).map_err(io)?;
+        return super::read_skinned_glb(&bytes)
+            .map_err(|source| SkeletonFileError::Glb {
+                path: path.to_path_buf(),
+                source,
+            })
+            .and_then(|r| {
+                r.skeleton_rig().map_err(|source| SkeletonFileError::Invalid {
+                    path: path.to_path_buf(),
+                    source,
+                })
+            });
+    }
+    let text = std::fs::read_to_string(path).map_err(io)?;
     let parsed = match format {
         SkeletonFormat::RigText => parse_rig_text(&text, vertices),
         SkeletonFormat::Tgf => parse_tgf(&text),
         SkeletonFormat::Json => parse_rig_json(&text),
+        SkeletonFormat::Glb => unreachable!("read above"),
     };
     parsed.map_err(|source| SkeletonFileError::Invalid {
         path: path.to_path_buf(),

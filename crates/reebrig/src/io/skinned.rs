@@ -60,6 +60,37 @@ pub struct SkinnedRig {
     pub skin_joints: Vec<JointId>,
 }
 
+impl SkinnedRig {
+    /// The skeleton in the skin's joint order (joint `k` is skin joint
+    /// `k`, as `JOINTS_0` counts them), without weights.
+    ///
+    /// # Errors
+    /// [`crate::io::rignet::RigTextError`] when a joint name cannot be
+    /// written in the rig text (empty or with whitespace).
+    pub fn skeleton_rig(
+        &self,
+    ) -> std::result::Result<crate::io::rignet::SkeletonRig, crate::io::rignet::RigTextError> {
+        let mut skin_of = vec![0u32; self.skeleton.len()];
+        for (k, j) in self.skin_joints.iter().enumerate() {
+            skin_of[j.idx()] = k as u32;
+        }
+        let joints: Vec<&Joint> = self
+            .skin_joints
+            .iter()
+            .map(|&j| self.skeleton.joint(j))
+            .collect();
+        crate::io::rignet::SkeletonRig::try_new(
+            joints.iter().map(|j| j.name.clone()).collect(),
+            joints.iter().map(|j| j.position).collect(),
+            joints
+                .iter()
+                .map(|j| j.parent.map(|p| skin_of[p.idx()]))
+                .collect(),
+            None,
+        )
+    }
+}
+
 /// Why a GLB could not be read as a rig. Each message names the element at
 /// fault; the fix is to export the rig again with reebrig (or an exporter
 /// that writes joints without rest rotation).

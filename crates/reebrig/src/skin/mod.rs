@@ -1,5 +1,7 @@
 //! Skin weights: which joints move each vertex, and how much.
 //!
+//! - [`bind`]: weights for a skeleton given by the user, on any mesh
+//!   (bone heat with visibility on a watertight proxy);
 //! - [`sweep`]: the pipeline's weights, rigid binding by the sweep (seed
 //!   6.1) and smooth blending across the joints (seed 6.2), returned sparse;
 //! - [`SkinWeights`]: the checked dense type (at most 4 influences per
@@ -39,6 +41,7 @@
 //! assert_eq!(w.weights()[1], [1.0, 0.0, 0.0, 0.0]);
 //! ```
 
+pub mod bind;
 pub mod heat;
 pub mod sweep;
 

@@ -298,6 +298,51 @@ impl Bvh {
         })
     }
 
+    /// Whether the segment `a + t (b - a)`, `t` in `[t_min, 1]`, crosses
+    /// a triangle (slab test on the boxes, Moller-Trumbore on the
+    /// triangles). `t_min > 0` skips the triangles at the start point: a
+    /// segment leaving a vertex of the surface does not hit its own fan.
+    pub(crate) fn segment_hits(&self, a: [f64; 3], b: [f64; 3], t_min: f64) -> bool {
+        if self.slim.is_empty() {
+            return false;
+        }
+        let d = sub(b, a);
+        let inv = d.map(|x| 1.0 / x);
+        let meets_box = |n: &Slim| {
+            let (mut t0, mut t1) = (t_min, 1.0f64);
+            for k in 0..3 {
+                let (u, v) = ((n.lo[k] - a[k]) * inv[k], (n.hi[k] - a[k]) * inv[k]);
+                // NaN (a zero direction on a face of the box) keeps the bounds.
+                t0 = t0.max(u.min(v));
+                t1 = t1.min(u.max(v));
+            }
+            t0 <= t1
+        };
+        let mut stack = [0u32; STACK];
+        let mut len = 1;
+        while len > 0 {
+            len -= 1;
+            let node = &self.slim[stack[len] as usize];
+            if !meets_box(node) {
+                continue;
+            }
+            if node.count > 0 {
+                let s = node.start as usize;
+                if self.tris[s..s + node.count as usize]
+                    .iter()
+                    .any(|t| segment_meets_triangle(a, d, t, t_min))
+                {
+                    return true;
+                }
+                continue;
+            }
+            stack[len] = node.children[0];
+            stack[len + 1] = node.children[1];
+            len += 2;
+        }
+        false
+    }
+
     /// Whether some triangle meets the box `[lo, hi]` (exact separating-
     /// axis test, Akenine-Moller 2001).
     pub(crate) fn any_in_box(&self, lo: [f64; 3], hi: [f64; 3]) -> bool {
@@ -574,6 +619,30 @@ fn split_at_median(order: &mut [u32], centroids: &[[f64; 3]], ext: [f64; 3]) -> 
             .then(a.cmp(&b))
     });
     mid
+}
+
+/// Whether `a + t d`, `t` in `[t_min, 1]`, meets triangle `t`
+/// (Moller and Trumbore 1997; a segment in the triangle's plane does not).
+fn segment_meets_triangle(a: [f64; 3], d: [f64; 3], t: &[[f64; 3]; 3], t_min: f64) -> bool {
+    let (e1, e2) = (sub(t[1], t[0]), sub(t[2], t[0]));
+    let p = cross(d, e2);
+    let det = dot(e1, p);
+    if det == 0.0 {
+        return false;
+    }
+    let inv = 1.0 / det;
+    let s = sub(a, t[0]);
+    let u = dot(s, p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return false;
+    }
+    let q = cross(s, e1);
+    let v = dot(d, q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return false;
+    }
+    let h = dot(e2, q) * inv;
+    (t_min..=1.0).contains(&h)
 }
 
 /// Squared distance from `q` to a node's box.

@@ -1,0 +1,167 @@
+//! `reebrig skin MESH --skeleton RIG -o OUT.glb [--rig-txt OUT.txt] [--json
+//! OUT.json] [--weights heat|nearest] [--max-influences 4] [--tip-weights]
+//! [--quiet]`: skin weights for a skeleton the user already has
+//! ([`reebrig::skin::bind`]).
+//!
+//! RIG is RigNet's text (`.txt`), TGF (`.tgf`), reebrig's rig JSON
+//! (`.json`) or a skinned GLB (`.glb`: its skeleton is kept, its weights
+//! replaced). The joint names and order of RIG are kept in every output
+//! (the GLB lists a skeleton whose parents come after their children in
+//! parent-first order instead, as the exporter requires). The mesh and the
+//! skeleton must be in the same frame and units: a skeleton that does not
+//! fit the mesh is refused (exit 3) and nothing is written.
+
+use crate::{Ctx, Failure};
+use reebrig::export::{ExportOptions, Rig as ExportRig, glb, json};
+use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
+use reebrig::skeleton::JointId;
+use reebrig::skin::SkinWeights;
+use reebrig::skin::bind::{BindDomain, BindError, BindMethod, SkinOptions, bind, parent_first};
+use std::path::PathBuf;
+
+/// Arguments of `reebrig skin`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The mesh (OBJ, OFF, PLY, STL, glTF/GLB), any triangle soup.
+    pub mesh: PathBuf,
+    /// The skeleton: RigNet .txt, .tgf, reebrig's .json or a skinned .glb.
+    #[arg(long, value_name = "RIG")]
+    pub skeleton: PathBuf,
+    /// The skinned glTF binary to write.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write the rig in RigNet's text format (one skin line per
+    /// vertex of MESH, joints in RIG's order).
+    #[arg(long, value_name = "FILE")]
+    pub rig_txt: Option<PathBuf>,
+    /// Also write the skeleton, the weights and the report as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// How the weights are computed.
+    #[arg(long, value_enum, default_value_t = WeightsArg::Heat)]
+    pub weights: WeightsArg,
+    /// Where they are computed.
+    #[arg(long, value_enum, default_value_t = DomainArg::Proxy)]
+    pub domain: DomainArg,
+    /// Most joints per vertex (glTF's JOINTS_0 holds 4).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
+    pub max_influences: u8,
+    /// Give the tips (joints without child, such as `*_end`) a region of
+    /// their own (RigNet's convention); by default a joint is a bone head.
+    #[arg(long)]
+    pub tip_weights: bool,
+    /// Proxy cells along the longest side (--domain proxy).
+    #[arg(long, default_value_t = SkinOptions::default().resolution,
+          value_parser = clap::value_parser!(u32).range(8..=1024))]
+    pub resolution: u32,
+}
+
+/// `--weights`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum WeightsArg {
+    /// Bone heat: diffusion from the nearest visible bone, smooth across joints.
+    Heat,
+    /// Each vertex follows the nearest bone it sees, rigidly.
+    Nearest,
+}
+
+/// `--domain`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum DomainArg {
+    /// A watertight proxy of the asset (fast, any soup).
+    Proxy,
+    /// The welded mesh itself, at full resolution.
+    Welded,
+}
+
+/// The library's options from the command line.
+fn options(args: &Args) -> SkinOptions {
+    SkinOptions {
+        method: match args.weights {
+            WeightsArg::Heat => BindMethod::Heat,
+            WeightsArg::Nearest => BindMethod::Nearest,
+        },
+        domain: match args.domain {
+            DomainArg::Proxy => BindDomain::Proxy,
+            DomainArg::Welded => BindDomain::Welded,
+        },
+        max_influences: args.max_influences as usize,
+        tip_weights: args.tip_weights,
+        resolution: args.resolution,
+        ..SkinOptions::default()
+    }
+}
+
+/// Runs `reebrig skin`.
+pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
+    let raw = reebrig::io::read_mesh(&args.mesh).map_err(Failure::input)?;
+    let rig = read_skeleton(&args.skeleton, None)
+        .map_err(Failure::input)?
+        .without_weights();
+    let bound = bind(&raw.positions, &raw.faces, &rig, &options(&args)).map_err(|e| match e {
+        BindError::Heat(_) => Failure::internal(e),
+        _ => Failure::input(anyhow::Error::new(e).context(format!(
+            "{} over {}",
+            args.skeleton.display(),
+            args.mesh.display()
+        ))),
+    })?;
+    // The exporter's skeleton is parent-first: the rig's own order when it
+    // is (RigNet's files, reebrig's, glTF's usually are).
+    let (sk, rig_of) = parent_first(&rig);
+    let mut sk_of = vec![0u32; rig.len()];
+    for (s, &r) in rig_of.iter().enumerate() {
+        sk_of[r as usize] = s as u32;
+    }
+    let sparse: Vec<Vec<(JointId, f64)>> = bound
+        .weights
+        .iter()
+        .map(|row| row.iter().map(|&(j, w)| (JointId(sk_of[j as usize]), w)).collect())
+        .collect();
+    let weights = SkinWeights::from_sparse(&sparse, sk.len()).map_err(Failure::internal)?;
+    let er = ExportRig {
+        positions: &raw.positions,
+        faces: &raw.faces,
+        skeleton: &sk,
+        weights: &weights,
+    };
+    let eo = ExportOptions::default();
+    glb::write_glb(&args.output, &er, &eo).map_err(Failure::output)?;
+    if let Some(p) = &args.rig_txt {
+        let text = SkeletonRig::try_new(
+            rig.names().to_vec(),
+            rig.positions().to_vec(),
+            rig.parents().to_vec(),
+            Some(bound.weights.clone()),
+        )
+        .map_err(Failure::internal)?;
+        write_rig_text(p, &text).map_err(Failure::output)?;
+    }
+    if let Some(p) = &args.json {
+        let report = serde_json::to_value(&bound.report).map_err(Failure::internal)?;
+        json::write_json_with(p, &er, &eo, &[("skin", &report)]).map_err(Failure::output)?;
+    }
+    if !ctx.quiet {
+        let r = &bound.report;
+        println!(
+            "Skinned {}: {} vertices, {} joints; {} domain of {} vertices{}, {} unseen, {} rigid piece(s), {} of {} joints inside; {:.2} s in all. Wrote {}.",
+            args.mesh.display(),
+            raw.positions.len(),
+            rig.len(),
+            r.domain,
+            r.domain_vertices,
+            if r.resolution > 0 {
+                format!(" (resolution {})", r.resolution)
+            } else {
+                String::new()
+            },
+            r.unseen,
+            r.rigid_pieces,
+            r.joints_inside,
+            rig.len(),
+            ctx.start.elapsed().as_secs_f64(),
+            args.output.display()
+        );
+    }
+    Ok(())
+}

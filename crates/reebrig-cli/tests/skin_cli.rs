@@ -1,0 +1,89 @@
+//! `reebrig skin` end to end: on a procedural quadruped written as a
+//! triangle soup with its true skeleton, the GLB, the rig text and the
+//! JSON keep the rig's joints and order and weight every vertex; the
+//! skeleton of a skinned GLB is read back; bad skeletons exit 3 and
+//! write nothing.
+
+mod common;
+use common::{assert_exit, ok_in, read_json, run_in, tmp_dir};
+use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
+use reebrig::shapes::{CreatureParams, quadruped};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Writes the quadruped as a triangle soup OBJ (every corner its own
+/// vertex) and its skeleton, scaled by `scale`, as `rig.txt`; returns the
+/// rig and the vertex count.
+fn setup(d: &Path, scale: f64) -> (SkeletonRig, usize) {
+    let c = quadruped(&CreatureParams {
+        resolution: 40,
+        ..CreatureParams::default()
+    });
+    let mut obj = String::new();
+    for t in c.mesh.faces() {
+        for &v in t {
+            let p = c.mesh.positions()[v as usize];
+            let _ = writeln!(obj, "v {} {} {}", p[0], p[1], p[2]);
+        }
+    }
+    for f in 0..c.mesh.num_faces() {
+        let _ = writeln!(obj, "f {} {} {}", 3 * f + 1, 3 * f + 2, 3 * f + 3);
+    }
+    std::fs::write(d.join("mesh.obj"), obj).unwrap();
+    let s = &c.skeleton;
+    let rig = SkeletonRig::try_new(
+        s.names.clone(),
+        s.joints.iter().map(|p| p.map(|x| x * scale)).collect(),
+        s.parents.iter().map(|p| p.map(|p| p as u32)).collect(),
+        None,
+    )
+    .unwrap();
+    write_rig_text(&d.join("rig.txt"), &rig).unwrap();
+    (rig, 3 * c.mesh.num_faces())
+}
+
+#[test]
+fn skin_keeps_the_joints_and_weights_every_vertex() {
+    let d = tmp_dir("skin-ok");
+    let (rig, n) = setup(&d, 1.0);
+    let args = [
+        "skin", "mesh.obj", "--skeleton", "rig.txt", "-o", "out.glb", "--rig-txt", "out.txt",
+        "--json", "out.json", "--quiet",
+    ];
+    ok_in(&d, &args);
+    let out = read_skeleton(&d.join("out.txt"), Some(n)).unwrap();
+    assert_eq!(out.names(), rig.names());
+    assert_eq!(out.parents(), rig.parents());
+    let w = out.weights().unwrap();
+    assert_eq!(w.len(), n);
+    for (v, row) in w.iter().enumerate() {
+        let s: f64 = row.iter().map(|e| e.1).sum();
+        assert!(!row.is_empty() && row.len() <= 4 && (s - 1.0).abs() < 1e-9, "vertex {v}: {row:?}");
+    }
+    let js = read_json(&d.join("out.json"));
+    assert_eq!(js["skin"]["domain"], "proxy");
+    // The GLB's skeleton, read back as a skeleton file: same joints, same order.
+    let glb = read_skeleton(&d.join("out.glb"), None).unwrap();
+    assert_eq!(glb.names(), rig.names());
+    assert_eq!(glb.parents(), rig.parents());
+    // Skinning again from the GLB's skeleton gives the same bytes.
+    ok_in(&d, &["skin", "mesh.obj", "--skeleton", "out.glb", "-o", "again.glb", "-q"]);
+    ok_in(&d, &["skin", "mesh.obj", "--skeleton", "rig.txt", "-o", "twice.glb", "-q"]);
+    let bytes = std::fs::read(d.join("out.glb")).unwrap();
+    assert_eq!(bytes, std::fs::read(d.join("twice.glb")).unwrap(), "not deterministic");
+}
+
+#[test]
+fn a_skeleton_in_other_units_exits_3_and_writes_nothing() {
+    let d = tmp_dir("skin-units");
+    setup(&d, 0.01);
+    std::fs::write(d.join("empty.txt"), "# nothing\n").unwrap();
+    let before = std::fs::read_dir(&d).unwrap().count();
+    let out = run_in(&d, &["skin", "mesh.obj", "--skeleton", "rig.txt", "-o", "out.glb", "--rig-txt", "o.txt"]);
+    assert_exit(&out, 3, "units");
+    let out = run_in(&d, &["skin", "mesh.obj", "--skeleton", "empty.txt", "-o", "out.glb"]);
+    assert_exit(&out, 3, "empty.txt");
+    let out = run_in(&d, &["skin", "mesh.obj", "--skeleton", "rig.bvh", "-o", "out.glb"]);
+    assert_exit(&out, 3, "rig.bvh");
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), before, "a file was written");
+}

@@ -1,0 +1,225 @@
+use super::*;
+use crate::shapes::{CreatureParams, icosphere, quadruped};
+
+/// The quadruped's own skeleton as a rig.
+fn quadruped_rig() -> (crate::shapes::Creature, SkeletonRig) {
+    let c = quadruped(&CreatureParams::default());
+    let s = &c.skeleton;
+    let rig = SkeletonRig::try_new(
+        s.names.clone(),
+        s.joints.clone(),
+        s.parents.iter().map(|p| p.map(|p| p as u32)).collect(),
+        None,
+    )
+    .unwrap();
+    (c, rig)
+}
+
+/// Every row non-empty, positive, summing to 1, sorted by joint, at most `k`.
+fn check_rows(rows: &[WeightRow], k: usize, joints: usize) {
+    for (v, r) in rows.iter().enumerate() {
+        assert!(!r.is_empty() && r.len() <= k, "vertex {v}: {r:?}");
+        assert!(r.windows(2).all(|w| w[0].0 < w[1].0), "vertex {v}: {r:?}");
+        assert!(r.iter().all(|e| e.1 > 0.0 && (e.0 as usize) < joints));
+        let s: f64 = r.iter().map(|e| e.1).sum();
+        assert!((s - 1.0).abs() < 1e-9, "vertex {v}: sum {s}");
+    }
+}
+
+/// The triangle soup of a mesh: every corner its own vertex.
+fn soup(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let p: Vec<[f64; 3]> = faces
+        .iter()
+        .flat_map(|t| t.map(|v| positions[v as usize]))
+        .collect();
+    let f = (0..faces.len() as u32)
+        .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+        .collect();
+    (p, f)
+}
+
+#[test]
+fn quadruped_legs_never_share_weights_and_tips_get_none() {
+    let (c, rig) = quadruped_rig();
+    let m = &c.mesh;
+    for domain in [BindDomain::Proxy, BindDomain::Welded] {
+        let opts = SkinOptions {
+            domain,
+            ..SkinOptions::default()
+        };
+        let b = bind(m.positions(), m.faces(), &rig, &opts).unwrap();
+        check_rows(&b.weights, 4, rig.len());
+        let tips = rig.child_counts();
+        let foot_y = c.skeleton.joints[rig.names().iter().position(|n| n == "back_left_foot").unwrap()][1];
+        let mut blended = 0;
+        for (v, row) in b.weights.iter().enumerate() {
+            assert!(row.iter().all(|e| tips[e.0 as usize] > 0), "{domain:?}: a tip weighted");
+            let p = m.positions()[v];
+            if p[1] > foot_y + 0.12 {
+                continue;
+            }
+            // A lower leg: only joints of that leg.
+            let end = if p[0] < 0.0 { "back" } else { "front" };
+            let side = if p[2] < 0.0 { "left" } else { "right" };
+            let prefix = format!("{end}_{side}_");
+            for e in row {
+                let name = &rig.names()[e.0 as usize];
+                assert!(name.starts_with(&prefix), "{domain:?}: vertex {v} of {prefix} moves with {name}");
+            }
+            blended += usize::from(row.len() > 1);
+        }
+        assert!(blended > 0, "{domain:?}: no blending at the knees");
+    }
+}
+
+#[test]
+fn tip_weights_give_the_tips_a_region() {
+    let (c, rig) = quadruped_rig();
+    let opts = SkinOptions {
+        tip_weights: true,
+        max_influences: 2,
+        ..SkinOptions::default()
+    };
+    let b = bind(c.mesh.positions(), c.mesh.faces(), &rig, &opts).unwrap();
+    check_rows(&b.weights, 2, rig.len());
+    let tips = rig.child_counts();
+    let on_tips = b
+        .weights
+        .iter()
+        .filter(|r| r.iter().any(|e| tips[e.0 as usize] == 0))
+        .count();
+    assert!(on_tips > 0);
+}
+
+#[test]
+fn a_triangle_soup_gets_the_weights_of_the_welded_mesh() {
+    let (c, rig) = quadruped_rig();
+    let m = &c.mesh;
+    let (sp, sf) = soup(m.positions(), m.faces());
+    for domain in [BindDomain::Proxy, BindDomain::Welded] {
+        let opts = SkinOptions {
+            domain,
+            ..SkinOptions::default()
+        };
+        let welded = bind(m.positions(), m.faces(), &rig, &opts).unwrap();
+        let soupy = bind(&sp, &sf, &rig, &opts).unwrap();
+        for (f, t) in m.faces().iter().enumerate() {
+            for k in 0..3 {
+                let a = &welded.weights[t[k] as usize];
+                let b = &soupy.weights[3 * f + k];
+                assert_eq!(a.len(), b.len(), "{domain:?}");
+                for (x, y) in a.iter().zip(b) {
+                    assert!(x.0 == y.0 && (x.1 - y.1).abs() < 1e-6, "{domain:?}: {a:?} {b:?}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_small_separate_piece_follows_one_joint() {
+    let (c, rig) = quadruped_rig();
+    let head = c.skeleton.joints[rig.names().iter().position(|n| n == "head").unwrap()];
+    let (mut p, mut f) = c.mesh.clone().into_parts();
+    let eye = icosphere(0.02, 2);
+    let base = p.len() as u32;
+    let first_eye = p.len();
+    p.extend(eye.positions().iter().map(|q| vec3::add(*q, vec3::add(head, [0.05, 0.05, 0.06]))));
+    f.extend(eye.faces().iter().map(|t| t.map(|v| v + base)));
+    let b = bind(&p, &f, &rig, &SkinOptions::default()).unwrap();
+    assert_eq!(b.report.rigid_pieces, 1);
+    let first = &b.weights[first_eye];
+    assert_eq!(first.len(), 1);
+    assert!(b.weights[first_eye..].iter().all(|r| r == first));
+}
+
+#[test]
+fn joint_order_of_the_rig_is_kept() {
+    let (c, rig) = quadruped_rig();
+    // Reverse the joints: children before parents.
+    let n = rig.len();
+    let rev = |i: usize| n - 1 - i;
+    let flipped = SkeletonRig::try_new(
+        (0..n).map(|i| rig.names()[rev(i)].clone()).collect(),
+        (0..n).map(|i| rig.positions()[rev(i)]).collect(),
+        (0..n)
+            .map(|i| rig.parents()[rev(i)].map(|p| rev(p as usize) as u32))
+            .collect(),
+        None,
+    )
+    .unwrap();
+    let a = bind(c.mesh.positions(), c.mesh.faces(), &rig, &SkinOptions::default()).unwrap();
+    let b = bind(c.mesh.positions(), c.mesh.faces(), &flipped, &SkinOptions::default()).unwrap();
+    for (ra, rb) in a.weights.iter().zip(&b.weights) {
+        let mut mapped: WeightRow = rb.iter().map(|&(j, w)| (rev(j as usize) as u32, w)).collect();
+        mapped.sort_by_key(|e| e.0);
+        assert_eq!(ra.len(), mapped.len());
+        for (x, y) in ra.iter().zip(&mapped) {
+            assert!(x.0 == y.0 && (x.1 - y.1).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn a_skeleton_in_other_units_or_elsewhere_is_refused() {
+    let (c, rig) = quadruped_rig();
+    let moved = |f: &dyn Fn([f64; 3]) -> [f64; 3]| {
+        SkeletonRig::try_new(
+            rig.names().to_vec(),
+            rig.positions().iter().map(|&p| f(p)).collect(),
+            rig.parents().to_vec(),
+            None,
+        )
+        .unwrap()
+    };
+    let run = |r: &SkeletonRig| bind(c.mesh.positions(), c.mesh.faces(), r, &SkinOptions::default());
+    assert!(matches!(run(&moved(&|p| vec3::scale(p, 0.01))), Err(BindError::SkeletonTooSmall { .. })));
+    assert!(matches!(run(&moved(&|p| vec3::scale(p, 100.0))), Err(BindError::JointFarFromMesh { .. })));
+    assert!(matches!(run(&moved(&|p| vec3::add(p, [0.0, 0.0, 0.5]))), Err(BindError::SkeletonOutside { .. })));
+    let bad_face = [[0, 1, 999_999]];
+    assert!(matches!(
+        bind(c.mesh.positions(), &bad_face, &rig, &SkinOptions::default()),
+        Err(BindError::Mesh(ConditionError::IndexOutOfRange { face: 0, .. }))
+    ));
+}
+
+/// Deterministic pseudo-random points in a cube (splitmix64).
+fn points(n: usize, lo: f64, hi: f64, seed: u64) -> Vec<[f64; 3]> {
+    let mut s = seed;
+    let mut next = || {
+        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n).map(|_| [next(), next(), next()]).collect()
+}
+
+/// A segment whose ends are on the two sides of a closed surface crosses
+/// it; a short one deep inside does not.
+#[test]
+fn segments_crossing_a_closed_surface_hit_it() {
+    let m = icosphere(1.0, 3);
+    let tree = Bvh::new(m.positions(), m.faces());
+    let pts = points(400, -1.6, 1.6, 7);
+    let mut crossings = 0;
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let (ia, ib) = (vec3::norm(a) < 0.99, vec3::norm(b) < 0.99);
+        let (oa, ob) = (vec3::norm(a) > 1.01, vec3::norm(b) > 1.01);
+        if (ia && ob) || (oa && ib) {
+            assert!(tree.segment_hits(a, b, 0.0), "{a:?} {b:?}");
+            crossings += 1;
+        }
+        if vec3::norm(a) < 0.4 && vec3::norm(b) < 0.4 {
+            assert!(!tree.segment_hits(a, b, 0.0));
+        }
+    }
+    assert!(crossings > 50);
+    // From a vertex inward: its own fan is skipped.
+    let v = m.positions()[0];
+    assert!(!tree.segment_hits(v, vec3::scale(v, 0.1), T_MIN));
+    assert!(tree.segment_hits(v, vec3::scale(v, -1.0), T_MIN));
+}

@@ -14,9 +14,7 @@
 use crate::{Ctx, Failure};
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb, json};
 use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
-use reebrig::skeleton::JointId;
-use reebrig::skin::SkinWeights;
-use reebrig::skin::bind::{BindDomain, BindError, BindMethod, SkinOptions, bind, parent_first};
+use reebrig::skin::bind::{BindDomain, BindError, BindMethod, SkinOptions, bind, export_skin};
 use std::path::PathBuf;
 
 /// Arguments of `reebrig skin`.
@@ -108,17 +106,7 @@ pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     })?;
     // The exporter's skeleton is parent-first: the rig's own order when it
     // is (RigNet's files, reebrig's, glTF's usually are).
-    let (sk, rig_of) = parent_first(&rig);
-    let mut sk_of = vec![0u32; rig.len()];
-    for (s, &r) in rig_of.iter().enumerate() {
-        sk_of[r as usize] = s as u32;
-    }
-    let sparse: Vec<Vec<(JointId, f64)>> = bound
-        .weights
-        .iter()
-        .map(|row| row.iter().map(|&(j, w)| (JointId(sk_of[j as usize]), w)).collect())
-        .collect();
-    let weights = SkinWeights::from_sparse(&sparse, sk.len()).map_err(Failure::internal)?;
+    let (sk, weights) = export_skin(&rig, &bound.weights).map_err(Failure::internal)?;
     let er = ExportRig {
         positions: &raw.positions,
         faces: &raw.faces,

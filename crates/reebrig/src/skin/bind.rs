@@ -390,6 +390,34 @@ pub fn parent_first(rig: &SkeletonRig) -> (Skeleton, Vec<u32>) {
     (sk, order)
 }
 
+/// The parent-first skeleton of `rig` ([`parent_first`]) and the checked
+/// 4-influence weights of `rows` (#V rows in the rig's joint indices, as
+/// [`Bound::weights`]) over it: what the exporters take.
+///
+/// # Errors
+/// [`super::SkinError`] naming the vertex (an empty row, a bad weight, a
+/// joint out of range).
+pub fn export_skin(
+    rig: &SkeletonRig,
+    rows: &[WeightRow],
+) -> Result<(Skeleton, super::SkinWeights), super::SkinError> {
+    let (sk, rig_of) = parent_first(rig);
+    let mut sk_of = vec![0u32; rig.len()];
+    for (s, &r) in rig_of.iter().enumerate() {
+        sk_of[r as usize] = s as u32;
+    }
+    let sparse: Vec<Vec<(JointId, f64)>> = rows
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&(j, w)| (JointId(sk_of.get(j as usize).copied().unwrap_or(u32::MAX)), w))
+                .collect()
+        })
+        .collect();
+    let weights = super::SkinWeights::from_sparse(&sparse, sk.len())?;
+    Ok((sk, weights))
+}
+
 /// The domain (a closed proxy, or the welded soup, with its tree: the
 /// [`Proxy`] type serves both) and the start of the report.
 fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> Result<(Proxy, BindReport), BindError> {

@@ -108,8 +108,25 @@ fn a_triangle_soup_gets_the_weights_of_the_welded_mesh() {
                 let a = &welded.weights[t[k] as usize];
                 let b = &soupy.weights[3 * f + k];
                 assert_eq!(a.len(), b.len(), "{domain:?}");
-                for (x, y) in a.iter().zip(b) {
-                    assert!(x.0 == y.0 && (x.1 - y.1).abs() < 1e-6, "{domain:?}: {a:?} {b:?}");
+                if domain == BindDomain::Proxy {
+                    // The same proxy: the same weights.
+                    assert_eq!(a, b);
+                    continue;
+                }
+                // The welded mesh is numbered otherwise: the same weights to
+                // rounding, the joints the same but where two weights tie
+                // at the cut of the 4 largest (twin limbs).
+                let sorted = |r: &WeightRow| {
+                    let mut w: Vec<f64> = r.iter().map(|e| e.1).collect();
+                    w.sort_by(f64::total_cmp);
+                    w
+                };
+                for (x, y) in sorted(a).iter().zip(&sorted(b)) {
+                    assert!((x - y).abs() < 1e-6, "{a:?} {b:?}");
+                }
+                for e in a.iter().filter(|e| !b.iter().any(|f| f.0 == e.0)) {
+                    let tied = a.iter().filter(|f| (f.1 - e.1).abs() < 1e-6).count();
+                    assert!(tied > 1 || e.1 < 1e-6, "{a:?} {b:?}");
                 }
             }
         }

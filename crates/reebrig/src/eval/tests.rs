@@ -252,6 +252,7 @@ fn json_keys_are_rignets() {
             "joints_pred",
             "joints_ref",
             "max_children",
+            "skin_deformation",
             "skin_l1",
             "skin_precision",
             "skin_recall"
@@ -268,4 +269,25 @@ fn one_joint_reference_without_mesh_is_an_error() {
     ));
     let m = evaluate(&one, &one, Some(&cube())).unwrap();
     assert_eq!((m.cd_j2j, m.cd_j2b, m.max_children), (0.0, None, 0));
+}
+
+/// The deformation error: 0 for equal weights, positive for others, the
+/// same for equal inputs, none without a mesh.
+#[test]
+fn deformation_is_zero_for_equal_weights_only() {
+    let text = "joints r 0 0 0\njoints k 0 1 0\njoints t 0 2 0\nroot r\nhier r k\nhier k t\n";
+    let mesh = RawMesh {
+        positions: vec![[0.1, 0.5, 0.0], [0.1, 1.5, 0.0], [-0.1, 1.9, 0.0]],
+        faces: vec![[0, 1, 2]],
+        non_triangle_faces: 0,
+    };
+    let with = |rows: &str| parse_rig_text(&format!("{text}{rows}"), Some(3)).unwrap();
+    let a = with("skin 0 r 1\nskin 1 k 1\nskin 2 k 0.5 t 0.5\n");
+    let b = with("skin 0 r 1\nskin 1 r 1\nskin 2 k 0.5 t 0.5\n");
+    let same = evaluate(&a, &a, Some(&mesh)).unwrap().skin_deformation.unwrap();
+    assert!(same.abs() < 1e-12);
+    let d = evaluate(&b, &a, Some(&mesh)).unwrap().skin_deformation.unwrap();
+    assert!(d > 1e-3, "{d}");
+    assert_eq!(evaluate(&b, &a, Some(&mesh)).unwrap().skin_deformation, Some(d));
+    assert_eq!(evaluate(&b, &a, None).unwrap().skin_deformation, None);
 }

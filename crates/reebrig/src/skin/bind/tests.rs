@@ -125,8 +125,10 @@ fn a_triangle_soup_gets_the_weights_of_the_welded_mesh() {
                     assert!((x - y).abs() < 1e-6, "{a:?} {b:?}");
                 }
                 for e in a.iter().filter(|e| !b.iter().any(|f| f.0 == e.0)) {
-                    let tied = a.iter().filter(|f| (f.1 - e.1).abs() < 1e-6).count();
-                    assert!(tied > 1 || e.1 < 1e-6, "{a:?} {b:?}");
+                    let tied = b
+                        .iter()
+                        .any(|f| !a.iter().any(|g| g.0 == f.0) && (f.1 - e.1).abs() < 1e-6);
+                    assert!(tied, "{a:?} {b:?}");
                 }
             }
         }

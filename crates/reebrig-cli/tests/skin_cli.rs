@@ -47,8 +47,17 @@ fn skin_keeps_the_joints_and_weights_every_vertex() {
     let d = tmp_dir("skin-ok");
     let (rig, n) = setup(&d, 1.0);
     let args = [
-        "skin", "mesh.obj", "--skeleton", "rig.txt", "-o", "out.glb", "--rig-txt", "out.txt",
-        "--json", "out.json", "--quiet",
+        "skin",
+        "mesh.obj",
+        "--skeleton",
+        "rig.txt",
+        "-o",
+        "out.glb",
+        "--rig-txt",
+        "out.txt",
+        "--json",
+        "out.json",
+        "--quiet",
     ];
     ok_in(&d, &args);
     let out = read_skeleton(&d.join("out.txt"), Some(n)).unwrap();
@@ -58,7 +67,10 @@ fn skin_keeps_the_joints_and_weights_every_vertex() {
     assert_eq!(w.len(), n);
     for (v, row) in w.iter().enumerate() {
         let s: f64 = row.iter().map(|e| e.1).sum();
-        assert!(!row.is_empty() && row.len() <= 4 && (s - 1.0).abs() < 1e-9, "vertex {v}: {row:?}");
+        assert!(
+            !row.is_empty() && row.len() <= 4 && (s - 1.0).abs() < 1e-9,
+            "vertex {v}: {row:?}"
+        );
     }
     let js = read_json(&d.join("out.json"));
     assert_eq!(js["skin"]["domain"], "proxy");
@@ -67,10 +79,36 @@ fn skin_keeps_the_joints_and_weights_every_vertex() {
     assert_eq!(glb.names(), rig.names());
     assert_eq!(glb.parents(), rig.parents());
     // Skinning again from the GLB's skeleton gives the same bytes.
-    ok_in(&d, &["skin", "mesh.obj", "--skeleton", "out.glb", "-o", "again.glb", "-q"]);
-    ok_in(&d, &["skin", "mesh.obj", "--skeleton", "rig.txt", "-o", "twice.glb", "-q"]);
+    ok_in(
+        &d,
+        &[
+            "skin",
+            "mesh.obj",
+            "--skeleton",
+            "out.glb",
+            "-o",
+            "again.glb",
+            "-q",
+        ],
+    );
+    ok_in(
+        &d,
+        &[
+            "skin",
+            "mesh.obj",
+            "--skeleton",
+            "rig.txt",
+            "-o",
+            "twice.glb",
+            "-q",
+        ],
+    );
     let bytes = std::fs::read(d.join("out.glb")).unwrap();
-    assert_eq!(bytes, std::fs::read(d.join("twice.glb")).unwrap(), "not deterministic");
+    assert_eq!(
+        bytes,
+        std::fs::read(d.join("twice.glb")).unwrap(),
+        "not deterministic"
+    );
 }
 
 #[test]
@@ -79,11 +117,40 @@ fn a_skeleton_in_other_units_exits_3_and_writes_nothing() {
     setup(&d, 0.01);
     std::fs::write(d.join("empty.txt"), "# nothing\n").unwrap();
     let before = std::fs::read_dir(&d).unwrap().count();
-    let out = run_in(&d, &["skin", "mesh.obj", "--skeleton", "rig.txt", "-o", "out.glb", "--rig-txt", "o.txt"]);
+    let out = run_in(
+        &d,
+        &[
+            "skin",
+            "mesh.obj",
+            "--skeleton",
+            "rig.txt",
+            "-o",
+            "out.glb",
+            "--rig-txt",
+            "o.txt",
+        ],
+    );
     assert_exit(&out, 3, "units");
-    let out = run_in(&d, &["skin", "mesh.obj", "--skeleton", "empty.txt", "-o", "out.glb"]);
+    let out = run_in(
+        &d,
+        &[
+            "skin",
+            "mesh.obj",
+            "--skeleton",
+            "empty.txt",
+            "-o",
+            "out.glb",
+        ],
+    );
     assert_exit(&out, 3, "empty.txt");
-    let out = run_in(&d, &["skin", "mesh.obj", "--skeleton", "rig.bvh", "-o", "out.glb"]);
+    let out = run_in(
+        &d,
+        &["skin", "mesh.obj", "--skeleton", "rig.bvh", "-o", "out.glb"],
+    );
     assert_exit(&out, 3, "rig.bvh");
-    assert_eq!(std::fs::read_dir(&d).unwrap().count(), before, "a file was written");
+    assert_eq!(
+        std::fs::read_dir(&d).unwrap().count(),
+        before,
+        "a file was written"
+    );
 }

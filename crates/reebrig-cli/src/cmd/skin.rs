@@ -52,6 +52,12 @@ pub struct Args {
     #[arg(long, default_value_t = SkinOptions::default().resolution,
           value_parser = clap::value_parser!(u32).range(8..=1024))]
     pub resolution: u32,
+    /// Heat weights below this are dropped before normalizing.
+    #[arg(long, default_value_t = SkinOptions::default().heat.threshold)]
+    pub heat_threshold: f64,
+    /// The heat constant c of H = c / d^2 (Pinocchio's 1).
+    #[arg(long, default_value_t = SkinOptions::default().heat.c)]
+    pub heat_c: f64,
 }
 
 /// `--weights`.
@@ -86,6 +92,10 @@ fn options(args: &Args) -> SkinOptions {
         max_influences: args.max_influences as usize,
         tip_weights: args.tip_weights,
         resolution: args.resolution,
+        heat: reebrig::skin::heat::HeatWeightOptions {
+            c: args.heat_c,
+            threshold: args.heat_threshold,
+        },
         ..SkinOptions::default()
     }
 }

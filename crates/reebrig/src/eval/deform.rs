@@ -104,7 +104,10 @@ pub(super) fn deformation(
         if rrow.iter().map(|e| e.1).sum::<f64>() <= 0.0 {
             continue;
         }
-        let r: Vec<(Option<usize>, f64)> = rrow.iter().map(|&(j, w)| (Some(sk_of[j as usize]), w)).collect();
+        let r: Vec<(Option<usize>, f64)> = rrow
+            .iter()
+            .map(|&(j, w)| (Some(sk_of[j as usize]), w))
+            .collect();
         let p: Vec<(Option<usize>, f64)> = pw
             .get(v)
             .map(|row| row.iter().map(|&(j, w)| (pred_to[j as usize], w)).collect())

@@ -284,10 +284,19 @@ fn deformation_is_zero_for_equal_weights_only() {
     let with = |rows: &str| parse_rig_text(&format!("{text}{rows}"), Some(3)).unwrap();
     let a = with("skin 0 r 1\nskin 1 k 1\nskin 2 k 0.5 t 0.5\n");
     let b = with("skin 0 r 1\nskin 1 r 1\nskin 2 k 0.5 t 0.5\n");
-    let same = evaluate(&a, &a, Some(&mesh)).unwrap().skin_deformation.unwrap();
+    let same = evaluate(&a, &a, Some(&mesh))
+        .unwrap()
+        .skin_deformation
+        .unwrap();
     assert!(same.abs() < 1e-12);
-    let d = evaluate(&b, &a, Some(&mesh)).unwrap().skin_deformation.unwrap();
+    let d = evaluate(&b, &a, Some(&mesh))
+        .unwrap()
+        .skin_deformation
+        .unwrap();
     assert!(d > 1e-3, "{d}");
-    assert_eq!(evaluate(&b, &a, Some(&mesh)).unwrap().skin_deformation, Some(d));
+    assert_eq!(
+        evaluate(&b, &a, Some(&mesh)).unwrap().skin_deformation,
+        Some(d)
+    );
     assert_eq!(evaluate(&b, &a, None).unwrap().skin_deformation, None);
 }

@@ -830,10 +830,11 @@ pub fn read_skeleton(
                 source,
             })
             .and_then(|r| {
-                r.skeleton_rig().map_err(|source| SkeletonFileError::Invalid {
-                    path: path.to_path_buf(),
-                    source,
-                })
+                r.skeleton_rig()
+                    .map_err(|source| SkeletonFileError::Invalid {
+                        path: path.to_path_buf(),
+                        source,
+                    })
             });
     }
     let text = std::fs::read_to_string(path).map_err(io)?;

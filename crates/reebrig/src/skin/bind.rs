@@ -24,7 +24,10 @@
 //!    each tip its own point (RigNet's convention);
 //! 3. seeds: each domain vertex binds to the nearest bone it *sees* (the
 //!    segment to that bone's closest point crosses no triangle of the
-//!    domain), else to its nearest bone;
+//!    domain), else to its nearest bone; "nearest" by Blender's distance,
+//!    the Euclidean one over `(cos + 1.001) / 2` with `cos` between the
+//!    vertex normal and the direction from the bone (a bone the surface
+//!    does not face counts farther); `H` uses that distance too;
 //! 4. heat: `(L + M H) w_J = M H p_J` for every joint at once, one
 //!    factorization and one blocked solve ([`super::heat`]);
 //! 5. back to the vertices as read: each takes the weights of its closest
@@ -69,7 +72,7 @@
 //! | `resolution` | thin parts (fingers) share weights | speed matters more |
 //! | `piece_fraction` | loose parts bend with two bones | parts that should bend are held rigid |
 
-use super::heat::{HeatError, HeatWeightOptions, heat_weights};
+use super::heat::{HeatError, HeatWeightOptions, heat_weights_at};
 use crate::io::rignet::{SkeletonRig, WeightRow};
 use crate::mesh::{ConditionError, ConditionOptions, RawMesh, bounding_box, condition, vec3};
 use crate::proxy::{Proxy, ProxyOptions, build_proxy, weights_near};
@@ -116,8 +119,9 @@ pub struct SkinOptions {
     /// Separate pieces of the soup whose bounding-box diagonal is below
     /// this fraction of the mesh's follow one joint. Default: 0.1.
     pub piece_fraction: f64,
-    /// The heat solve's constant and threshold. Default:
-    /// [`HeatWeightOptions::default`].
+    /// The heat solve's constant and threshold. Default: c 1 and threshold
+    /// 0.05 (Blender's `WEIGHT_LIMIT_START`; on the 41 artist characters
+    /// 0.05 against 0.01: precision 76 % against 68 %, L1 0.50 against 0.52).
     pub heat: HeatWeightOptions,
 }
 
@@ -130,7 +134,10 @@ impl Default for SkinOptions {
             tip_weights: false,
             resolution: 96,
             piece_fraction: 0.1,
-            heat: HeatWeightOptions::default(),
+            heat: HeatWeightOptions {
+                threshold: 0.05,
+                ..HeatWeightOptions::default()
+            },
         }
     }
 }
@@ -264,15 +271,19 @@ pub fn bind(
         });
     }
     let bones = bones(&sk, opts.tip_weights);
-    let (seed, unseen) = seeds(domain.mesh.positions(), &domain.tree, &bones);
+    let normals = vertex_normals(&domain.mesh);
+    let (seed, distance, unseen) = seeds(domain.mesh.positions(), &normals, &domain.tree, &bones);
     report.unseen = unseen;
     let domain_weights = match opts.method {
-        BindMethod::Heat => heat_weights(&domain.mesh, &sk, &seed, &opts.heat)?,
+        BindMethod::Heat => heat_weights_at(&domain.mesh, sk.len(), &seed, &distance, &opts.heat)?,
         BindMethod::Nearest => seed.iter().map(|&j| vec![(j, 1.0)]).collect(),
     };
     let mut rows: Vec<Vec<(JointId, f64)>> = positions
         .par_iter()
-        .map_init(|| None, |hint, &p| weights_near(&domain, &domain_weights, p, hint))
+        .map_init(
+            || None,
+            |hint, &p| weights_near(&domain, &domain_weights, p, hint),
+        )
         .collect();
     report.rigid_pieces = hold_pieces(&raw, &mut rows, diagonal * opts.piece_fraction);
     let k = opts.max_influences.max(1);
@@ -410,7 +421,12 @@ pub fn export_skin(
         .iter()
         .map(|row| {
             row.iter()
-                .map(|&(j, w)| (JointId(sk_of.get(j as usize).copied().unwrap_or(u32::MAX)), w))
+                .map(|&(j, w)| {
+                    (
+                        JointId(sk_of.get(j as usize).copied().unwrap_or(u32::MAX)),
+                        w,
+                    )
+                })
                 .collect()
         })
         .collect();
@@ -497,29 +513,75 @@ fn closest_on_segment(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     vec3::add(a, vec3::scale(ab, t))
 }
 
-/// Per vertex, the joint of the nearest bone it sees (else of the nearest
-/// bone), and how many saw none.
-fn seeds(points: &[[f64; 3]], tree: &Bvh, bones: &[Bone]) -> (Vec<JointId>, usize) {
-    let found: Vec<(JointId, bool)> = points
+/// Unit vertex normals (#V): the sum of the faces' area vectors around
+/// each vertex, normalized (zero for a vertex without area).
+fn vertex_normals(mesh: &crate::mesh::ManifoldMesh) -> Vec<[f64; 3]> {
+    let p = mesh.positions();
+    let mut acc = vec![[0.0; 3]; p.len()];
+    for f in mesh.faces() {
+        let [a, b, c] = f.map(|i| p[i as usize]);
+        let area2 = vec3::cross(vec3::sub(b, a), vec3::sub(c, a));
+        for &i in f {
+            acc[i as usize] = vec3::add(acc[i as usize], area2);
+        }
+    }
+    acc.into_iter()
+        .map(|n| {
+            let l = vec3::norm(n);
+            if l > 0.0 { vec3::scale(n, 1.0 / l) } else { n }
+        })
+        .collect()
+}
+
+/// Blender's distance of a vertex to a bone point (`armature` bone heat,
+/// `heat_source_distance`): the Euclidean distance over `(cos + 1.001) /
+/// 2`, `cos` between the vertex normal and the direction from the bone to
+/// the vertex: a bone behind the surface, not under it, counts farther.
+fn facing_distance(x: [f64; 3], normal: [f64; 3], q: [f64; 3]) -> f64 {
+    let d = vec3::sub(x, q);
+    let l = vec3::norm(d);
+    if l == 0.0 {
+        return 0.0;
+    }
+    let cosine = vec3::dot(d, normal) / l;
+    l / (0.5 * (cosine + 1.001))
+}
+
+/// Per vertex, the joint of the nearest bone it sees (by
+/// [`facing_distance`]; else of the nearest bone) and that distance, and
+/// how many vertices saw no bone.
+fn seeds(
+    points: &[[f64; 3]],
+    normals: &[[f64; 3]],
+    tree: &Bvh,
+    bones: &[Bone],
+) -> (Vec<JointId>, Vec<f64>, usize) {
+    let found: Vec<(JointId, f64, bool)> = points
         .par_iter()
-        .map(|&x| {
+        .zip(normals)
+        .map(|(&x, &nx)| {
             let mut by_distance: Vec<(f64, usize)> = bones
                 .iter()
                 .enumerate()
-                .map(|(i, b)| (vec3::dist(x, closest_on_segment(x, b.a, b.b)), i))
+                .map(|(i, b)| (facing_distance(x, nx, closest_on_segment(x, b.a, b.b)), i))
                 .collect();
             by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            for &(_, i) in by_distance.iter().take(TRIES) {
+            for &(d, i) in by_distance.iter().take(TRIES) {
                 let q = closest_on_segment(x, bones[i].a, bones[i].b);
                 if !tree.segment_hits(x, q, T_MIN) {
-                    return (bones[i].joint, true);
+                    return (bones[i].joint, d, true);
                 }
             }
-            (bones[by_distance[0].1].joint, false)
+            let (d, i) = by_distance[0];
+            (bones[i].joint, d, false)
         })
         .collect();
-    let unseen = found.iter().filter(|f| !f.1).count();
-    (found.into_iter().map(|f| f.0).collect(), unseen)
+    let unseen = found.iter().filter(|f| !f.2).count();
+    (
+        found.iter().map(|f| f.0).collect(),
+        found.iter().map(|f| f.1).collect(),
+        unseen,
+    )
 }
 
 /// Holds every small separate piece of the soup (vertices welded at equal

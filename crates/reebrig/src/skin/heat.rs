@@ -95,13 +95,37 @@ pub fn heat_weights(
             children[p.idx()].push(i);
         }
     }
+    let distance: Vec<f64> = (0..n)
+        .map(|v| bone_distance(skeleton, &children, rigid[v].idx(), mesh.positions()[v]))
+        .collect();
+    heat_weights_at(mesh, nj, rigid, &distance, opts)
+}
+
+/// [`heat_weights`] with the distance `d_v` of each vertex to its seed's
+/// bones given (#V; for instance a distance that also weighs the normal),
+/// for a skeleton of `nj` joints.
+///
+/// # Errors
+/// [`HeatError`].
+pub fn heat_weights_at(
+    mesh: &ManifoldMesh,
+    nj: usize,
+    rigid: &[JointId],
+    distance: &[f64],
+    opts: &HeatWeightOptions,
+) -> Result<Vec<Vec<(JointId, f64)>>, HeatError> {
+    let n = mesh.num_vertices();
+    if rigid.len() != n || distance.len() != n {
+        return Err(HeatError::Length {
+            vertices: n,
+            binding: rigid.len().min(distance.len()),
+        });
+    }
     let lap = Laplacian::new(mesh, LaplacianKind::ClampedCotan);
     let floor = 1e-3 * mesh.diagonal().max(f64::MIN_POSITIVE);
-    let h: Vec<f64> = (0..n)
-        .map(|v| {
-            let d = bone_distance(skeleton, &children, rigid[v].idx(), mesh.positions()[v]);
-            opts.c / d.max(floor).powi(2)
-        })
+    let h: Vec<f64> = distance
+        .iter()
+        .map(|d| opts.c / d.max(floor).powi(2))
         .collect();
     let diag: Vec<f64> = (0..n)
         .map(|v| lap.diagonal[v] + lap.mass[v] * h[v])

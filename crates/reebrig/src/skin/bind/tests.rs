@@ -50,10 +50,17 @@ fn quadruped_legs_never_share_weights_and_tips_get_none() {
         let b = bind(m.positions(), m.faces(), &rig, &opts).unwrap();
         check_rows(&b.weights, 4, rig.len());
         let tips = rig.child_counts();
-        let foot_y = c.skeleton.joints[rig.names().iter().position(|n| n == "back_left_foot").unwrap()][1];
+        let foot_y = c.skeleton.joints[rig
+            .names()
+            .iter()
+            .position(|n| n == "back_left_foot")
+            .unwrap()][1];
         let mut blended = 0;
         for (v, row) in b.weights.iter().enumerate() {
-            assert!(row.iter().all(|e| tips[e.0 as usize] > 0), "{domain:?}: a tip weighted");
+            assert!(
+                row.iter().all(|e| tips[e.0 as usize] > 0),
+                "{domain:?}: a tip weighted"
+            );
             let p = m.positions()[v];
             if p[1] > foot_y + 0.12 {
                 continue;
@@ -64,7 +71,10 @@ fn quadruped_legs_never_share_weights_and_tips_get_none() {
             let prefix = format!("{end}_{side}_");
             for e in row {
                 let name = &rig.names()[e.0 as usize];
-                assert!(name.starts_with(&prefix), "{domain:?}: vertex {v} of {prefix} moves with {name}");
+                assert!(
+                    name.starts_with(&prefix),
+                    "{domain:?}: vertex {v} of {prefix} moves with {name}"
+                );
             }
             blended += usize::from(row.len() > 1);
         }
@@ -104,8 +114,8 @@ fn a_triangle_soup_gets_the_weights_of_the_welded_mesh() {
         let welded = bind(m.positions(), m.faces(), &rig, &opts).unwrap();
         let soupy = bind(&sp, &sf, &rig, &opts).unwrap();
         for (f, t) in m.faces().iter().enumerate() {
-            for k in 0..3 {
-                let a = &welded.weights[t[k] as usize];
+            for (k, &tk) in t.iter().enumerate() {
+                let a = &welded.weights[tk as usize];
                 let b = &soupy.weights[3 * f + k];
                 assert_eq!(a.len(), b.len(), "{domain:?}");
                 if domain == BindDomain::Proxy {
@@ -143,7 +153,11 @@ fn a_small_separate_piece_follows_one_joint() {
     let eye = icosphere(0.02, 2);
     let base = p.len() as u32;
     let first_eye = p.len();
-    p.extend(eye.positions().iter().map(|q| vec3::add(*q, vec3::add(head, [0.05, 0.05, 0.06]))));
+    p.extend(
+        eye.positions()
+            .iter()
+            .map(|q| vec3::add(*q, vec3::add(head, [0.05, 0.05, 0.06]))),
+    );
     f.extend(eye.faces().iter().map(|t| t.map(|v| v + base)));
     let b = bind(&p, &f, &rig, &SkinOptions::default()).unwrap();
     assert_eq!(b.report.rigid_pieces, 1);
@@ -167,10 +181,25 @@ fn joint_order_of_the_rig_is_kept() {
         None,
     )
     .unwrap();
-    let a = bind(c.mesh.positions(), c.mesh.faces(), &rig, &SkinOptions::default()).unwrap();
-    let b = bind(c.mesh.positions(), c.mesh.faces(), &flipped, &SkinOptions::default()).unwrap();
+    let a = bind(
+        c.mesh.positions(),
+        c.mesh.faces(),
+        &rig,
+        &SkinOptions::default(),
+    )
+    .unwrap();
+    let b = bind(
+        c.mesh.positions(),
+        c.mesh.faces(),
+        &flipped,
+        &SkinOptions::default(),
+    )
+    .unwrap();
     for (ra, rb) in a.weights.iter().zip(&b.weights) {
-        let mut mapped: WeightRow = rb.iter().map(|&(j, w)| (rev(j as usize) as u32, w)).collect();
+        let mut mapped: WeightRow = rb
+            .iter()
+            .map(|&(j, w)| (rev(j as usize) as u32, w))
+            .collect();
         mapped.sort_by_key(|e| e.0);
         assert_eq!(ra.len(), mapped.len());
         for (x, y) in ra.iter().zip(&mapped) {
@@ -191,14 +220,33 @@ fn a_skeleton_in_other_units_or_elsewhere_is_refused() {
         )
         .unwrap()
     };
-    let run = |r: &SkeletonRig| bind(c.mesh.positions(), c.mesh.faces(), r, &SkinOptions::default());
-    assert!(matches!(run(&moved(&|p| vec3::scale(p, 0.01))), Err(BindError::SkeletonTooSmall { .. })));
-    assert!(matches!(run(&moved(&|p| vec3::scale(p, 100.0))), Err(BindError::JointFarFromMesh { .. })));
-    assert!(matches!(run(&moved(&|p| vec3::add(p, [0.0, 0.0, 0.5]))), Err(BindError::SkeletonOutside { .. })));
+    let run = |r: &SkeletonRig| {
+        bind(
+            c.mesh.positions(),
+            c.mesh.faces(),
+            r,
+            &SkinOptions::default(),
+        )
+    };
+    assert!(matches!(
+        run(&moved(&|p| vec3::scale(p, 0.01))),
+        Err(BindError::SkeletonTooSmall { .. })
+    ));
+    assert!(matches!(
+        run(&moved(&|p| vec3::scale(p, 100.0))),
+        Err(BindError::JointFarFromMesh { .. })
+    ));
+    assert!(matches!(
+        run(&moved(&|p| vec3::add(p, [0.0, 0.0, 0.5]))),
+        Err(BindError::SkeletonOutside { .. })
+    ));
     let bad_face = [[0, 1, 999_999]];
     assert!(matches!(
         bind(c.mesh.positions(), &bad_face, &rig, &SkinOptions::default()),
-        Err(BindError::Mesh(ConditionError::IndexOutOfRange { face: 0, .. }))
+        Err(BindError::Mesh(ConditionError::IndexOutOfRange {
+            face: 0,
+            ..
+        }))
     ));
 }
 

@@ -117,37 +117,24 @@ fn a_skeleton_in_other_units_exits_3_and_writes_nothing() {
     setup(&d, 0.01);
     std::fs::write(d.join("empty.txt"), "# nothing\n").unwrap();
     let before = std::fs::read_dir(&d).unwrap().count();
-    let out = run_in(
-        &d,
-        &[
+    // Each bad skeleton, and what the message must name.
+    for (rig, names) in [
+        ("rig.txt", "units"),
+        ("empty.txt", "empty.txt"),
+        ("rig.bvh", "rig.bvh"),
+    ] {
+        let args = [
             "skin",
             "mesh.obj",
             "--skeleton",
-            "rig.txt",
+            rig,
             "-o",
             "out.glb",
             "--rig-txt",
             "o.txt",
-        ],
-    );
-    assert_exit(&out, 3, "units");
-    let out = run_in(
-        &d,
-        &[
-            "skin",
-            "mesh.obj",
-            "--skeleton",
-            "empty.txt",
-            "-o",
-            "out.glb",
-        ],
-    );
-    assert_exit(&out, 3, "empty.txt");
-    let out = run_in(
-        &d,
-        &["skin", "mesh.obj", "--skeleton", "rig.bvh", "-o", "out.glb"],
-    );
-    assert_exit(&out, 3, "rig.bvh");
+        ];
+        assert_exit(&run_in(&d, &args), 3, names);
+    }
     assert_eq!(
         std::fs::read_dir(&d).unwrap().count(),
         before,

@@ -58,14 +58,17 @@ fn procedural() -> Case {
     for t in c.mesh.faces() {
         obj.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
     }
-    let s = &c.skeleton;
-    let rig = SkeletonRig::try_new(
-        s.names.clone(),
-        s.joints.clone(),
-        s.parents.iter().map(|p| p.map(|p| p as u32)).collect(),
-        None,
-    )
-    .expect("the true skeleton");
+    let mut text = String::new();
+    for (name, p) in c.skeleton.names.iter().zip(&c.skeleton.joints) {
+        text.push_str(&format!("joints {name} {} {} {}\n", p[0], p[1], p[2]));
+    }
+    for (child, parent) in c.skeleton.parents.iter().enumerate() {
+        if let Some(parent) = parent {
+            let names = &c.skeleton.names;
+            text.push_str(&format!("hier {} {}\n", names[*parent], names[child]));
+        }
+    }
+    let rig = reebrig::io::rignet::parse_rig_text(&text, None).expect("the true skeleton");
     Case {
         name: format!("quadruped/96 ({} v)", c.mesh.num_vertices()),
         path: PathBuf::from("quadruped.obj"),

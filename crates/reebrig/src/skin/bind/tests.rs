@@ -250,18 +250,17 @@ fn a_skeleton_in_other_units_or_elsewhere_is_refused() {
     ));
 }
 
-/// Deterministic pseudo-random points in a cube (splitmix64).
-fn points(n: usize, lo: f64, hi: f64, seed: u64) -> Vec<[f64; 3]> {
-    let mut s = seed;
-    let mut next = || {
-        s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..n).map(|_| [next(), next(), next()]).collect()
+/// `n` points spread over the cube `[lo, hi]^3` by an additive
+/// recurrence (the fractional parts of `k` times irrational steps).
+fn points(n: usize, lo: f64, hi: f64) -> Vec<[f64; 3]> {
+    let steps = [
+        0.754_877_666_246_692_7,
+        0.569_840_290_998_053_3,
+        0.438_289_146_357_443_1,
+    ];
+    (1..=n)
+        .map(|k| steps.map(|a| lo + (hi - lo) * (k as f64 * a * 7.3).fract()))
+        .collect()
 }
 
 /// A segment whose ends are on the two sides of a closed surface crosses
@@ -270,7 +269,7 @@ fn points(n: usize, lo: f64, hi: f64, seed: u64) -> Vec<[f64; 3]> {
 fn segments_crossing_a_closed_surface_hit_it() {
     let m = icosphere(1.0, 3);
     let tree = Bvh::new(m.positions(), m.faces());
-    let pts = points(400, -1.6, 1.6, 7);
+    let pts = points(400, -1.6, 1.6);
     let mut crossings = 0;
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);

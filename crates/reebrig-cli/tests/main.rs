@@ -10,3 +10,4 @@ mod info;
 mod options_cli;
 mod pose_cli;
 mod rig_cli;
+mod skin_cli;

@@ -102,6 +102,12 @@ pub struct PipelineArgs {
     /// radii of the body between them (0: off).
     #[arg(long, default_value_t = 1.0, value_parser = parse_non_negative)]
     pub spatial_beta: f64,
+    /// Accessories never make branches: a tip branch shorter than this
+    /// fraction of the bounding-box diagonal (a hat's brim, an armour plate,
+    /// a bump), or a small one beyond the five longest at its junction, is
+    /// left out and follows the bone it hangs from (0: keep all).
+    #[arg(long, default_value_t = 0.01, value_parser = parse_non_negative)]
+    pub accessory_length: f64,
     /// Tip joints this far into their limb (fraction of the limb's range,
     /// in [0, 0.5)).
     #[arg(long, default_value_t = 0.05, value_parser = parse_sigma)]
@@ -282,6 +288,7 @@ impl PipelineArgs {
         o.simplify.alpha = self.alpha.0;
         o.simplify.beta = self.beta;
         o.simplify.spatial_beta = self.spatial_beta;
+        o.accessory_length = self.accessory_length;
         o.embed.sigma = self.sigma;
         o.embed.subdivide = self.subdivide.clone();
         if let Some(r) = self.root {

@@ -205,8 +205,19 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
         .redirect
         .extend(layout.redirect.len()..layout.joints.len());
     tree::merge_short_bones(&mut layout, &edges);
-    let root = tree::choose_root(&layout, &symmetry, &opts.root, input.center_of_mass)?;
-    let bfs = tree::breadth_first(root, &tree::adjacency(&layout, &edges));
+    // The skeleton is the source's component: the root is chosen among
+    // the joints connected to the source's, never on a floating piece.
+    let adj = tree::adjacency(&layout, &edges);
+    let reached = tree::breadth_first(layout.resolve(source), &adj).new_id;
+    let connected: Vec<bool> = reached.iter().map(|&i| i != usize::MAX).collect();
+    let root = tree::choose_root(
+        &layout,
+        &symmetry,
+        &opts.root,
+        input.center_of_mass,
+        &connected,
+    )?;
+    let bfs = tree::breadth_first(root, &adj);
     let mut out = tree::named_joints(&ctx, &layout, &bfs);
     let twins = tree::twin_pairs(&ctx, &symmetry, &layout, &arc_chain);
     tree::set_twins(&mut out, &twins, &bfs.new_id);

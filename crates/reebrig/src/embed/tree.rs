@@ -62,14 +62,18 @@ pub(super) fn adjacency(layout: &Layout, edges: &[(usize, usize)]) -> Vec<Vec<us
 
 /// The root joint: the alive joint nearest the target (the centre of mass,
 /// or the given point), among the joints of the symmetry axis for
-/// [`RootChoice::Auto`] when there are any; ties by joint index.
+/// [`RootChoice::Auto`] when there are any; ties by joint index. Only the
+/// joints `connected` marks (linked to the source's joint) are candidates;
+/// a joint past the end of `connected` is one.
 pub(super) fn choose_root(
     layout: &Layout,
     symmetry: &Symmetry,
     choice: &RootChoice,
     center_of_mass: [f64; 3],
+    connected: &[bool],
 ) -> Result<usize, EmbedError> {
     let joints = &layout.joints;
+    let alive = |j: usize| joints[j].alive && connected.get(j).copied().unwrap_or(true);
     let on_axis = |j: &Pj| -> bool {
         j.node.is_some_and(|n| symmetry.axis_nodes.contains(&n))
             || j.arc.is_some_and(|a| symmetry.axis_arcs.contains(&a))
@@ -79,12 +83,10 @@ pub(super) fn choose_root(
         RootChoice::Near(p) => *p,
     };
     let candidates: Vec<usize> = (0..joints.len())
-        .filter(|&j| {
-            joints[j].alive && (matches!(choice, RootChoice::Near(_)) || on_axis(&joints[j]))
-        })
+        .filter(|&j| alive(j) && (matches!(choice, RootChoice::Near(_)) || on_axis(&joints[j])))
         .collect();
     let pool: Vec<usize> = if candidates.is_empty() {
-        (0..joints.len()).filter(|&j| joints[j].alive).collect()
+        (0..joints.len()).filter(|&j| alive(j)).collect()
     } else {
         candidates
     };

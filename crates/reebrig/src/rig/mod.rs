@@ -80,6 +80,7 @@ mod base;
 mod finish;
 mod front;
 mod head;
+mod prune;
 mod rigger;
 mod shape;
 mod tips;
@@ -191,6 +192,13 @@ pub struct RigOptions {
     /// Head, class, template, names ([`crate::morphology`]).
     /// Default: [`MorphologyOptions::default`] (template by class).
     pub morphology: MorphologyOptions,
+    /// Accessories never make branches: with automatic alpha, a tip branch
+    /// shorter than this fraction of the bounding-box diagonal (a hat's
+    /// brim, an armour plate, a strap's end, a bump), or a small one beyond
+    /// the five longest at its junction (a fan), loses its feature point
+    /// and is simplified away; its vertices follow the bone it hangs from
+    /// (`rig/prune.rs`). 0 keeps every branch. Default: 0.01.
+    pub accessory_length: f64,
 }
 
 impl Default for RigOptions {
@@ -216,6 +224,7 @@ impl Default for RigOptions {
             pieces: Pieces::Attach,
             piece_size: 0.1,
             morphology: MorphologyOptions::default(),
+            accessory_length: 0.01,
         }
     }
 }
@@ -410,6 +419,7 @@ impl RigOptions {
             pieces,
             piece_size,
             morphology,
+            accessory_length,
         } = self;
         let changed = [
             (Stage::Condition, *condition != other.condition),
@@ -431,7 +441,10 @@ impl RigOptions {
                 Stage::Field,
                 *boundary_values != other.boundary_values || *harmonic != other.harmonic,
             ),
-            (Stage::Simplify, *simplify != other.simplify),
+            (
+                Stage::Simplify,
+                *simplify != other.simplify || *accessory_length != other.accessory_length,
+            ),
             (Stage::Embed, *embed != other.embed),
             (Stage::Morphology, *morphology != other.morphology),
             (

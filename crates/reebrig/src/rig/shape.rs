@@ -8,6 +8,7 @@
 
 use super::base::Base;
 use super::front::Front;
+use super::prune;
 use super::tips::{TIP_REACH_CELLS, move_tips_to_asset};
 use super::{RigError, RigOptions, Stage, Timer};
 use crate::embed::{EmbedInput, Embedded, embed_skeleton};
@@ -55,16 +56,16 @@ pub(crate) fn build_shape(
 ) -> Result<Shape, RigError> {
     let mut timer = Timer::new();
     progress(Stage::Simplify);
-    let simplified = simplify_stage(base.mesh(), front, opts);
-    timer.lap(Stage::Simplify);
-
-    progress(Stage::Embed);
     let source_node = front
         .graph
         .nodes
         .iter()
         .position(|n| n.vertex == front.source)
         .unwrap_or(0);
+    let simplified = simplify_stage(base.mesh(), front, source_node, opts);
+    timer.lap(Stage::Simplify);
+
+    progress(Stage::Embed);
     let com = center_of_mass(base.mesh(), front.main_component);
     let (embedded, warnings) = embed_stage(base, front, &simplified, source_node, com, opts)?;
     let source_simple = simplified.node_of[source_node].unwrap_or(0);
@@ -94,11 +95,19 @@ pub(crate) fn build_shape(
 /// branch of every feature point (the limbs asked for) and removes every
 /// other extremum (seed 3.3.1: "on pourrait ne garder que les arêtes
 /// correspondant aux extrema choisis"); spatial beta measures a chain by
-/// [`spatial_shortness`].
-fn simplify_stage(mesh: &ManifoldMesh, front: &Front, opts: &RigOptions) -> Simplified {
+/// [`spatial_shortness`]. With automatic alpha, the tip branches that are
+/// accessories ([`super::prune`]) lose their feature point and are
+/// simplified away.
+fn simplify_stage(
+    mesh: &ManifoldMesh,
+    front: &Front,
+    source_node: usize,
+    opts: &RigOptions,
+) -> Simplified {
     let graph = &front.graph;
     let mut sopts = opts.simplify.clone();
-    if sopts.alpha.is_none() {
+    let auto = sopts.alpha.is_none();
+    if auto {
         sopts.alpha = Some(1.0);
         sopts.keep = graph
             .nodes
@@ -109,7 +118,20 @@ fn simplify_stage(mesh: &ManifoldMesh, front: &Front, opts: &RigOptions) -> Simp
             .collect();
     }
     let shortness = |chain: &[usize]| spatial_shortness(mesh, &front.field, graph, chain);
-    simplify_with(&front.contour_graph, &sopts, Some(&shortness))
+    let mut simplified = simplify_with(&front.contour_graph, &sopts, Some(&shortness));
+    for _ in 0..prune::MAX_ROUNDS {
+        if !auto {
+            break;
+        }
+        let drop =
+            prune::accessory_tips(mesh, front, &simplified, source_node, opts.accessory_length);
+        if drop.is_empty() {
+            break;
+        }
+        sopts.keep.retain(|k| !drop.contains(k));
+        simplified = simplify_with(&front.contour_graph, &sopts, Some(&shortness));
+    }
+    simplified
 }
 
 /// The embed stage: joints at contour centroids, pulled inside the mesh as

@@ -205,11 +205,11 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
         .redirect
         .extend(layout.redirect.len()..layout.joints.len());
     tree::merge_short_bones(&mut layout, &edges);
-    // The skeleton is the source's component: the root is chosen among
-    // the joints connected to the source's, never on a floating piece.
+    // The skeleton is its largest connected part: the root is chosen among
+    // its joints, never on a floating piece (a source snapped onto a small
+    // component of a proxy must not leave the body out).
     let adj = tree::adjacency(&layout, &edges);
-    let reached = tree::breadth_first(layout.resolve(source), &adj).new_id;
-    let connected: Vec<bool> = reached.iter().map(|&i| i != usize::MAX).collect();
+    let connected = tree::largest_part(&layout, &adj);
     let root = tree::choose_root(
         &layout,
         &symmetry,

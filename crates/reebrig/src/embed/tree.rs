@@ -60,10 +60,36 @@ pub(super) fn adjacency(layout: &Layout, edges: &[(usize, usize)]) -> Vec<Vec<us
     adj
 }
 
+/// The joints of the largest connected part of the alive joints (most
+/// joints; ties: the part of the lowest joint index), #joints.
+pub(super) fn largest_part(layout: &Layout, adj: &[Vec<usize>]) -> Vec<bool> {
+    let n = layout.joints.len();
+    let mut best: Vec<bool> = vec![false; n];
+    let mut best_size = 0;
+    let mut seen = vec![false; n];
+    for start in 0..n {
+        if seen[start] || !layout.joints[start].alive {
+            continue;
+        }
+        let order = breadth_first(start, adj).order;
+        for &j in &order {
+            seen[j] = true;
+        }
+        if order.len() > best_size {
+            best_size = order.len();
+            best = vec![false; n];
+            for &j in &order {
+                best[j] = true;
+            }
+        }
+    }
+    best
+}
+
 /// The root joint: the alive joint nearest the target (the centre of mass,
 /// or the given point), among the joints of the symmetry axis for
 /// [`RootChoice::Auto`] when there are any; ties by joint index. Only the
-/// joints `connected` marks (linked to the source's joint) are candidates;
+/// joints `connected` marks ([`largest_part`]) are candidates;
 /// a joint past the end of `connected` is one.
 pub(super) fn choose_root(
     layout: &Layout,

@@ -18,7 +18,8 @@
 //!   row of plates beside its legs; a hand keeps its five fingers).
 //!
 //! The longest tip branch is never removed, nor the source's, so that a
-//! skeleton keeps its main axis; the rules run again on the graph without
+//! skeleton keeps its main axis, nor the longest at a junction whose only
+//! other arc is the limb it ends (toes at a foot: the leg stays); the rules run again on the graph without
 //! the removed branches until nothing changes (at most [`MAX_ROUNDS`]
 //! rounds, each one simplification).
 
@@ -79,12 +80,19 @@ pub(crate) fn accessory_tips(
     // Longest first (ties by node id: deterministic).
     branches.sort_by(|x, y| y.2.total_cmp(&x.2).then(x.0.cmp(&y.0)));
     let limit = ratio * mesh.diagonal();
+    let mut tips_at: HashMap<usize, usize> = HashMap::new();
+    for b in &branches {
+        *tips_at.entry(b.1).or_insert(0) += 1;
+    }
     let mut kept_at: HashMap<usize, (usize, f64)> = HashMap::new();
     let mut drop = Vec::new();
     for (i, &(tip, junction, length)) in branches.iter().enumerate() {
         let (count, longest) = kept_at.entry(junction).or_insert((0, length));
         let fan = *count >= MAX_TIPS && length < FAN_SHARE * *longest;
-        if i > 0 && (length < limit || fan) {
+        // The end of a limb (one other arc: the limb itself, as toes at a
+        // foot) keeps its longest tip, or the whole limb would go.
+        let limb_end = degrees[junction] - tips_at[&junction] <= 1 && *count == 0;
+        if i > 0 && !limb_end && (length < limit || fan) {
             drop.push(tip);
         } else {
             *count += 1;

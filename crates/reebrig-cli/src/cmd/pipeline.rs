@@ -106,7 +106,7 @@ pub struct PipelineArgs {
     /// fraction of the bounding-box diagonal (a hat's brim, an armour plate,
     /// a bump), or a small one beyond the five longest at its junction, is
     /// left out and follows the bone it hangs from (0: keep all).
-    #[arg(long, default_value_t = 0.01, value_parser = parse_non_negative)]
+    #[arg(long, default_value_t = 0.005, value_parser = parse_non_negative)]
     pub accessory_length: f64,
     /// Tip joints this far into their limb (fraction of the limb's range,
     /// in [0, 0.5)).

@@ -197,7 +197,7 @@ pub struct RigOptions {
     /// brim, an armour plate, a strap's end, a bump), or a small one beyond
     /// the five longest at its junction (a fan), loses its feature point
     /// and is simplified away; its vertices follow the bone it hangs from
-    /// (`rig/prune.rs`). 0 keeps every branch. Default: 0.01.
+    /// (`rig/prune.rs`). 0 keeps every branch. Default: 0.005.
     pub accessory_length: f64,
 }
 
@@ -224,7 +224,7 @@ impl Default for RigOptions {
             pieces: Pieces::Attach,
             piece_size: 0.1,
             morphology: MorphologyOptions::default(),
-            accessory_length: 0.01,
+            accessory_length: 0.005,
         }
     }
 }

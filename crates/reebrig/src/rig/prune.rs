@@ -11,8 +11,10 @@
 //! - small: a tip branch whose length (the curve of its contour centroids
 //!   from just above its junction to its tip vertex) is below
 //!   [`super::RigOptions::accessory_length`] of the mesh's bounding-box diagonal
-//!   (0.01: on the 41 artist-rigged characters most junk branches are
-//!   0.001-0.01 long; a rat's legs are 0.02-0.026, so 0.03 loses them);
+//!   (0.005: on the 41 artist-rigged characters most junk branches are
+//!   0.001-0.01 long, a rat's legs 0.02-0.026; 0.01 and 0.008 already
+//!   cost a tip of tosca_horse0 and its head, 0.005 keeps the artists'
+//!   chamfer distances, CD-J2B 4.22, and halves the worst fans);
 //! - fan: at one junction, beyond the [`MAX_TIPS`] longest tip branches,
 //!   those shorter than [`FAN_SHARE`] of the longest there (a stegosaurus's
 //!   row of plates beside its legs; a hand keeps its five fingers).
@@ -24,8 +26,8 @@
 //! rounds, each one simplification).
 
 use super::front::Front;
+use super::shape::chain_contour;
 use crate::mesh::{ManifoldMesh, vec3};
-use crate::reeb::{ArcId, contour};
 use crate::simplify::Simplified;
 use std::collections::HashMap;
 
@@ -101,38 +103,6 @@ pub(crate) fn accessory_tips(
     drop
 }
 
-/// The contour of an original arc of the chain of simplified arc `ai` at
-/// fraction `t` of the chain's value span: (centroid, radius).
-fn chain_contour(
-    mesh: &ManifoldMesh,
-    front: &Front,
-    s: &Simplified,
-    ai: usize,
-    t: f64,
-) -> Option<([f64; 3], f64)> {
-    let graph = &front.graph;
-    let chain = &s.arcs[ai].chain;
-    let (first, last) = (*chain.first()?, *chain.last()?);
-    let lo = graph.node(graph.arcs[first].from).value;
-    let hi = graph.node(graph.arcs[last].to).value;
-    if hi <= lo {
-        return None;
-    }
-    let level = lo + t * (hi - lo);
-    let arc = chain
-        .iter()
-        .copied()
-        .find(|&o| {
-            let a = &graph.arcs[o];
-            graph.node(a.from).value <= level && level < graph.node(a.to).value
-        })
-        .unwrap_or(first);
-    let c = contour(mesh, &front.field, graph, ArcId(arc as u32), level)
-        .ok()
-        .filter(|c| c.length > 0.0)?;
-    Some((c.centroid, c.length / (2.0 * std::f64::consts::PI)))
-}
-
 /// The length of tip branch `ai`: its centroid curve from the junction
 /// to the tip vertex. `None` when a contour is missing.
 fn branch_length(
@@ -146,7 +116,7 @@ fn branch_length(
     let mut points = Vec::with_capacity(BRANCH_LEVELS.len() + 1);
     for t in BRANCH_LEVELS {
         let t = if tip_up { t } else { 1.0 - t };
-        points.push(chain_contour(mesh, front, s, ai, t)?.0);
+        points.push(chain_contour(mesh, &front.field, &front.graph, &s.arcs[ai].chain, t)?.0);
     }
     points.push(mesh.position(front.graph.nodes[tip_node].vertex));
     Some(points.windows(2).map(|w| vec3::dist(w[0], w[1])).sum())

@@ -244,33 +244,49 @@ fn spatial_shortness(
     graph: &ReebGraph,
     chain: &[usize],
 ) -> Option<f64> {
+    let mut points = Vec::with_capacity(SHORTNESS_LEVELS.len());
+    let mut radius = 0.0;
+    for t in SHORTNESS_LEVELS {
+        let (centroid, r) = chain_contour(mesh, field, graph, chain, t)?;
+        points.push(centroid);
+        radius += r;
+    }
+    radius /= SHORTNESS_LEVELS.len() as f64;
+    let length: f64 = points.windows(2).map(|w| vec3::dist(w[0], w[1])).sum();
+    (radius > 0.0).then(|| length / radius)
+}
+
+/// The contour of a chain of Reeb arcs (from its lower to its upper end)
+/// at fraction `t` of its value span, on the arc of the chain that holds
+/// that level: its centroid and its radius (length over 2 pi, the radius
+/// of a round section of that perimeter). `None` when the chain is empty
+/// or flat, or the contour is missing.
+pub(super) fn chain_contour(
+    mesh: &ManifoldMesh,
+    field: &ScalarField,
+    graph: &ReebGraph,
+    chain: &[usize],
+    t: f64,
+) -> Option<([f64; 3], f64)> {
     let (first, last) = (*chain.first()?, *chain.last()?);
     let lo = graph.node(graph.arcs[first].from).value;
     let hi = graph.node(graph.arcs[last].to).value;
     if hi <= lo {
         return None;
     }
-    let mut points = Vec::with_capacity(SHORTNESS_LEVELS.len());
-    let mut radius = 0.0;
-    for t in SHORTNESS_LEVELS {
-        let level = lo + t * (hi - lo);
-        let arc = chain
-            .iter()
-            .copied()
-            .find(|&o| {
-                let a = &graph.arcs[o];
-                graph.node(a.from).value <= level && level < graph.node(a.to).value
-            })
-            .unwrap_or(first);
-        let c = contour(mesh, field, graph, ArcId(arc as u32), level)
-            .ok()
-            .filter(|c| c.length > 0.0)?;
-        points.push(c.centroid);
-        radius += c.length / (2.0 * std::f64::consts::PI);
-    }
-    radius /= SHORTNESS_LEVELS.len() as f64;
-    let length: f64 = points.windows(2).map(|w| vec3::dist(w[0], w[1])).sum();
-    (radius > 0.0).then(|| length / radius)
+    let level = lo + t * (hi - lo);
+    let arc = chain
+        .iter()
+        .copied()
+        .find(|&o| {
+            let a = &graph.arcs[o];
+            graph.node(a.from).value <= level && level < graph.node(a.to).value
+        })
+        .unwrap_or(first);
+    let c = contour(mesh, field, graph, ArcId(arc as u32), level)
+        .ok()
+        .filter(|c| c.length > 0.0)?;
+    Some((c.centroid, c.length / (2.0 * std::f64::consts::PI)))
 }
 
 /// Where a saddle-saddle chain is sampled for [`spatial_shortness`], as

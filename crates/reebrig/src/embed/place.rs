@@ -205,8 +205,19 @@ pub fn embed_skeleton(input: &EmbedInput<'_>, opts: &EmbedOptions) -> Result<Emb
         .redirect
         .extend(layout.redirect.len()..layout.joints.len());
     tree::merge_short_bones(&mut layout, &edges);
-    let root = tree::choose_root(&layout, &symmetry, &opts.root, input.center_of_mass)?;
-    let bfs = tree::breadth_first(root, &tree::adjacency(&layout, &edges));
+    // The skeleton is its largest connected part: the root is chosen among
+    // its joints, never on a floating piece (a source snapped onto a small
+    // component of a proxy must not leave the body out).
+    let adj = tree::adjacency(&layout, &edges);
+    let connected = tree::largest_part(&layout, &adj);
+    let root = tree::choose_root(
+        &layout,
+        &symmetry,
+        &opts.root,
+        input.center_of_mass,
+        &connected,
+    )?;
+    let bfs = tree::breadth_first(root, &adj);
     let mut out = tree::named_joints(&ctx, &layout, &bfs);
     let twins = tree::twin_pairs(&ctx, &symmetry, &layout, &arc_chain);
     tree::set_twins(&mut out, &twins, &bfs.new_id);

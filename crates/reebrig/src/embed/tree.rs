@@ -60,16 +60,46 @@ pub(super) fn adjacency(layout: &Layout, edges: &[(usize, usize)]) -> Vec<Vec<us
     adj
 }
 
+/// The joints of the largest connected part of the alive joints (most
+/// joints; ties: the part of the lowest joint index), #joints.
+pub(super) fn largest_part(layout: &Layout, adj: &[Vec<usize>]) -> Vec<bool> {
+    let n = layout.joints.len();
+    let mut best: Vec<bool> = vec![false; n];
+    let mut best_size = 0;
+    let mut seen = vec![false; n];
+    for start in 0..n {
+        if seen[start] || !layout.joints[start].alive {
+            continue;
+        }
+        let order = breadth_first(start, adj).order;
+        for &j in &order {
+            seen[j] = true;
+        }
+        if order.len() > best_size {
+            best_size = order.len();
+            best = vec![false; n];
+            for &j in &order {
+                best[j] = true;
+            }
+        }
+    }
+    best
+}
+
 /// The root joint: the alive joint nearest the target (the centre of mass,
 /// or the given point), among the joints of the symmetry axis for
-/// [`RootChoice::Auto`] when there are any; ties by joint index.
+/// [`RootChoice::Auto`] when there are any; ties by joint index. Only the
+/// joints `connected` marks ([`largest_part`]) are candidates;
+/// a joint past the end of `connected` is one.
 pub(super) fn choose_root(
     layout: &Layout,
     symmetry: &Symmetry,
     choice: &RootChoice,
     center_of_mass: [f64; 3],
+    connected: &[bool],
 ) -> Result<usize, EmbedError> {
     let joints = &layout.joints;
+    let alive = |j: usize| joints[j].alive && connected.get(j).copied().unwrap_or(true);
     let on_axis = |j: &Pj| -> bool {
         j.node.is_some_and(|n| symmetry.axis_nodes.contains(&n))
             || j.arc.is_some_and(|a| symmetry.axis_arcs.contains(&a))
@@ -79,12 +109,10 @@ pub(super) fn choose_root(
         RootChoice::Near(p) => *p,
     };
     let candidates: Vec<usize> = (0..joints.len())
-        .filter(|&j| {
-            joints[j].alive && (matches!(choice, RootChoice::Near(_)) || on_axis(&joints[j]))
-        })
+        .filter(|&j| alive(j) && (matches!(choice, RootChoice::Near(_)) || on_axis(&joints[j])))
         .collect();
     let pool: Vec<usize> = if candidates.is_empty() {
-        (0..joints.len()).filter(|&j| joints[j].alive).collect()
+        (0..joints.len()).filter(|&j| alive(j)).collect()
     } else {
         candidates
     };

@@ -81,6 +81,7 @@ mod finish;
 mod front;
 mod head;
 pub mod named;
+mod prune;
 mod report;
 mod rigger;
 mod shape;
@@ -193,6 +194,15 @@ pub struct RigOptions {
     /// Head, class, template, names ([`crate::morphology`]).
     /// Default: [`MorphologyOptions::default`] (template by class).
     pub morphology: MorphologyOptions,
+    /// Accessories never make branches: with automatic alpha, a tip branch
+    /// shorter than this fraction of the bounding-box diagonal (a hat's
+    /// brim, an armour plate, a strap's end, a bump), or a small one beyond
+    /// the five longest at its junction (a fan), loses its feature point
+    /// and is simplified away; its vertices follow the bone it hangs from
+    /// (`rig/prune.rs`). 0 keeps every branch. Default: 0 (off: at 0.005 the
+    /// rules take arms off the procedural octopus, whose arms meet at one
+    /// fork; docs/decisions.md has the figures).
+    pub accessory_length: f64,
 }
 
 impl Default for RigOptions {
@@ -218,6 +228,7 @@ impl Default for RigOptions {
             pieces: Pieces::Attach,
             piece_size: 0.1,
             morphology: MorphologyOptions::default(),
+            accessory_length: 0.0,
         }
     }
 }
@@ -412,6 +423,7 @@ impl RigOptions {
             pieces,
             piece_size,
             morphology,
+            accessory_length,
         } = self;
         let changed = [
             (Stage::Condition, *condition != other.condition),
@@ -433,7 +445,10 @@ impl RigOptions {
                 Stage::Field,
                 *boundary_values != other.boundary_values || *harmonic != other.harmonic,
             ),
-            (Stage::Simplify, *simplify != other.simplify),
+            (
+                Stage::Simplify,
+                *simplify != other.simplify || *accessory_length != other.accessory_length,
+            ),
             (Stage::Embed, *embed != other.embed),
             (Stage::Morphology, *morphology != other.morphology),
             (

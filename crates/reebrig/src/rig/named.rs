@@ -69,6 +69,11 @@ pub const OPTIONS: &[OptionInfo] = &[
         help: "also merge saddles nearer in space than this many body radii (0: off)",
     },
     OptionInfo {
+        name: "accessory-length",
+        default: Some("0"),
+        help: "a tip branch shorter than this fraction of the diagonal, or a small one beyond the five longest at its junction, is left out (0: keep all)",
+    },
+    OptionInfo {
         name: "sigma",
         default: Some("0.05"),
         help: "tip joints this far into their limb (fraction of the limb's range, in [0, 0.5))",
@@ -235,6 +240,7 @@ impl NamedOptions {
             "alpha" => o.simplify.alpha = parse_alpha(v)?,
             "beta" => o.simplify.beta = parse_unit(v)?,
             "spatial-beta" => o.simplify.spatial_beta = parse_non_negative(v)?,
+            "accessory-length" => o.accessory_length = parse_non_negative(v)?,
             "sigma" => o.embed.sigma = parse_sigma(v)?,
             "subdivide" => o.embed.subdivide = parse_subdivide(v)?,
             "root" => o.embed.root = RootChoice::Near(parse_point(v)?),
@@ -483,6 +489,7 @@ mod tests {
             ("beta", "0"),
             ("spatial_beta", "2.5"),
             ("sigma", "0.1"),
+            ("accessory_length", "0.005"),
             ("subdivide", "joints=12"),
             ("root", "1:2:3"),
             ("proxy", "never"),

@@ -82,14 +82,13 @@ pub fn mesh_from_arrays(
     let mut tris = Vec::with_capacity(f.nrows());
     for (i, r) in f.rows().into_iter().enumerate() {
         let mut t = [0u32; 3];
-        for k in 0..3 {
-            let x = r[k];
+        for (slot, &x) in t.iter_mut().zip(r.iter()) {
             if x < 0 || x as u64 >= n as u64 {
                 return Err(bad_input(format!(
                     "face {i} refers to vertex {x}, but the mesh has only {n} vertices"
                 )));
             }
-            t[k] = x as u32;
+            *slot = x as u32;
         }
         tris.push(t);
     }

@@ -143,8 +143,8 @@ impl PyRig {
                 .zip(self.weights.weights())
                 .enumerate()
             {
-                for k in 0..4 {
-                    dense[v * j + idx[k] as usize] += w[k];
+                for (&i, &x) in idx.iter().zip(w) {
+                    dense[v * j + i as usize] += x;
                 }
             }
             dense

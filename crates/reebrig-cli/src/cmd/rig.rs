@@ -261,9 +261,12 @@ mod tests {
         args: Args,
     }
 
+    /// What the options of a run are: the pipeline's and the files'.
+    type Both = (RigOptions, ExportOptions);
+
     /// The options of `reebrig rig FLAGS` and of the library's named
     /// options given the same names and values.
-    fn both(pairs: &[(&str, &str)]) -> ((RigOptions, ExportOptions), (RigOptions, ExportOptions)) {
+    fn both(pairs: &[(&str, &str)]) -> (Both, Both) {
         let mut argv = vec!["rig".to_string()];
         for (k, v) in pairs {
             argv.push(format!("--{k}"));

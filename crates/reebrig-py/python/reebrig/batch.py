@@ -200,7 +200,7 @@ def run(input_dir: Path, output_dir: Path, ray_address: Optional[str] = None,
         ds = ds.map(
             Rigger,
             fn_constructor_kwargs={"output_dir": str(output_dir.resolve()), "timeout": timeout},
-            concurrency=workers,
+            compute=ray.data.ActorPoolStrategy(size=workers),
             num_cpus=1,
         )
         rows = ds.take_all()

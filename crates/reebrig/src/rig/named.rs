@@ -387,43 +387,40 @@ pub fn parse_alpha(s: &str) -> Result<Option<f64>, String> {
     if s == "auto" {
         return Ok(None);
     }
+    number(
+        s,
+        |x| (0.0..=1.0).contains(&x),
+        "auto or a number in [0, 1]",
+    )
+    .map(Some)
+}
+
+/// A number for which `ok` holds; else "use `expected`".
+fn number(s: &str, ok: impl Fn(f64) -> bool, expected: &str) -> Result<f64, String> {
     s.parse::<f64>()
         .ok()
-        .filter(|x| (0.0..=1.0).contains(x))
-        .map(Some)
-        .ok_or_else(|| format!("{s:?}: use auto or a number in [0, 1]"))
+        .filter(|x| ok(*x))
+        .ok_or_else(|| format!("{s:?}: use {expected}"))
 }
 
 /// A number in [0, 1].
 pub fn parse_unit(s: &str) -> Result<f64, String> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| (0.0..=1.0).contains(x))
-        .ok_or_else(|| format!("{s:?}: use a number in [0, 1]"))
+    number(s, |x| (0.0..=1.0).contains(&x), "a number in [0, 1]")
 }
 
 /// A finite number >= 0.
 pub fn parse_non_negative(s: &str) -> Result<f64, String> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| *x >= 0.0 && x.is_finite())
-        .ok_or_else(|| format!("{s:?}: use a number >= 0"))
+    number(s, |x| x >= 0.0 && x.is_finite(), "a number >= 0")
 }
 
 /// A number in [0, 0.5).
 pub fn parse_sigma(s: &str) -> Result<f64, String> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| (0.0..0.5).contains(x))
-        .ok_or_else(|| format!("{s:?}: use a number in [0, 0.5)"))
+    number(s, |x| (0.0..0.5).contains(&x), "a number in [0, 0.5)")
 }
 
 /// A finite number > 0.
 pub fn parse_scale(s: &str) -> Result<f64, String> {
-    s.parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite() && *x > 0.0)
-        .ok_or_else(|| format!("{s:?}: use a positive number"))
+    number(s, |x| x.is_finite() && x > 0.0, "a positive number")
 }
 
 /// `none`, `auto`, `gamma=G` (G in (0, 1]), `joints=N` (N up to 10000) or

@@ -10,6 +10,10 @@
 //! `reebrig.ReebrigError` (a `ValueError`) with the library's message, a
 //! missing file `FileNotFoundError`, an unknown option `TypeError`.
 
+// The library's errors are returned as they are and turned into Python
+// exceptions at once: boxing them would only add an allocation.
+#![allow(clippy::result_large_err)]
+
 mod convert;
 mod rig_obj;
 
@@ -72,13 +76,13 @@ fn rig_mesh(py: Python<'_>, mesh: Mesh, o: NamedOptions) -> PyResult<PyRig> {
     .map_err(lib_error)
 }
 
+/// A mesh as numpy arrays: V (n, 3) float64, F (m, 3) int64.
+type MeshArrays<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>);
+
 /// Reads a mesh file (OBJ, OFF, PLY, STL, glTF, GLB): `(V, F)`, V float64
 /// (n, 3) and F int64 (m, 3), in the file's own vertex order.
 #[pyfunction]
-fn read_mesh<'py>(
-    py: Python<'py>,
-    path: PathBuf,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+fn read_mesh<'py>(py: Python<'py>, path: PathBuf) -> PyResult<MeshArrays<'py>> {
     let m = detached(py, || reebrig::read_mesh(&path)).map_err(read_error)?;
     let nf = m.faces.len();
     let faces: Vec<i64> = m

@@ -44,7 +44,7 @@ pub fn read_error(e: reebrig::io::ReadError) -> PyErr {
 /// A skeleton file's error as a Python exception.
 pub fn skeleton_error(e: SkeletonFileError) -> PyErr {
     match &e {
-        SkeletonFileError::Io { source, .. } => io_error(&e, source),
+        SkeletonFileError::Io { cause, .. } => io_error(&e, cause),
         _ => bad_input(&e),
     }
 }

@@ -181,6 +181,47 @@ fn eval<'py>(
     convert::json_to_py(py, &v)
 }
 
+/// Skin weights of the mesh (V float64 (n, 3), F int64 (m, 3)) for a given
+/// skeleton (the CLI's `reebrig skin`, [`reebrig::skin::bind::bind`]): a rig
+/// file's path or a tuple `(positions, parents, names)`; `(n, j)` float32,
+/// columns in the skeleton's joint order, each row summing to 1.
+#[pyfunction]
+#[pyo3(signature = (vertices, faces, skeleton, max_influences = 4, tip_weights = false))]
+fn skin<'py>(
+    py: Python<'py>,
+    vertices: PyReadonlyArray2<'py, f64>,
+    faces: PyReadonlyArray2<'py, i64>,
+    skeleton: &Bound<'py, PyAny>,
+    max_influences: usize,
+    tip_weights: bool,
+) -> PyResult<Bound<'py, PyArray2<f32>>> {
+    if !(1..=4).contains(&max_influences) {
+        return Err(bad_input(format!(
+            "max_influences: {max_influences}: use 1 to 4 (glTF's JOINTS_0 holds four)"
+        )));
+    }
+    let skeleton = SkeletonArg::extract(skeleton, "skeleton")?;
+    let mesh = mesh_from_arrays(&vertices, &faces)?;
+    let rig = detached(py, || skeleton.load(None)).map_err(skeleton_error)?;
+    let opts = reebrig::skin::bind::SkinOptions {
+        max_influences,
+        tip_weights,
+        ..Default::default()
+    };
+    let b = detached(py, || {
+        reebrig::skin::bind::bind(&mesh.positions, &mesh.faces, &rig, &opts)
+    })
+    .map_err(bad_input)?;
+    let j = rig.len();
+    let mut dense = vec![0f32; b.weights.len() * j];
+    for (v, row) in b.weights.iter().enumerate() {
+        for &(k, w) in row {
+            dense[v * j + k as usize] = w as f32;
+        }
+    }
+    Ok(PyArray1::from_vec(py, dense).reshape([b.weights.len(), j])?)
+}
+
 /// `(running, peak)`: computations running without the GIL now, and the
 /// most at once since the last reset (`reset=True` sets it to `running`).
 #[pyfunction]
@@ -205,6 +246,7 @@ fn _reebrig(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rig, m)?)?;
     m.add_function(wrap_pyfunction!(rig_file, m)?)?;
     m.add_function(wrap_pyfunction!(eval, m)?)?;
+    m.add_function(wrap_pyfunction!(skin, m)?)?;
     m.add_function(wrap_pyfunction!(concurrency, m)?)?;
     let table: Vec<(String, Option<&str>, &str)> = OPTIONS
         .iter()

@@ -251,7 +251,7 @@ def test_rig_txt_round_trip_through_eval(tmp_path, rigged, mesh):
         assert m["skin_l1"] == pytest.approx(0, abs=1e-9)
         assert 0 <= m["bones_inside"] <= 1
     keys = {"cd_j2j", "cd_j2b", "cd_b2b", "joints_pred", "joints_ref", "bones_inside",
-            "max_children", "skin_precision", "skin_recall", "skin_l1"}
+            "max_children", "skin_precision", "skin_recall", "skin_l1", "skin_deformation"}
     assert set(m) == keys
 
 

@@ -187,16 +187,37 @@ def eval(  # noqa: A001 (the CLI's command name)
     return _reebrig.eval(_rig_arg(pred), _rig_arg(ref), m)
 
 
-def skin(vertices: Any, faces: Any, skeleton: Skeleton) -> np.ndarray:
-    """Skin weights of a mesh for a given skeleton: (n, j) float32.
+def skin(
+    vertices: Any,
+    faces: Any,
+    skeleton: Skeleton,
+    *,
+    max_influences: int = 4,
+    tip_weights: bool = False,
+) -> np.ndarray:
+    """Skin weights of a mesh for a given skeleton (the CLI's ``reebrig skin``):
+    (n, j) float32, one row per vertex summing to 1, the columns in the
+    skeleton's joint order.
 
     ``skeleton``: a rig file's path (RigNet ``.txt``, ``.tgf``, reebrig's
-    ``.json``) or a tuple ``(positions, parents, names)``. Needs the
-    library's skin-for-a-skeleton function; this build does not have it
-    and raises ``NotImplementedError``.
+    ``.json``, a skinned ``.glb``) or a tuple ``(positions, parents, names)``
+    (parents -1 at the root). A joint weights the bones from it to its
+    children; a tip (no child) gets none unless ``tip_weights``. At most
+    ``max_influences`` (1 to 4) joints per vertex. The skeleton must be in
+    the mesh's frame and units: a skeleton far outside the mesh or much
+    smaller than it raises ``ReebrigError``.
     """
-    raise NotImplementedError(
-        "reebrig.skin needs the library's skin-for-a-skeleton function, not in this build"
+    v = np.ascontiguousarray(vertices, dtype=np.float64)
+    f = np.asarray(faces)
+    if f.dtype.kind not in "iu" and f.size:
+        raise ReebrigError(f"faces must be integer vertex indices, got dtype {f.dtype}")
+    f = np.ascontiguousarray(f, dtype=np.int64)
+    v = v.reshape(0, 3) if v.size == 0 else v
+    f = f.reshape(0, 3) if f.size == 0 else f
+    if isinstance(skeleton, Rig):
+        skeleton = (skeleton.joint_positions, skeleton.parents, skeleton.joint_names)
+    return _reebrig.skin(
+        v, f, _rig_arg(skeleton), max_influences=int(max_influences), tip_weights=bool(tip_weights)
     )
 
 

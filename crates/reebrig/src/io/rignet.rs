@@ -176,34 +176,36 @@ pub enum RigTextError {
     Empty,
 }
 
-/// A skeleton file could not be read.
+/// A skeleton file could not be read. The message names the file and says
+/// what is wrong (the cause is part of it, not a separate `source`, so
+/// that an error chain printed whole says it once).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SkeletonFileError {
     /// Opening or reading failed. Fix: check the path and permissions.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The system's error.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The content is not a valid skeleton.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Invalid {
         /// The file.
         path: PathBuf,
         /// What is wrong, and where.
-        source: RigTextError,
+        cause: RigTextError,
     },
     /// A GLB that is not a skinned rig reebrig reads. Fix: export the rig
     /// again (joints without rest rotation).
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Glb {
         /// The file.
         path: PathBuf,
         /// What is wrong, and where.
-        source: super::skinned::SkinnedGlbError,
+        cause: super::skinned::SkinnedGlbError,
     },
     /// An extension that names no skeleton format read here. Fix: convert
     /// the skeleton to RigNet's text (`.txt`), TGF (`.tgf`) or reebrig's
@@ -818,22 +820,22 @@ pub fn read_skeleton(
                 .map(|e| e.to_string_lossy().into_owned())
                 .unwrap_or_default(),
         })?;
-    let io = |source| SkeletonFileError::Io {
+    let io = |cause| SkeletonFileError::Io {
         path: path.to_path_buf(),
-        source,
+        cause,
     };
     if format == SkeletonFormat::Glb {
         let bytes = std::fs::read(path).map_err(io)?;
         return super::read_skinned_glb(&bytes)
-            .map_err(|source| SkeletonFileError::Glb {
+            .map_err(|cause| SkeletonFileError::Glb {
                 path: path.to_path_buf(),
-                source,
+                cause,
             })
             .and_then(|r| {
                 r.skeleton_rig()
-                    .map_err(|source| SkeletonFileError::Invalid {
+                    .map_err(|cause| SkeletonFileError::Invalid {
                         path: path.to_path_buf(),
-                        source,
+                        cause,
                     })
             });
     }
@@ -844,9 +846,9 @@ pub fn read_skeleton(
         SkeletonFormat::Json => parse_rig_json(&text),
         SkeletonFormat::Glb => unreachable!("read above"),
     };
-    parsed.map_err(|source| SkeletonFileError::Invalid {
+    parsed.map_err(|cause| SkeletonFileError::Invalid {
         path: path.to_path_buf(),
-        source,
+        cause,
     })
 }
 

@@ -122,6 +122,12 @@ def rig(vertices: Any, faces: Any, **options: Any) -> Rig:
     vertex as given.
     """
     pairs = _pairs("rig", options)
+    return _reebrig.rig(*_mesh_arrays(vertices, faces), pairs)
+
+
+def _mesh_arrays(vertices: Any, faces: Any) -> Tuple[np.ndarray, np.ndarray]:
+    """V as contiguous float64 and F as contiguous int64, what the native
+    module takes; faces that are not integers are an error."""
     v = np.ascontiguousarray(vertices, dtype=np.float64)
     f = np.asarray(faces)
     if f.dtype.kind not in "iu" and f.size:
@@ -130,7 +136,7 @@ def rig(vertices: Any, faces: Any, **options: Any) -> Rig:
     # An empty list has shape (0,): as (0, 3), the library says what is missing.
     v = v.reshape(0, 3) if v.size == 0 else v
     f = f.reshape(0, 3) if f.size == 0 else f
-    return _reebrig.rig(v, f, pairs)
+    return v, f
 
 
 def rig_file(path: PathLike, **options: Any) -> Rig:
@@ -207,13 +213,7 @@ def skin(
     the mesh's frame and units: a skeleton far outside the mesh or much
     smaller than it raises ``ReebrigError``.
     """
-    v = np.ascontiguousarray(vertices, dtype=np.float64)
-    f = np.asarray(faces)
-    if f.dtype.kind not in "iu" and f.size:
-        raise ReebrigError(f"faces must be integer vertex indices, got dtype {f.dtype}")
-    f = np.ascontiguousarray(f, dtype=np.int64)
-    v = v.reshape(0, 3) if v.size == 0 else v
-    f = f.reshape(0, 3) if f.size == 0 else f
+    v, f = _mesh_arrays(vertices, faces)
     if isinstance(skeleton, Rig):
         skeleton = (skeleton.joint_positions, skeleton.parents, skeleton.joint_names)
     return _reebrig.skin(

@@ -267,8 +267,9 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
     assemble(p, &rep, faces, fans, buckets, opts, report)
 }
 
-/// Finite positions, indices in range, sizes within `u32`.
-fn check_input(raw: &RawMesh) -> Result<(), ConditionError> {
+/// Finite positions, indices in range, sizes within `u32`: what every
+/// computation on a raw soup needs first.
+pub(crate) fn check_input(raw: &RawMesh) -> Result<(), ConditionError> {
     let nv = raw.positions.len();
     let p = &raw.positions;
     if let Some(v) = p.iter().position(|q| !q.iter().all(|c| c.is_finite())) {

@@ -47,8 +47,9 @@ const MAX_TIPS: usize = 5;
 const FAN_SHARE: f64 = 0.5;
 
 /// The original graph nodes (Reeb graph node ids) of the tips of `s` whose
-/// branch is an accessory (see the module doc), given the kept nodes
-/// `keep` and the source node `source` (Reeb graph ids).
+/// branch is an accessory (see the module doc): shorter than `ratio` of the
+/// mesh's diagonal, or crowding a fan; the branch holding the source's
+/// node `source` (a Reeb graph id) is never one.
 pub(crate) fn accessory_tips(
     mesh: &ManifoldMesh,
     front: &Front,

@@ -74,7 +74,9 @@
 
 use super::heat::{HeatError, HeatWeightOptions, heat_weights_at};
 use crate::io::rignet::{SkeletonRig, WeightRow};
-use crate::mesh::{ConditionError, ConditionOptions, RawMesh, bounding_box, condition, vec3};
+use crate::mesh::{
+    ConditionError, ConditionOptions, RawMesh, bounding_box, check_input, condition, vec3,
+};
 use crate::proxy::{Proxy, ProxyOptions, build_proxy, weights_near};
 use crate::skeleton::{Joint, JointId, Skeleton};
 use crate::spatial::Bvh;
@@ -255,8 +257,11 @@ pub fn bind(
         non_triangle_faces: 0,
     };
     check_mesh(&raw)?;
-    let diagonal = used_box(&raw).map_or(0.0, |(lo, hi)| vec3::dist(lo, hi));
-    check_extent(&raw, rig, diagonal)?;
+    let Some(used) = used_box(&raw) else {
+        return Err(ConditionError::NoFaces { faces_in: 0 }.into());
+    };
+    let diagonal = vec3::dist(used.0, used.1);
+    check_extent(used, rig, diagonal)?;
     let (sk, rig_of) = parent_first(rig);
     let (domain, mut report) = build_domain(&raw, opts)?;
     report.joints_inside = sk
@@ -294,26 +299,10 @@ pub fn bind(
     Ok(Bound { weights, report })
 }
 
-/// Faces with indices in range, finite positions, at least one face.
+/// Faces with indices in range, finite positions (conditioning's input
+/// check), at least one face.
 fn check_mesh(raw: &RawMesh) -> Result<(), BindError> {
-    if let Some(v) = raw
-        .positions
-        .iter()
-        .position(|p| !p.iter().all(|c| c.is_finite()))
-    {
-        return Err(ConditionError::NonFinitePosition { vertex: v as u32 }.into());
-    }
-    let n = raw.positions.len();
-    for (f, t) in raw.faces.iter().enumerate() {
-        if let Some(&v) = t.iter().find(|&&v| v as usize >= n) {
-            return Err(ConditionError::IndexOutOfRange {
-                face: f as u32,
-                vertex: v,
-                vertices: n,
-            }
-            .into());
-        }
-    }
+    check_input(raw)?;
     if raw.faces.is_empty() {
         return Err(ConditionError::NoFaces { faces_in: 0 }.into());
     }
@@ -330,12 +319,13 @@ fn used_box(raw: &RawMesh) -> Option<([f64; 3], [f64; 3])> {
     bounding_box(&used)
 }
 
-/// Every joint near the mesh's box; a skeleton of several joints not tiny
-/// against the mesh (other units).
-fn check_extent(raw: &RawMesh, rig: &SkeletonRig, diagonal: f64) -> Result<(), BindError> {
-    let Some((lo, hi)) = used_box(raw) else {
-        return Err(ConditionError::NoFaces { faces_in: 0 }.into());
-    };
+/// Every joint near the mesh's box `(lo, hi)` (of diagonal `diagonal`); a
+/// skeleton of several joints not tiny against the mesh (other units).
+fn check_extent(
+    (lo, hi): ([f64; 3], [f64; 3]),
+    rig: &SkeletonRig,
+    diagonal: f64,
+) -> Result<(), BindError> {
     for (name, p) in rig.names().iter().zip(rig.positions()) {
         let d = (0..3)
             .map(|k| (lo[k] - p[k]).max(0.0).max(p[k] - hi[k]).powi(2))

@@ -3,7 +3,7 @@
 //! procedural quadruped (its true skeleton as the reference) and a broken
 //! character that must not stop the run.
 
-use crate::common::{RunOk, reebrig, tmp_dir};
+use crate::common::{RunOk, assert_exit, reebrig, tmp_dir};
 use std::path::Path;
 
 const KEYS: [&str; 11] = [
@@ -124,5 +124,44 @@ fn dataset_rows_means_and_errors_in_rows() {
     assert!(dog["cd_j2b"].as_f64().unwrap() < 0.1, "{dog}");
     assert!(dog["bones_inside"].as_f64().unwrap() > 0.5, "{dog}");
     assert_eq!(j["means"]["measured"], 1);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn dataset_set_passes_rig_options_by_name() {
+    let d = tmp_dir("eval-dataset-set");
+    let c = reebrig::shapes::quadruped(&reebrig::shapes::CreatureParams::default());
+    reebrig::io::write_obj(&d.join("dog.obj"), c.mesh.positions(), c.mesh.faces()).unwrap();
+    write(&d, "dog_rig.txt", &true_rig_text(&c.skeleton));
+    let joints = |set: &[&str]| {
+        let mut cmd = reebrig();
+        cmd.args(["eval", "--quiet", "--json", "-", "--dataset"])
+            .arg(&d);
+        for s in set {
+            cmd.args(["--set", s]);
+        }
+        let out = cmd.run_ok();
+        let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        j["rows"][0]["joints_pred"].as_u64().unwrap()
+    };
+    // Arcs in pieces of at most 0.05 of the weight: more joints.
+    let plain = joints(&["subdivide=none"]);
+    let finer = joints(&["subdivide=gamma=0.05"]);
+    assert!(finer > plain, "{finer} <= {plain}");
+    // Bad pairs are bad input, named.
+    let out = reebrig()
+        .args(["eval", "--dataset"])
+        .arg(&d)
+        .args(["--set", "alpah=0.1"])
+        .output()
+        .unwrap();
+    assert_exit(&out, 3, "alpah");
+    let out = reebrig()
+        .args(["eval", "--dataset"])
+        .arg(&d)
+        .args(["--set", "alpha"])
+        .output()
+        .unwrap();
+    assert_exit(&out, 3, "NAME=VALUE");
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -43,6 +43,10 @@ pub struct Args {
     /// Write the measures as JSON to FILE, or to stdout alone with `-`.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
+    /// With --dataset: rig with this option of `reebrig rig` (its flag's
+    /// name without the dashes), e.g. `--set subdivide=auto`; repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE", requires = "dataset")]
+    pub set: Vec<String>,
 }
 
 /// Runs `reebrig eval`.
@@ -175,7 +179,11 @@ fn manifest_classes(dir: &Path) -> HashMap<String, String> {
 
 /// Rigs one character with the default options and compares it to the
 /// artist's rig: (class found, measures).
-fn eval_character(dir: &Path, name: &str) -> Result<(String, RigMetrics), String> {
+fn eval_character(
+    dir: &Path,
+    name: &str,
+    opts: &reebrig::rig::RigOptions,
+) -> Result<(String, RigMetrics), String> {
     let mesh_path = dir.join(format!("{name}.obj"));
     let raw = reebrig::io::read_mesh(&mesh_path).map_err(|e| e.to_string())?;
     let reference = read_skeleton(
@@ -184,8 +192,7 @@ fn eval_character(dir: &Path, name: &str) -> Result<(String, RigMetrics), String
     )
     .map_err(|e| e.to_string())?
     .without_weights();
-    let opts = reebrig::rig::RigOptions::default();
-    let r = reebrig::rig::rig(&raw, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
+    let r = reebrig::rig::rig(&raw, opts, &mut |_| {}).map_err(|e| e.to_string())?;
     let pred = SkeletonRig::from_skeleton(r.skeleton(), None).map_err(|e| e.to_string())?;
     let class = serde_json::to_value(r.morphology.class)
         .ok()
@@ -294,6 +301,19 @@ fn table(rows: &[Row], means: &Means) -> String {
     out
 }
 
+/// The rig options of `--set NAME=VALUE` pairs, through the CLI's named
+/// options (the same names, values and messages as `reebrig rig`).
+fn rig_options(pairs: &[String]) -> Result<reebrig::rig::RigOptions, Failure> {
+    let split = pairs.iter().map(|p| {
+        p.split_once('=')
+            .ok_or_else(|| Failure::input(anyhow!("--set {p:?}: give NAME=VALUE")))
+    });
+    let pairs: Vec<(&str, &str)> = split.collect::<Result<_, _>>()?;
+    reebrig::rig::named::NamedOptions::from_pairs(pairs)
+        .map(|o| o.rig)
+        .map_err(|e| Failure::input(anyhow!("--set: {e}")))
+}
+
 /// Rigs and compares every character of a dataset folder.
 fn run_dataset(dir: &Path, args: &Args, quiet: bool) -> Result<(), Failure> {
     let names = dataset_names(dir)?;
@@ -303,13 +323,14 @@ fn run_dataset(dir: &Path, args: &Args, quiet: bool) -> Result<(), Failure> {
             dir.display()
         )));
     }
+    let opts = rig_options(&args.set)?;
     let classes = manifest_classes(dir);
     let rows: Vec<Row> = names
         .into_iter()
         .map(|name| {
             let class_ref = classes.get(&name).cloned();
             // A panic in one character is that row's error, not the run's end.
-            let result = std::panic::catch_unwind(|| eval_character(dir, &name))
+            let result = std::panic::catch_unwind(|| eval_character(dir, &name, &opts))
                 .unwrap_or_else(|_| Err("internal error (a bug): the rig panicked".into()));
             match result {
                 Ok((class, m)) => Row {

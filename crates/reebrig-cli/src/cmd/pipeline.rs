@@ -109,9 +109,8 @@ pub struct PipelineArgs {
     /// Accessories never make branches: a tip branch shorter than this
     /// fraction of the bounding-box diagonal (a hat's brim, an armour plate,
     /// a bump), or a small one beyond the five longest at its junction, is
-    /// left out and follows the bone it hangs from (0, the default: keep
-    /// all; 0.005 is the value tried on artist characters).
-    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    /// left out and follows the bone it hangs from (0 keeps all).
+    #[arg(long, default_value_t = 0.003, value_parser = parse_non_negative)]
     pub accessory_length: f64,
     /// Tip joints this far into their limb (fraction of the limb's range,
     /// in [0, 0.5)).

@@ -199,9 +199,9 @@ pub struct RigOptions {
     /// brim, an armour plate, a strap's end, a bump), or a small one beyond
     /// the five longest at its junction (a fan), loses its feature point
     /// and is simplified away; its vertices follow the bone it hangs from
-    /// (`rig/prune.rs`). 0 keeps every branch. Default: 0 (off: at 0.005 the
-    /// rules take arms off the procedural octopus, whose arms meet at one
-    /// fork; docs/decisions.md has the figures).
+    /// (`rig/prune.rs`). 0 keeps every branch. Default: 0.003 (on the 41
+    /// artist-rigged characters: the joint count more than 2x off the
+    /// artist's on 8 instead of 11; docs/decisions.md has the figures).
     pub accessory_length: f64,
 }
 
@@ -228,7 +228,7 @@ impl Default for RigOptions {
             pieces: Pieces::Attach,
             piece_size: 0.1,
             morphology: MorphologyOptions::default(),
-            accessory_length: 0.0,
+            accessory_length: 0.003,
         }
     }
 }

@@ -70,7 +70,7 @@ pub const OPTIONS: &[OptionInfo] = &[
     },
     OptionInfo {
         name: "accessory-length",
-        default: Some("0"),
+        default: Some("0.003"),
         help: "a tip branch shorter than this fraction of the diagonal, or a small one beyond the five longest at its junction, is left out (0: keep all)",
     },
     OptionInfo {

@@ -11,19 +11,24 @@
 //! - small: a tip branch whose length (the curve of its contour centroids
 //!   from just above its junction to its tip vertex) is below
 //!   [`super::RigOptions::accessory_length`] of the mesh's bounding-box diagonal
-//!   (0.005: on the 41 artist-rigged characters most junk branches are
-//!   0.001-0.01 long, a rat's legs 0.02-0.026; 0.01 and 0.008 already
-//!   cost a tip of tosca_horse0 and its head, 0.005 keeps the artists'
-//!   chamfer distances, CD-J2B 4.22, and halves the worst fans);
+//!   (default 0.003: on the 41 artist-rigged characters most junk branches
+//!   are 0.001-0.01 long, a rat's legs 0.02-0.026; 0.01 and 0.008 already
+//!   cost a tip of tosca_horse0 and its head; 0.005 takes the bones
+//!   inside from 88.9 to 87.3 % (the thin bat, snake and spider lose real
+//!   tips), 0.003 to 88.1 % for nearly the same joint counts);
 //! - fan: at one junction, beyond the [`MAX_TIPS`] longest tip branches,
-//!   those shorter than [`FAN_SHARE`] of the longest there (a stegosaurus's
-//!   row of plates beside its legs; a hand keeps its five fingers).
+//!   those shorter than [`FAN_SHARE`] of the longest there and than
+//!   [`FAN_LIMIT`] of the diagonal, when at least [`MIN_FAN_SHORT`] tips
+//!   there are that short (a stegosaurus's row of plates beside its legs;
+//!   a hand keeps its five fingers, an octopus its mantle top among its
+//!   arms).
 //!
 //! The longest tip branch is never removed, nor the source's, so that a
 //! skeleton keeps its main axis, nor the longest at a junction whose only
-//! other arc is the limb it ends (toes at a foot: the leg stays); the rules run again on the graph without
-//! the removed branches until nothing changes (at most [`MAX_ROUNDS`]
-//! rounds, each one simplification).
+//! other arc is the limb it ends (toes at a foot: the leg stays); the
+//! rules run again on the graph without the removed branches until
+//! nothing changes (at most [`MAX_ROUNDS`] rounds, each one
+//! simplification).
 
 use super::front::Front;
 use super::shape::chain_contour;
@@ -45,6 +50,17 @@ const MAX_TIPS: usize = 5;
 /// A tip branch beyond [`MAX_TIPS`] at its junction is dropped when it is
 /// shorter than this fraction of the longest one there.
 const FAN_SHARE: f64 = 0.5;
+
+/// A fan is several small things: a junction with fewer tip branches
+/// shorter than [`FAN_SHARE`] of its longest keeps them all (an octopus's
+/// mantle top among its arms is one).
+const MIN_FAN_SHORT: usize = 2;
+
+/// A fan's branches are small things: a tip branch longer than this
+/// fraction of the bounding-box diagonal is a limb and never dropped as
+/// part of a fan, however many limbs meet there (without it the spider of
+/// the artist-rigged set is called a biped).
+const FAN_LIMIT: f64 = 0.05;
 
 /// The original graph nodes (Reeb graph node ids) of the tips of `s` whose
 /// branch is an accessory (see the module doc): shorter than `ratio` of the
@@ -83,15 +99,29 @@ pub(crate) fn accessory_tips(
     // Longest first (ties by node id: deterministic).
     branches.sort_by(|x, y| y.2.total_cmp(&x.2).then(x.0.cmp(&y.0)));
     let limit = ratio * mesh.diagonal();
+    let fan_limit = FAN_LIMIT * mesh.diagonal();
     let mut tips_at: HashMap<usize, usize> = HashMap::new();
     for b in &branches {
         *tips_at.entry(b.1).or_insert(0) += 1;
+    }
+    // The junction's longest tip branch (the first seen, longest first) and
+    // how many of its tips are shorter than FAN_SHARE of it.
+    let mut longest_at: HashMap<usize, f64> = HashMap::new();
+    let mut short_at: HashMap<usize, usize> = HashMap::new();
+    for &(_, junction, length) in &branches {
+        let longest = *longest_at.entry(junction).or_insert(length);
+        if length < FAN_SHARE * longest {
+            *short_at.entry(junction).or_insert(0) += 1;
+        }
     }
     let mut kept_at: HashMap<usize, (usize, f64)> = HashMap::new();
     let mut drop = Vec::new();
     for (i, &(tip, junction, length)) in branches.iter().enumerate() {
         let (count, longest) = kept_at.entry(junction).or_insert((0, length));
-        let fan = *count >= MAX_TIPS && length < FAN_SHARE * *longest;
+        let fan = *count >= MAX_TIPS
+            && length < FAN_SHARE * *longest
+            && length < fan_limit
+            && short_at.get(&junction).copied().unwrap_or(0) >= MIN_FAN_SHORT;
         // The end of a limb (one other arc: the limb itself, as toes at a
         // foot) keeps its longest tip, or the whole limb would go.
         let limb_end = degrees[junction] - tips_at[&junction] <= 1 && *count == 0;

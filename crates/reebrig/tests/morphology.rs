@@ -698,3 +698,33 @@ fn quadruped_found_from_scratch_keeps_class_names_and_head_across_poses() {
         assert!(d < 0.1 * diag, "{what}: head {d:.3} from the snout");
     }
 }
+
+/// Where the symmetry walk pairs nothing (a negative weight tolerance
+/// makes every two subtrees unequal, as the unequal hands and the loops
+/// of clothed artist characters do), the limb pairs come from geometry:
+/// the procedural biped and quadruped keep their class and template, and
+/// the biped's head is still at the top of its head.
+#[test]
+fn without_symmetry_pairs_the_frame_comes_from_geometry() {
+    for (c, class) in [
+        (biped(&CreatureParams::default()), Class::Biped),
+        (quadruped(&CreatureParams::default()), Class::Quadruped),
+    ] {
+        let mut opts = RigOptions {
+            features: tips(&c),
+            ..RigOptions::default()
+        };
+        opts.embed.symmetry.weight_tolerance = -1.0;
+        let r = rig_creature(&c, &opts);
+        assert!(r.embedded.symmetry.mirror.is_empty(), "the walk paired");
+        let m = &r.morphology;
+        assert_eq!(m.class, class);
+        assert_ne!(m.template, "none", "{class:?}");
+        check_tree(r.skeleton());
+        if class == Class::Biped {
+            for name in ["hip.L", "hip.R", "shoulder.L", "shoulder.R", "head"] {
+                position(r.skeleton(), name);
+            }
+        }
+    }
+}

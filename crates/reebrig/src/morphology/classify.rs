@@ -72,6 +72,7 @@ mod tests {
             legs_along,
             legs_length,
             pairs,
+            axis_arcs: Vec::new(),
         };
         // alec_homer (T pose): legs 0.89 along, 0.56 of the spine.
         let class = |f: &Frame| classify_frame(f, &MorphologyOptions::default());

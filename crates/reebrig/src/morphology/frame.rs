@@ -38,8 +38,11 @@ pub(super) struct Frame {
     pub(super) legs_along: f64,
     /// The legs' mean length over `|B - E|`.
     pub(super) legs_length: f64,
-    /// Mirror classes found by the walk.
+    /// Mirror classes found by the walk (2 when the pairs were found by
+    /// geometry, [`super::pairs`]).
     pub(super) pairs: usize,
+    /// The axis arcs, from the head.
+    pub(super) axis_arcs: Vec<usize>,
 }
 
 /// An axis node with a pair of limbs: the node, the two arcs, and the arc
@@ -198,8 +201,13 @@ fn tail_of(
 pub(super) fn frame(input: &MorphologyInput<'_>, head: usize) -> Option<Frame> {
     let e = input.embedded;
     let sym = &e.symmetry;
-    let (nodes, _) = axis_from_head(input, sym, head);
-    let with_pair = limb_pairs(input, sym, &nodes);
+    let (mut nodes, mut axis_arcs) = axis_from_head(input, sym, head);
+    let mut with_pair = limb_pairs(input, sym, &nodes);
+    let mut pairs = sym.mirror.len();
+    if with_pair.len() < 2 && sym.rotational.is_empty() {
+        (nodes, axis_arcs, with_pair) = super::pairs::pairs_by_geometry(input, head)?;
+        pairs = 2;
+    }
     let (i_e, i_b) = legs_and_arms(input, &with_pair)?;
     let (nb, cb, odd) = with_pair[i_b];
     let (ne, ce, _) = with_pair[i_e];
@@ -237,7 +245,8 @@ pub(super) fn frame(input: &MorphologyInput<'_>, head: usize) -> Option<Frame> {
         dot_a,
         legs_along,
         legs_length,
-        pairs: sym.mirror.len(),
+        pairs,
+        axis_arcs,
     })
 }
 

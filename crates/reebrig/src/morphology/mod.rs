@@ -13,6 +13,7 @@
 //! | module | computes |
 //! |---|---|
 //! | `head` | [`find_head`]: the ends of the symmetry axis and the thicker one; [`unpaired_tip`] |
+//! | `pairs` | limb pairs by geometry where the symmetry walk found fewer than two |
 //! | `frame` | the body frame: pelvis B, shoulders E, their limb roots, the tail (seed 5.1) |
 //! | `classify` | [`classify()`]: biped, quadruped or other (seed 5.1) |
 //! | `template` | [`apply_template`]: the quadruped and biped templates (seed 5.2), [`Templated`] |
@@ -82,10 +83,12 @@
 //! leaves the joint where it started. Only a template that breaks the tree
 //! (a bug) returns [`SkeletonError`].
 //!
-//! Known limits (measured on the shared meshes): the class needs the
-//! embedding's symmetry walk to find the limb pairs, which fails on
-//! tosca_michael0 (its hands have loops, so the arms' shapes differ) and
-//! odedstein_armadillo (the ears pair, not the arms).
+//! Limb pairs: the embedding's symmetry walk's mirror classes; where it
+//! finds fewer than two (and no rotational class), the pairs are read from
+//! the nodes' positions (`pairs.rs`: the walk needs subtrees of exactly the
+//! same shape, which hands with loops and clothed characters do not have).
+//! Known limits: a head found on a foot (adventurer of the artist-rigged
+//! set) gives no frame; odedstein_armadillo's ears pair, not its arms.
 //!
 //! | option | default | effect |
 //! |---|---|---|
@@ -100,6 +103,7 @@ mod frame;
 mod head;
 mod line;
 mod naming;
+mod pairs;
 mod raycast;
 mod reveret;
 mod template;

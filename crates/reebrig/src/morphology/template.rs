@@ -32,7 +32,7 @@
 //! ([`super::reveret`]), and the new skeleton read out ([`finish`]).
 
 use super::edit::{Edit, Ej};
-use super::frame::{Frame, axis_from_head, frame, limb_far};
+use super::frame::{Frame, frame, limb_far};
 use super::line::{Line, along, along_checked, centre_line, limb_line};
 use super::{
     Class, MorphologyInput, MorphologyOptions, Reveret, joint_of_node, naming, reveret, unit,
@@ -144,14 +144,8 @@ impl Body<'_, '_> {
 }
 
 /// The body's directions and its limb pairs ordered (left, right), on the
-/// generic skeleton `ed` before any edit; the axis read from `head`.
-fn body<'i, 'a>(
-    input: &'i MorphologyInput<'a>,
-    f: Frame,
-    ed: &Edit,
-    head: usize,
-    quad: bool,
-) -> Body<'i, 'a> {
+/// generic skeleton `ed` before any edit; the axis is the frame's.
+fn body<'i, 'a>(input: &'i MorphologyInput<'a>, f: Frame, ed: &Edit, quad: bool) -> Body<'i, 'a> {
     let at = |j: usize| ed.joints[j].pos;
     let pb = at(f.b);
     let pe = at(f.e);
@@ -189,7 +183,7 @@ fn body<'i, 'a>(
         arms: order(f.a, pe),
         fb: ed.joints[f.b].level,
         fe: ed.joints[f.e].level,
-        axis_arcs: axis_from_head(input, &input.embedded.symmetry, head).1,
+        axis_arcs: f.axis_arcs.clone(),
         f,
     }
 }
@@ -493,7 +487,7 @@ pub fn apply_template(
         return Ok(None);
     };
     let mut ed = Edit::new(input);
-    let body = body(input, f, &ed, head, class == Class::Quadruped);
+    let body = body(input, f, &ed, class == Class::Quadruped);
     let (b, ej) = (body.f.b, body.f.e);
     let mut twin_pairs = template_limbs(&body, &mut ed);
     let spine = if body.quad {

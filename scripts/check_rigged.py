@@ -17,8 +17,8 @@ FLOORS = {
     "class_right_min": 30,      # characters whose class matches MANIFEST.tsv
     "cd_j2b_max": 0.0435,       # mean CD-J2B
     "bones_inside_min": 0.88,   # mean fraction of bone points inside
-    "joints_off_2x_max": 9,     # characters with a joint count not within half..double
-    "fans_max": 7,              # bipeds and quadrupeds with a joint of more than 5 children
+    "joints_off_2x_max": 8,     # characters with a joint count not within half..double
+    "fans_max": 4,              # bipeds and quadrupeds with a joint of more than 5 children
 }
 
 

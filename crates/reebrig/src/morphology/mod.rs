@@ -99,6 +99,7 @@
 
 mod classify;
 mod edit;
+mod fans;
 mod frame;
 mod head;
 mod line;

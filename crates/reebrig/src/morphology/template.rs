@@ -505,30 +505,44 @@ pub fn apply_template(
     naming::name_tail(input, &mut ed, &body.f);
     naming::set_twins(&mut ed, twin_pairs);
     naming::side_other_twins(&body, &mut ed);
+    // The template's joints, before the rest are named `extra_k`.
+    let known: Vec<bool> = ed.joints.iter().map(|j| j.name.is_some()).collect();
     naming::name_extras(&mut ed);
     let reveret = if body.quad {
         reveret::reveret(&body)
     } else {
         None
     };
-    Ok(Some((finish(input, ed, b, opts, class)?, reveret)))
+    Ok(Some((finish(input, ed, &known, b, opts, class)?, reveret)))
 }
 
 /// The new skeleton, breadth-first from the pelvis `root`: its joints,
 /// their nodes and arcs (those of the old joints), and for the rebinding
-/// the old-to-new ids and the old bones as chains of new joints.
+/// the old-to-new ids and the old bones as chains of new joints; `known`
+/// says which joints are the template's (the others' short branches at a
+/// fan fold into it, `fans.rs`).
 fn finish(
     input: &MorphologyInput<'_>,
     ed: Edit,
+    known: &[bool],
     root: usize,
     opts: &MorphologyOptions,
     class: Class,
 ) -> Result<Templated, SkeletonError> {
     let n = ed.joints.len();
     let (order, parent) = ed.breadth_first(root, None);
+    // Short extra branches of fans fold into the fan's joint: their old
+    // joints and bones map onto it, so the rebind gives it their weights.
+    let fold = super::fans::fold_fans(&ed, known, &order, &parent);
+    let order: Vec<usize> = order.into_iter().filter(|&x| fold[x].is_none()).collect();
     let mut new_id = vec![usize::MAX; n];
     for (i, &x) in order.iter().enumerate() {
         new_id[x] = i;
+    }
+    for x in 0..n {
+        if let Some(f) = fold[x] {
+            new_id[x] = new_id[f];
+        }
     }
     let old = &input.embedded;
     let mut names = naming::UniqueNames::default();
@@ -546,7 +560,7 @@ fn finish(
             },
             twin: j
                 .twin
-                .filter(|&t| new_id[t] != usize::MAX)
+                .filter(|&t| new_id[t] != usize::MAX && fold[t].is_none())
                 .map(|t| JointId(new_id[t] as u32)),
             side: j.side,
         });

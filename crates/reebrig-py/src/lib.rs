@@ -71,7 +71,8 @@ fn options(pairs: &[(String, String)]) -> PyResult<NamedOptions> {
 fn rig_mesh(py: Python<'_>, mesh: Mesh, o: NamedOptions) -> PyResult<PyRig> {
     detached(py, move || {
         let r = reebrig::rig(&mesh, &o.rig, &mut |_| {})?;
-        PyRig::new(mesh, r, o.export)
+        let export = o.export_for(&r.morphology);
+        PyRig::new(mesh, r, export)
     })
     .map_err(lib_error)
 }

@@ -728,3 +728,40 @@ fn without_symmetry_pairs_the_frame_comes_from_geometry() {
         }
     }
 }
+
+/// `--up auto`: the procedural biped and quadruped (+Y up) turned so that
+/// their up is +Z, -X or -Y give that axis as `up_axis`, and the files'
+/// frame of the default named options turns it back to +Y.
+#[test]
+fn the_up_axis_is_found_whichever_way_the_character_stands() {
+    use reebrig::rig::named::NamedOptions;
+    type Turn = fn([f64; 3]) -> [f64; 3];
+    let turns: [(&str, Turn); 4] = [
+        ("+y", |p| p),
+        ("+z", |[x, y, z]| [x, -z, y]),
+        ("-x", |[x, y, z]| [-y, x, z]),
+        ("-y", |[x, y, z]| [x, -y, -z]),
+    ];
+    for c in [
+        biped(&CreatureParams::default()),
+        quadruped(&CreatureParams::default()),
+    ] {
+        for (axis, turn) in turns {
+            let positions: Vec<[f64; 3]> = c.mesh.positions().iter().map(|&p| turn(p)).collect();
+            let opts = RigOptions {
+                features: tips(&c),
+                ..RigOptions::default()
+            };
+            let r = rig_mesh(&positions, c.mesh.faces(), &opts);
+            let m = &r.morphology;
+            assert_eq!(m.up_axis, Some(axis), "{:?} turned to {axis}", m.class);
+            let export = NamedOptions::default().export_for(m);
+            let up = turn([0.0, 1.0, 0.0]);
+            let back = match export.transform {
+                Some(t) => std::array::from_fn(|i| (0..3).map(|k| t[i][k] * up[k]).sum::<f64>()),
+                None => up,
+            };
+            assert_eq!(back, [0.0, 1.0, 0.0], "{axis}");
+        }
+    }
+}

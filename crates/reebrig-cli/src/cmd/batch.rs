@@ -51,7 +51,9 @@ fn one(path: &Path, outdir: &Path) -> serde_json::Value {
             skeleton: r.skeleton(),
             weights: &w,
         };
-        glb::write_glb(&out, &er, &ExportOptions::default()).map_err(|e| e.to_string())?;
+        // As `reebrig rig` by default: the up the template found turned to +Y.
+        let eo = reebrig::rig::named::with_found_up(&ExportOptions::default(), &r.morphology);
+        glb::write_glb(&out, &er, &eo).map_err(|e| e.to_string())?;
         let stages: serde_json::Map<String, serde_json::Value> = r
             .timings
             .iter()

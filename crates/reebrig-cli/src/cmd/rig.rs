@@ -51,7 +51,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = WeightsArg::Heat)]
     pub weights: WeightsArg,
     /// The mesh's up axis (the GLB, BVH and PLY are turned to +Y up).
-    #[arg(long, value_enum, default_value_t = UpArg::Y)]
+    #[arg(long, value_enum, default_value_t = UpArg::Auto)]
     pub up: UpArg,
     /// Scale applied to the GLB, BVH and PLY (0.01 turns centimetres into
     /// metres); --json and --rig-txt stay in MESH's units.
@@ -73,6 +73,9 @@ pub enum WeightsArg {
 /// `--up`: the mesh's up axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum UpArg {
+    /// The up the biped or quadruped template found, snapped to the
+    /// nearest axis (+Y when no template applied).
+    Auto,
     /// +Y (glTF's): written as is.
     Y,
     /// +Z: rotated to +Y up in the files written.
@@ -88,7 +91,7 @@ pub fn export_weights(r: &Rig) -> Result<SkinWeights, Failure> {
 pub fn export_options(args: &Args) -> ExportOptions {
     ExportOptions {
         transform: match args.up {
-            UpArg::Y => None,
+            UpArg::Auto | UpArg::Y => None,
             UpArg::Z => Some(reebrig::export::Z_UP_TO_Y_UP),
         },
         scale: args.scale,
@@ -247,9 +250,12 @@ pub fn run(mut args: Args, ctx: &Ctx) -> Result<(), Failure> {
             .unwrap_or_else(|| "demo".into());
         PathBuf::from(format!("{stem}.glb"))
     });
-    let eo = export_options(&args);
     let show = !ctx.quiet && std::io::stderr().is_terminal();
     let r = run_pipeline(&raw, &opts, show)?;
+    let eo = match args.up {
+        UpArg::Auto => reebrig::rig::named::with_found_up(&export_options(&args), &r.morphology),
+        UpArg::Y | UpArg::Z => export_options(&args),
+    };
     write_outputs(&raw, &r, &out, &args, &eo)?;
     if !ctx.quiet {
         let seconds = ctx.start.elapsed().as_secs_f64();
@@ -270,8 +276,9 @@ mod tests {
         args: Args,
     }
 
-    /// What the options of a run are: the pipeline's and the files'.
-    type Both = (RigOptions, ExportOptions);
+    /// What the options of a run are: the pipeline's, the files' and
+    /// whether the up axis is found.
+    type Both = (RigOptions, ExportOptions, bool);
 
     /// The options of `reebrig rig FLAGS` and of the library's named
     /// options given the same names and values.
@@ -284,8 +291,12 @@ mod tests {
         let cmd = Cmd::try_parse_from(&argv).unwrap_or_else(|e| panic!("{argv:?}: {e}"));
         let named = NamedOptions::from_pairs(pairs.iter().copied()).unwrap();
         (
-            (rig_options(&cmd.args), export_options(&cmd.args)),
-            (named.rig, named.export),
+            (
+                rig_options(&cmd.args),
+                export_options(&cmd.args),
+                cmd.args.up == UpArg::Auto,
+            ),
+            (named.rig, named.export, named.up_auto),
         )
     }
 

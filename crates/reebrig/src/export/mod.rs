@@ -72,6 +72,28 @@ pub const Z_UP_TO_Y_UP: [[f64; 4]; 4] = [
     [0.0, 0.0, 0.0, 1.0],
 ];
 
+/// The rotation taking the axis `up` (`"+x"`, `"-x"`, `"+y"`, `"-y"`,
+/// `"+z"` or `"-z"`, as [`crate::morphology::nearest_axis`] names them) to
+/// glTF's +Y, a quarter or half turn about x or z: `None` for `"+y"` (and
+/// for a name not in the list), [`Z_UP_TO_Y_UP`] for `"+z"`.
+pub fn up_to_y(up: &str) -> Option<[[f64; 4]; 4]> {
+    // Rows of the 3 x 3 rotation; each maps `up` to (0, 1, 0).
+    let r: [[f64; 3]; 3] = match up {
+        "+x" => [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],
+        "-x" => [[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],
+        "-y" => [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]],
+        "+z" => return Some(Z_UP_TO_Y_UP),
+        "-z" => [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+        _ => return None,
+    };
+    let mut m = [[0.0; 4]; 4];
+    for (i, row) in r.iter().enumerate() {
+        m[i][..3].copy_from_slice(row);
+    }
+    m[3][3] = 1.0;
+    Some(m)
+}
+
 /// How the rig's coordinates map to the file's frame (see the module doc).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExportOptions {
@@ -538,5 +560,40 @@ mod tests {
         };
         assert_eq!(z.apply([1.0, 2.0, 3.0]), [1.0, 3.0, -2.0]);
         assert_eq!(o.rig().framed(&z).unwrap().faces, o.faces);
+    }
+
+    #[test]
+    fn up_to_y_turns_each_axis_to_plus_y_by_a_rotation() {
+        let axes = [
+            ("+x", [1.0, 0.0, 0.0]),
+            ("-x", [-1.0, 0.0, 0.0]),
+            ("+y", [0.0, 1.0, 0.0]),
+            ("-y", [0.0, -1.0, 0.0]),
+            ("+z", [0.0, 0.0, 1.0]),
+            ("-z", [0.0, 0.0, -1.0]),
+        ];
+        for (name, u) in axes {
+            let Some(m) = up_to_y(name) else {
+                assert_eq!(name, "+y");
+                continue;
+            };
+            let apply = |p: [f64; 3]| -> [f64; 3] {
+                std::array::from_fn(|i| (0..3).map(|k| m[i][k] * p[k]).sum::<f64>() + m[i][3])
+            };
+            assert_eq!(apply(u), [0.0, 1.0, 0.0], "{name}");
+            // A rotation: orthonormal rows, determinant +1, no translation.
+            let r = |i: usize| [m[i][0], m[i][1], m[i][2]];
+            for i in 0..3 {
+                for k in 0..3 {
+                    let dot: f64 = (0..3).map(|c| r(i)[c] * r(k)[c]).sum();
+                    assert_eq!(dot, if i == k { 1.0 } else { 0.0 }, "{name}");
+                }
+            }
+            let det = crate::mesh::vec3::dot(r(0), crate::mesh::vec3::cross(r(1), r(2)));
+            assert_eq!(det, 1.0, "{name}");
+            assert_eq!(m[3], [0.0, 0.0, 0.0, 1.0]);
+        }
+        assert_eq!(up_to_y("+z"), Some(Z_UP_TO_Y_UP));
+        assert_eq!(up_to_y("up"), None);
     }
 }

@@ -283,6 +283,24 @@ pub struct Morphology {
     pub rerun: bool,
     /// Seconds of the first pass thrown away by the rerun (0 without).
     pub first_pass_seconds: f64,
+    /// The character's up found by the template (unit, in the mesh's
+    /// coordinates), `None` without a template.
+    pub up: Option<[f64; 3]>,
+    /// [`Morphology::up`] snapped to the nearest axis (`"+y"`, `"-z"`,
+    /// ...) when it is sure (within about 25 degrees of the axis; a
+    /// quadruped's feet the lowest joints along it): the up axis `--up
+    /// auto` turns to +Y. `None`: the mesh is taken as +Y up.
+    pub up_axis: Option<&'static str>,
+}
+
+/// The axis nearest a direction, as `"+x"`, `"-x"`, `"+y"`, `"-y"`, `"+z"`
+/// or `"-z"` (ties to the earlier axis).
+pub fn nearest_axis(d: [f64; 3]) -> &'static str {
+    const NAMES: [[&str; 2]; 3] = [["+x", "-x"], ["+y", "-y"], ["+z", "-z"]];
+    let k = (0..3)
+        .max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs()).then(b.cmp(&a)))
+        .unwrap_or(1);
+    NAMES[k][usize::from(d[k] < 0.0)]
 }
 
 /// `a / |a|`, or `a` itself when it is zero.
@@ -380,6 +398,11 @@ pub fn morphology(
             reveret,
             rerun: false,
             first_pass_seconds: 0.0,
+            up: templated.as_ref().map(|t| t.up),
+            up_axis: templated
+                .as_ref()
+                .filter(|t| t.up_sure)
+                .map(|t| nearest_axis(t.up)),
         },
         templated,
     ))

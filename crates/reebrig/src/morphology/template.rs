@@ -55,6 +55,13 @@ pub struct Templated {
     /// Per old joint, the old bones leaving it (or the bone to its parent
     /// for a leaf), each as the chain of new joints from old joint outwards.
     bones_of: Vec<Vec<Vec<usize>>>,
+    /// The character's up found by the template (a unit vector in the
+    /// mesh's coordinates): from the pelvis to the shoulders for a biped,
+    /// from the feet to the back for a quadruped.
+    pub up: [f64; 3],
+    /// Whether [`Templated::up`] is sure enough to turn the files written
+    /// (near an axis; a quadruped's feet lowest along it).
+    pub up_sure: bool,
 }
 
 impl Templated {
@@ -513,7 +520,41 @@ pub fn apply_template(
     } else {
         None
     };
-    Ok(Some((finish(input, ed, &known, b, opts, class)?, reveret)))
+    let (up, up_sure) = (body.up, up_is_sure(&body, &ed));
+    let mut templated = finish(input, ed, &known, b, opts, class)?;
+    templated.up = up;
+    templated.up_sure = up_sure;
+    Ok(Some((templated, reveret)))
+}
+
+/// Whether the body's up can turn the files written (`--up auto`): within
+/// about 25 degrees of an axis and, for a quadruped, with its four feet
+/// among the skeleton's lowest joints along it (the lowest fifth). On the
+/// artist-rigged and shared meshes a biped's up (pelvis to shoulders) was
+/// always right; a quadruped's (feet to back) was across the body on a
+/// sitting cat, an eagle in flight and a stegosaurus.
+fn up_is_sure(body: &Body<'_, '_>, ed: &Edit) -> bool {
+    let up = body.up;
+    if up.iter().map(|c| c.abs()).fold(0.0, f64::max) < 0.9 {
+        return false;
+    }
+    if !body.quad {
+        return true;
+    }
+    let h = |p: [f64; 3]| vec3::dot(p, up);
+    let (lo, hi) = ed
+        .joints
+        .iter()
+        .map(|j| h(j.pos))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    let hind = body.legs.iter().map(|&(_, arc)| (body.f.nb, arc));
+    let front = body.arms.iter().map(|&(_, arc)| (body.f.ne, arc));
+    hind.chain(front).all(|(node, arc)| {
+        let foot = body.input.position(limb_far(body.input, node, arc));
+        h(foot) <= lo + 0.2 * (hi - lo)
+    })
 }
 
 /// The new skeleton, breadth-first from the pelvis `root`: its joints,
@@ -596,5 +637,7 @@ fn finish(
         },
         old_to_new,
         bones_of,
+        up: [0.0, 1.0, 0.0],
+        up_sure: false,
     })
 }

@@ -21,7 +21,7 @@ use super::{Features, RigOptions, Source, WeightMethod};
 use crate::embed::{RootChoice, Subdivide};
 use crate::export::{ExportOptions, Z_UP_TO_Y_UP};
 use crate::field::laplacian::LaplacianKind;
-use crate::morphology::{HeadChoice, NameStyle, Template};
+use crate::morphology::{HeadChoice, Morphology, NameStyle, Template};
 use crate::proxy::{Pieces, ProxyPolicy};
 
 /// One option: its name (the CLI's flag without `--`), its default as
@@ -130,8 +130,8 @@ pub const OPTIONS: &[OptionInfo] = &[
     },
     OptionInfo {
         name: "up",
-        default: Some("y"),
-        help: "the mesh's up axis: y, or z (rotated to +Y up in the GLB, BVH and PLY written; the JSON and RigNet text stay as read)",
+        default: Some("auto"),
+        help: "the mesh's up axis: auto (the up the biped or quadruped template found, snapped to an axis; +Y without a template), y, or z (rotated to +Y up in the GLB, BVH and PLY written; the JSON and RigNet text stay as read)",
     },
     OptionInfo {
         name: "scale",
@@ -172,15 +172,39 @@ fn option_list() -> String {
 }
 
 /// The options of [`super::rig()`] and of the files written, set by name.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct NamedOptions {
     /// The pipeline's options. Default: [`RigOptions::default`].
     pub rig: RigOptions,
-    /// The frame of the files written (`up`, `scale`).
+    /// The frame of the files written (`up` given as `y` or `z`, `scale`).
     /// Default: [`ExportOptions::default`].
     pub export: ExportOptions,
+    /// `up auto`: the files written are turned so that the up the
+    /// template found is +Y ([`NamedOptions::export_for`]). Default: true.
+    pub up_auto: bool,
     /// Which of `source` and `head` was set. Default: neither.
     given: (bool, bool),
+}
+
+impl Default for NamedOptions {
+    fn default() -> Self {
+        NamedOptions {
+            rig: RigOptions::default(),
+            export: ExportOptions::default(),
+            up_auto: true,
+            given: (false, false),
+        }
+    }
+}
+
+/// `export` with its transform turning the up axis the template found
+/// ([`Morphology::up_axis`]) to +Y; `export` itself when no template
+/// applied (the mesh is taken as +Y up) or the axis is +Y already.
+pub fn with_found_up(export: &ExportOptions, morphology: &Morphology) -> ExportOptions {
+    ExportOptions {
+        transform: morphology.up_axis.and_then(crate::export::up_to_y),
+        ..export.clone()
+    }
 }
 
 impl NamedOptions {
@@ -222,6 +246,16 @@ impl NamedOptions {
         Ok(())
     }
 
+    /// The frame of the files written for a rig whose morphology is
+    /// `morphology`: with `up auto`, [`with_found_up`]; else `export`.
+    pub fn export_for(&self, morphology: &Morphology) -> ExportOptions {
+        if self.up_auto {
+            with_found_up(&self.export, morphology)
+        } else {
+            self.export.clone()
+        }
+    }
+
     /// Applies one known option.
     fn apply(&mut self, name: &str, v: &str) -> Result<(), String> {
         let o = &mut self.rig;
@@ -261,7 +295,11 @@ impl NamedOptions {
                 )?
             }
             "weights" => o.weights = parse_weights(v)?,
-            "up" => self.export.transform = choice(v, &[("y", None), ("z", Some(Z_UP_TO_Y_UP))])?,
+            "up" => {
+                let up = [("auto", None), ("y", None), ("z", Some(Z_UP_TO_Y_UP))];
+                self.export.transform = choice(v, &up)?;
+                self.up_auto = v == "auto";
+            }
             "scale" => self.export.scale = parse_scale(v)?,
             _ => return Err(format!("{name}: not an option")),
         }

@@ -67,13 +67,31 @@ fn options(pairs: &[(String, String)]) -> PyResult<NamedOptions> {
     })
 }
 
-/// Rigs a mesh without the GIL and keeps what `Rig` needs.
-fn rig_mesh(py: Python<'_>, mesh: Mesh, o: NamedOptions) -> PyResult<PyRig> {
-    detached(py, move || {
-        let r = reebrig::rig(&mesh, &o.rig, &mut |_| {})?;
+/// Rigs a mesh without the GIL and keeps what `Rig` needs. `progress`, when
+/// given, is called with each stage's name as the stage starts (holding the
+/// GIL for the call alone); its first exception is raised once the
+/// pipeline is done, and it is not called again after one.
+fn rig_mesh(
+    py: Python<'_>,
+    mesh: Mesh,
+    o: NamedOptions,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<PyRig> {
+    let mut raised: Option<PyErr> = None;
+    let out = detached(py, || {
+        let mut report = |s: reebrig::Stage| {
+            if let (Some(f), None) = (&progress, &raised) {
+                raised = Python::attach(|py| f.call1(py, (s.name(),)).err());
+            }
+        };
+        let r = reebrig::rig(&mesh, &o.rig, &mut report)?;
         PyRig::new(mesh, r, o.export)
     })
-    .map_err(lib_error)
+    .map_err(lib_error);
+    match raised {
+        Some(e) => Err(e),
+        None => out,
+    }
 }
 
 /// A mesh as numpy arrays: V (n, 3) float64, F (m, 3) int64.
@@ -96,25 +114,34 @@ fn read_mesh<'py>(py: Python<'py>, path: PathBuf) -> PyResult<MeshArrays<'py>> {
 }
 
 /// Rigs the mesh (V float64 (n, 3), F int64 (m, 3)) with the options as
-/// (name, text value) pairs.
+/// (name, text value) pairs; `progress` as in [`rig_mesh`].
 #[pyfunction]
+#[pyo3(signature = (vertices, faces, options, progress = None))]
 fn rig(
     py: Python<'_>,
     vertices: PyReadonlyArray2<'_, f64>,
     faces: PyReadonlyArray2<'_, i64>,
     options: Vec<(String, String)>,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<PyRig> {
     let o = self::options(&options)?;
     let mesh = mesh_from_arrays(&vertices, &faces)?;
-    rig_mesh(py, mesh, o)
+    rig_mesh(py, mesh, o, progress)
 }
 
-/// Reads and rigs a mesh file with the options as (name, text value) pairs.
+/// Reads and rigs a mesh file with the options as (name, text value) pairs;
+/// `progress` as in [`rig_mesh`].
 #[pyfunction]
-fn rig_file(py: Python<'_>, path: PathBuf, options: Vec<(String, String)>) -> PyResult<PyRig> {
+#[pyo3(signature = (path, options, progress = None))]
+fn rig_file(
+    py: Python<'_>,
+    path: PathBuf,
+    options: Vec<(String, String)>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<PyRig> {
     let o = self::options(&options)?;
     let mesh = detached(py, || reebrig::read_mesh(&path)).map_err(read_error)?;
-    rig_mesh(py, mesh, o)
+    rig_mesh(py, mesh, o, progress)
 }
 
 /// A rig to compare: a `Rig`, or what [`SkeletonArg`] takes.

@@ -268,3 +268,36 @@ def test_eval_of_a_moved_skeleton_measures_the_move(rigged, mesh):
     assert m["skin_precision"] is None
     with pytest.raises(reebrig.ReebrigError, match="parent"):
         reebrig.eval((pos, [5] * len(pos), rigged.joint_names), rigged)
+
+
+STAGES = ["condition", "proxy", "features", "field", "reeb", "simplify", "embed", "morphology", "skin"]
+
+
+def test_progress_names_the_stages_in_order_and_changes_nothing(mesh, rigged):
+    V, F = mesh
+    seen = []
+    r = reebrig.rig(V, F, progress=seen.append)
+    assert seen[0] == "condition" and seen[-1] == "skin"
+    # In order, except that a rerun from the head starts again at a later stage.
+    ranks = [STAGES.index(s) for s in seen]
+    assert all(b > a or b >= STAGES.index("features") for a, b in zip(ranks, ranks[1:]))
+    assert set(STAGES) - {"proxy"} <= set(seen)
+    assert r.joint_names == rigged.joint_names
+    assert np.array_equal(r.weights, rigged.weights)
+
+
+def test_an_exception_in_progress_is_raised_after_one_call(tmp_path, mesh):
+    V, F = mesh
+    calls = []
+
+    def stop(stage):
+        calls.append(stage)
+        raise KeyboardInterrupt(f"stopped at {stage}")
+
+    with pytest.raises(KeyboardInterrupt, match="stopped at condition"):
+        reebrig.rig(V, F, progress=stop)
+    assert calls == ["condition"]
+    path = tmp_path / "m.obj"
+    write_obj(path, V, F)
+    with pytest.raises(KeyboardInterrupt):
+        reebrig.rig_file(path, progress=stop)

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import inspect
 import os
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -111,7 +111,10 @@ def read_mesh(path: PathLike) -> Tuple[np.ndarray, np.ndarray]:
     return _reebrig.read_mesh(os.fspath(path))
 
 
-def rig(vertices: Any, faces: Any, **options: Any) -> Rig:
+Progress = Optional[Callable[[str], Any]]
+
+
+def rig(vertices: Any, faces: Any, *, progress: Progress = None, **options: Any) -> Rig:
     """Rigs a mesh: skeleton, skin weights, morphology.
 
     ``vertices``: (n, 3) float64 array (other float dtypes are converted);
@@ -120,9 +123,17 @@ def rig(vertices: Any, faces: Any, **options: Any) -> Rig:
     the Python value (a number, a point ``(x, y, z)``, a list of vertex ids
     or of points); ``None`` keeps the default. The weights have one row per
     vertex as given.
+
+    ``progress``: called with each stage's name (``condition``, ``proxy``,
+    ``features``, ``field``, ``reeb``, ``simplify``, ``embed``,
+    ``morphology``, ``skin``, in that order; ``proxy`` only on the proxy
+    path, and a stage may come again when the pipeline reruns from the
+    head) as the stage starts, on the calling thread. An exception it
+    raises is raised by ``rig`` once the pipeline is done (it is not called
+    again after one).
     """
     pairs = _pairs("rig", options)
-    return _reebrig.rig(*_mesh_arrays(vertices, faces), pairs)
+    return _reebrig.rig(*_mesh_arrays(vertices, faces), pairs, progress)
 
 
 def _mesh_arrays(vertices: Any, faces: Any) -> Tuple[np.ndarray, np.ndarray]:
@@ -139,10 +150,10 @@ def _mesh_arrays(vertices: Any, faces: Any) -> Tuple[np.ndarray, np.ndarray]:
     return v, f
 
 
-def rig_file(path: PathLike, **options: Any) -> Rig:
-    """Reads and rigs a mesh file, with the options of :func:`rig`."""
+def rig_file(path: PathLike, *, progress: Progress = None, **options: Any) -> Rig:
+    """Reads and rigs a mesh file, with the options and ``progress`` of :func:`rig`."""
     pairs = _pairs("rig_file", options)
-    return _reebrig.rig_file(os.fspath(path), pairs)
+    return _reebrig.rig_file(os.fspath(path), pairs, progress)
 
 
 Skeleton = Union[PathLike, Tuple[Any, Sequence[int], Sequence[str]]]
@@ -225,7 +236,8 @@ def _document_options() -> None:
     """Puts the options and their defaults in the signatures and
     docstrings of :func:`rig` and :func:`rig_file` (``help(reebrig.rig)``)."""
     kw = inspect.Parameter.KEYWORD_ONLY
-    params = [inspect.Parameter(name, kw, default=default) for name, default, _ in OPTIONS]
+    params = [inspect.Parameter("progress", kw, default=None)]
+    params += [inspect.Parameter(name, kw, default=default) for name, default, _ in OPTIONS]
     lines = ["", "Options (the CLI's; default in brackets, none: automatic):", ""]
     for name, default, help_text in OPTIONS:
         lines.append(f"    {name} [{default if default is not None else 'none'}]: {help_text}")

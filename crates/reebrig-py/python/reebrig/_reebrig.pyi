@@ -1,6 +1,6 @@
 """Type stubs of reebrig's native module (the Python API is reebrig/__init__.py)."""
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 import os
 
 import numpy as np
@@ -46,8 +46,13 @@ def rig(
     vertices: npt.NDArray[np.float64],
     faces: npt.NDArray[np.int64],
     options: Sequence[Tuple[str, str]],
+    progress: Optional[Callable[[str], Any]] = None,
 ) -> Rig: ...
-def rig_file(path: str, options: Sequence[Tuple[str, str]]) -> Rig: ...
+def rig_file(
+    path: str,
+    options: Sequence[Tuple[str, str]],
+    progress: Optional[Callable[[str], Any]] = None,
+) -> Rig: ...
 def eval(pred: Any, reference: Any, mesh: Any = None) -> Dict[str, Any]: ...
 def skin(
     vertices: npt.NDArray[np.float64],

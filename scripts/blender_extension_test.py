@@ -1,0 +1,413 @@
+"""Headless test of the Blender extension (Blender 4.5 as a Python module).
+
+    python blender_extension_test.py ZIP RIGGED_DIR MESH_DIR REEBRIG_BIN OUT_DIR
+
+Installs the extension zip (set BLENDER_USER_RESOURCES to a temporary folder
+first), then on an artist-rigged character (RIGGED_DIR/fox.obj, +Y up,
+imported as Blender turns it +Z up) and a +Z up mesh (MESH_DIR/tosca_wolf0.off,
+given a rotation, a scale and an offset):
+- `reebrig.rig_selected`: an armature whose bones are the CLI's joints (same
+  count, names, parents; heads at the CLI's joints moved by the object's
+  transform), an Armature modifier, vertex groups covering every vertex with
+  weights summing to 1, a rotated bone moves its vertices and no others
+  (evaluated depsgraph), one undo step removes it all;
+- `reebrig.skin_selected` on the artist's skeleton: the bones kept as they
+  were, every deforming bone's group, weights summing to 1, undo;
+- errors are reports (bpy raises them as RuntimeError "Error: ...") that
+  leave the scene as it was: no mesh active, an empty mesh, a library
+  failure, a failure while the scene is being changed.
+Writes OUT_DIR/blender-fox-rest.png and OUT_DIR/blender-fox-bent.png
+(workbench renders, 640x480).
+"""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import bpy
+import numpy as np
+from mathutils import Euler, Matrix, Vector
+
+FAILURES = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        FAILURES.append(what)
+
+
+def cli_joints(bin_, mesh, flags=()):
+    out = subprocess.run([bin_, "rig", str(mesh), "--json", "-", "--quiet", *flags],
+                         check=True, capture_output=True, text=True).stdout
+    js = json.loads(out)["joints"]
+    names = [j["name"] for j in js]
+    parents = [-1 if j["parent"] is None else j["parent"] for j in js]
+    return names, parents, np.array([j["position"] for j in js], dtype=np.float64)
+
+
+def scene_state():
+    """What an error or an undo must leave as it was."""
+    objs = {}
+    for o in bpy.data.objects:
+        groups = {}
+        if o.type == "MESH":
+            for g in o.vertex_groups:
+                groups[g.name] = sorted((v.index, round(e.weight, 6)) for v in o.data.vertices
+                                        for e in v.groups if e.group == g.index)
+        objs[o.name] = (o.type, o.parent.name if o.parent else None,
+                        tuple(m.type for m in o.modifiers), json.dumps(groups, sort_keys=True),
+                        tuple(round(x, 6) for row in o.matrix_world for x in row))
+    return objs, sorted(a.name for a in bpy.data.armatures)
+
+
+def select_only(*objs, active=None):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    for o in objs:
+        o.select_set(True)
+    bpy.context.view_layer.objects.active = active
+
+
+def undo():
+    w = bpy.context.window_manager.windows[0]
+    with bpy.context.temp_override(window=w, screen=w.screen):
+        bpy.ops.ed.undo()
+
+
+def call(op, **props):
+    """The operator as the interface runs it (an undo step), its status."""
+    return op("EXEC_DEFAULT", True, **props)
+
+
+def expect_error(what, op, text, **props):
+    before = scene_state()
+    try:
+        call(op, **props)
+        check(False, f"{what}: no error reported")
+    except RuntimeError as e:
+        msg = str(e)
+        check(msg.startswith("Error: reebrig: ") and text in msg, f"{what}: reported {msg.strip()!r}")
+    check(scene_state() == before, f"{what}: the scene is as it was")
+
+
+def weights_of(obj, bone_names):
+    """(n, b) weights of the groups named after the bones."""
+    w = np.zeros((len(obj.data.vertices), len(bone_names)))
+    col = {obj.vertex_groups[n].index: k for k, n in enumerate(bone_names) if n in obj.vertex_groups}
+    for v in obj.data.vertices:
+        for e in v.groups:
+            if e.group in col:
+                w[v.index, col[e.group]] += e.weight
+    return w
+
+
+def evaluated_positions(obj):
+    dg = bpy.context.evaluated_depsgraph_get()
+    ev = obj.evaluated_get(dg)
+    me = ev.to_mesh()
+    co = np.empty(len(me.vertices) * 3, dtype=np.float32)
+    me.vertices.foreach_get("co", co)
+    ev.to_mesh_clear()
+    m = np.array(obj.matrix_world)
+    return co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
+
+
+def check_skinned(label, obj, arm):
+    """Modifier, parent, groups covering every vertex summing to 1, and a
+    rotated bone moving its vertices and no others."""
+    mods = [m for m in obj.modifiers if m.type == "ARMATURE" and m.object == arm]
+    check(len(mods) == 1 and obj.parent == arm, f"{label}: parented, one Armature modifier on {arm.name}")
+    bones = [b.name for b in arm.data.bones if b.use_deform]
+    w = weights_of(obj, bones)
+    sums = w.sum(axis=1)
+    check(bool(np.all(np.abs(sums - 1) < 1e-4)),
+          f"{label}: every vertex's weights sum to 1 (min {sums.min():.6f}, max {sums.max():.6f})")
+    # The bone holding most weight below the root, and the vertices its
+    # subtree does not weigh at all.
+    root = arm.data.bones[bones[0]]
+    mass = w.sum(axis=0)
+    k = max((i for i, n in enumerate(bones) if arm.data.bones[n] != root), key=lambda i: mass[i])
+    bone = arm.data.bones[bones[k]]
+    subtree = {bone.name, *(c.name for c in bone.children_recursive)}
+    outside = w[:, [i for i, n in enumerate(bones) if n in subtree]].sum(axis=1) == 0
+    rest = evaluated_positions(obj)
+    pb = arm.pose.bones[bone.name]
+    pb.rotation_mode = "XYZ"
+    pb.rotation_euler = Euler((math.radians(45), 0, 0))
+    bpy.context.view_layer.update()
+    posed = evaluated_positions(obj)
+    pb.rotation_euler = Euler((0, 0, 0))
+    bpy.context.view_layer.update()
+    moved = np.linalg.norm(posed - rest, axis=1)
+    size = np.ptp(rest, axis=0).max()
+    heavy = w[:, k] > 0.5
+    check(bool(heavy.any() and np.all(moved[heavy] > 1e-4 * size)),
+          f"{label}: rotating {bone.name} moves the {int(heavy.sum())} vertices it weighs most")
+    check(bool(np.all(moved[outside] < 1e-6 * size)),
+          f"{label}: ... and none of the {int(outside.sum())} vertices its bones do not weigh")
+
+
+def file_to_world(obj, path):
+    """The affine map from the file's coordinates to the object's world
+    ones (an importer may turn the axes in the object's matrix or in the
+    vertices): fitted on the vertices, which keep the file's order."""
+    import reebrig  # the extension's wheel, installed with it
+
+    vf, _ = reebrig.read_mesh(path)
+    vb = evaluated_positions(obj)
+    check(vf.shape == vb.shape, f"{obj.name}: Blender kept the file's {len(vf)} vertices")
+    a = np.hstack([vf, np.ones((len(vf), 1))])
+    m, *_ = np.linalg.lstsq(a, vb, rcond=None)
+    err = np.abs(a @ m - vb).max() / np.ptp(vb, axis=0).max()
+    check(err < 1e-5, f"{obj.name}: world = an affine map of the file's vertices (error {err:.1e})")
+    t = np.eye(4)
+    t[:3, :3], t[:3, 3] = m[:3].T, m[3]
+    return t
+
+
+def rig_and_check(label, obj, cli, transform):
+    names, parents, positions = cli
+    before = scene_state()
+    select_only(obj, active=obj)
+    check(call(bpy.ops.reebrig.rig_selected) == {"FINISHED"}, f"{label}: rig_selected finished")
+    arm = bpy.data.objects.get(f"{obj.name} Rig")
+    check(arm is not None and arm.type == "ARMATURE", f"{label}: armature {obj.name} Rig")
+    bones = list(arm.data.bones)
+    check([b.name for b in bones] == names,
+          f"{label}: {len(bones)} bones named as the CLI's {len(names)} joints")
+    index = {n: i for i, n in enumerate(names)}
+    check([index[b.parent.name] if b.parent else -1 for b in bones] == parents,
+          f"{label}: the bones' hierarchy is the CLI's")
+    heads = np.array([arm.matrix_world @ b.head_local for b in bones])
+    want = positions @ np.array(transform)[:3, :3].T + np.array(transform)[:3, 3]
+    size = np.ptp(want, axis=0).max()
+    err = np.abs(heads - want).max() / size
+    check(err < 1e-4, f"{label}: heads at the CLI's joints in the object's transform (max error {err:.2e} of the size)")
+    check_skinned(label, obj, arm)
+    undo()
+    check(scene_state() == before, f"{label}: one undo removes the armature, modifier, parent and groups")
+
+
+def import_fox(rigged_dir):
+    bpy.ops.wm.obj_import(filepath=str(rigged_dir / "fox.obj"))
+    obj = bpy.context.selected_objects[0]
+    obj.name = "fox"
+    return obj
+
+
+def mesh_object(name, v, f):
+    me = bpy.data.meshes.new(name)
+    me.from_pydata(v.tolist(), [], f.tolist())
+    me.update()
+    obj = bpy.data.objects.new(name, me)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def artist_armature(rig_txt, matrix):
+    """An armature of the artist's skeleton (RigNet text), each bone from its
+    joint to its first child (leaves along the parent's bone)."""
+    names, pos, parent = [], {}, {}
+    for line in open(rig_txt):
+        t = line.split()
+        if t and t[0] == "joints":
+            names.append(t[1])
+            pos[t[1]] = matrix @ Vector(tuple(float(x) for x in t[2:5]))
+        elif t and t[0] == "hier":
+            parent[t[2]] = t[1]
+    data = bpy.data.armatures.new("artist")
+    arm = bpy.data.objects.new("artist", data)
+    bpy.context.scene.collection.objects.link(arm)
+    select_only(arm, active=arm)
+    bpy.ops.object.mode_set(mode="EDIT")
+    eb = {}
+    for n in names:
+        kids = [c for c in names if parent.get(c) == n]
+        if kids:
+            tail = pos[kids[0]]
+        elif n in parent:
+            tail = pos[n] + 0.5 * (pos[n] - pos[parent[n]])
+        else:
+            tail = pos[n] + Vector((0, 0, 0.1))
+        if (tail - pos[n]).length < 1e-6:
+            tail = pos[n] + Vector((0, 0, 1e-3))
+        b = data.edit_bones.new(n)
+        b.head, b.tail = pos[n], tail
+        eb[n] = b
+    for n in names:
+        if n in parent:
+            eb[n].parent = eb[parent[n]]
+    bpy.ops.object.mode_set(mode="OBJECT")
+    return arm
+
+
+def skin_and_check(obj, arm):
+    bones_before = [(b.name, tuple(b.head_local), tuple(b.tail_local)) for b in arm.data.bones]
+    before = scene_state()
+    select_only(obj, arm, active=arm)
+    check(call(bpy.ops.reebrig.skin_selected) == {"FINISHED"}, "skin: skin_selected finished")
+    check([(b.name, tuple(b.head_local), tuple(b.tail_local)) for b in arm.data.bones] == bones_before,
+          "skin: the artist's bones are kept as they were")
+    groups = {g.name for g in obj.vertex_groups}
+    check(all(b.name in groups for b in arm.data.bones if b.use_deform),
+          f"skin: a vertex group per deforming bone ({len(arm.data.bones)})")
+    check_skinned("skin", obj, arm)
+    undo()
+    check(scene_state() == before, "skin: one undo puts the groups back")
+
+
+def errors(obj, arm, addon):
+    cam = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
+    bpy.context.scene.collection.objects.link(cam)
+    select_only(active=None)
+    expect_error("nothing active", bpy.ops.reebrig.rig_selected, "make a mesh object active")
+    select_only(cam, active=cam)
+    expect_error("a camera active", bpy.ops.reebrig.rig_selected, "make a mesh object active")
+    expect_error("skin without an armature", bpy.ops.reebrig.skin_selected, "make an armature active")
+    empty = mesh_object("empty", np.zeros((0, 3)), np.zeros((0, 3), dtype=int))
+    select_only(empty, active=empty)
+    expect_error("an empty mesh", bpy.ops.reebrig.rig_selected, "has no faces")
+    flat = mesh_object("flat", np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0.0]]), np.array([[0, 1, 2]]))
+    select_only(flat, active=flat)
+    expect_error("a mesh the library refuses", bpy.ops.reebrig.rig_selected, "")
+    select_only(obj, active=obj)
+    expect_error("no vertex selected as tips", bpy.ops.reebrig.rig_selected, "no vertex of fox is selected",
+                 use_selected_tips=True)
+    select_only(obj, arm, active=arm)
+    arm.location = (1000, 0, 0)
+    expect_error("a skeleton far from the mesh", bpy.ops.reebrig.skin_selected, "")
+    arm.location = (0, 0, 0)
+    # A failure half-way through changing the scene leaves nothing behind.
+    convert = sys.modules[addon + ".convert"]
+    real = convert.set_groups
+
+    def broken(o, names, *a):
+        o.vertex_groups.new(name=names[0])
+        raise RuntimeError("set_groups failed on purpose")
+
+    convert.set_groups = broken
+    try:
+        select_only(obj, active=obj)
+        expect_error("a failure while building the rig", bpy.ops.reebrig.rig_selected, "on purpose")
+        select_only(obj, arm, active=arm)
+        expect_error("a failure while writing the groups", bpy.ops.reebrig.skin_selected, "on purpose")
+    finally:
+        convert.set_groups = real
+    for o in (cam, empty, flat):
+        bpy.data.objects.remove(o)
+
+
+def bone_sticks(arm):
+    """A mesh of Blender's octahedral bone shapes at the posed bones (final
+    renders draw no armature)."""
+    verts, faces = [], []
+    for pb in arm.pose.bones:
+        h, t = arm.matrix_world @ pb.head, arm.matrix_world @ pb.tail
+        axis = t - h
+        r = 0.1 * axis.length
+        side = axis.orthogonal().normalized() * r
+        other = axis.normalized().cross(side)
+        mid = h + 0.1 * axis
+        k = len(verts)
+        verts += [h, t] + [mid + side, mid + other, mid - side, mid - other]
+        for i in range(4):
+            a, b = k + 2 + i, k + 2 + (i + 1) % 4
+            faces += [(k, b, a), (k + 1, a, b)]
+    me = bpy.data.meshes.new("bones")
+    me.from_pydata([tuple(v) for v in verts], [], faces)
+    obj = bpy.data.objects.new("bones", me)
+    bpy.context.scene.collection.objects.link(obj)
+    obj.color = (0.1, 0.25, 0.9, 1)
+    return obj
+
+
+def render(obj, arm, out_dir):
+    """Workbench renders of the rigged mesh at rest and bent."""
+    scene = bpy.context.scene
+    scene.render.engine = "BLENDER_WORKBENCH"
+    scene.render.resolution_x, scene.render.resolution_y = 640, 480
+    scene.render.resolution_percentage = 100
+    scene.display.shading.light = "STUDIO"
+    scene.display.shading.color_type = "OBJECT"
+    scene.display.shading.show_xray = True
+    scene.display.shading.xray_alpha = 0.55
+    obj.color = (0.85, 0.5, 0.25, 1)
+    rest = evaluated_positions(obj)
+    lo, hi = rest.min(axis=0), rest.max(axis=0)
+    centre, size = Vector((lo + hi) / 2), float(np.linalg.norm(hi - lo))
+    cam = bpy.data.objects.new("render camera", bpy.data.cameras.new("render camera"))
+    scene.collection.objects.link(cam)
+    cam.location = centre + Vector((1.1, -1.5, 0.6)) * size * 0.9
+    cam.rotation_euler = (centre - cam.location).to_track_quat("-Z", "Y").to_euler()
+    scene.camera = cam
+    paths = []
+    for pose in ("rest", "bent"):
+        if pose == "bent":
+            for pb in arm.pose.bones:
+                depth = len(pb.bone.parent_recursive)
+                if 1 <= depth <= 3 and pb.bone.children:
+                    pb.rotation_mode = "XYZ"
+                    pb.rotation_euler = Euler((math.radians(25), 0, math.radians(10)))
+            bpy.context.view_layer.update()
+        path = out_dir / f"blender-fox-{pose}.png"
+        scene.render.filepath = str(path)
+        sticks = bone_sticks(arm)
+        bpy.ops.render.render(write_still=True)
+        bpy.data.objects.remove(sticks)
+        check(path.is_file() and path.stat().st_size > 1000, f"render: {path.name}")
+        paths.append(path)
+    for pb in arm.pose.bones:
+        pb.rotation_euler = Euler((0, 0, 0))
+    bpy.data.objects.remove(cam)
+    return paths
+
+
+def main(argv):
+    zip_path, rigged_dir, mesh_dir, bin_, out_dir = (Path(a) for a in argv[:5])
+    out_dir.mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.extensions.package_install_files(filepath=str(zip_path.resolve()), repo="user_default",
+                                             enable_on_install=True)
+    addon = "bl_ext.user_default.reebrig"
+    check(addon in sys.modules and hasattr(bpy.ops.reebrig, "rig_selected"),
+          f"installed {zip_path.name}: {addon} enabled, its operators registered")
+    bpy.ops.ed.undo_push(message="start")
+
+    fox = import_fox(rigged_dir)
+    fox_map = file_to_world(fox, rigged_dir / "fox.obj")
+    rig_and_check("fox", fox, cli_joints(str(bin_), rigged_dir / "fox.obj"), fox_map)
+
+    import reebrig  # the extension's wheel, installed with it
+
+    v, f = reebrig.read_mesh(mesh_dir / "tosca_wolf0.off")
+    wolf = mesh_object("wolf", v, f)
+    wolf.matrix_world = (Matrix.Translation((3, -2, 1)) @ Matrix.Rotation(math.radians(30), 4, "Z")
+                         @ Matrix.Diagonal((0.02, 0.02, 0.02, 1)))
+    bpy.context.view_layer.update()
+    bpy.ops.ed.undo_push(message="wolf")
+    rig_and_check("wolf (+Z up, moved, turned, scaled)", wolf,
+                  cli_joints(str(bin_), mesh_dir / "tosca_wolf0.off", ["--up", "z"]),
+                  file_to_world(wolf, mesh_dir / "tosca_wolf0.off"))
+
+    fox = bpy.data.objects["fox"]
+    arm = artist_armature(rigged_dir / "fox_rig.txt", Matrix(fox_map.tolist()))
+    bpy.ops.ed.undo_push(message="artist")
+    skin_and_check(fox, arm)
+    errors(bpy.data.objects["fox"], bpy.data.objects["artist"], addon)
+
+    fox = bpy.data.objects["fox"]
+    bpy.data.objects.remove(bpy.data.objects["artist"])
+    bpy.data.objects.remove(bpy.data.objects["wolf"])
+    select_only(fox, active=fox)
+    check(call(bpy.ops.reebrig.rig_selected) == {"FINISHED"}, "render: the fox rigged")
+    render(fox, bpy.data.objects["fox Rig"], out_dir)
+
+    print(f"{len(FAILURES)} failure(s)" if FAILURES else "all checks passed")
+    return 1 if FAILURES else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]))

@@ -106,7 +106,7 @@ def build_armature(context, name, collection, positions, parents, names, min_len
     arm = bpy.data.objects.new(name, data)
     collection.objects.link(arm)
     try:
-        for o in context.view_layer.objects.selected:
+        for o in list(context.view_layer.objects.selected):
             o.select_set(False)
         arm.select_set(True)
         context.view_layer.objects.active = arm
@@ -144,18 +144,28 @@ def remove_object(obj):
 
 def parent_to(obj, arm):
     """Parents `obj` to `arm` keeping where it is, with an Armature
-    modifier on `arm` (one is added when none deforms by it)."""
-    world = obj.matrix_world.copy()
+    modifier on `arm` (one is added when none deforms by it). Returns a
+    function that puts the parent and the modifiers back as they were."""
+    saved = (obj.parent, obj.parent_type, obj.matrix_parent_inverse.copy(), obj.matrix_world.copy())
+    world = saved[3]
     obj.parent = arm
     obj.parent_type = "OBJECT"
     obj.matrix_parent_inverse = arm.matrix_world.inverted()
     obj.matrix_world = world
     mod = next((m for m in obj.modifiers if m.type == "ARMATURE" and m.object == arm), None)
-    if mod is None:
+    added = mod is None
+    if added:
         mod = obj.modifiers.new(name=arm.name, type="ARMATURE")
         mod.object = arm
     mod.use_vertex_groups = True
-    return mod
+
+    def restore():
+        if added:
+            obj.modifiers.remove(mod)
+        obj.parent, obj.parent_type, obj.matrix_parent_inverse = saved[:3]
+        obj.matrix_world = saved[3]
+
+    return restore
 
 
 def set_groups(obj, names, indices, values):

@@ -68,7 +68,7 @@ class _Job:
     def run(self):
         try:
             self.result = self.work(self.progress)
-        except Exception as e:  # reported by the operator, never raised into Blender
+        except BaseException as e:  # also a Rust panic: reported, never raised into Blender
             self.error = e
 
     def start(self):
@@ -199,7 +199,7 @@ class REEBRIG_OT_rig_selected(_Runner, bpy.types.Operator):
 
     _what = "rigging"
 
-    def options(self, context, obj):
+    def rig_options(self, context, obj):
         """The library's options from the operator's properties."""
         o = {
             "template": self.template,
@@ -224,7 +224,7 @@ class REEBRIG_OT_rig_selected(_Runner, bpy.types.Operator):
             raise Refused("make a mesh object active (the active object is not a mesh)")
         _object_mode(context)
         v, f = convert.world_mesh(obj)
-        options = self.options(context, obj)
+        options = self.rig_options(context, obj)
         r = _reebrig()
         self._obj_name, self._vertices = obj.name, len(v)
         self._extent = float((v.max(axis=0) - v.min(axis=0)).max())
@@ -245,16 +245,16 @@ class REEBRIG_OT_rig_selected(_Runner, bpy.types.Operator):
             names,
             1e-3 * max(self._extent, 1e-9),
         )
+        snapshot = convert.snapshot_groups(obj, names)
+        restore = None
         try:
             obj.select_set(True)
-            convert.parent_to(obj, arm)
-            old = {g.name for g in obj.vertex_groups}
+            restore = convert.parent_to(obj, arm)
             convert.set_groups(obj, names, rig.weight_indices, rig.weight_values)
         except BaseException:
-            for name in names:
-                g = obj.vertex_groups.get(name)
-                if g is not None and name not in old:
-                    obj.vertex_groups.remove(g)
+            convert.restore_groups(obj, names, snapshot)
+            if restore is not None:
+                restore()
             convert.remove_object(arm)
             raise
         kind = rig.morphology.get("class", "?")
@@ -318,16 +318,19 @@ class REEBRIG_OT_skin_selected(_Runner, bpy.types.Operator):
                 if b is None:
                     w[:, self._parents[t]] += w[:, t]
             done.append((obj, w[:, keep]))
-        for obj, w in done:
-            snapshot = convert.snapshot_groups(obj, names)
-            try:
+        undo = []
+        try:
+            for obj, w in done:
+                snapshot = convert.snapshot_groups(obj, names)
+                undo.append(lambda o=obj, s=snapshot: convert.restore_groups(o, names, s))
                 order = (-w).argsort(axis=1, kind="stable")[:, :4]
                 values = w[np.arange(len(w))[:, None], order]
                 convert.set_groups(obj, names, order, values)
-                convert.parent_to(obj, arm)
-            except BaseException:
-                convert.restore_groups(obj, names, snapshot)
-                raise
+                undo.append(convert.parent_to(obj, arm))
+        except BaseException:
+            for restore in reversed(undo):
+                restore()
+            raise
         return f"{len(done)} mesh(es) skinned to {len(names)} bones of {arm.name}"
 
 CLASSES = (REEBRIG_OT_rig_selected, REEBRIG_OT_skin_selected)

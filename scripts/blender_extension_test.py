@@ -22,8 +22,11 @@ Writes OUT_DIR/blender-fox-rest.png and OUT_DIR/blender-fox-bent.png
 
 import json
 import math
+import os
 import subprocess
 import sys
+import tempfile
+import traceback
 from pathlib import Path
 
 import bpy
@@ -40,9 +43,11 @@ def check(ok, what):
 
 
 def cli_joints(bin_, mesh, flags=()):
-    out = subprocess.run([bin_, "rig", str(mesh), "--json", "-", "--quiet", *flags],
-                         check=True, capture_output=True, text=True).stdout
-    js = json.loads(out)["joints"]
+    """The joints of `reebrig rig MESH --json` (in the file's coordinates)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run([bin_, "rig", str(mesh), "-o", f"{tmp}/r.glb", "--json", f"{tmp}/r.json",
+                        "--quiet", *flags], check=True)
+        js = json.load(open(f"{tmp}/r.json"))["joints"]
     names = [j["name"] for j in js]
     parents = [-1 if j["parent"] is None else j["parent"] for j in js]
     return names, parents, np.array([j["position"] for j in js], dtype=np.float64)
@@ -64,8 +69,9 @@ def scene_state():
 
 
 def select_only(*objs, active=None):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
+    for o in list(bpy.context.view_layer.objects):
+        if o is not None:
+            o.select_set(False)
     for o in objs:
         o.select_set(True)
     bpy.context.view_layer.objects.active = active
@@ -90,7 +96,13 @@ def expect_error(what, op, text, **props):
     except RuntimeError as e:
         msg = str(e)
         check(msg.startswith("Error: reebrig: ") and text in msg, f"{what}: reported {msg.strip()!r}")
-    check(scene_state() == before, f"{what}: the scene is as it was")
+    after = scene_state()
+    check(after == before, f"{what}: the scene is as it was")
+    if after != before:
+        for k in sorted(set(before[0]) | set(after[0])):
+            if before[0].get(k) != after[0].get(k):
+                print(f"  {k}: {before[0].get(k)}\n  -> {after[0].get(k)}")
+        print("  armatures:", before[1], "->", after[1])
 
 
 def weights_of(obj, bone_names):
@@ -127,9 +139,8 @@ def check_skinned(label, obj, arm):
           f"{label}: every vertex's weights sum to 1 (min {sums.min():.6f}, max {sums.max():.6f})")
     # The bone holding most weight below the root, and the vertices its
     # subtree does not weigh at all.
-    root = arm.data.bones[bones[0]]
     mass = w.sum(axis=0)
-    k = max((i for i, n in enumerate(bones) if arm.data.bones[n] != root), key=lambda i: mass[i])
+    k = max((i for i, n in enumerate(bones) if arm.data.bones[n].parent is not None), key=lambda i: mass[i])
     bone = arm.data.bones[bones[k]]
     subtree = {bone.name, *(c.name for c in bone.children_recursive)}
     outside = w[:, [i for i, n in enumerate(bones) if n in subtree]].sum(axis=1) == 0
@@ -175,11 +186,15 @@ def rig_and_check(label, obj, cli, transform):
     check(call(bpy.ops.reebrig.rig_selected) == {"FINISHED"}, f"{label}: rig_selected finished")
     arm = bpy.data.objects.get(f"{obj.name} Rig")
     check(arm is not None and arm.type == "ARMATURE", f"{label}: armature {obj.name} Rig")
-    bones = list(arm.data.bones)
-    check([b.name for b in bones] == names,
+    # Blender lists the bones by hierarchy, not as made: compare by name.
+    bones = arm.data.bones
+    check(len(bones) == len(names) and sorted(b.name for b in bones) == sorted(names),
           f"{label}: {len(bones)} bones named as the CLI's {len(names)} joints")
-    index = {n: i for i, n in enumerate(names)}
-    check([index[b.parent.name] if b.parent else -1 for b in bones] == parents,
+    if sorted(b.name for b in bones) != sorted(names):
+        print("  Blender:", sorted(b.name for b in bones), "\n  CLI:", sorted(names))
+        return
+    bones = [bones[n] for n in names]
+    check([names.index(b.parent.name) if b.parent else -1 for b in bones] == parents,
           f"{label}: the bones' hierarchy is the CLI's")
     heads = np.array([arm.matrix_world @ b.head_local for b in bones])
     want = positions @ np.array(transform)[:3, :3].T + np.array(transform)[:3, 3]
@@ -270,16 +285,19 @@ def errors(obj, arm, addon):
     empty = mesh_object("empty", np.zeros((0, 3)), np.zeros((0, 3), dtype=int))
     select_only(empty, active=empty)
     expect_error("an empty mesh", bpy.ops.reebrig.rig_selected, "has no faces")
-    flat = mesh_object("flat", np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0.0]]), np.array([[0, 1, 2]]))
+    flat = mesh_object("flat", np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0.0]]), np.array([[0, 1, 2]]))
     select_only(flat, active=flat)
-    expect_error("a mesh the library refuses", bpy.ops.reebrig.rig_selected, "")
+    expect_error("a mesh the library refuses (one degenerate face)", bpy.ops.reebrig.rig_selected,
+                 "conditioning: no usable face left")
     select_only(obj, active=obj)
     expect_error("no vertex selected as tips", bpy.ops.reebrig.rig_selected, "no vertex of fox is selected",
                  use_selected_tips=True)
     select_only(obj, arm, active=arm)
     arm.location = (1000, 0, 0)
-    expect_error("a skeleton far from the mesh", bpy.ops.reebrig.skin_selected, "")
+    bpy.context.view_layer.update()
+    expect_error("a skeleton far from the mesh", bpy.ops.reebrig.skin_selected, "not over this mesh")
     arm.location = (0, 0, 0)
+    bpy.context.view_layer.update()
     # A failure half-way through changing the scene leaves nothing behind.
     convert = sys.modules[addon + ".convert"]
     real = convert.set_groups
@@ -333,24 +351,26 @@ def render(obj, arm, out_dir):
     scene.display.shading.light = "STUDIO"
     scene.display.shading.color_type = "OBJECT"
     scene.display.shading.show_xray = True
-    scene.display.shading.xray_alpha = 0.55
+    scene.display.shading.xray_alpha = 0.7
     obj.color = (0.85, 0.5, 0.25, 1)
     rest = evaluated_positions(obj)
     lo, hi = rest.min(axis=0), rest.max(axis=0)
     centre, size = Vector((lo + hi) / 2), float(np.linalg.norm(hi - lo))
     cam = bpy.data.objects.new("render camera", bpy.data.cameras.new("render camera"))
     scene.collection.objects.link(cam)
-    cam.location = centre + Vector((1.1, -1.5, 0.6)) * size * 0.9
+    cam.location = centre + Vector((1.1, -1.5, 0.6)).normalized() * size * 1.3
     cam.rotation_euler = (centre - cam.location).to_track_quat("-Z", "Y").to_euler()
     scene.camera = cam
     paths = []
     for pose in ("rest", "bent"):
         if pose == "bent":
+            # Each limb (a bone whose parent forks, and no fork below it) turns
+            # 35 degrees at its root.
             for pb in arm.pose.bones:
-                depth = len(pb.bone.parent_recursive)
-                if 1 <= depth <= 3 and pb.bone.children:
+                chain = all(len(c.children) <= 1 for c in [pb.bone, *pb.bone.children_recursive])
+                if pb.parent is not None and len(pb.parent.children) >= 2 and chain:
                     pb.rotation_mode = "XYZ"
-                    pb.rotation_euler = Euler((math.radians(25), 0, math.radians(10)))
+                    pb.rotation_euler = Euler((math.radians(35), 0, 0))
             bpy.context.view_layer.update()
         path = out_dir / f"blender-fox-{pose}.png"
         scene.render.filepath = str(path)
@@ -365,18 +385,25 @@ def render(obj, arm, out_dir):
     return paths
 
 
-def main(argv):
-    zip_path, rigged_dir, mesh_dir, bin_, out_dir = (Path(a) for a in argv[:5])
-    out_dir.mkdir(parents=True, exist_ok=True)
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+def install(zip_path):
+    """Installs and enables the extension as a user does; its module name."""
     bpy.ops.extensions.package_install_files(filepath=str(zip_path.resolve()), repo="user_default",
                                              enable_on_install=True)
     addon = "bl_ext.user_default.reebrig"
     check(addon in sys.modules and hasattr(bpy.ops.reebrig, "rig_selected"),
           f"installed {zip_path.name}: {addon} enabled, its operators registered")
+    return addon
+
+
+def main(argv):
+    zip_path, rigged_dir, mesh_dir, bin_, out_dir = (Path(a) for a in argv[:5])
+    out_dir.mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    addon = install(zip_path)
     bpy.ops.ed.undo_push(message="start")
 
     fox = import_fox(rigged_dir)
+    bpy.ops.ed.undo_push(message="fox")
     fox_map = file_to_world(fox, rigged_dir / "fox.obj")
     rig_and_check("fox", fox, cli_joints(str(bin_), rigged_dir / "fox.obj"), fox_map)
 
@@ -410,4 +437,12 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]))
+    try:
+        code = main(sys.argv[1:])
+    except BaseException:
+        traceback.print_exc()
+        code = 2
+    # bpy as a module can hang in its exit handlers: leave at once.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)

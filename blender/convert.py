@@ -194,7 +194,9 @@ def snapshot_groups(obj, names):
     for name in names:
         g = obj.vertex_groups.get(name)
         if g is not None:
-            out[name] = [(v.index, e.weight) for v in obj.data.vertices for e in v.groups if e.group == g.index]
+            out[name] = [
+                (v.index, e.weight) for v in obj.data.vertices for e in v.groups if e.group == g.index
+            ]
     return out, n
 
 
@@ -248,7 +250,8 @@ def armature_joints(arm):
     scale = max(float(np.ptp(np.array(positions), axis=0).max()), 1e-9)
     for j, b in enumerate(deform):
         tail = world(b.tail_local)
-        starts = [k for k, q in enumerate(parents) if q == j and np.linalg.norm(positions[k] - tail) < 1e-6 * scale]
+        near = 1e-6 * scale
+        starts = [k for k, q in enumerate(parents) if q == j and np.linalg.norm(positions[k] - tail) < near]
         if not starts:
             positions.append(tail)
             parents.append(j)

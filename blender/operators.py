@@ -22,6 +22,10 @@ from .convert import Refused
 #: Meshes with more vertices are rigged on a thread, with progress shown.
 BACKGROUND_VERTICES = 50_000
 
+#: The options are not remembered from call to call: the panel passes them
+#: all, and a script gets the defaults unless it says otherwise.
+_SKIP = {"SKIP_SAVE"}
+
 _TEMPLATES = [
     ("auto", "Auto", "The template of the class found (biped, quadruped), or none"),
     ("biped", "Biped", "The biped template"),
@@ -41,6 +45,13 @@ _WEIGHTS = [
     ("blend", "Blend", "Distance-based blend between neighbouring bones"),
     ("rigid", "Rigid", "Each vertex to one bone"),
 ]
+
+
+def _fraction(name, default, description):
+    """A property in [0, 1] of the field's range (alpha, beta)."""
+    return FloatProperty(
+        options=_SKIP, name=name, default=default, min=0.0, max=1.0, description=description
+    )
 
 
 def _reebrig():
@@ -169,29 +180,23 @@ class REEBRIG_OT_rig_selected(_Runner, bpy.types.Operator):
     bl_label = "Rig Selected Mesh"
     bl_options = {"REGISTER", "UNDO"}
 
-    template: EnumProperty(name="Template", items=_TEMPLATES, default="auto")
-    names: EnumProperty(name="Names", items=_NAMES, default="semantic")
-    alpha_auto: BoolProperty(name="Automatic Alpha", default=True, description="Choose alpha from the shape")
-    alpha: FloatProperty(
-        name="Alpha",
-        default=0.05,
-        min=0.0,
-        max=1.0,
-        description="Remove branches lighter than this fraction of the field's range",
+    template: EnumProperty(options=_SKIP, name="Template", items=_TEMPLATES, default="auto")
+    names: EnumProperty(options=_SKIP, name="Names", items=_NAMES, default="semantic")
+    alpha_auto: BoolProperty(
+        options=_SKIP, name="Automatic Alpha", default=True, description="Choose alpha from the shape"
     )
-    beta: FloatProperty(
-        name="Beta",
-        default=0.01,
-        min=0.0,
-        max=1.0,
-        description="Merge saddles closer than this fraction of the field's range (twin legs)",
-    )
-    subdivide: EnumProperty(name="Subdivision", items=_SUBDIVIDE, default="none")
-    weights: EnumProperty(name="Weights", items=_WEIGHTS, default="heat")
+    alpha: _fraction("Alpha", 0.05, "Remove branches lighter than this fraction of the field's range")
+    beta: _fraction("Beta", 0.01, "Merge saddles closer than this fraction of the field's range (twin legs)")
+    subdivide: EnumProperty(options=_SKIP, name="Subdivision", items=_SUBDIVIDE, default="none")
+    weights: EnumProperty(options=_SKIP, name="Weights", items=_WEIGHTS, default="heat")
     use_cursor_head: BoolProperty(
-        name="3D Cursor as Head", default=False, description="The head is where the 3D cursor is"
+        options=_SKIP,
+        name="3D Cursor as Head",
+        default=False,
+        description="The head is where the 3D cursor is",
     )
     use_selected_tips: BoolProperty(
+        options=_SKIP,
         name="Selected Vertices as Tips",
         default=False,
         description="The limb tips are the vertices selected in Edit mode",
@@ -269,6 +274,7 @@ class REEBRIG_OT_skin_selected(_Runner, bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     tip_weights: BoolProperty(
+        options=_SKIP,
         name="Weights at Tips",
         default=False,
         description="Bones without children also weigh the mesh beyond their tail",

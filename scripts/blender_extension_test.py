@@ -179,11 +179,11 @@ def file_to_world(obj, path):
     return t
 
 
-def rig_and_check(label, obj, cli, transform):
+def rig_and_check(label, obj, cli, transform, **props):
     names, parents, positions = cli
     before = scene_state()
     select_only(obj, active=obj)
-    check(call(bpy.ops.reebrig.rig_selected) == {"FINISHED"}, f"{label}: rig_selected finished")
+    check(call(bpy.ops.reebrig.rig_selected, **props) == {"FINISHED"}, f"{label}: rig_selected finished")
     arm = bpy.data.objects.get(f"{obj.name} Rig")
     check(arm is not None and arm.type == "ARMATURE", f"{label}: armature {obj.name} Rig")
     # Blender lists the bones by hierarchy, not as made: compare by name.
@@ -200,10 +200,42 @@ def rig_and_check(label, obj, cli, transform):
     want = positions @ np.array(transform)[:3, :3].T + np.array(transform)[:3, 3]
     size = np.ptp(want, axis=0).max()
     err = np.abs(heads - want).max() / size
-    check(err < 1e-4, f"{label}: heads at the CLI's joints in the object's transform (max error {err:.2e} of the size)")
+    check(err < 1e-4,
+          f"{label}: heads at the CLI's joints in the object's transform (max error {err:.2e} of the size)")
     check_skinned(label, obj, arm)
     undo()
     check(scene_state() == before, f"{label}: one undo removes the armature, modifier, parent and groups")
+
+
+def options_as_the_cli(label, obj, path, bin_, transform, flags):
+    """The cursor as head and the selected vertices as tips give what the
+    CLI gives with --head POINT and --features IDS (the point in the file's
+    coordinates, the cursor at its place in the world)."""
+    import reebrig
+
+    name = obj.name
+    names, parents, pos = cli_joints(bin_, path, flags)
+    vf, _ = reebrig.read_mesh(path)
+    leaves = [j for j in range(len(names)) if j not in parents]
+    tips = sorted({int(np.argmin(np.linalg.norm(vf - pos[j], axis=1))) for j in leaves})
+    # A head that changes the rig (so that a cursor ignored would show).
+    for t in tips:
+        head = vf[t]
+        with_head = cli_joints(bin_, path, [*flags, "--head", ":".join(repr(float(x)) for x in head)])
+        if with_head[0] != names or not np.allclose(with_head[2], pos):
+            break
+    else:
+        check(False, f"{label}: no tip as the head changes the rig")
+    bpy.context.scene.cursor.location = Vector((transform @ np.append(head, 1))[:3])
+    rig_and_check(f"{label}, 3D cursor as head", obj, with_head, transform, use_cursor_head=True)
+    obj = bpy.data.objects[name]  # undo made new Python objects
+    sel = np.zeros(len(obj.data.vertices), dtype=bool)
+    sel[tips] = True
+    obj.data.vertices.foreach_set("select", sel)
+    rig_and_check(f"{label}, selected vertices as tips", obj,
+                  cli_joints(bin_, path, [*flags, "--features", ",".join(map(str, tips))]),
+                  transform, use_selected_tips=True)
+    bpy.data.objects[name].data.vertices.foreach_set("select", np.zeros(len(sel), dtype=bool))
 
 
 def import_fox(rigged_dir):
@@ -272,6 +304,23 @@ def skin_and_check(obj, arm):
     check_skinned("skin", obj, arm)
     undo()
     check(scene_state() == before, "skin: one undo puts the groups back")
+
+
+def background_job(obj, addon, names):
+    """The path the interface takes above 50k vertices: the library on a
+    thread of its own, its stage read by the main thread meanwhile."""
+    import reebrig
+
+    ops, convert = sys.modules[addon + ".operators"], sys.modules[addon + ".convert"]
+    v, f = convert.world_mesh(obj)
+    job = ops._Job(lambda progress: reebrig.rig(v, f, progress=progress))
+    job.start()
+    polled = []
+    while job.thread.is_alive():
+        polled.append(job.stage)
+        job.thread.join(0.001)
+    check(job.error is None and list(job.result.joint_names) == names and job.stage == "skin",
+          f"thread: the rig of a thread is the operator's, stages polled: {sorted(set(polled))}")
 
 
 def errors(obj, arm, addon):
@@ -348,6 +397,8 @@ def render(obj, arm, out_dir):
     scene.render.engine = "BLENDER_WORKBENCH"
     scene.render.resolution_x, scene.render.resolution_y = 640, 480
     scene.render.resolution_percentage = 100
+    scene.render.image_settings.color_mode = "RGB"
+    scene.render.image_settings.compression = 100
     scene.display.shading.light = "STUDIO"
     scene.display.shading.color_type = "OBJECT"
     scene.display.shading.show_xray = True
@@ -405,7 +456,9 @@ def main(argv):
     fox = import_fox(rigged_dir)
     bpy.ops.ed.undo_push(message="fox")
     fox_map = file_to_world(fox, rigged_dir / "fox.obj")
-    rig_and_check("fox", fox, cli_joints(str(bin_), rigged_dir / "fox.obj"), fox_map)
+    fox_cli = cli_joints(str(bin_), rigged_dir / "fox.obj")
+    rig_and_check("fox", fox, fox_cli, fox_map)
+    background_job(bpy.data.objects["fox"], addon, fox_cli[0])
 
     import reebrig  # the extension's wheel, installed with it
 
@@ -415,9 +468,11 @@ def main(argv):
                          @ Matrix.Diagonal((0.02, 0.02, 0.02, 1)))
     bpy.context.view_layer.update()
     bpy.ops.ed.undo_push(message="wolf")
+    wolf_map = file_to_world(wolf, mesh_dir / "tosca_wolf0.off")
     rig_and_check("wolf (+Z up, moved, turned, scaled)", wolf,
-                  cli_joints(str(bin_), mesh_dir / "tosca_wolf0.off", ["--up", "z"]),
-                  file_to_world(wolf, mesh_dir / "tosca_wolf0.off"))
+                  cli_joints(str(bin_), mesh_dir / "tosca_wolf0.off", ["--up", "z"]), wolf_map)
+    options_as_the_cli("wolf", bpy.data.objects["wolf"], mesh_dir / "tosca_wolf0.off", str(bin_),
+                       wolf_map, ["--up", "z"])
 
     fox = bpy.data.objects["fox"]
     arm = artist_armature(rigged_dir / "fox_rig.txt", Matrix(fox_map.tolist()))

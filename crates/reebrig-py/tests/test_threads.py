@@ -63,3 +63,26 @@ def test_two_threads_rig_two_meshes_at_once():
         alone = reebrig.rig(*meshes[k])
         assert results[k].joint_names == alone.joint_names
         np.testing.assert_array_equal(results[k].weights, alone.weights)
+
+
+def test_progress_from_a_worker_thread_while_the_main_thread_polls():
+    # What the Blender extension does: rig on a thread, read its stage from
+    # the main thread meanwhile.
+    V, F = _big()
+    stage = ["starting"]
+    seen, polled = [], []
+    out = {}
+
+    def progress(s):
+        stage[0] = s
+        seen.append((threading.get_ident(), s))
+
+    t = threading.Thread(target=lambda: out.setdefault("rig", reebrig.rig(V, F, progress=progress)))
+    t.start()
+    while t.is_alive():
+        polled.append(stage[0])
+        t.join(0.005)
+    assert {ident for ident, _ in seen} == {t.ident}
+    assert [s for _, s in seen][-1] == "skin" and len(polled) >= 10
+    assert set(polled) - {"starting"} <= {s for _, s in seen}
+    assert out["rig"].joint_names == reebrig.rig(V, F).joint_names

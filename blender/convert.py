@@ -188,16 +188,17 @@ def set_groups(obj, names, indices, values):
 
 
 def snapshot_groups(obj, names):
-    """The weights of the groups `names` that exist, to put back on error."""
-    n = len(obj.data.vertices)
-    out = {}
-    for name in names:
-        g = obj.vertex_groups.get(name)
-        if g is not None:
-            out[name] = [
-                (v.index, e.weight) for v in obj.data.vertices for e in v.groups if e.group == g.index
-            ]
-    return out, n
+    """The weights of the groups `names` that exist, to put back on error
+    (one pass over the vertices)."""
+    index = {obj.vertex_groups[n].index: n for n in names if n in obj.vertex_groups}
+    out = {n: [] for n in index.values()}
+    if index:
+        for v in obj.data.vertices:
+            for e in v.groups:
+                name = index.get(e.group)
+                if name is not None:
+                    out[name].append((v.index, e.weight))
+    return out, len(obj.data.vertices)
 
 
 def restore_groups(obj, names, snapshot):

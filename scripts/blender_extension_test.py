@@ -441,8 +441,11 @@ def install(zip_path):
     bpy.ops.extensions.package_install_files(filepath=str(zip_path.resolve()), repo="user_default",
                                              enable_on_install=True)
     addon = "bl_ext.user_default.reebrig"
-    check(addon in sys.modules and hasattr(bpy.ops.reebrig, "rig_selected"),
+    check(addon in sys.modules and hasattr(bpy.ops.reebrig, "rig_selected")
+          and hasattr(bpy.ops.reebrig, "skin_selected"),
           f"installed {zip_path.name}: {addon} enabled, its operators registered")
+    check(hasattr(bpy.types, "REEBRIG_PT_panel") and bpy.context.scene.reebrig.template == "auto",
+          "the sidebar panel and the scene's settings are registered")
     return addon
 
 

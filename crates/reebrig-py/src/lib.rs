@@ -246,7 +246,7 @@ fn skin<'py>(
             dense[v * j + k as usize] = w as f32;
         }
     }
-    Ok(PyArray1::from_vec(py, dense).reshape([b.weights.len(), j])?)
+    PyArray1::from_vec(py, dense).reshape([b.weights.len(), j])
 }
 
 /// `(running, peak)`: computations running without the GIL now, and the

@@ -223,8 +223,9 @@ def armature_joints(arm):
     joint whose parent is the nearest deforming ancestor's head; a bone
     whose tail no child starts at also gets a joint at its tail (so that the
     bone itself weighs the mesh along its length). `bones[j]` is the bone
-    whose weights column j gives, or None for those tail joints. Names
-    given to the library are made unique and without spaces."""
+    whose weights column j gives, or None for those tail joints. The names
+    given to the library (which refuses whitespace) are the bones' with
+    `_` for whitespace, made unique, and `BONE_tail` for the tail joints."""
     deform = [b for b in arm.data.bones if b.use_deform]
     if not deform:
         raise Refused(f"{arm.name} has no deforming bones")
@@ -257,7 +258,13 @@ def armature_joints(arm):
             positions.append(tail)
             parents.append(j)
             bones.append(None)
-    names = [f"{j}_{_safe(b.name)}" if b is not None else f"{j}_tail" for j, b in enumerate(bones)]
+    names, used = [], set()
+    for j, b in enumerate(bones):
+        n = _safe(b.name if b is not None else bones[parents[j]].name + "_tail")
+        while n in used:
+            n += f"_{j}"
+        used.add(n)
+        names.append(n)
     return np.array(positions), parents, names, bones
 
 

@@ -9,6 +9,7 @@ bar shows its stage; from a script (`bpy.ops.reebrig.rig_selected()`) it
 runs at once. Either way the result is one undo step.
 """
 
+import sys
 import threading
 import time
 
@@ -99,17 +100,16 @@ class _Runner:
 
     def execute(self, context):
         try:
-            job = _Job(self.prepare(context))
-        except Refused as e:
-            return self.fail(str(e))
-        job.run()
-        return self.done(context, job)
+            work = self.prepare(context)
+        except Exception as e:  # nothing changed yet: report, never raise
+            return self.fail(_message(e))
+        return self.done(context, self._run_now(work))
 
     def invoke(self, context, event):
         try:
             work = self.prepare(context)
-        except Refused as e:
-            return self.fail(str(e))
+        except Exception as e:
+            return self.fail(_message(e))
         if self._vertices < BACKGROUND_VERTICES:
             return self.done(context, self._run_now(work))
         self._job = _Job(work)
@@ -158,10 +158,10 @@ class _Runner:
 
 
 def _message(e):
-    """The library's message; the kind of error when it is not one of the
-    library's own."""
-    r = _reebrig()
-    if isinstance(e, (r.ReebrigError, Refused)):
+    """The library's message (or the add-on's); with the kind of error
+    when it is neither."""
+    r = sys.modules.get("reebrig")
+    if isinstance(e, Refused) or (r is not None and isinstance(e, r.ReebrigError)):
         return str(e)
     return f"{type(e).__name__}: {e}"
 

@@ -344,7 +344,7 @@ def errors(obj, arm, addon):
     select_only(obj, arm, active=arm)
     arm.location = (1000, 0, 0)
     bpy.context.view_layer.update()
-    expect_error("a skeleton far from the mesh", bpy.ops.reebrig.skin_selected, "not over this mesh")
+    expect_error("a skeleton far from the mesh", bpy.ops.reebrig.skin_selected, "joint 'Back' is")
     arm.location = (0, 0, 0)
     bpy.context.view_layer.update()
     # A failure half-way through changing the scene leaves nothing behind.

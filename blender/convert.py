@@ -46,7 +46,8 @@ def selected_vertices(obj):
 def bone_tails(positions, parents, min_length):
     """A tail per joint: at its child (the one that continues its parent's
     direction best, at the root the one with the most descendants) when it
-    has children, else along its parent's bone, half its length. A bone
+    has children, else on along the line from its parent's joint, half
+    that distance. A bone
     never gets shorter than `min_length` (Blender drops zero-length bones).
     Returns `(tails, chain)`: chain[j] is the child the tail of j is at, or
     -1."""

@@ -202,9 +202,37 @@ def rig_and_check(label, obj, cli, transform, **props):
     err = np.abs(heads - want).max() / size
     check(err < 1e-4,
           f"{label}: heads at the CLI's joints in the object's transform (max error {err:.2e} of the size)")
+    check_tails(label, bones, size)
     check_skinned(label, obj, arm)
     undo()
     check(scene_state() == before, f"{label}: one undo removes the armature, modifier, parent and groups")
+
+
+def check_tails(label, bones, size):
+    """Tails at a child's head (or the shortest bone, 1e-3 of the mesh,
+    when every child sits on the joint), connected to it; leaves along the
+    line from their parent's joint."""
+    def close(a, b):
+        return (a - b).length < 1e-6 * size
+
+    bad = []
+    for b in bones:
+        if b.children:
+            at = [c for c in b.children if close(b.tail_local, c.head_local)]
+            ok = bool(at) or b.length < 1.01e-3 * size
+            ok &= all(c in at for c in b.children if c.use_connect) and len(at) <= 1 + len(b.children)
+        elif b.parent is not None:
+            line = b.head_local - b.parent.head_local
+            vec = b.tail_local - b.head_local
+            ok = line.length == 0 or vec.normalized().dot(line.normalized()) > 0.999
+        else:
+            ok = True
+        if not ok:
+            bad.append(b.name)
+    connected = sum(b.use_connect for b in bones)
+    check(not bad and connected > 0,
+          f"{label}: each tail at a child's head ({connected} connected); leaves along their parent's line"
+          + (f" (not: {bad})" if bad else ""))
 
 
 def options_as_the_cli(label, obj, path, bin_, transform, flags):

@@ -59,6 +59,16 @@ fn bad_input_exits_3_and_writes_nothing() {
     );
     let out = reebrig().args(["rig", "--up", "w"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+    // Finite but huge coordinates: named, once, and nothing written.
+    std::fs::remove_file(d.join("broken.obj")).unwrap();
+    let huge = "v 0 0 0\nv 1e300 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n";
+    std::fs::write(d.join("huge.obj"), huge).unwrap();
+    let out = run_in(&d, &["rig", "huge.obj", "-o", "huge.glb"]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("vertex 1") && err.contains("rescale"), "{err}");
+    assert_eq!(err.matches("rescale").count(), 1, "said once: {err}");
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1, "nothing written");
 }
 
 #[test]

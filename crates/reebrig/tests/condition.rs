@@ -493,6 +493,16 @@ fn bad_input_and_switched_off_steps_give_named_errors() {
         condition(&raw, &ConditionOptions::default()).unwrap_err(),
         ConditionError::NonFinitePosition { vertex: 4 }
     );
+    // Finite but huge: squared distances would overflow.
+    let mut raw = soup(&icosphere(1.0, 0));
+    raw.positions[7][2] = -3e300;
+    assert_eq!(
+        condition(&raw, &ConditionOptions::default()).unwrap_err(),
+        ConditionError::HugePosition {
+            vertex: 7,
+            value: -3e300
+        }
+    );
     let mut raw = soup(&icosphere(1.0, 0));
     raw.faces[2][1] = 99;
     assert!(matches!(

@@ -207,6 +207,17 @@ pub enum ConditionError {
         /// The vertex at fault.
         vertex: u32,
     },
+    /// A vertex coordinate is beyond [`MAX_COORDINATE`] in magnitude:
+    /// squared distances and areas would overflow. Fix: rescale the mesh.
+    #[error(
+        "vertex {vertex} has a coordinate of {value:e}, beyond 1e30 in magnitude (distances would overflow); rescale the mesh"
+    )]
+    HugePosition {
+        /// The vertex at fault.
+        vertex: u32,
+        /// Its coordinate of largest magnitude.
+        value: f64,
+    },
     /// A face refers to a vertex that does not exist.
     #[error("face {face} refers to vertex {vertex}, but the mesh has only {vertices} vertices")]
     IndexOutOfRange {
@@ -267,13 +278,32 @@ pub fn condition(raw: &RawMesh, opts: &ConditionOptions) -> Result<Conditioned, 
     assemble(p, &rep, faces, fans, buckets, opts, report)
 }
 
-/// Finite positions, indices in range, sizes within `u32`: what every
-/// computation on a raw soup needs first.
+/// The largest coordinate magnitude accepted: its fourth power (products
+/// of squared lengths, as in cotangent weights) stays far below
+/// `f64::MAX`, and no real asset comes near it.
+pub const MAX_COORDINATE: f64 = 1e30;
+
+/// Finite positions of magnitude at most [`MAX_COORDINATE`], indices in
+/// range, sizes within `u32`: what every computation on a raw soup needs
+/// first.
 pub(crate) fn check_input(raw: &RawMesh) -> Result<(), ConditionError> {
     let nv = raw.positions.len();
     let p = &raw.positions;
     if let Some(v) = p.iter().position(|q| !q.iter().all(|c| c.is_finite())) {
         return Err(ConditionError::NonFinitePosition { vertex: v as u32 });
+    }
+    if let Some(v) = p
+        .iter()
+        .position(|q| q.iter().any(|c| c.abs() > MAX_COORDINATE))
+    {
+        let value = p[v]
+            .into_iter()
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(0.0);
+        return Err(ConditionError::HugePosition {
+            vertex: v as u32,
+            value,
+        });
     }
     for (f, t) in raw.faces.iter().enumerate() {
         if let Some(&v) = t.iter().find(|&&v| v as usize >= nv) {

@@ -28,7 +28,9 @@ mod winding;
 
 pub use analyze::{ComponentReport, TopologyReport, analyze};
 pub(crate) use condition::check_input;
-pub use condition::{ConditionError, ConditionOptions, ConditionReport, Conditioned, condition};
+pub use condition::{
+    ConditionError, ConditionOptions, ConditionReport, Conditioned, MAX_COORDINATE, condition,
+};
 pub use manifold::{Component, HalfEdge, ManifoldMesh, Outgoing, TopologyError};
 pub use winding::{winding_number, winding_numbers};
 

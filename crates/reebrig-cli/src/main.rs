@@ -50,6 +50,9 @@ enum Command {
     Skin(cmd::skin::Args),
     /// Deform a skinned GLB by joint rotations and write the posed mesh (OBJ).
     Pose(cmd::pose::Args),
+    /// The studio: a local web page to rig, steer and pose a mesh live,
+    /// and its JSON API (docs/http-api.md).
+    Serve(cmd::serve::Args),
     /// Write a procedural demo rig (GLB, BVH, JSON, PLY) for development.
     #[command(hide = true)]
     DemoRig(cmd::demo_rig::Args),
@@ -115,6 +118,7 @@ fn main() -> ExitCode {
         Command::Pose(args) => cmd::pose::run(args, &ctx),
         Command::Skin(args) => cmd::skin::run(args, &ctx),
         Command::Eval(args) => cmd::eval::run(args, &ctx),
+        Command::Serve(args) => cmd::serve::run(args, &ctx),
         Command::DemoRig(args) => cmd::demo_rig::run(args, &ctx),
     };
     match result {

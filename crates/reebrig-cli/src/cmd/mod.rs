@@ -10,6 +10,7 @@ pub mod info;
 pub mod pipeline;
 pub mod pose;
 pub mod rig;
+pub mod serve;
 pub mod skeleton;
 pub mod skin;
 

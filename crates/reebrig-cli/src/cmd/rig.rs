@@ -6,7 +6,7 @@ use super::pipeline::PipelineArgs;
 use super::skeleton::write_skeleton_svg;
 use crate::{Ctx, Failure};
 use indicatif::{ProgressBar, ProgressStyle};
-use reebrig::export::{ExportOptions, Rig as ExportRig, bvh, glb, json, ply};
+use reebrig::export::{ExportOptions, Rig as ExportRig, atomic_write, bvh, glb, ply};
 use reebrig::io::rignet::{SkeletonRig, write_rig_text};
 use reebrig::mesh::RawMesh;
 use reebrig::rig::named::parse_scale;
@@ -130,17 +130,10 @@ pub fn write_outputs(
         bvh::write_bvh(p, &er, eo, &bo).map_err(Failure::output)?;
     }
     if let Some(p) = &extra.json {
-        let sym = r.symmetry_json();
-        let morph = serde_json::to_value(&r.morphology).map_err(Failure::internal)?;
         // As --rig-txt: in the mesh's own frame, so it overlays the mesh as
         // read (RigNet's convention); only the GLB, BVH and PLY are framed.
-        json::write_json_with(
-            p,
-            &er,
-            &ExportOptions::default(),
-            &[("symmetry", &sym), ("morphology", &morph)],
-        )
-        .map_err(Failure::output)?;
+        let text = r.json_string(&er).map_err(Failure::internal)?;
+        atomic_write(p, text.as_bytes()).map_err(Failure::output)?;
     }
     if let Some(p) = &extra.rig_txt {
         // The skeleton and the weights are in the mesh's own frame (one row

@@ -101,6 +101,27 @@ pub fn json_string_with(
     Ok(out)
 }
 
+/// The JSON of `reebrig rig --json` (and of the front ends that write the
+/// same file): the joints, then `symmetry` and `morphology` as given (the
+/// reports of [`crate::rig::Rig::symmetry_json`] and of the rig's
+/// [`crate::morphology::Morphology`]), then the weights, in the mesh's own
+/// frame whatever the frame of the other files written (as RigNet's text:
+/// it overlays the mesh as read).
+///
+/// # Errors
+/// As [`json_string_with`].
+pub fn rig_json_string(
+    rig: &Rig,
+    symmetry: &serde_json::Value,
+    morphology: &serde_json::Value,
+) -> Result<String, ExportError> {
+    json_string_with(
+        rig,
+        &ExportOptions::default(),
+        &[("symmetry", symmetry), ("morphology", morphology)],
+    )
+}
+
 /// Writes the JSON of a rig to `path` atomically.
 ///
 /// # Errors

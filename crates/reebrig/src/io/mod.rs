@@ -424,6 +424,29 @@ pub fn read_mesh_bytes(
     name: &Path,
     format: Option<Format>,
 ) -> Result<RawMesh, ReadError> {
+    read_bytes(bytes, name, format, name.parent())
+}
+
+/// Reads a mesh from its bytes alone, for bytes from an untrusted source
+/// (an upload): as [`read_mesh_bytes`] with the format detected, but
+/// nothing is ever read from the file system: a glTF that refers to an
+/// external buffer file is refused. `name` is used in error messages and
+/// for the extension hint only.
+///
+/// # Errors
+/// A [`ReadError`] naming `name` and the place at fault.
+pub fn read_mesh_in_memory(bytes: &[u8], name: &str) -> Result<RawMesh, ReadError> {
+    read_bytes(bytes, Path::new(name), None, None)
+}
+
+/// [`read_mesh_bytes`], a glTF's external buffers looked up in `base`
+/// (refused when `None`).
+fn read_bytes(
+    bytes: &[u8],
+    name: &Path,
+    format: Option<Format>,
+    base: Option<&Path>,
+) -> Result<RawMesh, ReadError> {
     if bytes.iter().all(|&b| text::is_space(b) || b == b'\n') {
         return Err(ReadError::Empty {
             path: name.to_path_buf(),
@@ -441,7 +464,7 @@ pub fn read_mesh_bytes(
         Format::Off => off::read(bytes, name),
         Format::Ply => ply::read(bytes, name),
         Format::Stl => stl::read(bytes, name),
-        Format::Gltf | Format::Glb => gltf::read(bytes, name, name.parent()),
+        Format::Gltf | Format::Glb => gltf::read(bytes, name, base),
     }
 }
 

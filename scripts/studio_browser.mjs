@@ -35,7 +35,7 @@ const browser = await chromium.launch({
   args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
     '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
 });
-const page = await browser.newPage({ viewport: { width: 1100, height: 700 }, acceptDownloads: true });
+const page = await browser.newPage({ viewport: { width: 1100, height: 860 }, acceptDownloads: true });
 const consoleErrors = [];
 let expectRefusal = false;
 page.on('console', (m) => {
@@ -46,7 +46,7 @@ page.on('console', (m) => {
 });
 page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
 
-const studio = (expr) => page.evaluate(expr);
+const studio = (expr, arg) => page.evaluate(expr, arg);
 const rigs = () => studio(() => window.reebrigStudio.rigs);
 async function waitRigged(after, timeout = 120000) {
   await page.waitForFunction((n) => window.reebrigStudio.rigs > n
@@ -107,10 +107,18 @@ try {
     const kids = r.joints.map(() => 0);
     r.joints.forEach((j) => { if (j.parent !== null) kids[j.parent] += 1; });
     const mid = r.joints.map((j, i) => (j.parent !== null && kids[i] === 1 && r.joints[j.parent].parent !== null ? i : -1)).filter((i) => i >= 0);
-    return mid.length ? mid[Math.floor(mid.length / 2)] : 0;
+    // Of the nearer half (in sight), the one that moves the most vertices.
+    const v = window.reebrigStudio.view;
+    mid.sort((a, b) => v.jointOnScreen(a).z - v.jointOnScreen(b).z);
+    const near = mid.slice(0, Math.max(1, Math.ceil(mid.length / 2)));
+    const count = r.joints.map(() => 0);
+    r.weights.indices.forEach((ix, k) => ix.forEach((j, c) => { if (r.weights.weights[k][c] > 0.5) count[j] += 1; }));
+    near.sort((a, b) => count[b] - count[a]);
+    return near.length ? near[0] : 0;
   });
   await page.getByTestId('colour').selectOption('weights');
   await page.getByTestId('joint').selectOption(String(joint));
+  await studio(() => { document.getElementById('panel').scrollTop = 0; });
   await page.waitForTimeout(300);
   await page.screenshot({ path: path.join(shots, 'studio-weights.png') });
   check(true, `screenshot by the weights of joint ${joint}`);
@@ -145,6 +153,7 @@ try {
   await page.getByTestId('rest-pose').click();
   await studio((j) => window.reebrigStudio.view.rotate(j, 'z', 50), joint);
   await page.getByTestId('colour').selectOption('plain');
+  await studio(() => { document.getElementById('panel').scrollTop = 0; });
   await page.waitForTimeout(300);
   await page.screenshot({ path: path.join(shots, 'studio-pose.png') });
   check(true, 'screenshot in a bent pose');
@@ -184,6 +193,8 @@ try {
     await waitRigged(before);
     times.push(await studio(() => window.reebrigStudio.roundTrip));
     server.push(await studio(() => window.reebrigStudio.rig.seconds));
+    const p = await studio(() => window.reebrigStudio.phases);
+    console.log(`  beta ${b}: ${times[times.length - 1].toFixed(3)} s = answer ${p.rig.toFixed(3)} + GLB ${p.glb.toFixed(3)} + view ${p.show.toFixed(3)}`);
   }
   times.sort((a, b) => a - b);
   server.sort((a, b) => a - b);

@@ -24,6 +24,7 @@ window.reebrigStudio = {
   rig: null,
   meshId: null,
   roundTrip: null,   // seconds from the option change to the new rig shown
+  phases: null,      // its parts: {rig, glb, show} (the answer, the GLB, the view)
   rigs: 0,           // rigs shown so far
   view,
   options: () => rigOptions(),
@@ -95,9 +96,18 @@ async function rerig() {
     });
     if (!res.ok) throw await failure(res, 'the rig failed');
     const rig = await res.json();
+    const rigged = performance.now();
     const glb = await fetch(`/api/meshes/${state.id}/rig.glb`);
     if (!glb.ok) throw await failure(glb, 'the GLB could not be fetched');
-    await view.setRig(await glb.arrayBuffer(), state.fresh);
+    const bytes = await glb.arrayBuffer();
+    const fetched = performance.now();
+    await view.setRig(bytes, state.fresh);
+    // Where the round trip's time goes, in seconds (for the latency measure).
+    window.reebrigStudio.phases = {
+      rig: (rigged - state.started) / 1000,
+      glb: (fetched - rigged) / 1000,
+      show: (performance.now() - fetched) / 1000,
+    };
     state.fresh = false;
     state.rig = rig;
     state.field = null;

@@ -211,6 +211,8 @@ export class View {
       m.position.copy(at[j]);
       m.material.color.set(j === this.picked ? PICKED_COLOUR : JOINT_COLOUR);
     });
+    // Markers follow their vertex as the mesh bends.
+    for (const m of this.markers.children) m.position.copy(this.vertexWorld(m.userData.vertex));
     const up = new THREE.Vector3(0, 1, 0);
     for (const s of this.sticks.children) {
       const a = at[s.userData.parent];
@@ -250,6 +252,7 @@ export class View {
       const r = this.size * (kind === 'found' ? 0.007 : 0.011);
       const m = new THREE.Mesh(new THREE.OctahedronGeometry(r), overlay(colours[kind]));
       m.renderOrder = 12;
+      m.userData.vertex = vertex;
       m.position.copy(this.vertexWorld(vertex));
       this.markers.add(m);
     }
@@ -282,7 +285,7 @@ export class View {
   jointOnScreen(j) {
     const p = this.bones[j].getWorldPosition(new THREE.Vector3()).project(this.camera);
     const r = this.renderer.domElement.getBoundingClientRect();
-    return { x: r.left + (p.x + 1) / 2 * r.width, y: r.top + (1 - p.y) / 2 * r.height };
+    return { x: r.left + (p.x + 1) / 2 * r.width, y: r.top + (1 - p.y) / 2 * r.height, z: p.z };
   }
 
   // Where vertex v is drawn, in pixels (for tests).

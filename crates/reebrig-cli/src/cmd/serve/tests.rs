@@ -256,105 +256,93 @@ async fn bad_requests_are_answered_with_the_librarys_words() {
     let (obj, _) = quadruped_obj();
     let id = upload(&app, "q.obj", &obj).await;
     let rig_uri = format!("/api/meshes/{id}/rig");
-    let e = error(&app, post(&rig_uri, "{alpha"), StatusCode::BAD_REQUEST).await;
-    assert!(e.contains("not JSON"), "{e}");
-    let e = error(&app, post(&rig_uri, "[1, 2]"), StatusCode::BAD_REQUEST).await;
-    assert!(e.contains("JSON object"), "{e}");
-    let e = error(
-        &app,
-        post(&rig_uri, r#"{"alpah": 0.1}"#),
-        StatusCode::UNPROCESSABLE_ENTITY,
-    )
-    .await;
-    assert!(
-        e.contains("unknown option \"alpah\"") && e.contains("alpha"),
-        "{e}"
-    );
-    let e = error(
-        &app,
-        post(&rig_uri, r#"{"beta": 2}"#),
-        StatusCode::UNPROCESSABLE_ENTITY,
-    )
-    .await;
-    assert_eq!(
-        e,
-        NamedOptions::from_pairs([("beta", "2")])
-            .unwrap_err()
-            .to_string()
-    );
-    let e = error(
-        &app,
-        post(&rig_uri, r#"{"template": true}"#),
-        StatusCode::UNPROCESSABLE_ENTITY,
-    )
-    .await;
-    assert!(e.starts_with("template: "), "{e}");
-    let e = error(
-        &app,
-        post(&rig_uri, r#"{"head": 1, "source": 2}"#),
-        StatusCode::UNPROCESSABLE_ENTITY,
-    )
-    .await;
-    assert!(e.contains("not both"), "{e}");
-    let e = error(
-        &app,
-        post(&rig_uri, r#"{"features": [1, 999999999]}"#),
-        StatusCode::UNPROCESSABLE_ENTITY,
-    )
-    .await;
-    assert!(e.contains("q.obj"), "{e}");
-
-    // Unknown ids and routes.
-    let e = error(
-        &app,
-        post("/api/meshes/m999/rig", "{}"),
-        StatusCode::NOT_FOUND,
-    )
-    .await;
-    assert!(e.contains("m999"), "{e}");
-    error(&app, get("/api/meshes/m999/rig.glb"), StatusCode::NOT_FOUND).await;
-    error(
-        &app,
-        get(&format!("/api/meshes/{id}/secrets")),
-        StatusCode::NOT_FOUND,
-    )
-    .await;
-    error(&app, get("/api/nothing"), StatusCode::NOT_FOUND).await;
-
-    // Files that are not meshes, or meshes the pipeline cannot use.
-    let e = error(
-        &app,
-        post("/api/meshes?name=junk.bin", "\u{1}\u{2}garbage"),
-        StatusCode::BAD_REQUEST,
-    )
-    .await;
-    assert!(e.contains("junk.bin"), "{e}");
-    let e = error(
-        &app,
-        post("/api/meshes?name=bad.obj", "v 0 0 0\nf 1 2 x\n"),
-        StatusCode::BAD_REQUEST,
-    )
-    .await;
-    assert!(e.contains("bad.obj") && e.contains("line 2"), "{e}");
-    let e = error(
-        &app,
-        post("/api/meshes?name=dots.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
-        StatusCode::UNPROCESSABLE_ENTITY,
-    )
-    .await;
-    assert!(e.contains("dots.obj"), "{e}");
-    // A glTF's external buffer is never looked up on the disk.
+    let beta = NamedOptions::from_pairs([("beta", "2")])
+        .unwrap_err()
+        .to_string();
+    // A glTF whose buffer is a file: never looked up on the disk.
     let gltf = r#"{"asset":{"version":"2.0"},"buffers":[{"uri":"Cargo.toml","byteLength":36}],
         "bufferViews":[{"buffer":0,"byteLength":36}],
         "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
         "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}]}"#;
-    let e = error(
-        &app,
-        post("/api/meshes?name=x.gltf", gltf),
-        StatusCode::BAD_REQUEST,
-    )
-    .await;
-    assert!(e.contains("external buffer"), "{e}");
+    use StatusCode as S;
+    // (uri, body: None for a GET, status, what the message says)
+    let cases: &[(&str, Option<&str>, StatusCode, &[&str])] = &[
+        (&rig_uri, Some("{alpha"), S::BAD_REQUEST, &["not JSON"]),
+        (&rig_uri, Some("[1, 2]"), S::BAD_REQUEST, &["JSON object"]),
+        (
+            &rig_uri,
+            Some(r#"{"alpah": 0.1}"#),
+            S::UNPROCESSABLE_ENTITY,
+            &["unknown option \"alpah\"", "alpha"],
+        ),
+        (
+            &rig_uri,
+            Some(r#"{"beta": 2}"#),
+            S::UNPROCESSABLE_ENTITY,
+            &[&beta],
+        ),
+        (
+            &rig_uri,
+            Some(r#"{"template": true}"#),
+            S::UNPROCESSABLE_ENTITY,
+            &["template: "],
+        ),
+        (
+            &rig_uri,
+            Some(r#"{"head": 1, "source": 2}"#),
+            S::UNPROCESSABLE_ENTITY,
+            &["not both"],
+        ),
+        (
+            &rig_uri,
+            Some(r#"{"features": [1, 999999999]}"#),
+            S::UNPROCESSABLE_ENTITY,
+            &["q.obj"],
+        ),
+        // Unknown ids and routes.
+        ("/api/meshes/m999/rig", Some("{}"), S::NOT_FOUND, &["m999"]),
+        ("/api/meshes/m999/rig.glb", None, S::NOT_FOUND, &["m999"]),
+        (
+            &format!("/api/meshes/{id}/secrets"),
+            None,
+            S::NOT_FOUND,
+            &["secrets"],
+        ),
+        ("/api/nothing", None, S::NOT_FOUND, &["no such route"]),
+        // Files that are not meshes, or meshes the pipeline cannot use.
+        (
+            "/api/meshes?name=junk.bin",
+            Some("\u{1}\u{2}garbage"),
+            S::BAD_REQUEST,
+            &["junk.bin"],
+        ),
+        (
+            "/api/meshes?name=bad.obj",
+            Some("v 0 0 0\nf 1 2 x\n"),
+            S::BAD_REQUEST,
+            &["bad.obj", "line 2"],
+        ),
+        (
+            "/api/meshes?name=dots.obj",
+            Some("v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
+            S::UNPROCESSABLE_ENTITY,
+            &["dots.obj"],
+        ),
+        (
+            "/api/meshes?name=x.gltf",
+            Some(gltf),
+            S::BAD_REQUEST,
+            &["external buffer"],
+        ),
+    ];
+    for &(uri, body, status, says) in cases {
+        let req = match body {
+            Some(b) => post(uri, b.to_string()),
+            None => get(uri),
+        };
+        let e = error(&app, req, status).await;
+        assert!(says.iter().all(|w| e.contains(w)), "{uri} {body:?}: {e}");
+    }
     // The server is unaffected: the mesh still rigs.
     rig(&app, &id, "{}").await;
 }

@@ -138,12 +138,12 @@ async fn read_body(
     limit: u64,
     what: &str,
 ) -> Result<Vec<u8>, ApiError> {
-    let too_large = |n: String| {
+    // `size`: the declared length, when known.
+    let too_large = |size: Option<u64>| {
+        let is = size.map_or("passes".to_string(), |n| format!("is {n} bytes,"));
         ApiError::new(
             StatusCode::PAYLOAD_TOO_LARGE,
-            format!(
-                "{what} is {n} bytes, over the limit of {limit} bytes (reebrig serve --max-upload)"
-            ),
+            format!("{what} {is} over the limit of {limit} bytes (reebrig serve --max-upload)"),
         )
     };
     let declared = headers
@@ -151,12 +151,12 @@ async fn read_body(
         .and_then(|v| v.to_str().ok())
         .and_then(|v| v.parse::<u64>().ok());
     if let Some(n) = declared.filter(|&n| n > limit) {
-        return Err(too_large(n.to_string()));
+        return Err(too_large(Some(n)));
     }
     let cap = usize::try_from(limit).unwrap_or(usize::MAX);
     match axum::body::to_bytes(body, cap).await {
         Ok(b) => Ok(b.to_vec()),
-        Err(e) if is_length_limit(&e) => Err(too_large("more than that".into())),
+        Err(e) if is_length_limit(&e) => Err(too_large(None)),
         Err(e) => Err(ApiError::bad(format!(
             "{what}: the body could not be read: {e}"
         ))),

@@ -74,30 +74,22 @@ async fn error(app: &Router, req: Request<Body>, status: StatusCode) -> String {
     json(&body)["error"].as_str().unwrap().to_string()
 }
 
+/// The JSON answer of a POST that must succeed.
+async fn ok_json(app: &Router, uri: &str, body: &str) -> Value {
+    let (s, mime, answer) = send(app, post(uri, body.to_string())).await;
+    let text = String::from_utf8_lossy(&answer);
+    assert_eq!(s, StatusCode::OK, "{uri} {body:.80}: {text:.300}");
+    assert_eq!(mime, "application/json");
+    json(&answer)
+}
+
 async fn upload(app: &Router, name: &str, bytes: &str) -> String {
-    let (s, _, body) = send(
-        app,
-        post(&format!("/api/meshes?name={name}"), bytes.to_string()),
-    )
-    .await;
-    assert_eq!(s, StatusCode::OK, "{}", String::from_utf8_lossy(&body));
-    json(&body)["id"].as_str().unwrap().to_string()
+    let answer = ok_json(app, &format!("/api/meshes?name={name}"), bytes).await;
+    answer["id"].as_str().unwrap().to_string()
 }
 
 async fn rig(app: &Router, id: &str, options: &str) -> Value {
-    let (s, mime, body) = send(
-        app,
-        post(&format!("/api/meshes/{id}/rig"), options.to_string()),
-    )
-    .await;
-    assert_eq!(
-        s,
-        StatusCode::OK,
-        "{options}: {}",
-        String::from_utf8_lossy(&body)
-    );
-    assert_eq!(mime, "application/json");
-    json(&body)
+    ok_json(app, &format!("/api/meshes/{id}/rig"), options).await
 }
 
 fn stages(v: &Value) -> Vec<&str> {

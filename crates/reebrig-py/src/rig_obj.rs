@@ -84,14 +84,10 @@ impl PyRig {
     /// The JSON text `write_json` writes: as `reebrig rig --json`, in the
     /// mesh's own coordinates and units whatever `up` and `scale` say.
     fn json_text(&self) -> Result<String, reebrig::Error> {
-        let extra = [
-            ("symmetry", &self.symmetry),
-            ("morphology", &self.morphology),
-        ];
-        Ok(json::json_string_with(
+        Ok(json::rig_json_string(
             &self.export_rig(),
-            &ExportOptions::default(),
-            &extra,
+            &self.symmetry,
+            &self.morphology,
         )?)
     }
 }

@@ -41,6 +41,18 @@ fn rig_writes_a_glb_and_the_json_of_the_skeleton() {
 }
 
 #[test]
+fn json_dash_prints_the_rig_json_alone() {
+    let d = tmp_dir("json-stdout");
+    let out = ok_in(&d, &["rig", "--json", "-"]);
+    let j: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("stdout is the JSON alone");
+    assert!(!j["joints"].as_array().unwrap().is_empty());
+    assert!(d.join("demo.glb").exists());
+    assert!(!d.join("-").exists(), "no file named -");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
 fn bad_input_exits_3_and_writes_nothing() {
     let d = tmp_dir("bad");
     std::fs::write(d.join("broken.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();

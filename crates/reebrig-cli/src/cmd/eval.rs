@@ -13,6 +13,7 @@
 //! the run goes on. The skin measures are left out in dataset mode: our
 //! joints and the artist's have different names.
 
+use super::emit_json;
 use crate::{Ctx, Failure};
 use anyhow::anyhow;
 use reebrig::eval::{RigMetrics, evaluate};
@@ -20,7 +21,6 @@ use reebrig::io::rignet::{SkeletonRig, read_skeleton};
 use reebrig::mesh::RawMesh;
 use serde::Serialize;
 use std::collections::HashMap;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `reebrig eval`.
@@ -86,15 +86,6 @@ fn run_pair(args: &Args, quiet: bool) -> Result<(), Failure> {
 }
 
 /// Writes JSON text to a file atomically, or to stdout for `-`.
-fn emit_json(path: &Path, text: &str) -> Result<(), Failure> {
-    if path == Path::new("-") {
-        let mut out = std::io::stdout().lock();
-        return out
-            .write_all(text.as_bytes())
-            .map_err(|e| Failure::output(anyhow!("stdout: {e}")));
-    }
-    reebrig::io::atomic_write(path, |w| w.write_all(text.as_bytes())).map_err(Failure::output)
-}
 
 /// A fraction as a percentage with two decimals, `-` for none.
 fn pct(v: Option<f64>) -> String {

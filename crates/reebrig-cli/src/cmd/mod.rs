@@ -29,3 +29,17 @@ pub fn print_report(out: &str, json: bool, ctx: &Ctx) -> Result<(), Failure> {
         .and_then(|()| stdout.flush())
         .map_err(Failure::output)
 }
+
+/// Writes `text` to `path` atomically (temporary file, then rename), or to
+/// standard output alone when `path` is `-`.
+pub fn emit_json(path: &std::path::Path, text: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    if path == std::path::Path::new("-") {
+        let mut out = std::io::stdout().lock();
+        return out
+            .write_all(text.as_bytes())
+            .and_then(|()| out.flush())
+            .map_err(|e| Failure::output(anyhow::anyhow!("stdout: {e}")));
+    }
+    reebrig::io::atomic_write(path, |w| w.write_all(text.as_bytes())).map_err(Failure::output)
+}

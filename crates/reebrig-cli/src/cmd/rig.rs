@@ -6,7 +6,7 @@ use super::pipeline::PipelineArgs;
 use super::skeleton::write_skeleton_svg;
 use crate::{Ctx, Failure};
 use indicatif::{ProgressBar, ProgressStyle};
-use reebrig::export::{ExportOptions, Rig as ExportRig, atomic_write, bvh, glb, ply};
+use reebrig::export::{ExportOptions, Rig as ExportRig, bvh, glb, ply};
 use reebrig::io::rignet::{SkeletonRig, write_rig_text};
 use reebrig::mesh::RawMesh;
 use reebrig::rig::named::parse_scale;
@@ -33,7 +33,8 @@ pub struct Args {
     #[arg(long)]
     pub bvh_animation: bool,
     /// Also write the skeleton and weights as JSON, in MESH's own
-    /// coordinates and units whatever --up and --scale say (as --rig-txt).
+    /// coordinates and units whatever --up and --scale say (as --rig-txt);
+    /// `-` prints it alone on standard output.
     #[arg(long)]
     pub json: Option<PathBuf>,
     /// Also write the rig in RigNet's text format (joints, root, hier, one
@@ -136,7 +137,7 @@ pub fn write_outputs(
         // As --rig-txt: in the mesh's own frame, so it overlays the mesh as
         // read (RigNet's convention); only the GLB, BVH and PLY are framed.
         let text = r.json_string(&er).map_err(Failure::internal)?;
-        atomic_write(p, text.as_bytes()).map_err(Failure::output)?;
+        super::emit_json(p, &text)?;
     }
     if let Some(p) = &extra.rig_txt {
         // The skeleton and the weights are in the mesh's own frame (one row
@@ -250,7 +251,8 @@ pub fn run(mut args: Args, ctx: &Ctx) -> Result<(), Failure> {
         UpArg::Y | UpArg::Z => export_options(&args),
     };
     write_outputs(&raw, &r, &out, &args, &eo)?;
-    if !ctx.quiet {
+    // With `--json -` standard output holds the JSON alone.
+    if !ctx.quiet && args.json.as_deref() != Some(Path::new("-")) {
         let seconds = ctx.start.elapsed().as_secs_f64();
         println!("{}", summary(&name, &r, &out, seconds));
     }

@@ -85,8 +85,6 @@ fn run_pair(args: &Args, quiet: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Writes JSON text to a file atomically, or to stdout for `-`.
-
 /// A fraction as a percentage with two decimals, `-` for none.
 fn pct(v: Option<f64>) -> String {
     v.map_or_else(|| "-".to_string(), |v| format!("{:.2}", 100.0 * v))

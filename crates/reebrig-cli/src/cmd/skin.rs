@@ -39,7 +39,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = WeightsArg::Heat)]
     pub weights: WeightsArg,
     /// Where they are computed.
-    #[arg(long, value_enum, default_value_t = DomainArg::Proxy)]
+    #[arg(long, value_enum, default_value_t = DomainArg::Welded)]
     pub domain: DomainArg,
     /// Most joints per vertex (glTF's JOINTS_0 holds 4).
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
@@ -52,10 +52,11 @@ pub struct Args {
     #[arg(long, default_value_t = SkinOptions::default().resolution,
           value_parser = clap::value_parser!(u32).range(8..=1024))]
     pub resolution: u32,
-    /// Heat weights below this are dropped before normalizing.
+    /// Heat weights below half of this are dropped, those up to it ramped
+    /// down (Blender's 0.05), per bone, before normalizing.
     #[arg(long, default_value_t = SkinOptions::default().heat.threshold)]
     pub heat_threshold: f64,
-    /// The heat constant c of H = c / d^2 (Pinocchio's 1).
+    /// The heat constant c of H = c / d^2 (Blender's and Pinocchio's 1).
     #[arg(long, default_value_t = SkinOptions::default().heat.c)]
     pub heat_c: f64,
 }
@@ -72,9 +73,9 @@ pub enum WeightsArg {
 /// `--domain`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum DomainArg {
-    /// A watertight proxy of the asset (fast, any soup).
+    /// A watertight proxy of the asset (any soup; weights transferred back).
     Proxy,
-    /// The welded mesh itself, at full resolution.
+    /// The mesh itself with vertices at equal positions welded.
     Welded,
 }
 

@@ -12,29 +12,30 @@
 //! knows nothing but the skeleton and the surface. `reebrig skin` runs it.
 //!
 //! **Method** (bone heat, Baran and Popovic 2007, "Automatic rigging and
-//! animation of 3D characters", as Pinocchio and Blender do it):
-//! 1. the domain: by default the watertight proxy of the asset as a whole
-//!    ([`crate::proxy`], [`SkinOptions::resolution`] cells along the
-//!    longest side), a closed manifold whatever the soup; or the soup
-//!    welded and conditioned ([`BindDomain::Welded`]: on a triangle soup
-//!    every corner is its own vertex and diffusion cannot cross edges);
+//! animation of 3D characters", formulated exactly as Blender's "With
+//! Automatic Weights": [`super::bone_heat`]):
+//! 1. the domain: by default the soup welded exactly (vertices at equal
+//!    positions become one, as Blender's Merge by Distance; on a triangle
+//!    soup every corner is its own vertex and heat cannot cross edges); or
+//!    the watertight proxy of the asset as a whole ([`BindDomain::Proxy`],
+//!    [`SkinOptions::resolution`] cells along the longest side, weights
+//!    transferred back by closest point);
 //! 2. bones: by default a joint is a bone head, as in Blender and glTF: it
 //!    owns the segments from it to its children, and a tip with no child
 //!    (such as `*_end`) owns nothing; [`SkinOptions::tip_weights`] gives
 //!    each tip its own point (RigNet's convention);
-//! 3. seeds: each domain vertex binds to the nearest bone it *sees* (the
-//!    segment to that bone's closest point crosses no triangle of the
-//!    domain), else to its nearest bone; "nearest" by Blender's distance,
-//!    the Euclidean one over `(cos + 1.001) / 2` with `cos` between the
-//!    vertex normal and the direction from the bone (a bone the surface
-//!    does not face counts farther); `H` uses that distance too;
-//! 4. heat: `(L + M H) w_J = M H p_J` for every joint at once, one
-//!    factorization and one blocked solve ([`super::heat`]);
-//! 5. back to the vertices as read: each takes the weights of its closest
-//!    domain point ([`crate::proxy::transfer_weights`]); a separate small
-//!    piece of the soup (eyes, teeth, a buckle; bounding-box diagonal below
-//!    [`SkinOptions::piece_fraction`] of the mesh's) follows one joint, the
-//!    one with the largest weight summed over the piece;
+//! 3. heat sources: each vertex is heated by its nearest bones (ties
+//!    shared) if it sees them; "nearest" by Blender's facing distance;
+//!    where a whole piece sees none (Blender fails there), by its nearest
+//!    bones regardless;
+//! 4. heat: `(K + M H) w_b = M H p_b` for every bone at once, one
+//!    factorization and one blocked solve; weights thresholded per bone
+//!    and summed per joint;
+//! 5. back to the vertices as read (their welded vertex, or the closest
+//!    proxy point); a separate small piece of the soup (eyes, teeth, a
+//!    buckle; bounding-box diagonal below [`SkinOptions::piece_fraction`]
+//!    of the mesh's) follows one joint, the one with the largest weight
+//!    summed over the piece;
 //! 6. at most [`SkinOptions::max_influences`] per vertex, renormalized.
 //!
 //! **Conventions.** Rows are sorted by joint index, weights positive and
@@ -62,21 +63,20 @@
 //! ```
 //!
 //! **Knobs and costs.** The proxy costs about `6 res^2` winding queries and
-//! has about `res^2` vertices; the seeds one or two segment queries per
-//! domain vertex; the heat one sparse factorization of the domain's
-//! Laplacian and one blocked solve of #joints right-hand sides; the
-//! transfer one closest-point query per vertex as read.
+//! has about `res^2` vertices; the sources #bones distances and one or two
+//! segment queries per domain vertex; the heat one sparse factorization of
+//! the domain's Laplacian and one blocked solve of #bones right-hand
+//! sides; the proxy's transfer one closest-point query per vertex as read.
 //!
 //! | field | raise it when | lower it when |
 //! |---|---|---|
 //! | `resolution` | thin parts (fingers) share weights | speed matters more |
 //! | `piece_fraction` | loose parts bend with two bones | parts that should bend are held rigid |
 
-use super::heat::{HeatError, HeatWeightOptions, heat_weights_at};
+use super::bone_heat::{Bone, bone_heat, nearest_bones};
+use super::heat::{HeatError, HeatWeightOptions};
 use crate::io::rignet::{SkeletonRig, WeightRow};
-use crate::mesh::{
-    ConditionError, ConditionOptions, RawMesh, bounding_box, check_input, condition, vec3,
-};
+use crate::mesh::{ConditionError, RawMesh, bounding_box, check_input, vec3};
 use crate::proxy::{Proxy, ProxyOptions, build_proxy, weights_near};
 use crate::skeleton::{Joint, JointId, Skeleton};
 use crate::spatial::Bvh;
@@ -99,7 +99,8 @@ pub enum BindDomain {
     /// The watertight proxy of the asset (falls back to
     /// [`BindDomain::Welded`] when it has no volume: a flat sheet).
     Proxy,
-    /// The soup welded and conditioned, at full resolution.
+    /// The soup with vertices at equal positions welded, at full
+    /// resolution.
     Welded,
 }
 
@@ -108,7 +109,7 @@ pub enum BindDomain {
 pub struct SkinOptions {
     /// How the weights are computed. Default: [`BindMethod::Heat`].
     pub method: BindMethod,
-    /// Where they are computed. Default: [`BindDomain::Proxy`].
+    /// Where they are computed. Default: [`BindDomain::Welded`].
     pub domain: BindDomain,
     /// Most joints per vertex (at least 1; the transfer keeps at most 4,
     /// glTF's `JOINTS_0`). Default: 4.
@@ -131,7 +132,7 @@ impl Default for SkinOptions {
     fn default() -> Self {
         SkinOptions {
             method: BindMethod::Heat,
-            domain: BindDomain::Proxy,
+            domain: BindDomain::Welded,
             max_influences: 4,
             tip_weights: false,
             resolution: 96,
@@ -179,10 +180,10 @@ pub enum BindError {
     /// Most joints lie outside the surface. Fix: give the skeleton made
     /// for this mesh (joints inside the body).
     #[error(
-        "only {inside} of the {joints} joints lie inside the mesh: the skeleton does not fit this mesh"
+        "only {inside} of the {joints} joints lie inside the mesh or near its surface: the skeleton does not fit this mesh"
     )]
     SkeletonOutside {
-        /// Joints inside.
+        /// Joints inside or near the surface.
         inside: usize,
         /// Joints in all.
         joints: usize,
@@ -201,8 +202,15 @@ pub struct BindReport {
     pub domain_vertices: usize,
     /// The proxy's resolution (0 on the welded domain).
     pub resolution: u32,
-    /// Domain vertices that see no bone (bound to the nearest one).
+    /// Domain vertices whose nearest bone is hidden by the surface (no
+    /// heat source there).
     pub unseen: usize,
+    /// Connected pieces of the domain where no vertex sees its nearest
+    /// bone (there every vertex takes its nearest bone, seen or not).
+    pub blind_pieces: usize,
+    /// Domain vertices whose weights all fell below the heat threshold
+    /// (their raw weights kept).
+    pub below_limit: usize,
     /// Joints inside the surface (winding number above 1/2).
     pub joints_inside: usize,
     /// Separate pieces of the soup held rigid.
@@ -219,22 +227,12 @@ pub struct Bound {
     pub report: BindReport,
 }
 
-/// A bone: the segment `a`-`b` (a point for a tip), owned by `joint`
-/// (an index of the parent-first skeleton).
-#[derive(Clone, Copy, Debug)]
-struct Bone {
-    a: [f64; 3],
-    b: [f64; 3],
-    joint: JointId,
-}
-
-/// Segment queries start this fraction of the way from the vertex: the
-/// vertex's own triangles are not a crossing.
-const T_MIN: f64 = 1e-6;
-/// Bones tried by distance, nearest first, before a vertex is unseen.
-const TRIES: usize = 8;
-/// Least fraction of the joints inside the surface.
+/// Least fraction of the joints inside the surface or near it.
 const MIN_INSIDE: f64 = 0.25;
+/// A joint within this fraction of the mesh's diagonal from the surface
+/// counts as inside (the joints of a thin, bony mesh lie between its
+/// surfaces).
+const NEAR: f64 = 0.02;
 /// Largest distance of a joint to the mesh's box, over its diagonal.
 const FAR: f64 = 0.5;
 /// Least extent of a skeleton of several joints, over the mesh's diagonal.
@@ -263,33 +261,24 @@ pub fn bind(
     let diagonal = vec3::dist(used.0, used.1);
     check_extent(used, rig, diagonal)?;
     let (sk, rig_of) = parent_first(rig);
-    let (domain, mut report) = build_domain(&raw, opts)?;
-    report.joints_inside = sk
-        .joints()
-        .iter()
-        .filter(|j| domain.tree.winding(j.position, 2.0) > 0.5)
-        .count();
-    if (report.joints_inside as f64) < MIN_INSIDE * sk.len() as f64 {
-        return Err(BindError::SkeletonOutside {
-            inside: report.joints_inside,
-            joints: sk.len(),
-        });
-    }
+    let (domain, mut report) = build_domain(&raw, opts);
+    let (dp, df, tree) = domain.surface();
+    check_inside(&sk, tree, diagonal, &mut report)?;
     let bones = bones(&sk, opts.tip_weights);
-    let normals = vertex_normals(&domain.mesh);
-    let (seed, distance, unseen) = seeds(domain.mesh.positions(), &normals, &domain.tree, &bones);
-    report.unseen = unseen;
-    let domain_weights = match opts.method {
-        BindMethod::Heat => heat_weights_at(&domain.mesh, sk.len(), &seed, &distance, &opts.heat)?,
-        BindMethod::Nearest => seed.iter().map(|&j| vec![(j, 1.0)]).collect(),
+    let (domain_weights, heat) = match opts.method {
+        BindMethod::Heat => bone_heat(dp, df, tree, &bones, diagonal, &opts.heat)?,
+        BindMethod::Nearest => nearest_bones(dp, df, tree, &bones),
     };
-    let mut rows: Vec<Vec<(JointId, f64)>> = positions
-        .par_iter()
-        .map_init(
-            || None,
-            |hint, &p| weights_near(&domain, &domain_weights, p, hint),
-        )
-        .collect();
+    report.unseen = heat.unseen;
+    report.blind_pieces = heat.blind_pieces;
+    report.below_limit = heat.below_limit;
+    let mut rows: Vec<Vec<(JointId, f64)>> = match &domain {
+        Domain::Proxy(p) => positions
+            .par_iter()
+            .map_init(|| None, |hint, &x| weights_near(p, &domain_weights, x, hint))
+            .collect(),
+        Domain::Welded(w) => w.of.iter().map(|&i| domain_weights[i as usize].clone()).collect(),
+    };
     report.rigid_pieces = hold_pieces(&raw, &mut rows, diagonal * opts.piece_fraction);
     let k = opts.max_influences.max(1);
     let weights = rows
@@ -424,9 +413,69 @@ pub fn export_skin(
     Ok((sk, weights))
 }
 
-/// The domain (a closed proxy, or the welded soup, with its tree: the
-/// [`Proxy`] type serves both) and the start of the report.
-fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> Result<(Proxy, BindReport), BindError> {
+/// The surface the weights are computed on.
+enum Domain {
+    /// The watertight proxy (weights transferred by closest point).
+    Proxy(Proxy),
+    /// The soup with vertices at equal positions welded.
+    Welded(Welded),
+}
+
+/// A soup welded exactly: vertices at equal positions are one.
+struct Welded {
+    positions: Vec<[f64; 3]>,
+    /// Faces with three distinct welded corners.
+    faces: Vec<[u32; 3]>,
+    tree: Bvh,
+    /// Per vertex as read, its welded vertex.
+    of: Vec<u32>,
+}
+
+impl Domain {
+    /// Positions, faces and tree of the surface.
+    fn surface(&self) -> (&[[f64; 3]], &[[u32; 3]], &Bvh) {
+        match self {
+            Domain::Proxy(p) => (p.mesh.positions(), p.mesh.faces(), &p.tree),
+            Domain::Welded(w) => (&w.positions, &w.faces, &w.tree),
+        }
+    }
+}
+
+/// The exact weld of a soup (what Blender's Merge by Distance does at
+/// distance 0): vertices at bit-equal positions (`-0 = 0`) become one,
+/// numbered in order of first appearance; faces left with two equal
+/// corners are dropped.
+fn weld(raw: &RawMesh) -> Welded {
+    let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
+    let mut positions = Vec::new();
+    let of: Vec<u32> = raw
+        .positions
+        .iter()
+        .map(|p| {
+            *first.entry(p.map(|c| (c + 0.0).to_bits())).or_insert_with(|| {
+                positions.push(*p);
+                positions.len() as u32 - 1
+            })
+        })
+        .collect();
+    let faces: Vec<[u32; 3]> = raw
+        .faces
+        .iter()
+        .map(|t| t.map(|i| of[i as usize]))
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+        .collect();
+    let tree = Bvh::new(&positions, &faces);
+    Welded {
+        positions,
+        faces,
+        tree,
+        of,
+    }
+}
+
+/// The domain and the start of the report: the proxy when asked and it has
+/// a volume, else the welded soup.
+fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
     if opts.domain == BindDomain::Proxy {
         let po = ProxyOptions {
             resolution: opts.resolution,
@@ -440,29 +489,45 @@ fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> Result<(Proxy, BindReport)
                 resolution: p.resolution,
                 ..BindReport::default()
             };
-            return Ok((p, report));
+            return (Domain::Proxy(p), report);
         }
     }
-    let c = condition(raw, &ConditionOptions::default())?;
-    let tree = Bvh::new(c.mesh.positions(), c.mesh.faces());
+    let w = weld(raw);
     let report = BindReport {
         domain: "welded",
-        domain_vertices: c.mesh.num_vertices(),
+        domain_vertices: w.positions.len(),
         ..BindReport::default()
     };
-    let domain = Proxy {
-        mesh: c.mesh,
-        cell: 0.0,
-        resolution: 0,
-        dims: [0; 3],
-        samples_evaluated: 0,
-        parts_dropped: 0,
-        repaired: 0,
-        tunnels_closed: 0,
-        sheet_samples: 0,
-        tree,
-    };
-    Ok((domain, report))
+    (Domain::Welded(w), report)
+}
+
+/// Counts the joints inside the surface (winding above 1/2) into the
+/// report; refuses a skeleton with too few joints inside or near it.
+fn check_inside(
+    sk: &Skeleton,
+    tree: &Bvh,
+    diagonal: f64,
+    report: &mut BindReport,
+) -> Result<(), BindError> {
+    let mut near = 0;
+    for j in sk.joints() {
+        if tree.winding(j.position, 2.0) > 0.5 {
+            report.joints_inside += 1;
+            near += 1;
+        } else if tree
+            .closest(j.position)
+            .is_some_and(|c| c.distance < NEAR * diagonal)
+        {
+            near += 1;
+        }
+    }
+    if (near as f64) < MIN_INSIDE * sk.len() as f64 {
+        return Err(BindError::SkeletonOutside {
+            inside: near,
+            joints: sk.len(),
+        });
+    }
+    Ok(())
 }
 
 /// The bones of the skeleton: each joint owns the segments to its
@@ -489,89 +554,6 @@ fn bones(sk: &Skeleton, tips: bool) -> Vec<Bone> {
         }
     }
     out
-}
-
-/// The closest point of segment `a`-`b` to `x`.
-fn closest_on_segment(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    let ab = vec3::sub(b, a);
-    let l2 = vec3::dot(ab, ab);
-    let t = if l2 > 0.0 {
-        (vec3::dot(vec3::sub(x, a), ab) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    vec3::add(a, vec3::scale(ab, t))
-}
-
-/// Unit vertex normals (#V): the sum of the faces' area vectors around
-/// each vertex, normalized (zero for a vertex without area).
-fn vertex_normals(mesh: &crate::mesh::ManifoldMesh) -> Vec<[f64; 3]> {
-    let p = mesh.positions();
-    let mut acc = vec![[0.0; 3]; p.len()];
-    for f in mesh.faces() {
-        let [a, b, c] = f.map(|i| p[i as usize]);
-        let area2 = vec3::cross(vec3::sub(b, a), vec3::sub(c, a));
-        for &i in f {
-            acc[i as usize] = vec3::add(acc[i as usize], area2);
-        }
-    }
-    acc.into_iter()
-        .map(|n| {
-            let l = vec3::norm(n);
-            if l > 0.0 { vec3::scale(n, 1.0 / l) } else { n }
-        })
-        .collect()
-}
-
-/// Blender's distance of a vertex to a bone point (`armature` bone heat,
-/// `heat_source_distance`): the Euclidean distance over `(cos + 1.001) /
-/// 2`, `cos` between the vertex normal and the direction from the bone to
-/// the vertex: a bone behind the surface, not under it, counts farther.
-fn facing_distance(x: [f64; 3], normal: [f64; 3], q: [f64; 3]) -> f64 {
-    let d = vec3::sub(x, q);
-    let l = vec3::norm(d);
-    if l == 0.0 {
-        return 0.0;
-    }
-    let cosine = vec3::dot(d, normal) / l;
-    l / (0.5 * (cosine + 1.001))
-}
-
-/// Per vertex, the joint of the nearest bone it sees (by
-/// [`facing_distance`]; else of the nearest bone) and that distance, and
-/// how many vertices saw no bone.
-fn seeds(
-    points: &[[f64; 3]],
-    normals: &[[f64; 3]],
-    tree: &Bvh,
-    bones: &[Bone],
-) -> (Vec<JointId>, Vec<f64>, usize) {
-    let found: Vec<(JointId, f64, bool)> = points
-        .par_iter()
-        .zip(normals)
-        .map(|(&x, &nx)| {
-            let mut by_distance: Vec<(f64, usize)> = bones
-                .iter()
-                .enumerate()
-                .map(|(i, b)| (facing_distance(x, nx, closest_on_segment(x, b.a, b.b)), i))
-                .collect();
-            by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            for &(d, i) in by_distance.iter().take(TRIES) {
-                let q = closest_on_segment(x, bones[i].a, bones[i].b);
-                if !tree.segment_hits(x, q, T_MIN) {
-                    return (bones[i].joint, d, true);
-                }
-            }
-            let (d, i) = by_distance[0];
-            (bones[i].joint, d, false)
-        })
-        .collect();
-    let unseen = found.iter().filter(|f| !f.2).count();
-    (
-        found.iter().map(|f| f.0).collect(),
-        found.iter().map(|f| f.1).collect(),
-        unseen,
-    )
 }
 
 /// Holds every small separate piece of the soup (vertices welded at equal

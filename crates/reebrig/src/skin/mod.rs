@@ -42,6 +42,7 @@
 //! ```
 
 pub mod bind;
+pub(crate) mod bone_heat;
 pub mod heat;
 pub mod sweep;
 

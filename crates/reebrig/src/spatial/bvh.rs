@@ -302,14 +302,29 @@ impl Bvh {
     /// a triangle (slab test on the boxes, Moller-Trumbore on the
     /// triangles). `t_min > 0` skips the triangles at the start point: a
     /// segment leaving a vertex of the surface does not hit its own fan.
+    #[cfg(test)]
     pub(crate) fn segment_hits(&self, a: [f64; 3], b: [f64; 3], t_min: f64) -> bool {
+        self.segment_query(a, b, [t_min, 1.0], false)
+    }
+
+    /// Whether the segment `a + t (b - a)`, `t` in `[t0, t1]`, enters the
+    /// surface: crosses a triangle against its normal (the unit normal and
+    /// the unit direction at a cosine below -1e-5). Triangles it leaves
+    /// through do not count: Blender's bone-heat visibility.
+    pub(crate) fn segment_enters(&self, a: [f64; 3], b: [f64; 3], [t0, t1]: [f64; 2]) -> bool {
+        self.segment_query(a, b, [t0, t1], true)
+    }
+
+    /// [`Bvh::segment_hits`] on `[t_min, t_max]`, only entering crossings
+    /// with `front`.
+    fn segment_query(&self, a: [f64; 3], b: [f64; 3], [t_min, t_max]: [f64; 2], front: bool) -> bool {
         if self.slim.is_empty() {
             return false;
         }
         let d = sub(b, a);
         let inv = d.map(|x| 1.0 / x);
         let meets_box = |n: &Slim| {
-            let (mut t0, mut t1) = (t_min, 1.0f64);
+            let (mut t0, mut t1) = (t_min, t_max);
             for k in 0..3 {
                 let (u, v) = ((n.lo[k] - a[k]) * inv[k], (n.hi[k] - a[k]) * inv[k]);
                 // NaN (a zero direction on a face of the box) keeps the bounds.
@@ -330,7 +345,7 @@ impl Bvh {
                 let s = node.start as usize;
                 if self.tris[s..s + node.count as usize]
                     .iter()
-                    .any(|t| segment_meets_triangle(a, d, t, t_min))
+                    .any(|t| segment_meets_triangle(a, d, t, [t_min, t_max], front))
                 {
                     return true;
                 }
@@ -623,11 +638,19 @@ fn split_at_median(order: &mut [u32], centroids: &[[f64; 3]], ext: [f64; 3]) -> 
 
 /// Whether `a + t d`, `t` in `[t_min, 1]`, meets triangle `t`
 /// (Moller and Trumbore 1997; a segment in the triangle's plane does not).
-fn segment_meets_triangle(a: [f64; 3], d: [f64; 3], t: &[[f64; 3]; 3], t_min: f64) -> bool {
+/// With `front`, only a crossing against the triangle's normal counts.
+fn segment_meets_triangle(
+    a: [f64; 3],
+    d: [f64; 3],
+    t: &[[f64; 3]; 3],
+    [t_min, t_max]: [f64; 2],
+    front: bool,
+) -> bool {
     let (e1, e2) = (sub(t[1], t[0]), sub(t[2], t[0]));
     let p = cross(d, e2);
+    // det = -d . (e1 x e2): positive when the segment runs against the normal.
     let det = dot(e1, p);
-    if det == 0.0 {
+    if det == 0.0 || (front && det <= 1e-5 * norm(cross(e1, e2)) * norm(d)) {
         return false;
     }
     let inv = 1.0 / det;
@@ -642,7 +665,7 @@ fn segment_meets_triangle(a: [f64; 3], d: [f64; 3], t: &[[f64; 3]; 3], t_min: f6
         return false;
     }
     let h = dot(e2, q) * inv;
-    (t_min..=1.0).contains(&h)
+    (t_min..=t_max).contains(&h)
 }
 
 /// Squared distance from `q` to a node's box.

@@ -14,7 +14,9 @@
 use crate::{Ctx, Failure};
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb, json};
 use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
-use reebrig::skin::bind::{BindDomain, BindError, BindMethod, SkinOptions, bind, export_skin};
+use reebrig::skin::bind::{
+    BindDomain, BindError, BindMethod, BranchBones, SkinOptions, bind, export_skin,
+};
 use std::path::PathBuf;
 
 /// Arguments of `reebrig skin`.
@@ -48,6 +50,13 @@ pub struct Args {
     /// their own (RigNet's convention); by default a joint is a bone head.
     #[arg(long)]
     pub tip_weights: bool,
+    /// The bones of a joint with several children.
+    #[arg(long, value_enum, default_value_t = BranchArg::All)]
+    pub branch_bones: BranchArg,
+    /// Separate pieces of the mesh smaller than this fraction of its
+    /// diagonal follow one joint (0: none).
+    #[arg(long, default_value_t = SkinOptions::default().piece_fraction)]
+    pub piece_fraction: f64,
     /// Proxy cells along the longest side (--domain proxy).
     #[arg(long, default_value_t = SkinOptions::default().resolution,
           value_parser = clap::value_parser!(u32).range(8..=1024))]
@@ -68,6 +77,22 @@ pub enum WeightsArg {
     Heat,
     /// Each vertex follows the nearest bone it sees, rigidly.
     Nearest,
+}
+
+/// `--branch-bones`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BranchArg {
+    /// One bone to each child.
+    All,
+    /// One bone, to the child with the largest subtree.
+    Largest,
+    /// One bone, to the child most in line with the joint's own bone if
+    /// one is, else one to each child.
+    Aligned,
+    /// One bone, to the mean of the children.
+    Mean,
+    /// One bone, to the child most in line if one is, else to the mean.
+    AlignedMean,
 }
 
 /// `--domain`.
@@ -92,6 +117,14 @@ fn options(args: &Args) -> SkinOptions {
         },
         max_influences: args.max_influences as usize,
         tip_weights: args.tip_weights,
+        branch_bones: match args.branch_bones {
+            BranchArg::All => BranchBones::All,
+            BranchArg::Largest => BranchBones::Largest,
+            BranchArg::Aligned => BranchBones::Aligned,
+            BranchArg::Mean => BranchBones::Mean,
+            BranchArg::AlignedMean => BranchBones::AlignedMean,
+        },
+        piece_fraction: args.piece_fraction,
         resolution: args.resolution,
         heat: reebrig::skin::heat::HeatWeightOptions {
             c: args.heat_c,

@@ -92,6 +92,26 @@ pub enum BindMethod {
     Nearest,
 }
 
+/// The bones of a joint with several children.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum BranchBones {
+    /// One to each child: the skeleton as drawn.
+    All,
+    /// One, to the child with the largest subtree (the spine goes on,
+    /// the limbs branch off; ties: the first child).
+    Largest,
+    /// One, to the child most in line with the bone leading to the joint
+    /// when one clearly is (cosine at least 0.7, 0.1 ahead of the next
+    /// child's); else one to each child.
+    Aligned,
+    /// One, to the mean of the children.
+    Mean,
+    /// One, to the child most in line when one is, else to the mean of
+    /// the children.
+    AlignedMean,
+}
+
 /// The surface the weights are computed on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
@@ -117,6 +137,9 @@ pub struct SkinOptions {
     /// Tips (joints without child) get a region of their own. Default:
     /// false (a joint is a bone head, as in Blender and glTF).
     pub tip_weights: bool,
+    /// The bones of a joint with several children. Default:
+    /// [`BranchBones::All`].
+    pub branch_bones: BranchBones,
     /// Proxy cells along the longest side of the bounding box. Default: 96.
     pub resolution: u32,
     /// Separate pieces of the soup whose bounding-box diagonal is below
@@ -135,6 +158,7 @@ impl Default for SkinOptions {
             domain: BindDomain::Welded,
             max_influences: 4,
             tip_weights: false,
+            branch_bones: BranchBones::All,
             resolution: 96,
             piece_fraction: 0.1,
             heat: HeatWeightOptions {
@@ -264,7 +288,7 @@ pub fn bind(
     let (domain, mut report) = build_domain(&raw, opts);
     let (dp, df, tree) = domain.surface();
     check_inside(&sk, tree, diagonal, &mut report)?;
-    let bones = bones(&sk, opts.tip_weights);
+    let bones = bones(&sk, opts.tip_weights, opts.branch_bones);
     let (domain_weights, heat) = match opts.method {
         BindMethod::Heat => bone_heat(dp, df, tree, &bones, diagonal, &opts.heat)?,
         BindMethod::Nearest => nearest_bones(dp, df, tree, &bones),
@@ -533,15 +557,27 @@ fn check_inside(
 /// The bones of the skeleton: each joint owns the segments to its
 /// children; a tip its own point with `tips` (and always when the skeleton
 /// has a single joint).
-fn bones(sk: &Skeleton, tips: bool) -> Vec<Bone> {
+fn bones(sk: &Skeleton, tips: bool, branch: BranchBones) -> Vec<Bone> {
+    let n = sk.len();
+    // Subtree sizes: the skeleton is parent-first.
+    let mut size = vec![1usize; n];
+    for i in (0..n).rev() {
+        if let Some(p) = sk.joints()[i].parent {
+            size[p.idx()] += size[i];
+        }
+    }
     let mut out = Vec::new();
     for (i, j) in sk.joints().iter().enumerate() {
         let id = JointId(i as u32);
         let children = sk.children(id);
-        for c in &children {
+        let mut ends: Vec<[f64; 3]> = children.iter().map(|&c| sk.joint(c).position).collect();
+        if children.len() > 1 {
+            ends = branch_ends(sk, id, &children, &size, branch).unwrap_or(ends);
+        }
+        for b in ends {
             out.push(Bone {
                 a: j.position,
-                b: sk.joint(*c).position,
+                b,
                 joint: id,
             });
         }
@@ -555,6 +591,62 @@ fn bones(sk: &Skeleton, tips: bool) -> Vec<Bone> {
     }
     out
 }
+
+/// The tail of the one bone of a branching joint `j` (children
+/// `children`, subtree sizes `size`) by `branch`; `None`: one bone to each
+/// child.
+fn branch_ends(
+    sk: &Skeleton,
+    j: JointId,
+    children: &[JointId],
+    size: &[usize],
+    branch: BranchBones,
+) -> Option<Vec<[f64; 3]>> {
+    let at = sk.joint(j).position;
+    let mean = || {
+        let s = children
+            .iter()
+            .fold([0.0; 3], |s, &c| vec3::add(s, sk.joint(c).position));
+        vec![vec3::scale(s, 1.0 / children.len() as f64)]
+    };
+    let largest = || {
+        let c = children.iter().copied().fold(children[0], |b, c| {
+            if size[c.idx()] > size[b.idx()] { c } else { b }
+        });
+        vec![sk.joint(c).position]
+    };
+    let dir = sk
+        .joint(j)
+        .parent
+        .map(|p| vec3::sub(at, sk.joint(p).position))
+        .filter(|d| vec3::norm(*d) > 0.0);
+    let aligned = || {
+        let d = dir?;
+        let cosine = |c: JointId| {
+            let e = vec3::sub(sk.joint(c).position, at);
+            vec3::dot(d, e) / (vec3::norm(d) * vec3::norm(e)).max(f64::MIN_POSITIVE)
+        };
+        let mut by: Vec<(f64, JointId)> = children.iter().map(|&c| (cosine(c), c)).collect();
+        by.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        // One child clearly ahead of the others: not a mirrored pair.
+        let unique = by[0].0 >= MIN_ALIGNED && by[0].0 - by[1].0 >= ALIGNED_MARGIN;
+        unique.then(|| vec![sk.joint(by[0].1).position])
+    };
+    match branch {
+        BranchBones::All => None,
+        BranchBones::Largest => Some(largest()),
+        BranchBones::Mean => Some(mean()),
+        BranchBones::Aligned => aligned(),
+        BranchBones::AlignedMean => Some(aligned().unwrap_or_else(mean)),
+    }
+}
+
+/// Least cosine between a joint's bone and a child for the child to go
+/// on the joint's chain ([`BranchBones::Aligned`]).
+const MIN_ALIGNED: f64 = 0.7;
+/// Least lead of that cosine over the next child's (twin ears or
+/// shoulders are no chain).
+const ALIGNED_MARGIN: f64 = 0.1;
 
 /// Holds every small separate piece of the soup (vertices welded at equal
 /// positions, glued by faces; box diagonal below `size`, not the largest

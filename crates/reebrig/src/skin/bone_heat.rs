@@ -24,8 +24,10 @@
 //!
 //! **Where Blender fails.** A connected piece where no vertex sees its
 //! nearest bone makes the system singular (Blender: "failed to find
-//! solution", the whole character unweighted): there every vertex takes its
-//! nearest bones, seen or not. A vertex whose weights all fall below the
+//! solution", the whole character unweighted): such a piece (a shell over
+//! another, armour over a body) is looked at alone, its vertices seeing
+//! through the other pieces; if still none sees, they take their nearest
+//! bones, seen or not. A vertex whose weights all fall below the
 //! limit keeps its raw positive weights. If the cotangent matrix is not
 //! positive definite (negative cotangents on a bad mesh), the negative
 //! cotangents are clamped to zero and the system factored again.
@@ -64,7 +66,7 @@ const MIN_DISTANCE: f64 = 1e-5;
 pub struct HeatReport {
     /// Vertices whose nearest bone is hidden (no source there).
     pub unseen: usize,
-    /// Connected pieces where no vertex saw its bone (nearest bones used).
+    /// Connected pieces where no vertex saw its bone (looked at alone).
     pub blind_pieces: usize,
     /// Vertices whose weights all fell below the limit (raw weights kept).
     pub below_limit: usize,
@@ -291,8 +293,10 @@ pub(crate) fn vertex_normals(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> Vec<
 }
 
 /// Per vertex, the bones at the least facing distance (ties within
-/// [`DISTANCE_EPSILON`]) that it sees; in a connected piece where no vertex
-/// sees one, the nearest bones seen or not.
+/// [`DISTANCE_EPSILON`]) that it sees. A connected piece where no vertex
+/// sees one (a shell over another piece, armour over a body) is looked at
+/// alone: its vertices see through the other pieces; if still none sees,
+/// they take their nearest bones, seen or not.
 fn sources(positions: &[[f64; 3]], faces: &[[u32; 3]], tree: &Bvh, bones: &[Bone]) -> Sources {
     let normals = vertex_normals(positions, faces);
     let mut in_face = vec![false; positions.len()];
@@ -301,7 +305,16 @@ fn sources(positions: &[[f64; 3]], faces: &[[u32; 3]], tree: &Bvh, bones: &[Bone
             in_face[i as usize] = true;
         }
     }
-    let found: Vec<(Vec<u32>, Vec<u32>, f64)> = (0..positions.len())
+    let sees = |tree: &Bvh, v: usize, s: u32| {
+        let (x, b) = (positions[v], &bones[s as usize]);
+        !in_face[v]
+            || !tree.segment_enters(
+                x,
+                closest_on_segment(x, b.a, b.b),
+                [RAY_MARGIN, 1.0 - RAY_MARGIN],
+            )
+    };
+    let found: Vec<(Vec<u32>, f64)> = (0..positions.len())
         .into_par_iter()
         .map(|v| {
             let x = positions[v];
@@ -313,38 +326,55 @@ fn sources(positions: &[[f64; 3]], faces: &[[u32; 3]], tree: &Bvh, bones: &[Bone
             let near: Vec<u32> = (0..bones.len() as u32)
                 .filter(|&s| d[s as usize] <= least * (1.0 + DISTANCE_EPSILON))
                 .collect();
-            let seen: Vec<u32> = near
-                .iter()
-                .copied()
-                .filter(|&s| {
-                    let b = &bones[s as usize];
-                    let q = closest_on_segment(x, b.a, b.b);
-                    !in_face[v] || !tree.segment_enters(x, q, [RAY_MARGIN, 1.0 - RAY_MARGIN])
-                })
-                .collect();
-            (near, seen, least)
+            (near, least)
         })
         .collect();
+    let mut seen: Vec<Vec<u32>> = (0..positions.len())
+        .into_par_iter()
+        .map(|v| found[v].0.iter().copied().filter(|&s| sees(tree, v, s)).collect())
+        .collect();
+    let unseen = seen.iter().filter(|s| s.is_empty()).count();
     let piece = pieces(positions.len(), faces);
     let np = piece.iter().map(|&p| p as usize + 1).max().unwrap_or(0);
     let mut lit = vec![false; np];
-    for (v, f) in found.iter().enumerate() {
-        lit[piece[v] as usize] |= !f.1.is_empty();
+    for (v, s) in seen.iter().enumerate() {
+        lit[piece[v] as usize] |= !s.is_empty();
     }
-    let unseen = found.iter().filter(|f| f.1.is_empty()).count();
-    let distance = found.iter().map(|f| f.2).collect();
-    let nearest = found.iter().map(|f| f.0.first().copied().unwrap_or(0)).collect();
-    let bones = found
-        .into_iter()
-        .enumerate()
-        .map(|(v, (near, seen, _))| if lit[piece[v] as usize] { seen } else { near })
-        .collect();
+    let blind_pieces = lit.iter().filter(|l| !**l).count();
+    if blind_pieces > 0 {
+        let mut own_faces: Vec<Vec<[u32; 3]>> = vec![Vec::new(); np];
+        for f in faces {
+            if !lit[piece[f[0] as usize] as usize] {
+                own_faces[piece[f[0] as usize] as usize].push(*f);
+            }
+        }
+        let mut members: Vec<Vec<usize>> = vec![Vec::new(); np];
+        for v in 0..positions.len() {
+            if !lit[piece[v] as usize] {
+                members[piece[v] as usize].push(v);
+            }
+        }
+        for p in (0..np).filter(|&p| !lit[p]) {
+            let own = Bvh::new(positions, &own_faces[p]);
+            for &v in &members[p] {
+                seen[v] = found[v].0.iter().copied().filter(|&s| sees(&own, v, s)).collect();
+            }
+            if members[p].iter().all(|&v| seen[v].is_empty()) {
+                for &v in &members[p] {
+                    seen[v].clone_from(&found[v].0);
+                }
+            }
+        }
+    }
     Sources {
-        bones,
-        distance,
-        nearest,
+        bones: seen,
+        distance: found.iter().map(|f| f.1).collect(),
+        nearest: found
+            .iter()
+            .map(|f| f.0.first().copied().unwrap_or(0))
+            .collect(),
         unseen,
-        blind_pieces: lit.iter().filter(|l| !**l).count(),
+        blind_pieces,
     }
 }
 

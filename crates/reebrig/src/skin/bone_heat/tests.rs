@@ -88,10 +88,10 @@ fn two_bones_share_the_joint_equally() {
     assert_eq!(at_joint, 24);
 }
 
-/// A shell around a closed ball with the bone inside the ball: no vertex
-/// of the shell sees the bone (the ball is in the way), so the shell is a
-/// blind piece (Blender's system is singular there) and takes its nearest
-/// bone; the ball's vertices see theirs.
+/// A shell around a closed ball with the bones inside the ball: no vertex
+/// of the shell sees a bone (the ball is in the way), so the shell is a
+/// blind piece (Blender's system is singular there), looked at alone: its
+/// top follows the upper bone, its bottom the lower one.
 #[test]
 fn a_piece_that_sees_no_bone_takes_its_nearest() {
     let ball = icosphere(0.5, 2);
@@ -120,8 +120,12 @@ fn a_piece_that_sees_no_bone_takes_its_nearest() {
     assert_eq!(report.unseen, shell.num_vertices());
     for (v, row) in rows.iter().enumerate() {
         assert!(!row.is_empty() && row.iter().all(|e| e.1 > 0.0 && e.1.is_finite()));
+        let w = |j: u32| row.iter().find(|e| e.0 == JointId(j)).map_or(0.0, |e| e.1);
         if p[v][2] > 0.6 {
-            assert_eq!(row, &vec![(JointId(1), row[0].1)], "vertex {v}");
+            assert!(w(1) > w(0), "vertex {v}: {row:?}");
+        }
+        if p[v][2] < -0.6 {
+            assert!(w(0) > w(1), "vertex {v}: {row:?}");
         }
     }
 }

@@ -51,7 +51,7 @@ pub struct Args {
     #[arg(long)]
     pub tip_weights: bool,
     /// The bones of a joint with several children.
-    #[arg(long, value_enum, default_value_t = BranchArg::All)]
+    #[arg(long, value_enum, default_value_t = BranchArg::Aligned)]
     pub branch_bones: BranchArg,
     /// Separate pieces of the mesh smaller than this fraction of its
     /// diagonal follow one joint (0: none).
@@ -86,13 +86,11 @@ pub enum BranchArg {
     All,
     /// One bone, to the child with the largest subtree.
     Largest,
-    /// One bone, to the child most in line with the joint's own bone if
-    /// one is, else one to each child.
+    /// One bone, to the child most in line with the joint's own bone (at
+    /// the root: the largest subtree).
     Aligned,
     /// One bone, to the mean of the children.
     Mean,
-    /// One bone, to the child most in line if one is, else to the mean.
-    AlignedMean,
 }
 
 /// `--domain`.
@@ -122,7 +120,6 @@ fn options(args: &Args) -> SkinOptions {
             BranchArg::Largest => BranchBones::Largest,
             BranchArg::Aligned => BranchBones::Aligned,
             BranchArg::Mean => BranchBones::Mean,
-            BranchArg::AlignedMean => BranchBones::AlignedMean,
         },
         piece_fraction: args.piece_fraction,
         resolution: args.resolution,

@@ -102,14 +102,14 @@ pub enum BranchBones {
     /// the limbs branch off; ties: the first child).
     Largest,
     /// One, to the child most in line with the bone leading to the joint
-    /// when one clearly is (cosine at least 0.7, 0.1 ahead of the next
-    /// child's); else one to each child.
+    /// (the chain goes on, the branches leave it; at the root: the largest
+    /// subtree). An artist's armature has one bone per joint, its tail on
+    /// one child: on the 41 artist characters this choice brings the mean
+    /// L1 from 0.370 (one bone to each child) to 0.317, the median from
+    /// 0.268 to 0.210.
     Aligned,
     /// One, to the mean of the children.
     Mean,
-    /// One, to the child most in line when one is, else to the mean of
-    /// the children.
-    AlignedMean,
 }
 
 /// The surface the weights are computed on.
@@ -138,16 +138,18 @@ pub struct SkinOptions {
     /// false (a joint is a bone head, as in Blender and glTF).
     pub tip_weights: bool,
     /// The bones of a joint with several children. Default:
-    /// [`BranchBones::All`].
+    /// [`BranchBones::Aligned`].
     pub branch_bones: BranchBones,
     /// Proxy cells along the longest side of the bounding box. Default: 96.
     pub resolution: u32,
     /// Separate pieces of the soup whose bounding-box diagonal is below
-    /// this fraction of the mesh's follow one joint. Default: 0.1.
+    /// this fraction of the mesh's follow one joint (0: none). Default:
+    /// 0.05 (on the 41 artist characters L1 0.317 as with none, 0.1: 0.323).
     pub piece_fraction: f64,
     /// The heat solve's constant and threshold. Default: c 1 and threshold
-    /// 0.05 (Blender's `WEIGHT_LIMIT_START`; on the 41 artist characters
-    /// 0.05 against 0.01: precision 76 % against 68 %, L1 0.50 against 0.52).
+    /// 0.05, Blender's `C_WEIGHT` and `WEIGHT_LIMIT_START` (on the 41
+    /// artist characters, L1 0.370 against 0.404 for c 2, 0.391 for c 0.5,
+    /// 0.381 for threshold 0.1).
     pub heat: HeatWeightOptions,
 }
 
@@ -158,9 +160,9 @@ impl Default for SkinOptions {
             domain: BindDomain::Welded,
             max_influences: 4,
             tip_weights: false,
-            branch_bones: BranchBones::All,
+            branch_bones: BranchBones::Aligned,
             resolution: 96,
-            piece_fraction: 0.1,
+            piece_fraction: 0.05,
             heat: HeatWeightOptions {
                 threshold: 0.05,
                 ..HeatWeightOptions::default()
@@ -299,9 +301,16 @@ pub fn bind(
     let mut rows: Vec<Vec<(JointId, f64)>> = match &domain {
         Domain::Proxy(p) => positions
             .par_iter()
-            .map_init(|| None, |hint, &x| weights_near(p, &domain_weights, x, hint))
+            .map_init(
+                || None,
+                |hint, &x| weights_near(p, &domain_weights, x, hint),
+            )
             .collect(),
-        Domain::Welded(w) => w.of.iter().map(|&i| domain_weights[i as usize].clone()).collect(),
+        Domain::Welded(w) => {
+            w.of.iter()
+                .map(|&i| domain_weights[i as usize].clone())
+                .collect()
+        }
     };
     report.rigid_pieces = hold_pieces(&raw, &mut rows, diagonal * opts.piece_fraction);
     let k = opts.max_influences.max(1);
@@ -476,10 +485,12 @@ fn weld(raw: &RawMesh) -> Welded {
         .positions
         .iter()
         .map(|p| {
-            *first.entry(p.map(|c| (c + 0.0).to_bits())).or_insert_with(|| {
-                positions.push(*p);
-                positions.len() as u32 - 1
-            })
+            *first
+                .entry(p.map(|c| (c + 0.0).to_bits()))
+                .or_insert_with(|| {
+                    positions.push(*p);
+                    positions.len() as u32 - 1
+                })
         })
         .collect();
     let faces: Vec<[u32; 3]> = raw
@@ -620,33 +631,27 @@ fn branch_ends(
         .parent
         .map(|p| vec3::sub(at, sk.joint(p).position))
         .filter(|d| vec3::norm(*d) > 0.0);
-    let aligned = || {
-        let d = dir?;
-        let cosine = |c: JointId| {
-            let e = vec3::sub(sk.joint(c).position, at);
-            vec3::dot(d, e) / (vec3::norm(d) * vec3::norm(e)).max(f64::MIN_POSITIVE)
+    let aligned =
+        || {
+            let Some(d) = dir else {
+                return largest();
+            };
+            let cosine = |c: JointId| {
+                let e = vec3::sub(sk.joint(c).position, at);
+                vec3::dot(d, e) / (vec3::norm(d) * vec3::norm(e)).max(f64::MIN_POSITIVE)
+            };
+            let best = children.iter().copied().fold(children[0], |b, c| {
+                if cosine(c) > cosine(b) { c } else { b }
+            });
+            vec![sk.joint(best).position]
         };
-        let mut by: Vec<(f64, JointId)> = children.iter().map(|&c| (cosine(c), c)).collect();
-        by.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        // One child clearly ahead of the others: not a mirrored pair.
-        let unique = by[0].0 >= MIN_ALIGNED && by[0].0 - by[1].0 >= ALIGNED_MARGIN;
-        unique.then(|| vec![sk.joint(by[0].1).position])
-    };
     match branch {
         BranchBones::All => None,
         BranchBones::Largest => Some(largest()),
         BranchBones::Mean => Some(mean()),
-        BranchBones::Aligned => aligned(),
-        BranchBones::AlignedMean => Some(aligned().unwrap_or_else(mean)),
+        BranchBones::Aligned => Some(aligned()),
     }
 }
-
-/// Least cosine between a joint's bone and a child for the child to go
-/// on the joint's chain ([`BranchBones::Aligned`]).
-const MIN_ALIGNED: f64 = 0.7;
-/// Least lead of that cosine over the next child's (twin ears or
-/// shoulders are no chain).
-const ALIGNED_MARGIN: f64 = 0.1;
 
 /// Holds every small separate piece of the soup (vertices welded at equal
 /// positions, glued by faces; box diagonal below `size`, not the largest

@@ -203,13 +203,12 @@ fn vertex_row(
     x: impl Fn(usize) -> f64,
 ) -> (Vec<(JointId, f64)>, bool) {
     let mut row: Vec<(JointId, f64)> = Vec::new();
-    let add = |row: &mut Vec<(JointId, f64)>, j: JointId, w: f64| match row
-        .iter_mut()
-        .find(|e| e.0 == j)
-    {
-        Some(e) => e.1 += w,
-        None => row.push((j, w)),
-    };
+    let add =
+        |row: &mut Vec<(JointId, f64)>, j: JointId, w: f64| match row.iter_mut().find(|e| e.0 == j)
+        {
+            Some(e) => e.1 += w,
+            None => row.push((j, w)),
+        };
     for (s, bone) in bones.iter().enumerate() {
         let w = limit_weight(x(s), threshold);
         if w > 0.0 {
@@ -331,7 +330,14 @@ fn sources(positions: &[[f64; 3]], faces: &[[u32; 3]], tree: &Bvh, bones: &[Bone
         .collect();
     let mut seen: Vec<Vec<u32>> = (0..positions.len())
         .into_par_iter()
-        .map(|v| found[v].0.iter().copied().filter(|&s| sees(tree, v, s)).collect())
+        .map(|v| {
+            found[v]
+                .0
+                .iter()
+                .copied()
+                .filter(|&s| sees(tree, v, s))
+                .collect()
+        })
         .collect();
     let unseen = seen.iter().filter(|s| s.is_empty()).count();
     let piece = pieces(positions.len(), faces);
@@ -357,7 +363,12 @@ fn sources(positions: &[[f64; 3]], faces: &[[u32; 3]], tree: &Bvh, bones: &[Bone
         for p in (0..np).filter(|&p| !lit[p]) {
             let own = Bvh::new(positions, &own_faces[p]);
             for &v in &members[p] {
-                seen[v] = found[v].0.iter().copied().filter(|&s| sees(&own, v, s)).collect();
+                seen[v] = found[v]
+                    .0
+                    .iter()
+                    .copied()
+                    .filter(|&s| sees(&own, v, s))
+                    .collect();
             }
             if members[p].iter().all(|&v| seen[v].is_empty()) {
                 for &v in &members[p] {
@@ -438,8 +449,7 @@ fn laplacian(positions: &[[f64; 3]], faces: &[[u32; 3]]) -> (Vec<[u32; 2]>, Vec<
                 area[f[k] as usize] += if k == o { a } else { 0.5 * a };
             }
         } else {
-            let l2: [f64; 3] =
-                std::array::from_fn(|k| {
+            let l2: [f64; 3] = std::array::from_fn(|k| {
                 let e = vec3::sub(v[(k + 1) % 3], v[(k + 2) % 3]);
                 vec3::dot(e, e)
             });

@@ -317,7 +317,13 @@ impl Bvh {
 
     /// [`Bvh::segment_hits`] on `[t_min, t_max]`, only entering crossings
     /// with `front`.
-    fn segment_query(&self, a: [f64; 3], b: [f64; 3], [t_min, t_max]: [f64; 2], front: bool) -> bool {
+    fn segment_query(
+        &self,
+        a: [f64; 3],
+        b: [f64; 3],
+        [t_min, t_max]: [f64; 2],
+        front: bool,
+    ) -> bool {
         if self.slim.is_empty() {
             return false;
         }

@@ -249,3 +249,36 @@ fn a_skeleton_in_other_units_or_elsewhere_is_refused() {
         }))
     ));
 }
+
+/// A branching joint owns one bone with `Aligned`: to the child that goes
+/// on its chain, at the root to the largest subtree; one to each child
+/// with `All`; tips own none.
+#[test]
+fn a_branching_joint_owns_the_bone_of_its_chain() {
+    let sk = Skeleton::new(vec![
+        Joint::new("root", [0.0, 0.0, 0.0], None),
+        Joint::new("spine", [0.0, 1.0, 0.0], Some(JointId(0))),
+        Joint::new("tail", [0.0, -1.0, 0.0], Some(JointId(0))),
+        Joint::new("neck", [0.0, 2.0, 0.1], Some(JointId(1))),
+        Joint::new("arm", [1.0, 1.2, 0.0], Some(JointId(1))),
+    ])
+    .unwrap();
+    let of = |bones: &[Bone], j: u32| -> Vec<[f64; 3]> {
+        bones
+            .iter()
+            .filter(|b| b.joint == JointId(j))
+            .map(|b| b.b)
+            .collect()
+    };
+    let aligned = bones(&sk, false, BranchBones::Aligned);
+    assert_eq!(of(&aligned, 0), vec![[0.0, 1.0, 0.0]]);
+    assert_eq!(of(&aligned, 1), vec![[0.0, 2.0, 0.1]]);
+    assert!(of(&aligned, 2).is_empty() && of(&aligned, 3).is_empty());
+    let all = bones(&sk, false, BranchBones::All);
+    assert_eq!(of(&all, 0).len(), 2);
+    assert_eq!(of(&all, 1).len(), 2);
+    let mean = bones(&sk, false, BranchBones::Mean);
+    let m = of(&mean, 1);
+    assert!(m.len() == 1 && vec3::dist(m[0], [0.5, 1.6, 0.05]) < 1e-12, "{m:?}");
+    assert_eq!(of(&bones(&sk, false, BranchBones::Largest), 1).len(), 1);
+}

@@ -28,7 +28,11 @@ fn mixed_areas_sum_to_twice_the_area_and_rows_to_zero() {
     }
     let g = plane_grid(6, 5);
     let (edges, cot, _) = laplacian(g.positions(), g.faces());
-    let x: Vec<f64> = g.positions().iter().map(|p| 2.0 * p[0] - 3.0 * p[1]).collect();
+    let x: Vec<f64> = g
+        .positions()
+        .iter()
+        .map(|p| 2.0 * p[0] - 3.0 * p[1])
+        .collect();
     let mut kx = vec![0.0; x.len()];
     for (e, &[a, b]) in edges.iter().enumerate() {
         let d = cot[e] * (x[a as usize] - x[b as usize]);
@@ -114,8 +118,15 @@ fn a_piece_that_sees_no_bone_takes_its_nearest() {
             joint: JointId(1),
         },
     ];
-    let (rows, report) =
-        bone_heat(&p, &f, &tree, &bones, diag(&p), &HeatWeightOptions::default()).unwrap();
+    let (rows, report) = bone_heat(
+        &p,
+        &f,
+        &tree,
+        &bones,
+        diag(&p),
+        &HeatWeightOptions::default(),
+    )
+    .unwrap();
     assert_eq!(report.blind_pieces, 1);
     assert_eq!(report.unseen, shell.num_vertices());
     for (v, row) in rows.iter().enumerate() {

@@ -316,7 +316,7 @@ pub fn bind(
     let k = opts.max_influences.max(1);
     let weights = rows
         .into_iter()
-        .map(|row| finish_row(row, k, &rig_of))
+        .map(|row| finish_row(row, k, &rig_of, rig.names()))
         .collect();
     Ok(Bound { weights, report })
 }
@@ -620,31 +620,35 @@ fn branch_ends(
             .fold([0.0; 3], |s, &c| vec3::add(s, sk.joint(c).position));
         vec![vec3::scale(s, 1.0 / children.len() as f64)]
     };
-    let largest = || {
+    // The child of the highest score; ties by name, whatever the order of
+    // the joints.
+    let best = |score: &dyn Fn(JointId) -> f64| {
+        let name = |c: JointId| sk.joint(c).name.as_str();
         let c = children.iter().copied().fold(children[0], |b, c| {
-            if size[c.idx()] > size[b.idx()] { c } else { b }
+            let (sc, sb) = (score(c), score(b));
+            if sc > sb || (sc == sb && name(c) < name(b)) {
+                c
+            } else {
+                b
+            }
         });
         vec![sk.joint(c).position]
     };
+    let largest = || best(&|c: JointId| size[c.idx()] as f64);
     let dir = sk
         .joint(j)
         .parent
         .map(|p| vec3::sub(at, sk.joint(p).position))
         .filter(|d| vec3::norm(*d) > 0.0);
-    let aligned =
-        || {
-            let Some(d) = dir else {
-                return largest();
-            };
-            let cosine = |c: JointId| {
-                let e = vec3::sub(sk.joint(c).position, at);
-                vec3::dot(d, e) / (vec3::norm(d) * vec3::norm(e)).max(f64::MIN_POSITIVE)
-            };
-            let best = children.iter().copied().fold(children[0], |b, c| {
-                if cosine(c) > cosine(b) { c } else { b }
-            });
-            vec![sk.joint(best).position]
+    let aligned = || {
+        let Some(d) = dir else {
+            return largest();
         };
+        best(&|c: JointId| {
+            let e = vec3::sub(sk.joint(c).position, at);
+            vec3::dot(d, e) / (vec3::norm(d) * vec3::norm(e)).max(f64::MIN_POSITIVE)
+        })
+    };
     match branch {
         BranchBones::All => None,
         BranchBones::Largest => Some(largest()),
@@ -732,14 +736,21 @@ fn soup_pieces(raw: &RawMesh) -> Vec<u32> {
         .collect()
 }
 
-/// The `k` largest weights of a row (ties by joint), renormalized, in the
-/// rig's joint indices, sorted by joint.
-fn finish_row(mut row: Vec<(JointId, f64)>, k: usize, rig_of: &[u32]) -> WeightRow {
+/// The `k` largest weights of a row (ties by joint name, whatever the
+/// order of the joints), renormalized, in the rig's joint indices
+/// (`rig_of`, names `names`), sorted by joint.
+fn finish_row(
+    mut row: Vec<(JointId, f64)>,
+    k: usize,
+    rig_of: &[u32],
+    names: &[String],
+) -> WeightRow {
     row.retain(|e| e.1 > 0.0 && e.1.is_finite());
     if row.is_empty() {
         row.push((JointId(0), 1.0));
     }
-    row.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let name = |j: JointId| &names[rig_of[j.idx()] as usize];
+    row.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| name(a.0).cmp(name(b.0))));
     row.truncate(k);
     let total: f64 = row.iter().map(|e| e.1).sum();
     let mut out: WeightRow = row

@@ -279,6 +279,9 @@ fn a_branching_joint_owns_the_bone_of_its_chain() {
     assert_eq!(of(&all, 1).len(), 2);
     let mean = bones(&sk, false, BranchBones::Mean);
     let m = of(&mean, 1);
-    assert!(m.len() == 1 && vec3::dist(m[0], [0.5, 1.6, 0.05]) < 1e-12, "{m:?}");
+    assert!(
+        m.len() == 1 && vec3::dist(m[0], [0.5, 1.6, 0.05]) < 1e-12,
+        "{m:?}"
+    );
     assert_eq!(of(&bones(&sk, false, BranchBones::Largest), 1).len(), 1);
 }

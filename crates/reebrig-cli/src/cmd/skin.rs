@@ -127,7 +127,6 @@ fn options(args: &Args) -> SkinOptions {
             c: args.heat_c,
             threshold: args.heat_threshold,
         },
-        ..SkinOptions::default()
     }
 }
 

@@ -449,7 +449,7 @@ pub fn export_skin(
 /// The surface the weights are computed on.
 enum Domain {
     /// The watertight proxy (weights transferred by closest point).
-    Proxy(Proxy),
+    Proxy(Box<Proxy>),
     /// The soup with vertices at equal positions welded.
     Welded(Welded),
 }
@@ -524,7 +524,7 @@ fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
                 resolution: p.resolution,
                 ..BindReport::default()
             };
-            return (Domain::Proxy(p), report);
+            return (Domain::Proxy(Box::new(p)), report);
         }
     }
     let w = weld(raw);

@@ -54,6 +54,9 @@ pub struct Bone {
     pub joint: JointId,
 }
 
+/// Per vertex, `(joint, weight)` pairs.
+pub(crate) type Rows = Vec<Vec<(JointId, f64)>>;
+
 /// Bones within this relative distance of the nearest tie with it.
 const DISTANCE_EPSILON: f64 = 1e-4;
 /// Visibility segments start and end this fraction from their ends.
@@ -103,7 +106,7 @@ pub(crate) fn bone_heat(
     bones: &[Bone],
     diagonal: f64,
     opts: &HeatWeightOptions,
-) -> Result<(Vec<Vec<(JointId, f64)>>, HeatReport), HeatError> {
+) -> Result<(Rows, HeatReport), HeatError> {
     let n = positions.len();
     if bones.is_empty() {
         return Err(HeatError::Length {
@@ -160,7 +163,7 @@ pub(crate) fn nearest_bones(
     faces: &[[u32; 3]],
     tree: &Bvh,
     bones: &[Bone],
-) -> (Vec<Vec<(JointId, f64)>>, HeatReport) {
+) -> (Rows, HeatReport) {
     let src = sources(positions, faces, tree, bones);
     let rows = (0..positions.len())
         .map(|v| {

@@ -72,7 +72,7 @@ fn skin_keeps_the_joints_and_weights_every_vertex() {
         );
     }
     let js = read_json(&d.join("out.json"));
-    assert_eq!(js["skin"]["domain"], "proxy");
+    assert_eq!(js["skin"]["domain"], "welded");
     // The GLB's skeleton, read back as a skeleton file: same joints, same order.
     let glb = read_skeleton(&d.join("out.glb"), None).unwrap();
     assert_eq!(glb.names(), rig.names());

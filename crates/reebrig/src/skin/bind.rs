@@ -148,8 +148,8 @@ pub struct SkinOptions {
     pub piece_fraction: f64,
     /// The heat solve's constant and threshold. Default: c 1 and threshold
     /// 0.05, Blender's `C_WEIGHT` and `WEIGHT_LIMIT_START` (on the 41
-    /// artist characters, L1 0.370 against 0.404 for c 2, 0.391 for c 0.5,
-    /// 0.381 for threshold 0.1).
+    /// artist characters with one bone per child, L1 0.370 against 0.404
+    /// for c 2, 0.391 for c 0.5, 0.381 for threshold 0.1).
     pub heat: HeatWeightOptions,
 }
 

@@ -718,22 +718,7 @@ fn soup_pieces(raw: &RawMesh) -> Vec<u32> {
         let r = *first.entry(key).or_insert(v as u32);
         uf.union(r, v as u32);
     }
-    for t in &raw.faces {
-        uf.union(t[0], t[1]);
-        uf.union(t[0], t[2]);
-    }
-    let mut id = vec![u32::MAX; n];
-    let mut next = 0;
-    (0..n as u32)
-        .map(|v| {
-            let r = uf.find(v) as usize;
-            if id[r] == u32::MAX {
-                id[r] = next;
-                next += 1;
-            }
-            id[r]
-        })
-        .collect()
+    super::bone_heat::glued_pieces(uf, &raw.faces)
 }
 
 /// The `k` largest weights of a row (ties by joint name, whatever the

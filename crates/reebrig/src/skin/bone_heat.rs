@@ -395,11 +395,17 @@ fn sources(positions: &[[f64; 3]], faces: &[[u32; 3]], tree: &Bvh, bones: &[Bone
 /// The connected piece of every vertex (by the triangles), numbered in
 /// order of first vertex.
 fn pieces(n: usize, faces: &[[u32; 3]]) -> Vec<u32> {
-    let mut uf = crate::union_find::UnionFind::new(n);
+    glued_pieces(crate::union_find::UnionFind::new(n), faces)
+}
+
+/// The pieces of `uf` (vertices already joined) once `faces` glue their
+/// corners, numbered in order of first vertex.
+pub(crate) fn glued_pieces(mut uf: crate::union_find::UnionFind, faces: &[[u32; 3]]) -> Vec<u32> {
     for t in faces {
         uf.union(t[0], t[1]);
         uf.union(t[0], t[2]);
     }
+    let n = uf.len();
     let mut id = vec![u32::MAX; n];
     let mut next = 0;
     (0..n as u32)

@@ -1,6 +1,15 @@
 use super::*;
 use crate::shapes::{icosphere, open_cylinder, plane_grid};
 
+/// Two bones along z: joint 0 from `z[0]` to `z[1]`, joint 1 on to `z[2]`.
+fn two_bones(z: [f64; 3]) -> [Bone; 2] {
+    [0, 1].map(|k| Bone {
+        a: [0.0, 0.0, z[k]],
+        b: [0.0, 0.0, z[k + 1]],
+        joint: JointId(k as u32),
+    })
+}
+
 fn diag(p: &[[f64; 3]]) -> f64 {
     let (lo, hi) = crate::mesh::bounding_box(p).unwrap();
     vec3::dist(lo, hi)
@@ -56,18 +65,7 @@ fn two_bones_share_the_joint_equally() {
     let m = open_cylinder(0.2, 1.2, 24, 24);
     let (p, f) = (m.positions(), m.faces());
     let tree = Bvh::new(p, f);
-    let bones = [
-        Bone {
-            a: [0.0, 0.0, 0.0],
-            b: [0.0, 0.0, 0.6],
-            joint: JointId(0),
-        },
-        Bone {
-            a: [0.0, 0.0, 0.6],
-            b: [0.0, 0.0, 1.2],
-            joint: JointId(1),
-        },
-    ];
+    let bones = two_bones([0.0, 0.6, 1.2]);
     let (rows, report) =
         bone_heat(p, f, &tree, &bones, diag(p), &HeatWeightOptions::default()).unwrap();
     assert_eq!(report.unseen, 0);
@@ -106,18 +104,7 @@ fn a_piece_that_sees_no_bone_takes_its_nearest() {
     p.extend_from_slice(shell.positions());
     f.extend(shell.faces().iter().map(|t| t.map(|i| i + off)));
     let tree = Bvh::new(&p, &f);
-    let bones = [
-        Bone {
-            a: [0.0, 0.0, -0.2],
-            b: [0.0, 0.0, 0.0],
-            joint: JointId(0),
-        },
-        Bone {
-            a: [0.0, 0.0, 0.0],
-            b: [0.0, 0.0, 0.2],
-            joint: JointId(1),
-        },
-    ];
+    let bones = two_bones([-0.2, 0.0, 0.2]);
     let (rows, report) = bone_heat(
         &p,
         &f,

@@ -14,7 +14,9 @@
 use crate::{Ctx, Failure};
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb, json};
 use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
-use reebrig::skin::bind::{BindDomain, BindError, BindMethod, SkinOptions, bind, export_skin};
+use reebrig::skin::bind::{
+    BindDomain, BindError, BindMethod, BranchBones, SkinOptions, bind, export_skin,
+};
 use std::path::PathBuf;
 
 /// Arguments of `reebrig skin`.
@@ -39,7 +41,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = WeightsArg::Heat)]
     pub weights: WeightsArg,
     /// Where they are computed.
-    #[arg(long, value_enum, default_value_t = DomainArg::Proxy)]
+    #[arg(long, value_enum, default_value_t = DomainArg::Welded)]
     pub domain: DomainArg,
     /// Most joints per vertex (glTF's JOINTS_0 holds 4).
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=4))]
@@ -48,14 +50,22 @@ pub struct Args {
     /// their own (RigNet's convention); by default a joint is a bone head.
     #[arg(long)]
     pub tip_weights: bool,
+    /// The bones of a joint with several children.
+    #[arg(long, value_enum, default_value_t = BranchArg::Aligned)]
+    pub branch_bones: BranchArg,
+    /// Separate pieces of the mesh smaller than this fraction of its
+    /// diagonal follow one joint (0: none).
+    #[arg(long, default_value_t = SkinOptions::default().piece_fraction)]
+    pub piece_fraction: f64,
     /// Proxy cells along the longest side (--domain proxy).
     #[arg(long, default_value_t = SkinOptions::default().resolution,
           value_parser = clap::value_parser!(u32).range(8..=1024))]
     pub resolution: u32,
-    /// Heat weights below this are dropped before normalizing.
+    /// Heat weights below half of this are dropped, those up to it ramped
+    /// down (Blender's 0.05), per bone, before normalizing.
     #[arg(long, default_value_t = SkinOptions::default().heat.threshold)]
     pub heat_threshold: f64,
-    /// The heat constant c of H = c / d^2 (Pinocchio's 1).
+    /// The heat constant c of H = c / d^2 (Blender's and Pinocchio's 1).
     #[arg(long, default_value_t = SkinOptions::default().heat.c)]
     pub heat_c: f64,
 }
@@ -69,12 +79,26 @@ pub enum WeightsArg {
     Nearest,
 }
 
+/// `--branch-bones`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BranchArg {
+    /// One bone to each child.
+    All,
+    /// One bone, to the child with the largest subtree.
+    Largest,
+    /// One bone, to the child most in line with the joint's own bone (at
+    /// the root: the largest subtree).
+    Aligned,
+    /// One bone, to the mean of the children.
+    Mean,
+}
+
 /// `--domain`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum DomainArg {
-    /// A watertight proxy of the asset (fast, any soup).
+    /// A watertight proxy of the asset (any soup; weights transferred back).
     Proxy,
-    /// The welded mesh itself, at full resolution.
+    /// The mesh itself with vertices at equal positions welded.
     Welded,
 }
 
@@ -91,12 +115,18 @@ fn options(args: &Args) -> SkinOptions {
         },
         max_influences: args.max_influences as usize,
         tip_weights: args.tip_weights,
+        branch_bones: match args.branch_bones {
+            BranchArg::All => BranchBones::All,
+            BranchArg::Largest => BranchBones::Largest,
+            BranchArg::Aligned => BranchBones::Aligned,
+            BranchArg::Mean => BranchBones::Mean,
+        },
+        piece_fraction: args.piece_fraction,
         resolution: args.resolution,
         heat: reebrig::skin::heat::HeatWeightOptions {
             c: args.heat_c,
             threshold: args.heat_threshold,
         },
-        ..SkinOptions::default()
     }
 }
 

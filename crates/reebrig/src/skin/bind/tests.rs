@@ -250,42 +250,38 @@ fn a_skeleton_in_other_units_or_elsewhere_is_refused() {
     ));
 }
 
-/// `n` points spread over the cube `[lo, hi]^3` by an additive
-/// recurrence (the fractional parts of `k` times irrational steps).
-fn points(n: usize, lo: f64, hi: f64) -> Vec<[f64; 3]> {
-    let steps = [
-        0.754_877_666_246_692_7,
-        0.569_840_290_998_053_3,
-        0.438_289_146_357_443_1,
-    ];
-    (1..=n)
-        .map(|k| steps.map(|a| lo + (hi - lo) * (k as f64 * a * 7.3).fract()))
-        .collect()
-}
-
-/// A segment whose ends are on the two sides of a closed surface crosses
-/// it; a short one deep inside does not.
+/// A branching joint owns one bone with `Aligned`: to the child that goes
+/// on its chain, at the root to the largest subtree; one to each child
+/// with `All`; tips own none.
 #[test]
-fn segments_crossing_a_closed_surface_hit_it() {
-    let m = icosphere(1.0, 3);
-    let tree = Bvh::new(m.positions(), m.faces());
-    let pts = points(400, -1.6, 1.6);
-    let mut crossings = 0;
-    for w in pts.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let (ia, ib) = (vec3::norm(a) < 0.99, vec3::norm(b) < 0.99);
-        let (oa, ob) = (vec3::norm(a) > 1.01, vec3::norm(b) > 1.01);
-        if (ia && ob) || (oa && ib) {
-            assert!(tree.segment_hits(a, b, 0.0), "{a:?} {b:?}");
-            crossings += 1;
-        }
-        if vec3::norm(a) < 0.4 && vec3::norm(b) < 0.4 {
-            assert!(!tree.segment_hits(a, b, 0.0));
-        }
-    }
-    assert!(crossings > 50);
-    // From a vertex inward: its own fan is skipped.
-    let v = m.positions()[0];
-    assert!(!tree.segment_hits(v, vec3::scale(v, 0.1), T_MIN));
-    assert!(tree.segment_hits(v, vec3::scale(v, -1.0), T_MIN));
+fn a_branching_joint_owns_the_bone_of_its_chain() {
+    let sk = Skeleton::new(vec![
+        Joint::new("root", [0.0, 0.0, 0.0], None),
+        Joint::new("spine", [0.0, 1.0, 0.0], Some(JointId(0))),
+        Joint::new("tail", [0.0, -1.0, 0.0], Some(JointId(0))),
+        Joint::new("neck", [0.0, 2.0, 0.1], Some(JointId(1))),
+        Joint::new("arm", [1.0, 1.2, 0.0], Some(JointId(1))),
+    ])
+    .unwrap();
+    let of = |bones: &[Bone], j: u32| -> Vec<[f64; 3]> {
+        bones
+            .iter()
+            .filter(|b| b.joint == JointId(j))
+            .map(|b| b.b)
+            .collect()
+    };
+    let aligned = bones(&sk, false, BranchBones::Aligned);
+    assert_eq!(of(&aligned, 0), vec![[0.0, 1.0, 0.0]]);
+    assert_eq!(of(&aligned, 1), vec![[0.0, 2.0, 0.1]]);
+    assert!(of(&aligned, 2).is_empty() && of(&aligned, 3).is_empty());
+    let all = bones(&sk, false, BranchBones::All);
+    assert_eq!(of(&all, 0).len(), 2);
+    assert_eq!(of(&all, 1).len(), 2);
+    let mean = bones(&sk, false, BranchBones::Mean);
+    let m = of(&mean, 1);
+    assert!(
+        m.len() == 1 && vec3::dist(m[0], [0.5, 1.6, 0.05]) < 1e-12,
+        "{m:?}"
+    );
+    assert_eq!(of(&bones(&sk, false, BranchBones::Largest), 1).len(), 1);
 }

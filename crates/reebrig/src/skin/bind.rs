@@ -13,7 +13,7 @@
 //!
 //! **Method** (bone heat, Baran and Popovic 2007, "Automatic rigging and
 //! animation of 3D characters", formulated exactly as Blender's "With
-//! Automatic Weights": [`super::bone_heat`]):
+//! Automatic Weights": `bone_heat.rs`):
 //! 1. the domain: by default the soup welded exactly (vertices at equal
 //!    positions become one, as Blender's Merge by Distance; on a triangle
 //!    soup every corner is its own vertex and heat cannot cross edges); or

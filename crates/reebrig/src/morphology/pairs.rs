@@ -134,43 +134,41 @@ struct Branch {
     reach: f64,
 }
 
-/// The best pair of limbs at node `n`: the two branches that pair (see the
-/// module doc) whose shorter reach is the longest.
-fn best_pair(
-    input: &MorphologyInput<'_>,
-    tree: &Tree,
-    head: usize,
-    n: usize,
-) -> Option<(f64, [Branch; 2])> {
-    let at = |m: usize| centre(input, m);
-    let branches: Vec<Branch> = tree.children[n]
+/// The subtrees hanging from node `n`, each with its leaf farthest from
+/// `n` (ties: the smaller node id) and that distance; `at` holds the
+/// nodes' centres.
+fn branches(tree: &Tree, at: &[[f64; 3]], n: usize) -> Vec<Branch> {
+    tree.children[n]
         .iter()
         .map(|&(child, arc)| {
             let mut leaves = Vec::new();
             tree.leaves(child, &mut leaves);
+            let d = |m: usize| vec3::dist(at[n], at[m]);
             let far = leaves
                 .into_iter()
-                .max_by(|&x, &y| {
-                    vec3::dist(at(n), at(x))
-                        .total_cmp(&vec3::dist(at(n), at(y)))
-                        .then(y.cmp(&x))
-                })
+                .max_by(|&x, &y| d(x).total_cmp(&d(y)).then(y.cmp(&x)))
                 .unwrap_or(child);
             Branch {
                 arc,
                 child,
                 far,
-                reach: vec3::dist(at(n), at(far)),
+                reach: d(far),
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The best pair of limbs at node `n`: the two branches that pair (see the
+/// module doc) whose shorter reach is the longest.
+fn best_pair(tree: &Tree, at: &[[f64; 3]], head: usize, n: usize) -> Option<(f64, [Branch; 2])> {
+    let branches = branches(tree, at, n);
     let alike = |x: f64, y: f64, tol: f64| (x - y).abs() <= tol * x.max(y);
     let mut best: Option<(f64, [Branch; 2])> = None;
     for (i, x) in branches.iter().enumerate() {
         for y in &branches[i + 1..] {
             let (hx, hy) = (
-                vec3::dist(at(head), at(x.far)),
-                vec3::dist(at(head), at(y.far)),
+                vec3::dist(at[head], at[x.far]),
+                vec3::dist(at[head], at[y.far]),
             );
             let score = x.reach.min(y.reach);
             if score > 0.0
@@ -196,8 +194,11 @@ pub(super) fn pairs_by_geometry(
         return None;
     }
     let tree = Tree::new(input, head);
-    let best: Vec<(usize, f64, [Branch; 2])> = (0..input.simplified.nodes.len())
-        .filter_map(|n| best_pair(input, &tree, head, n).map(|(s, b)| (n, s, b)))
+    let at: Vec<[f64; 3]> = (0..input.simplified.nodes.len())
+        .map(|n| centre(input, n))
+        .collect();
+    let best: Vec<(usize, f64, [Branch; 2])> = (0..at.len())
+        .filter_map(|n| best_pair(&tree, &at, head, n).map(|(s, b)| (n, s, b)))
         .collect();
     // Shoulders `e` above pelvis `b`, off both of the shoulders' limbs.
     let mut frame: Option<(f64, usize, usize)> = None;
@@ -217,21 +218,11 @@ pub(super) fn pairs_by_geometry(
     let (nb, _, lb) = best[j];
     let (mut nodes, mut arcs) = tree.path_to(nb);
     // The tail: the farthest-reaching other subtree of the pelvis.
-    let tail = tree.children[nb]
-        .iter()
-        .filter(|&&(_, arc)| arc != lb[0].arc && arc != lb[1].arc)
-        .filter_map(|&(c, _)| {
-            let mut leaves = Vec::new();
-            tree.leaves(c, &mut leaves);
-            leaves.into_iter().max_by(|&x, &y| {
-                let d = |m: usize| vec3::dist(centre(input, nb), centre(input, m));
-                d(x).total_cmp(&d(y)).then(y.cmp(&x))
-            })
-        })
-        .max_by(|&x, &y| {
-            let d = |m: usize| vec3::dist(centre(input, nb), centre(input, m));
-            d(x).total_cmp(&d(y)).then(y.cmp(&x))
-        });
+    let tail = branches(&tree, &at, nb)
+        .into_iter()
+        .filter(|b| b.arc != lb[0].arc && b.arc != lb[1].arc)
+        .max_by(|x, y| x.reach.total_cmp(&y.reach).then(y.far.cmp(&x.far)))
+        .map(|b| b.far);
     if let Some(t) = tail {
         let (tn, ta) = tree.path_to(t);
         let from = tn.iter().position(|&x| x == nb).unwrap_or(tn.len());

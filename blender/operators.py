@@ -38,6 +38,7 @@ _NAMES = [
     ("mixamo", "Mixamo", "mixamorig:Hips, ... (bipeds)"),
 ]
 _SUBDIVIDE = [
+    ("untemplated", "Where no template", "Extra joints where the limbs bend, unless a biped or quadruped template applies"),
     ("none", "None", "One bone per limb segment found"),
     ("auto", "Auto", "Extra joints along long limbs"),
 ]
@@ -187,7 +188,7 @@ class REEBRIG_OT_rig_selected(_Runner, bpy.types.Operator):
     )
     alpha: _fraction("Alpha", 0.05, "Remove branches lighter than this fraction of the field's range")
     beta: _fraction("Beta", 0.01, "Merge saddles closer than this fraction of the field's range (twin legs)")
-    subdivide: EnumProperty(options=_SKIP, name="Subdivision", items=_SUBDIVIDE, default="none")
+    subdivide: EnumProperty(options=_SKIP, name="Subdivision", items=_SUBDIVIDE, default="untemplated")
     weights: EnumProperty(options=_SKIP, name="Weights", items=_WEIGHTS, default="heat")
     use_cursor_head: BoolProperty(
         options=_SKIP,

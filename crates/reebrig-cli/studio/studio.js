@@ -53,7 +53,7 @@ function rigOptions() {
   if (!$('alpha-auto').checked) o.alpha = Number($('alpha').value);
   o.beta = Number($('beta').value);
   const n = Number($('subdivide').value);
-  o.subdivide = n === 0 ? 'none' : `joints=${n}`;
+  o.subdivide = n === 0 ? 'untemplated' : `joints=${n}`;
   o.template = $('template').value;
   o.names = $('names').value;
   if (state.tips.length) o.features = state.tips;
@@ -260,7 +260,7 @@ $('alpha-auto').addEventListener('change', () => {
 $('beta').addEventListener('input', () => { $('beta-value').textContent = $('beta').value; rerig(); });
 $('subdivide').addEventListener('input', () => {
   const n = Number($('subdivide').value);
-  $('subdivide-value').textContent = n === 0 ? 'none' : `${n}`;
+  $('subdivide-value').textContent = n === 0 ? 'where no template' : `${n}`;
   rerig();
 });
 for (const id of ['template', 'names']) $(id).addEventListener('change', rerig);

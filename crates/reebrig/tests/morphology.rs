@@ -729,6 +729,47 @@ fn without_symmetry_pairs_the_frame_comes_from_geometry() {
     }
 }
 
+/// Where no walk pairs anything from any tip (a negative weight tolerance,
+/// as an armoured knight's unequal arms), with everything automatic (tips,
+/// source, head): the head comes from the tips from which the limbs pair
+/// by geometry, so the procedural biped and quadruped are still found,
+/// with the head at the head: the biped's above its shoulders, the
+/// quadruped's at its snout's end of the body.
+#[test]
+fn without_any_walk_pair_the_head_comes_from_geometry() {
+    for (c, class, head_end) in [
+        (biped(&CreatureParams::default()), Class::Biped, "head_top"),
+        (
+            quadruped(&CreatureParams::default()),
+            Class::Quadruped,
+            "snout",
+        ),
+    ] {
+        let mut opts = RigOptions::default();
+        opts.embed.symmetry.weight_tolerance = -1.0;
+        let r = rig_creature(&c, &opts);
+        let m = &r.morphology;
+        assert_eq!(m.head.mirror_pairs, 0, "{class:?}: the walk paired");
+        assert_eq!(m.class, class);
+        assert_eq!(m.head.how, "auto", "{class:?}");
+        let truth = |n: &str| c.skeleton.joints[c.skeleton.index_of(n).unwrap()];
+        let end = truth(head_end);
+        // The head is nearer the true head's end than any foot is.
+        let d = vec3::dist(m.head.position, end);
+        for foot in c
+            .skeleton
+            .names
+            .iter()
+            .filter(|n| n.contains("foot") || n.contains("toe"))
+        {
+            assert!(
+                d < vec3::dist(truth(foot), end),
+                "{class:?}: head {d:.3} from {head_end}"
+            );
+        }
+    }
+}
+
 /// `--up auto`: the procedural biped and quadruped (+Y up) turned so that
 /// their up is +Z, -X or -Y give that axis as `up_axis`, and the files'
 /// frame of the default named options turns it back to +Y.
@@ -764,4 +805,49 @@ fn the_up_axis_is_found_whichever_way_the_character_stands() {
             assert_eq!(back, [0.0, 1.0, 0.0], "{axis}");
         }
     }
+}
+
+/// The default `Subdivide::Untemplated`: a skeleton no template applies to
+/// (the procedural octopus; the biped with `--template none`) is the one
+/// `Subdivide::Auto` gives, a templated one (the biped) the one without
+/// extra joints.
+#[test]
+fn extra_joints_only_where_no_template_applies() {
+    use reebrig::embed::Subdivide;
+    use reebrig::morphology::Template;
+    use reebrig::shapes::octopus;
+    let joints = |c: &Creature, template: Template, sub: Option<Subdivide>| {
+        let mut opts = RigOptions::default();
+        opts.morphology.template = template;
+        if let Some(s) = sub {
+            opts.embed.subdivide = s;
+        }
+        let r = rig_creature(c, &opts);
+        let sk = r.skeleton();
+        let joints: Vec<(String, Option<JointId>, [f64; 3])> = sk
+            .joints()
+            .iter()
+            .map(|j| (j.name.clone(), j.parent, j.position))
+            .collect();
+        (r.morphology.template, joints)
+    };
+    let body = biped(&CreatureParams::default());
+    let arms = octopus(6, &CreatureParams::default());
+    let cases = [
+        (&arms, Template::Auto, Subdivide::Auto, "none"),
+        (&body, Template::None, Subdivide::Auto, "none"),
+        (&body, Template::Auto, Subdivide::None, "biped"),
+    ];
+    for (c, template, same_as, kind) in cases {
+        let (t, default) = joints(c, template, None);
+        assert_eq!(t, kind);
+        assert_eq!(
+            default,
+            joints(c, template, Some(same_as.clone())).1,
+            "{kind} {same_as:?}"
+        );
+    }
+    // The two choices differ on the untemplated biped: the test can fail.
+    let (_, none) = joints(&body, Template::None, Some(Subdivide::None));
+    assert_ne!(none, joints(&body, Template::None, None).1);
 }

@@ -116,9 +116,11 @@ pub struct PipelineArgs {
     /// in [0, 0.5)).
     #[arg(long, default_value_t = 0.05, value_parser = parse_sigma)]
     pub sigma: f64,
-    /// Extra joints: `none`, `auto` (where the limbs bend, and until every
-    /// bone is inside), `gamma=G`, `joints=N`, or `arcs=I,J,...`.
-    #[arg(long, default_value = "none", value_name = "none|auto|gamma=G|joints=N|arcs=LIST", value_parser = parse_subdivide)]
+    /// Extra joints: `untemplated` (`auto` on the skeletons no template
+    /// applies to: spiders, snakes, fish; a biped's or quadruped's template
+    /// places its joints), `none`, `auto` (where the limbs bend, and until
+    /// every bone is inside), `gamma=G`, `joints=N`, or `arcs=I,J,...`.
+    #[arg(long, default_value = "untemplated", value_name = "untemplated|none|auto|gamma=G|joints=N|arcs=LIST", value_parser = parse_subdivide)]
     pub subdivide: Subdivide,
     /// Root joint: the joint nearest this point `x:y:z`. Default: the axis
     /// joint nearest the centre of mass.

@@ -26,6 +26,13 @@ pub enum Subdivide {
     /// figure 4.13), then bisect each bone until it lies inside the mesh
     /// (with [`EmbedInput::inside`]), three rounds at most.
     Auto,
+    /// [`Subdivide::Auto`] on the skeletons no template applies to, none
+    /// on the others: the rig ([`crate::rig`]) embeds again with `Auto`
+    /// once the class is known to be other (a template's anatomy places a
+    /// biped's or a quadruped's joints the same way in every pose; a
+    /// spider's legs, a coiled snake and a bat's wings have nothing but
+    /// their bends). [`embed_skeleton`] alone reads it as none.
+    Untemplated,
 }
 
 /// How to choose the root joint.

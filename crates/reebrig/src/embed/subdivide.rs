@@ -50,7 +50,7 @@ fn extra_counts(
     let s = ctx.s;
     let mut extra = vec![0usize; s.arcs.len()];
     match subdivide {
-        Subdivide::None => {}
+        Subdivide::None | Subdivide::Untemplated => {}
         Subdivide::Gamma(gamma) if *gamma > 0.0 => {
             for (arc, a) in s.arcs.iter().enumerate() {
                 extra[arc] = ((a.weight / gamma).ceil() as usize)

@@ -200,6 +200,64 @@ fn best_axes(input: &MorphologyInput<'_>) -> (Vec<(usize, usize)>, usize) {
     best_ends(input, &tips, &scored)
 }
 
+/// The tips from which the graph, read as a tree, has two pairs of limbs
+/// by geometry ([`super::pairs::pairs_by_geometry`]): from the head, and
+/// from a tail, the arms and the legs pair; from a foot or a hand the
+/// other limbs mostly do not (their far ends are at unlike distances from
+/// it). None on a shape with rotational symmetry (any two of an octopus's
+/// arms pair).
+fn framed_tips(input: &MorphologyInput<'_>) -> Vec<usize> {
+    if !input.embedded.symmetry.rotational.is_empty() {
+        return Vec::new();
+    }
+    let s = input.simplified;
+    let deg = s.degrees();
+    let w: Vec<f64> = s.arcs.iter().map(|a| a.weight).collect();
+    walk_roots(input, &deg, &w)
+        .into_iter()
+        .filter(|&n| super::pairs::pairs_by_geometry(input, n).is_some())
+        .collect()
+}
+
+/// The ends to choose the head from: the walks' `ends`; where the walks
+/// pair nothing (the walk pairs subtrees of exactly equal shape and
+/// weights; clothes, armour and loops in the torso make the two arms
+/// differ), the [`framed_tips`].
+fn with_frames(input: &MorphologyInput<'_>, ends: Vec<(usize, usize)>) -> Vec<(usize, usize)> {
+    if !ends.is_empty() {
+        return ends;
+    }
+    framed_tips(input)
+        .into_iter()
+        .filter_map(|n| input.tip_arc(n).map(|a| (n, a)))
+        .collect()
+}
+
+/// The thickest [`framed_tips`] other than `skip` and the source: its
+/// simplified node, position and confidence (`1 - second / first` of the
+/// two thickest, as [`find_head`]; 0.5 when it is the only one). The
+/// retry when the pass from the head found first does not classify (a
+/// walk that pairs a hand with a foot ends on a boot).
+pub fn framed_head(input: &MorphologyInput<'_>, skip: &[usize]) -> Option<(usize, [f64; 3], f64)> {
+    let mut c: Vec<HeadCandidate> = framed_tips(input)
+        .into_iter()
+        .filter(|&n| !skip.contains(&n) && n != input.source)
+        .map(|n| candidate(input, n, None))
+        .collect();
+    c.sort_by(|a, b| {
+        b.thickness
+            .total_cmp(&a.thickness)
+            .then(a.node.cmp(&b.node))
+    });
+    let first = c.first()?;
+    let confidence = match c.get(1) {
+        None => 0.5,
+        Some(second) if first.thickness > 0.0 => 1.0 - second.thickness / first.thickness,
+        Some(_) => 0.0,
+    };
+    Some((first.node, input.position(first.node), confidence))
+}
+
 /// Tip `n` as a candidate head: the mean contour length at 25, 50 and 75 %
 /// of its arc (`arc`, else the arc at the tip) from the tip.
 fn candidate(input: &MorphologyInput<'_>, n: usize, arc: Option<usize>) -> HeadCandidate {
@@ -236,6 +294,21 @@ fn candidate(input: &MorphologyInput<'_>, n: usize, arc: Option<usize>) -> HeadC
 
 /// Finds the head among the ends of the symmetry axis (see the module doc).
 pub fn find_head(input: &MorphologyInput<'_>, opts: &MorphologyOptions) -> HeadReport {
+    head_from(input, opts, false)
+}
+
+/// [`find_head`], and where no walk pairs anything, a head among the tips
+/// from which the limbs pair by geometry (`with_frames`). The rig
+/// asks it of a probe, the pass from a tip guessed on the axis after a
+/// first pass that found none: the first pass's walks start from a field
+/// whose source may be on a foot, and a probe's walk that pairs limbs is
+/// the stronger evidence (tosca_horse0's probe pairs three).
+pub fn find_head_or_framed(input: &MorphologyInput<'_>, opts: &MorphologyOptions) -> HeadReport {
+    head_from(input, opts, true)
+}
+
+/// [`find_head`], or with `framed` [`find_head_or_framed`].
+fn head_from(input: &MorphologyInput<'_>, opts: &MorphologyOptions, framed: bool) -> HeadReport {
     let (ends, mirror_pairs) = best_axes(input);
     let source = input.source;
     if opts.head == HeadChoice::Source {
@@ -248,7 +321,14 @@ pub fn find_head(input: &MorphologyInput<'_>, opts: &MorphologyOptions) -> HeadR
             mirror_pairs,
         };
     }
-    if mirror_pairs == 0 || ends.is_empty() {
+    // A walk that pairs nothing has no axis: its ends are no candidates.
+    let walked = if mirror_pairs == 0 { Vec::new() } else { ends };
+    let ends = if framed {
+        with_frames(input, walked)
+    } else {
+        walked
+    };
+    if ends.is_empty() {
         return HeadReport {
             node: source,
             position: input.position(source),

@@ -110,7 +110,7 @@ mod reveret;
 mod template;
 
 pub use classify::classify;
-pub use head::{find_head, unpaired_tip};
+pub use head::{find_head, find_head_or_framed, framed_head, unpaired_tip};
 pub use raycast::first_hit;
 pub use template::{Templated, apply_template};
 

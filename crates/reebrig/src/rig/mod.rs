@@ -90,7 +90,7 @@ mod transfer;
 
 pub use rigger::Rigger;
 
-use crate::embed::{EmbedError, EmbedOptions, Embedded};
+use crate::embed::{EmbedError, EmbedOptions, Embedded, Subdivide};
 use crate::field::features::{BoundaryValues, FeatureOptions, FeatureSet};
 use crate::field::harmonic::HarmonicOptions;
 use crate::field::{FieldError, ScalarField};
@@ -171,7 +171,11 @@ pub struct RigOptions {
     /// alpha here keeps the branch of every feature point and removes every
     /// other extremum (there are none with the robust Laplacian).
     pub simplify: SimplifyOptions,
-    /// Embedding. Default: [`EmbedOptions::default`].
+    /// Embedding. Default: [`EmbedOptions::default`] with
+    /// [`Subdivide::Untemplated`]: joints where the limbs bend on the
+    /// skeletons no template applies to (on the 41 artist-rigged
+    /// characters, bones inside 89.3 -> 92.8 % and CD-J2B 4.22 -> 3.89 %
+    /// for the same joint counts within 2x; docs/decisions.md).
     pub embed: EmbedOptions,
     /// How the weights are computed. Default: heat diffusion (the
     /// smallest tears under test bends, see `examples/pose_stretch.rs`).
@@ -219,7 +223,10 @@ impl Default for RigOptions {
                 spatial_beta: 1.0,
                 ..SimplifyOptions::default()
             },
-            embed: EmbedOptions::default(),
+            embed: EmbedOptions {
+                subdivide: Subdivide::Untemplated,
+                ..EmbedOptions::default()
+            },
             weights: WeightMethod::default(),
             skin: SweepSkinOptions::default(),
             snap_tolerance: 0.05,

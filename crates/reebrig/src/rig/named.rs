@@ -80,8 +80,8 @@ pub const OPTIONS: &[OptionInfo] = &[
     },
     OptionInfo {
         name: "subdivide",
-        default: Some("none"),
-        help: "extra joints: none, auto, gamma=G, joints=N or arcs=I,J,...",
+        default: Some("untemplated"),
+        help: "extra joints: untemplated (auto where no template applies), none, auto, gamma=G, joints=N or arcs=I,J,...",
     },
     OptionInfo {
         name: "root",
@@ -467,12 +467,14 @@ pub fn parse_scale(s: &str) -> Result<f64, String> {
     number(s, |x| x.is_finite() && x > 0.0, "a positive number")
 }
 
-/// `none`, `auto`, `gamma=G` (G in (0, 1]), `joints=N` (N up to 10000) or
-/// `arcs=I,J,...`.
+/// `untemplated`, `none`, `auto`, `gamma=G` (G in (0, 1]), `joints=N` (N
+/// up to 10000) or `arcs=I,J,...`.
 pub fn parse_subdivide(s: &str) -> Result<Subdivide, String> {
     let sub = s.trim();
     if sub == "none" {
         Ok(Subdivide::None)
+    } else if sub == "untemplated" {
+        Ok(Subdivide::Untemplated)
     } else if sub == "auto" {
         Ok(Subdivide::Auto)
     } else if let Some(g) = sub.strip_prefix("gamma=") {
@@ -495,7 +497,7 @@ pub fn parse_subdivide(s: &str) -> Result<Subdivide, String> {
         .map(Subdivide::Arcs)
     } else {
         Err(format!(
-            "{sub:?}: use none, auto, gamma=G, joints=N or arcs=I,J"
+            "{sub:?}: use untemplated, none, auto, gamma=G, joints=N or arcs=I,J"
         ))
     }
 }

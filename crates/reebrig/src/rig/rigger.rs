@@ -17,9 +17,9 @@ use super::base::{Base, build_base};
 use super::finish::{morphology_stage, skin_stage};
 use super::front::{Front, Solvers, build_front};
 use super::head::{GUESSED_HEAD, PassKind, Rerun, alternative_head, decide, source_at};
-use super::shape::{Shape, build_shape, with_morphology_input};
+use super::shape::{Shape, build_shape, embed_again, with_morphology_input};
 use super::{Rig, RigError, RigOptions, Source, Stage};
-use crate::embed::Embedded;
+use crate::embed::{Embedded, Subdivide};
 use crate::mesh::RawMesh;
 use crate::morphology::{Class, HeadReport, Morphology, Template, Templated};
 use std::borrow::Cow;
@@ -271,6 +271,7 @@ impl<'a> Rigger<'a> {
             }
             Rerun::Keep | Rerun::Drop => (self.finish(first)?, 0.0),
         };
+        let finished = self.untemplated(finished, progress)?;
         self.skin(finished, start, wasted, first_timings, progress)
     }
 
@@ -304,7 +305,11 @@ impl<'a> Rigger<'a> {
                 ..h
             },
             None => with_morphology_input(&self.base, &front, &shape, &self.opts, |input| {
-                crate::morphology::find_head(input, &self.opts.morphology)
+                if kind == PassKind::Probe {
+                    crate::morphology::find_head_or_framed(input, &self.opts.morphology)
+                } else {
+                    crate::morphology::find_head(input, &self.opts.morphology)
+                }
             }),
         };
         Ok(Look {
@@ -372,6 +377,54 @@ impl<'a> Rigger<'a> {
         })
     }
 
+    /// With [`Subdivide::Untemplated`], the pass kept embedded again with
+    /// [`Subdivide::Auto`] on its simplified graph when no template applies
+    /// to it (its morphology run again on the new skeleton; the head, a
+    /// node of that graph, is kept). The pass as it was when its class changes with the
+    /// new joints: the class is read on the skeleton without them.
+    fn untemplated(
+        &mut self,
+        finished: Finished,
+        progress: &mut dyn FnMut(Stage),
+    ) -> Result<Finished, RigError> {
+        if self.opts.embed.subdivide != Subdivide::Untemplated || finished.templated.is_some() {
+            return Ok(finished);
+        }
+        let mut opts = self.opts.clone();
+        opts.embed.subdivide = Subdivide::Auto;
+        progress(Stage::Embed);
+        let (embedded, seconds) = embed_again(
+            &self.base,
+            &finished.look.front,
+            &finished.look.shape,
+            &opts,
+        )?;
+        self.computed[Stage::Embed as usize] += 1;
+        let mut look = Look {
+            kind: finished.look.kind,
+            front: finished.look.front.clone(),
+            shape: Shape {
+                embedded,
+                ..finished.look.shape.clone()
+            },
+            head: finished.look.head.clone(),
+            warnings: finished.look.warnings.clone(),
+            timings: finished.look.timings.clone(),
+            head_seconds: finished.look.head_seconds,
+            start: finished.look.start,
+        };
+        match look.timings.iter_mut().find(|t| t.0 == Stage::Embed) {
+            Some(t) => t.1 += seconds,
+            None => look.timings.push((Stage::Embed, seconds)),
+        }
+        let again = self.finish(look)?;
+        Ok(if again.morphology.class == finished.morphology.class {
+            again
+        } else {
+            finished
+        })
+    }
+
     /// A whole pass (up to its morphology) with `head` of `parent` as source.
     fn pass_from_head(
         &mut self,
@@ -415,15 +468,31 @@ impl<'a> Rigger<'a> {
         }
     }
 
-    /// The pass from the [`alternative_head`] of `parent`, when it
-    /// classifies.
+    /// The pass from another head of `parent`, when it classifies: the
+    /// thickest tip other than `head` from which the limbs pair by geometry
+    /// ([`crate::morphology::framed_head`]), else [`alternative_head`].
     fn retry(
         &mut self,
         parent: &Look,
         head: &HeadReport,
         progress: &mut dyn FnMut(Stage),
     ) -> Option<Finished> {
-        let alt = alternative_head(head, &parent.shape)?;
+        let framed = with_morphology_input(
+            &self.base,
+            &parent.front,
+            &parent.shape,
+            &self.opts,
+            |input| crate::morphology::framed_head(input, &[head.node]),
+        );
+        let alt = match framed {
+            Some((node, position, confidence)) => HeadReport {
+                node,
+                position,
+                confidence,
+                ..head.clone()
+            },
+            None => alternative_head(head, &parent.shape)?,
+        };
         self.pass_from_head(parent, alt, progress)
             .ok()
             .filter(Finished::classifies)

@@ -91,6 +91,30 @@ pub(crate) fn build_shape(
     })
 }
 
+/// `shape`'s skeleton embedded again with `opts` on its simplified graph
+/// (kept as it is): the rig's second embedding of a skeleton no template
+/// applies to ([`crate::embed::Subdivide::Untemplated`]). Returns the
+/// embedded skeleton and the embedding's seconds.
+///
+/// # Errors
+/// [`RigError::Embed`].
+pub(crate) fn embed_again(
+    base: &Base,
+    front: &Front,
+    shape: &Shape,
+    opts: &RigOptions,
+) -> Result<(Embedded, f64), RigError> {
+    let t = std::time::Instant::now();
+    let source_node = front
+        .graph
+        .nodes
+        .iter()
+        .position(|n| n.vertex == front.source)
+        .unwrap_or(0);
+    let (embedded, _) = embed_stage(base, front, &shape.simplified, source_node, shape.com, opts)?;
+    Ok((embedded, t.elapsed().as_secs_f64()))
+}
+
 /// The simplify stage. Automatic alpha with a harmonic field keeps the
 /// branch of every feature point (the limbs asked for) and removes every
 /// other extremum (seed 3.3.1: "on pourrait ne garder que les arêtes

@@ -11,3 +11,4 @@ mod options_cli;
 mod pose_cli;
 mod rig_cli;
 mod skin_cli;
+mod skin_input_cli;

@@ -1,19 +1,19 @@
 //! `reebrig skin` end to end: on a procedural quadruped written as a
 //! triangle soup with its true skeleton, the GLB, the rig text and the
 //! JSON keep the rig's joints and order and weight every vertex; the
-//! skeleton of a skinned GLB is read back; bad skeletons exit 3 and
-//! write nothing.
+//! skeleton of a skinned GLB is read back (bad skeletons:
+//! `skin_input_cli.rs`).
 
 use crate::common::{assert_exit, ok_in, read_json, run_in, tmp_dir};
 use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
 use reebrig::shapes::{CreatureParams, quadruped};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Writes the quadruped as a triangle soup OBJ (every corner its own
 /// vertex) and its skeleton, scaled by `scale`, as `rig.txt`; returns the
 /// rig and the vertex count.
-fn setup(d: &Path, scale: f64) -> (SkeletonRig, usize) {
+pub(crate) fn setup(d: &Path, scale: f64) -> (SkeletonRig, usize) {
     let c = quadruped(&CreatureParams {
         resolution: 40,
         ..CreatureParams::default()
@@ -41,25 +41,39 @@ fn setup(d: &Path, scale: f64) -> (SkeletonRig, usize) {
     (rig, 3 * c.mesh.num_faces())
 }
 
-#[test]
-fn skin_keeps_the_joints_and_weights_every_vertex() {
-    let d = tmp_dir("skin-ok");
-    let (rig, n) = setup(&d, 1.0);
-    let args = [
+/// `reebrig skin mesh.obj --skeleton RIG -o out.glb --rig-txt out.txt
+/// --json out.json` and `extra`.
+pub(crate) fn skin(d: &Path, rig: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
         "skin",
         "mesh.obj",
         "--skeleton",
-        "rig.txt",
+        rig,
         "-o",
         "out.glb",
         "--rig-txt",
         "out.txt",
         "--json",
         "out.json",
-        "--quiet",
     ];
-    ok_in(&d, &args);
+    args.extend_from_slice(extra);
+    run_in(d, &args)
+}
+
+/// A fresh directory `name` set up ([`setup`], scale 1) and skinned
+/// ([`skin`]): the directory, the rig, the vertex count and the rig read
+/// back from `out.txt`.
+pub(crate) fn skinned(name: &str) -> (PathBuf, SkeletonRig, usize, SkeletonRig) {
+    let d = tmp_dir(name);
+    let (rig, n) = setup(&d, 1.0);
+    assert_exit(&skin(&d, "rig.txt", &["--quiet"]), 0, "");
     let out = read_skeleton(&d.join("out.txt"), Some(n)).unwrap();
+    (d, rig, n, out)
+}
+
+#[test]
+fn skin_keeps_the_joints_and_weights_every_vertex() {
+    let (d, rig, n, out) = skinned("skin-ok");
     assert_eq!(out.names(), rig.names());
     assert_eq!(out.parents(), rig.parents());
     let w = out.weights().unwrap();
@@ -107,36 +121,5 @@ fn skin_keeps_the_joints_and_weights_every_vertex() {
         bytes,
         std::fs::read(d.join("twice.glb")).unwrap(),
         "not deterministic"
-    );
-}
-
-#[test]
-fn a_skeleton_in_other_units_exits_3_and_writes_nothing() {
-    let d = tmp_dir("skin-units");
-    setup(&d, 0.01);
-    std::fs::write(d.join("empty.txt"), "# nothing\n").unwrap();
-    let before = std::fs::read_dir(&d).unwrap().count();
-    // Each bad skeleton, and what the message must name.
-    for (rig, names) in [
-        ("rig.txt", "units"),
-        ("empty.txt", "empty.txt"),
-        ("rig.bvh", "rig.bvh"),
-    ] {
-        let args = [
-            "skin",
-            "mesh.obj",
-            "--skeleton",
-            rig,
-            "-o",
-            "out.glb",
-            "--rig-txt",
-            "o.txt",
-        ];
-        assert_exit(&run_in(&d, &args), 3, names);
-    }
-    assert_eq!(
-        std::fs::read_dir(&d).unwrap().count(),
-        before,
-        "a file was written"
     );
 }

@@ -9,13 +9,15 @@
 //! (the GLB lists a skeleton whose parents come after their children in
 //! parent-first order instead, as the exporter requires). The mesh and the
 //! skeleton must be in the same frame and units: a skeleton that does not
-//! fit the mesh is refused (exit 3) and nothing is written.
+//! fit the mesh is refused (exit 3) and nothing is written; `--fit` first
+//! scales a skeleton in other units (m, cm, mm, inches, feet) to the
+//! mesh's ([`reebrig::skin::bind::fit_units`]).
 
 use crate::{Ctx, Failure};
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb, json};
 use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
 use reebrig::skin::bind::{
-    BindDomain, BindError, BindMethod, BranchBones, SkinOptions, bind, export_skin,
+    BindDomain, BindError, BindMethod, BranchBones, SkinOptions, bind, export_skin, fit_units,
 };
 use std::path::PathBuf;
 
@@ -68,6 +70,11 @@ pub struct Args {
     /// The heat constant c of H = c / d^2 (Blender's and Pinocchio's 1).
     #[arg(long, default_value_t = SkinOptions::default().heat.c)]
     pub heat_c: f64,
+    /// The skeleton may be in other units than the mesh (m, cm, mm,
+    /// inches, feet): scale it by the factor that puts the most joints
+    /// inside the mesh (outputs use the scaled skeleton).
+    #[arg(long)]
+    pub fit: bool,
 }
 
 /// `--weights`.
@@ -133,16 +140,35 @@ fn options(args: &Args) -> SkinOptions {
 /// Runs `reebrig skin`.
 pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     let raw = reebrig::io::read_mesh(&args.mesh).map_err(Failure::input)?;
-    let rig = read_skeleton(&args.skeleton, None)
+    let mut rig = read_skeleton(&args.skeleton, None)
         .map_err(Failure::input)?
         .without_weights();
+    let over = || format!("{} over {}", args.skeleton.display(), args.mesh.display());
+    if args.fit {
+        let Some((factor, scaled)) = fit_units(&rig, &raw.positions, &raw.faces) else {
+            return Err(Failure::input(anyhow::anyhow!(
+                "{}: no change of units (m, cm, mm, inches, feet) puts a quarter of the joints inside the mesh: give the skeleton made for this mesh, in its frame",
+                over()
+            )));
+        };
+        if factor != 1.0 && !ctx.quiet {
+            eprintln!("--fit: the skeleton scaled by {factor} to the mesh's units");
+        }
+        rig = scaled;
+    }
     let bound = bind(&raw.positions, &raw.faces, &rig, &options(&args)).map_err(|e| match e {
         BindError::Heat(_) => Failure::internal(e),
-        _ => Failure::input(anyhow::Error::new(e).context(format!(
-            "{} over {}",
-            args.skeleton.display(),
-            args.mesh.display()
-        ))),
+        BindError::JointFarFromMesh { .. }
+        | BindError::SkeletonTooSmall { .. }
+        | BindError::SkeletonOutside { .. }
+            if !args.fit =>
+        {
+            Failure::input(anyhow::Error::new(e).context(format!(
+                "{} (if only the units differ, --fit scales the skeleton to the mesh's)",
+                over()
+            )))
+        }
+        _ => Failure::input(anyhow::Error::new(e).context(over())),
     })?;
     // The exporter's skeleton is parent-first: the rig's own order when it
     // is (RigNet's files, reebrig's, glTF's usually are).

@@ -23,7 +23,11 @@
 //! 2. bones: by default a joint is a bone head, as in Blender and glTF: it
 //!    owns the segments from it to its children, and a tip with no child
 //!    (such as `*_end`) owns nothing; [`SkinOptions::tip_weights`] gives
-//!    each tip its own point (RigNet's convention);
+//!    each tip its own point (RigNet's convention); a joint with several
+//!    children also owns the segment to the centroid of its cap (the
+//!    surface whose closest skeleton point is the joint: a snout beyond a
+//!    head whose children are ears), and a joint outside the surface (a
+//!    control joint on the ground) owns none (`bind/bones.rs`);
 //! 3. heat sources: each vertex is heated by its nearest bones (ties
 //!    shared) if it sees them; "nearest" by Blender's facing distance;
 //!    where a whole piece sees none (Blender fails there), by its nearest
@@ -44,7 +48,9 @@
 //!
 //! **Errors.** [`BindError`]: a mesh without faces or with bad indices or
 //! coordinates, a joint far from the mesh or a skeleton much smaller than
-//! it (other units), a skeleton mostly outside the surface.
+//! it (other units), a skeleton mostly outside the surface, a joint
+//! outside it and far from it. [`fit_units`] brings a skeleton in other
+//! units (m, cm, mm, inches, feet) to the mesh's.
 //!
 //! ```
 //! use reebrig::io::rignet::SkeletonRig;
@@ -73,13 +79,14 @@
 //! | `resolution` | thin parts (fingers) share weights | speed matters more |
 //! | `piece_fraction` | loose parts bend with two bones | parts that should bend are held rigid |
 
-use super::bone_heat::{Bone, bone_heat, nearest_bones};
+use super::bone_heat::{bone_heat, nearest_bones};
 use super::heat::{HeatError, HeatWeightOptions};
 use crate::io::rignet::{SkeletonRig, WeightRow};
 use crate::mesh::{ConditionError, RawMesh, bounding_box, check_input, vec3};
 use crate::proxy::{Proxy, ProxyOptions, build_proxy, weights_near};
 use crate::skeleton::{Joint, JointId, Skeleton};
 use crate::spatial::Bvh;
+use bones::bones;
 use rayon::prelude::*;
 
 /// How the weights are computed on the domain.
@@ -182,7 +189,7 @@ pub enum BindError {
     /// A joint lies far outside the mesh's bounding box. Fix: give the
     /// skeleton made for this mesh, in its frame and units.
     #[error(
-        "joint '{joint}' is {distance:.4} from the mesh's bounding box (diagonal {diagonal:.4}): the skeleton is not over this mesh (other frame or units?)"
+        "joint '{joint}' is {distance:.4} from the mesh's bounding box (diagonal {diagonal:.4}): the skeleton is not over this mesh: give the skeleton made for it, in its frame and units"
     )]
     JointFarFromMesh {
         /// The joint's name.
@@ -195,7 +202,7 @@ pub enum BindError {
     /// The skeleton is tiny against the mesh. Fix: scale it to the mesh's
     /// units (a skeleton in metres over a mesh in centimetres).
     #[error(
-        "the skeleton spans {extent:.4} but the mesh {diagonal:.4}: the skeleton is in other units than the mesh"
+        "the skeleton spans {extent:.4} but the mesh {diagonal:.4}: the skeleton is in other units than the mesh; scale it to the mesh's units"
     )]
     SkeletonTooSmall {
         /// The diagonal of the joints' bounding box.
@@ -203,10 +210,24 @@ pub enum BindError {
         /// The mesh's bounding-box diagonal.
         diagonal: f64,
     },
+    /// A joint outside the surface lies far from it (though near the
+    /// mesh's box). Fix: move the joint into the body, or give the
+    /// skeleton made for this mesh.
+    #[error(
+        "joint '{joint}' lies outside the mesh, {distance:.4} from its surface (diagonal {diagonal:.4}): move it into the body, or give the skeleton made for this mesh"
+    )]
+    JointFarFromSurface {
+        /// The joint's name.
+        joint: String,
+        /// Its distance to the surface.
+        distance: f64,
+        /// The mesh's bounding-box diagonal.
+        diagonal: f64,
+    },
     /// Most joints lie outside the surface. Fix: give the skeleton made
     /// for this mesh (joints inside the body).
     #[error(
-        "only {inside} of the {joints} joints lie inside the mesh or near its surface: the skeleton does not fit this mesh"
+        "only {inside} of the {joints} joints lie inside the mesh or near its surface: the skeleton does not fit this mesh; give the skeleton made for it, in its frame and units"
     )]
     SkeletonOutside {
         /// Joints inside or near the surface.
@@ -261,6 +282,10 @@ const MIN_INSIDE: f64 = 0.25;
 const NEAR: f64 = 0.02;
 /// Largest distance of a joint to the mesh's box, over its diagonal.
 const FAR: f64 = 0.5;
+/// Largest distance of a joint outside the surface to it, over the mesh's
+/// diagonal (a control joint on the ground lies close; on the 41 artist
+/// characters every joint is within 0.17 of the surface).
+const FAR_OUTSIDE: f64 = 0.25;
 /// Least extent of a skeleton of several joints, over the mesh's diagonal.
 const SMALL: f64 = 0.05;
 
@@ -289,8 +314,8 @@ pub fn bind(
     let (sk, rig_of) = parent_first(rig);
     let (domain, mut report) = build_domain(&raw, opts);
     let (dp, df, tree) = domain.surface();
-    check_inside(&sk, tree, diagonal, &mut report)?;
-    let bones = bones(&sk, opts.tip_weights, opts.branch_bones);
+    let near = check_inside(&sk, tree, diagonal, &mut report)?;
+    let bones = bones(&sk, opts.tip_weights, opts.branch_bones, dp, &near);
     let (domain_weights, heat) = match opts.method {
         BindMethod::Heat => bone_heat(dp, df, tree, &bones, diagonal, &opts.heat)?,
         BindMethod::Nearest => nearest_bones(dp, df, tree, &bones),
@@ -538,123 +563,47 @@ fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
 
 /// Counts the joints inside the surface (winding above 1/2) into the
 /// report; refuses a skeleton with too few joints inside or near it.
+/// Returns, per joint, whether it is inside or near the surface.
 fn check_inside(
     sk: &Skeleton,
     tree: &Bvh,
     diagonal: f64,
     report: &mut BindReport,
-) -> Result<(), BindError> {
-    let mut near = 0;
-    for j in sk.joints() {
-        if tree.winding(j.position, 2.0) > 0.5 {
-            report.joints_inside += 1;
-            near += 1;
-        } else if tree
-            .closest(j.position)
-            .is_some_and(|c| c.distance < NEAR * diagonal)
-        {
-            near += 1;
-        }
-    }
-    if (near as f64) < MIN_INSIDE * sk.len() as f64 {
+) -> Result<Vec<bool>, BindError> {
+    // Per joint, its distance to the surface if it lies outside (0 inside).
+    let outside: Vec<f64> = sk
+        .joints()
+        .iter()
+        .map(|j| {
+            if tree.winding(j.position, 2.0) > 0.5 {
+                0.0
+            } else {
+                tree.closest(j.position)
+                    .map_or(f64::INFINITY, |c| c.distance)
+            }
+        })
+        .collect();
+    report.joints_inside = outside.iter().filter(|&&d| d == 0.0).count();
+    let near: Vec<bool> = outside.iter().map(|&d| d < NEAR * diagonal).collect();
+    let count = near.iter().filter(|&&b| b).count();
+    if (count as f64) < MIN_INSIDE * sk.len() as f64 {
         return Err(BindError::SkeletonOutside {
-            inside: near,
+            inside: count,
             joints: sk.len(),
         });
     }
-    Ok(())
-}
-
-/// The bones of the skeleton: each joint owns the segments to its
-/// children; a tip its own point with `tips` (and always when the skeleton
-/// has a single joint).
-fn bones(sk: &Skeleton, tips: bool, branch: BranchBones) -> Vec<Bone> {
-    let n = sk.len();
-    // Subtree sizes: the skeleton is parent-first.
-    let mut size = vec![1usize; n];
-    for i in (0..n).rev() {
-        if let Some(p) = sk.joints()[i].parent {
-            size[p.idx()] += size[i];
-        }
-    }
-    let mut out = Vec::new();
-    for (i, j) in sk.joints().iter().enumerate() {
-        let id = JointId(i as u32);
-        let children = sk.children(id);
-        let mut ends: Vec<[f64; 3]> = children.iter().map(|&c| sk.joint(c).position).collect();
-        if children.len() > 1 {
-            ends = branch_ends(sk, id, &children, &size, branch).unwrap_or(ends);
-        }
-        for b in ends {
-            out.push(Bone {
-                a: j.position,
-                b,
-                joint: id,
-            });
-        }
-        if children.is_empty() && (tips || sk.len() == 1) {
-            out.push(Bone {
-                a: j.position,
-                b: j.position,
-                joint: id,
-            });
-        }
-    }
-    out
-}
-
-/// The tail of the one bone of a branching joint `j` (children
-/// `children`, subtree sizes `size`) by `branch`; `None`: one bone to each
-/// child.
-fn branch_ends(
-    sk: &Skeleton,
-    j: JointId,
-    children: &[JointId],
-    size: &[usize],
-    branch: BranchBones,
-) -> Option<Vec<[f64; 3]>> {
-    let at = sk.joint(j).position;
-    let mean = || {
-        let s = children
-            .iter()
-            .fold([0.0; 3], |s, &c| vec3::add(s, sk.joint(c).position));
-        vec![vec3::scale(s, 1.0 / children.len() as f64)]
-    };
-    // The child of the highest score; ties by name, whatever the order of
-    // the joints.
-    let best = |score: &dyn Fn(JointId) -> f64| {
-        let name = |c: JointId| sk.joint(c).name.as_str();
-        let c = children.iter().copied().fold(children[0], |b, c| {
-            let (sc, sb) = (score(c), score(b));
-            if sc > sb || (sc == sb && name(c) < name(b)) {
-                c
-            } else {
-                b
-            }
+    if let Some((j, &distance)) = outside
+        .iter()
+        .enumerate()
+        .find(|e| *e.1 > FAR_OUTSIDE * diagonal)
+    {
+        return Err(BindError::JointFarFromSurface {
+            joint: sk.joints()[j].name.clone(),
+            distance,
+            diagonal,
         });
-        vec![sk.joint(c).position]
-    };
-    let largest = || best(&|c: JointId| size[c.idx()] as f64);
-    let dir = sk
-        .joint(j)
-        .parent
-        .map(|p| vec3::sub(at, sk.joint(p).position))
-        .filter(|d| vec3::norm(*d) > 0.0);
-    let aligned = || {
-        let Some(d) = dir else {
-            return largest();
-        };
-        best(&|c: JointId| {
-            let e = vec3::sub(sk.joint(c).position, at);
-            vec3::dot(d, e) / (vec3::norm(d) * vec3::norm(e)).max(f64::MIN_POSITIVE)
-        })
-    };
-    match branch {
-        BranchBones::All => None,
-        BranchBones::Largest => Some(largest()),
-        BranchBones::Mean => Some(mean()),
-        BranchBones::Aligned => Some(aligned()),
     }
+    Ok(near)
 }
 
 /// Holds every small separate piece of the soup (vertices welded at equal
@@ -745,6 +694,10 @@ fn finish_row(
     out.sort_by_key(|e| e.0);
     out
 }
+
+mod bones;
+mod fit;
+pub use fit::fit_units;
 
 #[cfg(test)]
 mod tests;

@@ -1,5 +1,6 @@
 use super::*;
 use crate::shapes::{CreatureParams, icosphere, quadruped};
+use crate::skin::bone_heat::Bone;
 
 /// The quadruped's own skeleton as a rig.
 fn quadruped_rig() -> (crate::shapes::Creature, SkeletonRig) {
@@ -270,18 +271,95 @@ fn a_branching_joint_owns_the_bone_of_its_chain() {
             .map(|b| b.b)
             .collect()
     };
-    let aligned = bones(&sk, false, BranchBones::Aligned);
+    let aligned = bones(&sk, false, BranchBones::Aligned, &[], &[]);
     assert_eq!(of(&aligned, 0), vec![[0.0, 1.0, 0.0]]);
     assert_eq!(of(&aligned, 1), vec![[0.0, 2.0, 0.1]]);
     assert!(of(&aligned, 2).is_empty() && of(&aligned, 3).is_empty());
-    let all = bones(&sk, false, BranchBones::All);
+    let all = bones(&sk, false, BranchBones::All, &[], &[]);
     assert_eq!(of(&all, 0).len(), 2);
     assert_eq!(of(&all, 1).len(), 2);
-    let mean = bones(&sk, false, BranchBones::Mean);
+    let mean = bones(&sk, false, BranchBones::Mean, &[], &[]);
     let m = of(&mean, 1);
     assert!(
         m.len() == 1 && vec3::dist(m[0], [0.5, 1.6, 0.05]) < 1e-12,
         "{m:?}"
     );
-    assert_eq!(of(&bones(&sk, false, BranchBones::Largest), 1).len(), 1);
+    assert_eq!(
+        of(&bones(&sk, false, BranchBones::Largest, &[], &[]), 1).len(),
+        1
+    );
+}
+
+/// A head whose children are two ears (up, to the sides and back) owns, besides
+/// its chain's bone, the segment to the centroid of the vertices beyond it
+/// that no segment reaches (the snout); the vertices between the ears,
+/// whose closest point is on an ear's segment, are not part of it; a
+/// joint with one child has no cap.
+#[test]
+fn a_branching_joint_owns_its_cap() {
+    let sk = Skeleton::new(vec![
+        Joint::new("neck", [0.0, 1.0, -1.0], None),
+        Joint::new("head", [0.0, 1.0, 0.0], Some(JointId(0))),
+        Joint::new("ear.l", [0.5, 1.5, -0.2], Some(JointId(1))),
+        Joint::new("ear.r", [-0.5, 1.5, -0.2], Some(JointId(1))),
+    ])
+    .unwrap();
+    // Snout: in front of the head (closest skeleton point: the head joint).
+    let snout = [[0.0, 1.0, 1.0], [0.0, 1.2, 2.0], [0.0, 0.8, 3.0]];
+    // Above the head between the ears, closest to the ear segments; on
+    // the neck.
+    let other = [[0.0, 1.6, 0.0], [0.3, 1.2, 0.0], [0.0, 1.0, -0.5]];
+    let positions: Vec<[f64; 3]> = snout.iter().chain(&other).copied().collect();
+    let b = bones(&sk, false, BranchBones::Aligned, &positions, &[]);
+    let head: Vec<[f64; 3]> = b
+        .iter()
+        .filter(|b| b.joint == JointId(1))
+        .map(|b| b.b)
+        .collect();
+    assert_eq!(head.len(), 2, "{head:?}");
+    // The chain's bone (the ears tie against the neck's direction: the
+    // first name wins) and the cap's.
+    assert_eq!(head[0], [0.5, 1.5, -0.2]);
+    assert!(vec3::dist(head[1], [0.0, 1.0, 2.0]) < 1e-12, "{head:?}");
+    // The neck has one child: its only bone goes to the head.
+    let neck: Vec<_> = b.iter().filter(|b| b.joint == JointId(0)).collect();
+    assert_eq!(neck.len(), 1);
+    assert_eq!(neck[0].b, [0.0, 1.0, 0.0]);
+    // Without the snout, no cap.
+    let b = bones(&sk, false, BranchBones::Aligned, &other, &[]);
+    assert_eq!(b.iter().filter(|b| b.joint == JointId(1)).count(), 1);
+}
+
+/// A root joint below the feet (a control bone on the ground, outside the
+/// surface) owns no bone: no vertex follows it; the rest is weighted as
+/// without it.
+#[test]
+fn a_joint_outside_the_surface_owns_no_bone() {
+    let m = crate::shapes::open_cylinder(0.2, 1.2, 16, 24);
+    let inner = [[0.0, 0.0, 0.05], [0.0, 0.0, 0.6], [0.0, 0.0, 1.15]];
+    let with_ground = SkeletonRig::try_new(
+        vec!["ground".into(), "hip".into(), "knee".into(), "foot".into()],
+        std::iter::once([0.0, 0.0, -0.2]).chain(inner).collect(),
+        vec![None, Some(0), Some(1), Some(2)],
+        None,
+    )
+    .unwrap();
+    let opts = SkinOptions::default();
+    let b = bind(m.positions(), m.faces(), &with_ground, &opts).unwrap();
+    check_rows(&b.weights, 4, 4);
+    assert!(b.weights.iter().all(|r| r.iter().all(|e| e.0 != 0)));
+    let alone = SkeletonRig::try_new(
+        vec!["hip".into(), "knee".into(), "foot".into()],
+        inner.to_vec(),
+        vec![None, Some(0), Some(1)],
+        None,
+    )
+    .unwrap();
+    let a = bind(m.positions(), m.faces(), &alone, &opts).unwrap();
+    for (x, y) in b.weights.iter().zip(&a.weights) {
+        assert_eq!(x.len(), y.len());
+        for (p, q) in x.iter().zip(y) {
+            assert!(p.0 == q.0 + 1 && (p.1 - q.1).abs() < 1e-9, "{x:?} {y:?}");
+        }
+    }
 }

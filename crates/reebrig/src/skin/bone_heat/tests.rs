@@ -15,6 +15,32 @@ fn diag(p: &[[f64; 3]]) -> f64 {
     vec3::dist(lo, hi)
 }
 
+/// The bone heat of [`two_bones`] (z -0.2, 0, 0.2) on the meshes `a` and
+/// `b` as one triangle list, `b` moved by `shift`: the positions, the
+/// first vertex of `b`, the rows and the report.
+fn heat_of_two(
+    a: &crate::mesh::ManifoldMesh,
+    b: &crate::mesh::ManifoldMesh,
+    shift: [f64; 3],
+) -> (Vec<[f64; 3]>, u32, Rows, HeatReport) {
+    let mut p = a.positions().to_vec();
+    let mut f = a.faces().to_vec();
+    let off = p.len() as u32;
+    p.extend(b.positions().iter().map(|&x| vec3::add(x, shift)));
+    f.extend(b.faces().iter().map(|t| t.map(|i| i + off)));
+    let tree = Bvh::new(&p, &f);
+    let (rows, report) = bone_heat(
+        &p,
+        &f,
+        &tree,
+        &two_bones([-0.2, 0.0, 0.2]),
+        diag(&p),
+        &HeatWeightOptions::default(),
+    )
+    .unwrap();
+    (p, off, rows, report)
+}
+
 /// The mixed areas (twice Meyer's, as Blender keeps them) sum to twice
 /// the surface's area; every row of the Laplacian sums to zero.
 #[test]
@@ -98,22 +124,7 @@ fn two_bones_share_the_joint_equally() {
 fn a_piece_that_sees_no_bone_takes_its_nearest() {
     let ball = icosphere(0.5, 3);
     let shell = icosphere(1.0, 2);
-    let mut p = ball.positions().to_vec();
-    let mut f = ball.faces().to_vec();
-    let off = p.len() as u32;
-    p.extend_from_slice(shell.positions());
-    f.extend(shell.faces().iter().map(|t| t.map(|i| i + off)));
-    let tree = Bvh::new(&p, &f);
-    let bones = two_bones([-0.2, 0.0, 0.2]);
-    let (rows, report) = bone_heat(
-        &p,
-        &f,
-        &tree,
-        &bones,
-        diag(&p),
-        &HeatWeightOptions::default(),
-    )
-    .unwrap();
+    let (p, _, rows, report) = heat_of_two(&ball, &shell, [0.0; 3]);
     assert!(report.unseen > shell.num_vertices() / 2, "{report:?}");
     for (v, row) in rows.iter().enumerate() {
         assert!(!row.is_empty() && row.iter().all(|e| e.1 > 0.0 && e.1.is_finite()));
@@ -181,4 +192,27 @@ fn segments_cross_a_closed_surface_and_enter_it_from_outside() {
     assert!(tree.segment_hits(v, vec3::scale(v, -1.5), RAY_MARGIN));
     assert!(!tree.segment_enters(v, vec3::scale(v, -1.5), margin));
     assert!(tree.segment_enters(vec3::scale(v, 2.0), vec3::scale(v, 0.5), margin));
+}
+
+/// A small ball outside a closed wall (a sphere around both bones): every
+/// segment from it to its nearest bone enters the wall, so none of its
+/// vertices sees a bone and it is a blind piece, exactly one; looked at
+/// alone, it follows its nearest bone (the upper one) whole. The wall's
+/// vertices all see their bones.
+#[test]
+fn a_piece_behind_a_closed_wall_is_blind_and_follows_its_nearest_bone() {
+    let wall = icosphere(1.0, 3);
+    let piece = icosphere(0.2, 1);
+    let (_, off, rows, report) = heat_of_two(&wall, &piece, [0.4, 0.3, 1.6]);
+    assert_eq!(report.unseen, piece.num_vertices(), "{report:?}");
+    assert_eq!(report.blind_pieces, 1, "{report:?}");
+    for (v, row) in rows.iter().enumerate().skip(off as usize) {
+        assert!(
+            row.len() == 1 && row[0].0 == JointId(1) && (row[0].1 - 1.0).abs() < 1e-3,
+            "vertex {v}: {row:?}"
+        );
+    }
+    for row in &rows[..off as usize] {
+        assert!(!row.is_empty() && row.iter().all(|e| e.1 > 0.0 && e.1.is_finite()));
+    }
 }

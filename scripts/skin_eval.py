@@ -75,9 +75,15 @@ KEYS = [("skin_precision", 100, "prec %"), ("skin_recall", 100, "rec %"), ("skin
         ("skin_deformation", 100, "deform %")]
 
 
+def num(v, key, scale):
+    """Three decimals for L1, two for the deformation %, one for the rest."""
+    digits = 3 if scale == 1 else 2 if key == "skin_deformation" else 1
+    return f"{v * scale:.{digits}f}"
+
+
 def fmt(m, key, scale):
     v = m.get(key)
-    return "-" if v is None else f"{v * scale:.3f}" if scale == 1 else f"{v * scale:.1f}"
+    return "-" if v is None else num(v, key, scale)
 
 
 def summary(rows, label):
@@ -90,7 +96,7 @@ def summary(rows, label):
                 cells.append("-")
                 continue
             v = statistics.mean(vals) if stat == "mean" else statistics.median(vals)
-            cells.append(f"{v * scale:.3f}" if scale == 1 else f"{v * scale:.1f}")
+            cells.append(num(v, key, scale))
         lines.append((stat, cells))
     return lines
 

@@ -93,16 +93,35 @@ fn caps(sk: &Skeleton, positions: &[[f64; 3]]) -> Vec<Option<[f64; 3]>> {
         .collect();
     let mut sum = vec![[0.0; 3]; n];
     let mut count = vec![0usize; n];
-    if !branching.is_empty() {
-        for &x in positions {
-            let least = segments
-                .iter()
-                .map(|&(a, b)| vec3::dist(x, closest_on_segment(x, a, b)))
-                .fold(f64::INFINITY, f64::min);
-            for &i in &branching {
-                if vec3::dist(x, sk.joints()[i].position) <= least * (1.0 + CAP_EPSILON) {
-                    sum[i] = vec3::add(sum[i], x);
-                    count[i] += 1;
+    // The segment that last showed a vertex out of every cap, tried first
+    // (neighbouring vertices share it): most vertices need one segment.
+    let mut hint = 0;
+    for &x in positions {
+        let Some(d) = branching
+            .iter()
+            .map(|&i| vec3::dist(x, sk.joints()[i].position))
+            .min_by(f64::total_cmp)
+        else {
+            break;
+        };
+        let to = |s: usize| {
+            let (a, b) = segments[s];
+            vec3::dist(x, closest_on_segment(x, a, b))
+        };
+        // A segment closer than every branching joint: in no cap.
+        let closer = |s: usize| to(s) * (1.0 + CAP_EPSILON) < d;
+        if closer(hint) {
+            continue;
+        }
+        match (0..segments.len()).find(|&s| closer(s)) {
+            Some(s) => hint = s,
+            None => {
+                let least = (0..segments.len()).map(to).fold(f64::INFINITY, f64::min);
+                for &j in &branching {
+                    if vec3::dist(x, sk.joints()[j].position) <= least * (1.0 + CAP_EPSILON) {
+                        sum[j] = vec3::add(sum[j], x);
+                        count[j] += 1;
+                    }
                 }
             }
         }

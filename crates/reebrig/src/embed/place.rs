@@ -27,7 +27,7 @@ pub enum Subdivide {
     /// (with [`EmbedInput::inside`]), three rounds at most.
     Auto,
     /// [`Subdivide::Auto`] on the skeletons no template applies to, none
-    /// on the others: the rig ([`crate::rig`]) embeds again with `Auto`
+    /// on the others: the rig ([`crate::rig::rig`]) embeds again with `Auto`
     /// once the class is known to be other (a template's anatomy places a
     /// biped's or a quadruped's joints the same way in every pose; a
     /// spider's legs, a coiled snake and a bat's wings have nothing but

@@ -233,7 +233,8 @@ fn with_frames(input: &MorphologyInput<'_>, ends: Vec<(usize, usize)>) -> Vec<(u
         .collect()
 }
 
-/// The thickest [`framed_tips`] other than `skip` and the source: its
+/// The thickest of the tips from which the limbs pair by geometry
+/// ([`find_head_or_framed`]), other than `skip` and the source: its
 /// simplified node, position and confidence (`1 - second / first` of the
 /// two thickest, as [`find_head`]; 0.5 when it is the only one). The
 /// retry when the pass from the head found first does not classify (a

@@ -25,7 +25,10 @@ fn a_bad_enum_value_exits_2_and_lists_the_choices() {
             &["auto", "quadruped", "biped", "none"],
         ),
         (&["rig", "--names", "x"], &["semantic", "mixamo"]),
-        (&["rig", "--weights", "x"], &["heat", "blend", "rigid"]),
+        (
+            &["rig", "--weights", "x"],
+            &["bone-heat", "heat", "blend", "rigid"],
+        ),
         (&["rig", "--up", "w"], &["y", "z"]),
         (
             &["field", "--kind", "x"],

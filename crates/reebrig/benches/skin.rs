@@ -8,6 +8,11 @@
 //! nice cargo bench -p reebrig --features bench --bench skin`. The goal is ten times Blender's
 //! bone-heat operator alone on the same mesh and skeleton (1.7 s on the
 //! elephant, measured with `scripts/blender_bone_heat.py --time`).
+//!
+//! Groups: `skin` (the default job: large meshes on the coarse domain),
+//! `skin_full` (the same with the full-resolution domain, the ratio the
+//! coarse domain buys), `skin_scale` (the procedural quadruped subdivided
+//! 1-to-4 up to about a million vertices: the time per vertex).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb};
@@ -77,10 +82,32 @@ fn procedural() -> Case {
     }
 }
 
-/// Read, bind, GLB bytes.
-fn job(bytes: &[u8], path: &Path, rig: &SkeletonRig) -> Vec<u8> {
+/// The quadruped subdivided `times` times (an OBJ in memory).
+fn subdivided(base: &Case, times: u32) -> Case {
+    let raw = read_mesh_bytes(&base.bytes, &base.path, None).expect("the quadruped");
+    let (mut p, mut f) = (raw.positions, raw.faces);
+    for _ in 0..times {
+        f = reebrig::shapes::subdivide(&mut p, &f);
+    }
+    let mut obj = String::new();
+    for q in &p {
+        obj.push_str(&format!("v {} {} {}\n", q[0], q[1], q[2]));
+    }
+    for t in &f {
+        obj.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
+    }
+    Case {
+        name: format!("quadruped/96 x4^{times} ({} v)", p.len()),
+        path: base.path.clone(),
+        bytes: obj.into_bytes(),
+        rig: base.rig.clone(),
+    }
+}
+
+/// Read, bind (`opts`), GLB bytes.
+fn job(bytes: &[u8], path: &Path, rig: &SkeletonRig, opts: &SkinOptions) -> Vec<u8> {
     let raw = read_mesh_bytes(bytes, path, None).expect("readable");
-    let b = bind(&raw.positions, &raw.faces, rig, &SkinOptions::default()).expect("bound");
+    let b = bind(&raw.positions, &raw.faces, rig, opts).expect("bound");
     let (sk, weights) = export_skin(rig, &b.weights).expect("weights");
     let er = ExportRig {
         positions: &raw.positions,
@@ -100,11 +127,37 @@ fn bench(c: &mut Criterion) {
         eprintln!("the shared meshes are not there: the procedural quadruped only");
         cases.push(procedural());
     }
-    let mut g = c.benchmark_group("skin");
+    let full = SkinOptions {
+        coarse: reebrig::skin::coarse::CoarseOptions {
+            above: 0,
+            ..Default::default()
+        },
+        ..SkinOptions::default()
+    };
+    for (group, opts) in [("skin", SkinOptions::default()), ("skin_full", full)] {
+        let mut g = c.benchmark_group(group);
+        g.sample_size(10);
+        for case in &cases {
+            g.bench_function(&case.name, |b| {
+                b.iter(|| black_box(job(&case.bytes, &case.path, &case.rig, &opts)))
+            });
+        }
+        g.finish();
+    }
+    let base = procedural();
+    let mut g = c.benchmark_group("skin_scale");
     g.sample_size(10);
-    for case in &cases {
+    for times in 0..4 {
+        let case = subdivided(&base, times);
         g.bench_function(&case.name, |b| {
-            b.iter(|| black_box(job(&case.bytes, &case.path, &case.rig)))
+            b.iter(|| {
+                black_box(job(
+                    &case.bytes,
+                    &case.path,
+                    &case.rig,
+                    &SkinOptions::default(),
+                ))
+            })
         });
     }
     g.finish();

@@ -49,7 +49,7 @@ pub struct Args {
     #[arg(long)]
     pub svg: Option<PathBuf>,
     /// Skin weights.
-    #[arg(long, value_enum, default_value_t = WeightsArg::Heat)]
+    #[arg(long, value_enum, default_value_t = WeightsArg::BoneHeat)]
     pub weights: WeightsArg,
     /// The mesh's up axis (the GLB, BVH and PLY are turned to +Y up).
     #[arg(long, value_enum, default_value_t = UpArg::Auto)]
@@ -63,7 +63,9 @@ pub struct Args {
 /// `--weights`: how the skin weights are computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum WeightsArg {
-    /// Diffusion from the bones, seeded by the sweep (the smallest tears).
+    /// Bone heat on the rig's own skeleton, as `reebrig skin` computes it.
+    BoneHeat,
+    /// Diffusion from the bones, seeded by the sweep.
     Heat,
     /// The sweep's binding blended along the field across each joint.
     Blend,
@@ -103,6 +105,7 @@ pub fn export_options(args: &Args) -> ExportOptions {
 pub fn rig_options(args: &Args) -> RigOptions {
     let mut opts = args.pipeline.options();
     opts.weights = match args.weights {
+        WeightsArg::BoneHeat => WeightMethod::BoneHeat,
         WeightsArg::Heat => WeightMethod::Heat,
         WeightsArg::Blend => WeightMethod::Blend,
         WeightsArg::Rigid => WeightMethod::Rigid,

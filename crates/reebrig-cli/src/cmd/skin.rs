@@ -13,7 +13,8 @@
 
 use crate::{Ctx, Failure};
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb, json};
-use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
+use reebrig::io::read_skeleton_without_weights;
+use reebrig::io::rignet::{SkeletonRig, write_rig_text};
 use reebrig::skin::bind::{
     BindDomain, BindError, BindMethod, BranchBones, SkinOptions, bind, export_skin,
 };
@@ -68,6 +69,17 @@ pub struct Args {
     /// The heat constant c of H = c / d^2 (Blender's and Pinocchio's 1).
     #[arg(long, default_value_t = SkinOptions::default().heat.c)]
     pub heat_c: f64,
+    /// Welded meshes with more vertices than this are simplified for the
+    /// heat solve, the weights blended back to every vertex (0: never).
+    #[arg(long, default_value_t = SkinOptions::default().coarse.above)]
+    pub coarse_above: usize,
+    /// Vertices aimed at on the simplified mesh.
+    #[arg(long, default_value_t = SkinOptions::default().coarse.vertices as u32,
+          value_parser = clap::value_parser!(u32).range(100..))]
+    pub coarse_vertices: u32,
+    /// Largest deviation of the simplified mesh, over the mesh's extent.
+    #[arg(long, default_value_t = SkinOptions::default().coarse.error)]
+    pub coarse_error: f64,
 }
 
 /// `--weights`.
@@ -127,15 +139,18 @@ fn options(args: &Args) -> SkinOptions {
             c: args.heat_c,
             threshold: args.heat_threshold,
         },
+        coarse: reebrig::skin::coarse::CoarseOptions {
+            above: args.coarse_above,
+            vertices: args.coarse_vertices as usize,
+            error: args.coarse_error,
+        },
     }
 }
 
 /// Runs `reebrig skin`.
 pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     let raw = reebrig::io::read_mesh(&args.mesh).map_err(Failure::input)?;
-    let rig = read_skeleton(&args.skeleton, None)
-        .map_err(Failure::input)?
-        .without_weights();
+    let rig = read_skeleton_without_weights(&args.skeleton).map_err(Failure::input)?;
     let bound = bind(&raw.positions, &raw.faces, &rig, &options(&args)).map_err(|e| match e {
         BindError::Heat(_) => Failure::internal(e),
         _ => Failure::input(anyhow::Error::new(e).context(format!(

@@ -669,5 +669,35 @@ pub(crate) fn check_finite(
     }
 }
 
+/// [`rignet::read_skeleton`] without the weights, for a caller that
+/// replaces them: a rig text's `skin` lines are skipped unread (a bad one is
+/// no error; the lines of errors stay the file's).
+///
+/// # Errors
+/// [`rignet::SkeletonFileError`] naming the file (and the line).
+pub fn read_skeleton_without_weights(
+    path: &Path,
+) -> Result<rignet::SkeletonRig, rignet::SkeletonFileError> {
+    use rignet::{SkeletonFileError, SkeletonFormat};
+    if SkeletonFormat::from_path(path) != Some(SkeletonFormat::RigText) {
+        return rignet::read_skeleton(path, None).map(rignet::SkeletonRig::without_weights);
+    }
+    let text = std::fs::read_to_string(path).map_err(|cause| SkeletonFileError::Io {
+        path: path.to_path_buf(),
+        cause,
+    })?;
+    let mut kept = String::new();
+    for line in text.lines() {
+        if line.split_whitespace().next() != Some("skin") {
+            kept.push_str(line);
+        }
+        kept.push('\n');
+    }
+    rignet::parse_rig_text(&kept, None).map_err(|cause| SkeletonFileError::Invalid {
+        path: path.to_path_buf(),
+        cause,
+    })
+}
+
 #[cfg(test)]
 mod tests;

@@ -1062,3 +1062,27 @@ fn binary_garbage_is_an_error_for_every_extension() {
     let e = read_str("hello world\n", "t.obj").unwrap_err();
     assert!(matches!(e, ReadError::Syntax { .. }), "{e:?}");
 }
+
+#[test]
+fn a_skeleton_without_weights_skips_the_skin_lines_unread() {
+    let skeleton = "joints a 0 0 0\njoints b 0 1 0\nroot a\nhier a b\n";
+    let d = TempDir::new("skeleton-only");
+    // A skin line naming an unknown joint: an error for the full reader,
+    // skipped by the skeleton reader, which finds the same skeleton.
+    let with_skin = d.file(
+        "r.txt",
+        format!("skin 0 a 1\n{skeleton}skin 1 zed 1\n").as_bytes(),
+    );
+    assert!(rignet::read_skeleton(&with_skin, None).is_err());
+    let rig = read_skeleton_without_weights(&with_skin).unwrap();
+    let want = rignet::parse_rig_text(skeleton, None).unwrap();
+    assert_eq!(rig, want);
+    assert!(rig.weights().is_none());
+    // Errors still name the file's own line.
+    let bad = d.file(
+        "bad.txt",
+        format!("skin 0 a 1\n{skeleton}hier a zed\n").as_bytes(),
+    );
+    let e = read_skeleton_without_weights(&bad).unwrap_err().to_string();
+    assert!(e.contains("line 6"), "{e}");
+}

@@ -7,10 +7,12 @@ use super::shape::{Shape, with_morphology_input};
 use super::transfer::weights_as_read;
 use super::{RigError, RigOptions, WeightMethod};
 use crate::embed::Embedded;
+use crate::io::rignet::SkeletonRig;
 use crate::mesh::RawMesh;
 use crate::morphology::{HeadChoice, HeadReport, Morphology, Templated};
 use crate::reeb::Place;
-use crate::skeleton::JointId;
+use crate::skeleton::{JointId, Skeleton};
+use crate::skin::bind::{SkinOptions, bind};
 use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
 
@@ -51,15 +53,66 @@ pub(crate) fn morphology_stage(
     Ok((morphology, templated))
 }
 
-/// The skin stage: the sweep's binding (seed 6.1) on the mesh the skeleton
-/// was built on, moved onto the template's joints, vertices of other
-/// components on their nearest joint, then heat diffusion when asked;
+/// The skin stage, one weight list per vertex as read, and a warning when
+/// bone heat could not be used. [`WeightMethod::BoneHeat`]: the weights of
+/// `reebrig skin` ([`bind`]) for the final skeleton on the mesh as read
+/// (if they cannot be computed, the sweep-seeded heat below, with the
+/// warning). The others: the sweep's binding (seed 6.1) on the mesh the
+/// skeleton was built on, moved onto the template's joints, vertices of
+/// other components on their nearest joint, then heat diffusion when asked;
 /// returned for the mesh as read ([`weights_as_read`]). `embedded` is the
 /// final skeleton (the template's when one applied).
 ///
 /// # Errors
 /// [`RigError::Skin`] (a bug).
 pub(crate) fn skin_stage(
+    raw: &RawMesh,
+    base: &Base,
+    front: &Front,
+    shape: &Shape,
+    templated: Option<&Templated>,
+    embedded: &Embedded,
+    opts: &RigOptions,
+) -> Result<(Vec<Vec<(JointId, f64)>>, Option<String>), RigError> {
+    if opts.weights != WeightMethod::BoneHeat {
+        let w = sweep_stage(raw, base, front, shape, templated, embedded, opts)?;
+        return Ok((w, None));
+    }
+    match bone_heat_stage(raw, &embedded.skeleton) {
+        Ok(w) => Ok((w, None)),
+        Err(e) => {
+            let heat = RigOptions {
+                weights: WeightMethod::Heat,
+                ..opts.clone()
+            };
+            let w = sweep_stage(raw, base, front, shape, templated, embedded, &heat)?;
+            Ok((
+                w,
+                Some(format!(
+                    "bone heat failed ({e}): heat seeded by the sweep used instead"
+                )),
+            ))
+        }
+    }
+}
+
+/// [`bind`] with its defaults for the skeleton `sk` on the mesh as read:
+/// rows in `sk`'s joints.
+fn bone_heat_stage(raw: &RawMesh, sk: &Skeleton) -> Result<Vec<Vec<(JointId, f64)>>, String> {
+    let rig = SkeletonRig::from_skeleton(sk, None).map_err(|e| e.to_string())?;
+    let bound = bind(&raw.positions, &raw.faces, &rig, &SkinOptions::default())
+        .map_err(|e| e.to_string())?;
+    // The rig lists the skeleton's joints in its order: rig index = joint id.
+    Ok(bound
+        .weights
+        .into_iter()
+        .map(|row| row.into_iter().map(|(j, w)| (JointId(j), w)).collect())
+        .collect())
+}
+
+/// The sweep's weights, heat-diffused for [`WeightMethod::Heat`] (see
+/// [`skin_stage`]).
+fn sweep_stage(
     raw: &RawMesh,
     base: &Base,
     front: &Front,

@@ -139,8 +139,14 @@ pub enum WeightMethod {
     Blend,
     /// Heat diffusion from the bones seeded by the rigid binding
     /// ([`crate::skin::heat`]).
-    #[default]
     Heat,
+    /// Bone heat on the rig's own skeleton, as `reebrig skin` computes it
+    /// for a given skeleton ([`crate::skin::bind`]): Blender's formulation,
+    /// one bone per branching joint, on the mesh as read (welded; large
+    /// meshes simplified for the solve).
+    #[default]
+    #[serde(rename = "bone-heat")]
+    BoneHeat,
 }
 
 /// Options of every stage.
@@ -173,8 +179,8 @@ pub struct RigOptions {
     pub simplify: SimplifyOptions,
     /// Embedding. Default: [`EmbedOptions::default`].
     pub embed: EmbedOptions,
-    /// How the weights are computed. Default: heat diffusion (the
-    /// smallest tears under test bends, see `examples/pose_stretch.rs`).
+    /// How the weights are computed. Default: [`WeightMethod::BoneHeat`]
+    /// (the weights of `reebrig skin` on the rig's own skeleton).
     pub weights: WeightMethod,
     /// Blend zone of [`WeightMethod::Blend`]. Default: smooth, 0.3.
     pub skin: SweepSkinOptions,

@@ -125,8 +125,8 @@ pub const OPTIONS: &[OptionInfo] = &[
     },
     OptionInfo {
         name: "weights",
-        default: Some("heat"),
-        help: "skin weights: heat, blend, rigid",
+        default: Some("bone-heat"),
+        help: "skin weights: bone-heat (as reebrig skin on the rig's own skeleton), heat (seeded by the sweep), blend, rigid",
     },
     OptionInfo {
         name: "up",
@@ -357,11 +357,12 @@ pub fn parse_template(s: &str) -> Result<Template, String> {
     )
 }
 
-/// `heat`, `blend` or `rigid`.
+/// `bone-heat`, `heat`, `blend` or `rigid`.
 pub fn parse_weights(s: &str) -> Result<WeightMethod, String> {
     choice(
         s,
         &[
+            ("bone-heat", WeightMethod::BoneHeat),
             ("heat", WeightMethod::Heat),
             ("blend", WeightMethod::Blend),
             ("rigid", WeightMethod::Rigid),

@@ -479,7 +479,7 @@ impl<'a> Rigger<'a> {
             None => finished.look.shape.embedded.clone(),
         };
         let look = &finished.look;
-        let weights = skin_stage(
+        let (weights, warning) = skin_stage(
             &self.raw,
             &self.base,
             &look.front,
@@ -488,6 +488,7 @@ impl<'a> Rigger<'a> {
             &embedded,
             &self.opts,
         )?;
+        finished.look.warnings.extend(warning);
         self.computed[Stage::Skin as usize] += 1;
         finished
             .look

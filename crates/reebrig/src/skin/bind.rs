@@ -19,7 +19,8 @@
 //!    soup every corner is its own vertex and heat cannot cross edges); or
 //!    the watertight proxy of the asset as a whole ([`BindDomain::Proxy`],
 //!    [`SkinOptions::resolution`] cells along the longest side, weights
-//!    transferred back by closest point);
+//!    transferred back by closest point); a large welded mesh is
+//!    simplified first ([`SkinOptions::coarse`], [`super::coarse`]);
 //! 2. bones: by default a joint is a bone head, as in Blender and glTF: it
 //!    owns the segments from it to its children, and a tip with no child
 //!    (such as `*_end`) owns nothing; [`SkinOptions::tip_weights`] gives
@@ -31,8 +32,9 @@
 //! 4. heat: `(K + M H) w_b = M H p_b` for every bone at once, one
 //!    factorization and one blocked solve; weights thresholded per bone
 //!    and summed per joint;
-//! 5. back to the vertices as read (their welded vertex, or the closest
-//!    proxy point); a separate small piece of the soup (eyes, teeth, a
+//! 5. back to the vertices as read (their welded vertex, through the
+//!    coarse mesh's blend when it was simplified, or the closest proxy
+//!    point); a separate small piece of the soup (eyes, teeth, a
 //!    buckle; bounding-box diagonal below [`SkinOptions::piece_fraction`]
 //!    of the mesh's) follows one joint, the one with the largest weight
 //!    summed over the piece;
@@ -74,6 +76,7 @@
 //! | `piece_fraction` | loose parts bend with two bones | parts that should bend are held rigid |
 
 use super::bone_heat::{Bone, bone_heat, nearest_bones};
+use super::coarse::{Coarse, CoarseOptions, coarsen};
 use super::heat::{HeatError, HeatWeightOptions};
 use crate::io::rignet::{SkeletonRig, WeightRow};
 use crate::mesh::{ConditionError, RawMesh, bounding_box, check_input, vec3};
@@ -120,7 +123,8 @@ pub enum BindDomain {
     /// [`BindDomain::Welded`] when it has no volume: a flat sheet).
     Proxy,
     /// The soup with vertices at equal positions welded, at full
-    /// resolution.
+    /// resolution up to [`CoarseOptions::above`] welded vertices, simplified
+    /// above.
     Welded,
 }
 
@@ -151,6 +155,10 @@ pub struct SkinOptions {
     /// artist characters with one bone per child, L1 0.370 against 0.404
     /// for c 2, 0.391 for c 0.5, 0.381 for threshold 0.1).
     pub heat: HeatWeightOptions,
+    /// When the welded domain is simplified, and how much. Default:
+    /// [`CoarseOptions::default`] (above 20000 welded vertices, to about
+    /// 6000).
+    pub coarse: CoarseOptions,
 }
 
 impl Default for SkinOptions {
@@ -167,6 +175,7 @@ impl Default for SkinOptions {
                 threshold: 0.05,
                 ..HeatWeightOptions::default()
             },
+            coarse: CoarseOptions::default(),
         }
     }
 }
@@ -222,7 +231,8 @@ pub enum BindError {
 /// What [`bind`] computed besides the weights.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct BindReport {
-    /// The domain used: `proxy` or `welded`.
+    /// The domain used: `proxy`, `welded` or `coarse` (the welded mesh
+    /// simplified).
     pub domain: &'static str,
     /// Its vertices.
     pub domain_vertices: usize,
@@ -311,6 +321,10 @@ pub fn bind(
                 .map(|&i| domain_weights[i as usize].clone())
                 .collect()
         }
+        Domain::Coarse(c, of) => of
+            .par_iter()
+            .map(|&i| c.row(i as usize, &domain_weights))
+            .collect(),
     };
     report.rigid_pieces = hold_pieces(&raw, &mut rows, diagonal * opts.piece_fraction);
     let k = opts.max_influences.max(1);
@@ -452,6 +466,9 @@ enum Domain {
     Proxy(Box<Proxy>),
     /// The soup with vertices at equal positions welded.
     Welded(Welded),
+    /// The welded soup simplified, and per vertex as read its welded
+    /// vertex.
+    Coarse(Box<Coarse>, Vec<u32>),
 }
 
 /// A soup welded exactly: vertices at equal positions are one.
@@ -470,6 +487,7 @@ impl Domain {
         match self {
             Domain::Proxy(p) => (p.mesh.positions(), p.mesh.faces(), &p.tree),
             Domain::Welded(w) => (&w.positions, &w.faces, &w.tree),
+            Domain::Coarse(c, _) => (&c.positions, &c.faces, &c.tree),
         }
     }
 }
@@ -477,8 +495,9 @@ impl Domain {
 /// The exact weld of a soup (what Blender's Merge by Distance does at
 /// distance 0): vertices at bit-equal positions (`-0 = 0`) become one,
 /// numbered in order of first appearance; faces left with two equal
-/// corners are dropped.
-fn weld(raw: &RawMesh) -> Welded {
+/// corners are dropped. Positions, faces, per vertex as read its welded
+/// vertex.
+fn weld(raw: &RawMesh) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<u32>) {
     let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
     let mut positions = Vec::new();
     let of: Vec<u32> = raw
@@ -499,17 +518,11 @@ fn weld(raw: &RawMesh) -> Welded {
         .map(|t| t.map(|i| of[i as usize]))
         .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
         .collect();
-    let tree = Bvh::new(&positions, &faces);
-    Welded {
-        positions,
-        faces,
-        tree,
-        of,
-    }
+    (positions, faces, of)
 }
 
 /// The domain and the start of the report: the proxy when asked and it has
-/// a volume, else the welded soup.
+/// a volume, else the welded soup, simplified when large.
 fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
     if opts.domain == BindDomain::Proxy {
         let po = ProxyOptions {
@@ -527,11 +540,26 @@ fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
             return (Domain::Proxy(Box::new(p)), report);
         }
     }
-    let w = weld(raw);
+    let (positions, faces, of) = weld(raw);
+    if let Some(c) = coarsen(&positions, &faces, &opts.coarse) {
+        let report = BindReport {
+            domain: "coarse",
+            domain_vertices: c.positions.len(),
+            ..BindReport::default()
+        };
+        return (Domain::Coarse(Box::new(c), of), report);
+    }
+    let tree = Bvh::new(&positions, &faces);
     let report = BindReport {
         domain: "welded",
-        domain_vertices: w.positions.len(),
+        domain_vertices: positions.len(),
         ..BindReport::default()
+    };
+    let w = Welded {
+        positions,
+        faces,
+        tree,
+        of,
     };
     (Domain::Welded(w), report)
 }

@@ -43,6 +43,7 @@
 
 pub mod bind;
 pub(crate) mod bone_heat;
+pub mod coarse;
 pub mod heat;
 pub mod sweep;
 

@@ -1,0 +1,442 @@
+//! A coarse domain for the bone heat of large meshes, and the way back:
+//! [`coarsen`].
+//!
+//! **What.** The welded mesh simplified by quadric edge collapses
+//! (meshoptimizer's simplifier, through the `meshopt` crate) to about
+//! [`CoarseOptions::vertices`] vertices, a subset of the welded ones; then
+//! each welded vertex takes the weights of its own coarse vertex when it
+//! was kept, else the barycentric blend of the closest of the coarse
+//! triangles around the kept vertex nearest to it along the mesh's edges:
+//! weights never jump between pieces (an eye never takes the weights of
+//! the eyelid under it), nor between parts that merely touch.
+//!
+//! **Why.** The heat solve (the factorization, the blocked solve of
+//! #bones right-hand sides), the visibility rays and the tree all grow at
+//! least linearly with the vertices, while the weights are smooth on the
+//! scale of a bone: on the 42k-vertex elephant the whole `reebrig skin`
+//! went from about 0.5 s of CPU to about 0.15 s (see `benches/skin.rs`).
+//! Meshes up to [`CoarseOptions::above`] welded vertices (most game
+//! characters) keep the exact full-resolution path.
+//!
+//! **Pieces.** A collapse never joins two connected pieces, but it may
+//! remove a small one entirely: a piece left with fewer than
+//! [`MIN_PIECE_TRIANGLES`] coarse triangles keeps all its own triangles.
+//! A vertex in no triangle stays a coarse vertex.
+//!
+//! **Determinism.** The simplifier is deterministic; pieces, vertices and
+//! faces are numbered in input order.
+
+use super::bone_heat::{Rows, glued_pieces};
+use crate::mesh::vec3;
+use crate::skeleton::JointId;
+use crate::spatial::Bvh;
+use crate::union_find::UnionFind;
+
+/// When and how much [`coarsen`] simplifies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoarseOptions {
+    /// Welded meshes with more vertices than this are coarsened (0:
+    /// never). Default: 20000 (about 0.1 s of the full path on one core;
+    /// below it coarsening saves little).
+    pub above: usize,
+    /// Vertices aimed at on the coarse mesh. Default: 6000.
+    pub vertices: usize,
+    /// Largest deviation of the coarse surface from the fine one,
+    /// relative to the mesh's extent (the simplifier stops there even above
+    /// [`CoarseOptions::vertices`]). Default: 0.01.
+    pub error: f64,
+}
+
+impl Default for CoarseOptions {
+    fn default() -> Self {
+        CoarseOptions {
+            above: 20_000,
+            vertices: 6_000,
+            error: 0.01,
+        }
+    }
+}
+
+/// A piece left with fewer coarse triangles than this keeps its own.
+pub(crate) const MIN_PIECE_TRIANGLES: usize = 4;
+
+/// Steps of the walk towards the closest coarse face.
+const WALK: usize = 8;
+
+/// A coarse mesh is used only if it has at most this fraction of the
+/// fine vertices (else the fine mesh is as cheap).
+const WORTH: f64 = 0.8;
+
+/// Where a fine vertex's weights come from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Back {
+    /// Its own coarse vertex.
+    Vertex(u32),
+    /// A coarse face, at these barycentric coordinates.
+    Face(u32, [f64; 3]),
+}
+
+/// The coarse mesh and, per fine vertex, where its weights come from.
+pub(crate) struct Coarse {
+    /// Coarse positions (a subset of the fine ones).
+    pub positions: Vec<[f64; 3]>,
+    /// Coarse faces.
+    pub faces: Vec<[u32; 3]>,
+    /// The coarse faces' tree.
+    pub tree: Bvh,
+    back: Vec<Back>,
+}
+
+impl Coarse {
+    /// The weights of fine vertex `v` from the coarse `rows`: its coarse
+    /// vertex's row, or the rows of the corners of its face blended
+    /// (joints sorted, zero weights dropped, not normalized).
+    pub(crate) fn row(&self, v: usize, rows: &Rows) -> Vec<(JointId, f64)> {
+        match self.back[v] {
+            Back::Vertex(i) => rows[i as usize].clone(),
+            Back::Face(f, bary) => {
+                let mut out: Vec<(JointId, f64)> = Vec::new();
+                for (k, &c) in self.faces[f as usize].iter().enumerate() {
+                    for &(j, w) in &rows[c as usize] {
+                        let add = w * bary[k];
+                        match out.iter_mut().find(|e| e.0 == j) {
+                            Some(e) => e.1 += add,
+                            None => out.push((j, add)),
+                        }
+                    }
+                }
+                out.retain(|e| e.1 > 0.0);
+                out.sort_by_key(|e| e.0);
+                out
+            }
+        }
+    }
+}
+
+/// The coarse domain of the welded mesh `positions` / `faces` (see the
+/// module doc), `None` when it has at most `opts.above` vertices or when
+/// simplifying would not remove at least a fifth of them.
+pub(crate) fn coarsen(
+    positions: &[[f64; 3]],
+    faces: &[[u32; 3]],
+    opts: &CoarseOptions,
+) -> Option<Coarse> {
+    let n = positions.len();
+    if opts.above == 0 || n <= opts.above || faces.is_empty() {
+        return None;
+    }
+    let simplified = simplify(positions, faces, opts);
+    let piece = glued_pieces(UnionFind::new(n), faces);
+    let np = piece.iter().map(|&p| p as usize + 1).max().unwrap_or(0);
+    let mut count = vec![0usize; np];
+    for t in &simplified {
+        count[piece[t[0] as usize] as usize] += 1;
+    }
+    let own: Vec<bool> = count.iter().map(|&c| c < MIN_PIECE_TRIANGLES).collect();
+    let fine_faces: Vec<[u32; 3]> = simplified
+        .iter()
+        .filter(|t| !own[piece[t[0] as usize] as usize])
+        .chain(faces.iter().filter(|t| own[piece[t[0] as usize] as usize]))
+        .copied()
+        .collect();
+    let mut keep: Vec<bool> = piece.iter().map(|&p| own[p as usize]).collect();
+    for t in &fine_faces {
+        for &v in t {
+            keep[v as usize] = true;
+        }
+    }
+    let mut index = vec![u32::MAX; n];
+    let mut coarse_positions = Vec::new();
+    for v in (0..n).filter(|&v| keep[v]) {
+        index[v] = coarse_positions.len() as u32;
+        coarse_positions.push(positions[v]);
+    }
+    if coarse_positions.len() as f64 > WORTH * n as f64 {
+        return None;
+    }
+    let coarse_faces: Vec<[u32; 3]> = fine_faces
+        .iter()
+        .map(|t| t.map(|v| index[v as usize]))
+        .collect();
+    let tree = Bvh::new(&coarse_positions, &coarse_faces);
+    let back = way_back(
+        positions,
+        faces,
+        &index,
+        &coarse_positions,
+        &coarse_faces,
+        &tree,
+    );
+    Some(Coarse {
+        positions: coarse_positions,
+        faces: coarse_faces,
+        tree,
+        back,
+    })
+}
+
+/// The simplifier's faces (fine vertex indices), aiming at
+/// `opts.vertices` vertices (twice as many triangles) within `opts.error`.
+fn simplify(positions: &[[f64; 3]], faces: &[[u32; 3]], opts: &CoarseOptions) -> Vec<[u32; 3]> {
+    let p32: Vec<[f32; 3]> = positions.iter().map(|p| p.map(|c| c as f32)).collect();
+    let indices: Vec<u32> = faces.iter().flatten().copied().collect();
+    let target = (6 * opts.vertices).min(indices.len());
+    let error = if opts.error.is_finite() {
+        opts.error.max(0.0)
+    } else {
+        0.0
+    };
+    let out = meshopt::simplify_decoder(
+        &indices,
+        &p32,
+        target,
+        error as f32,
+        meshopt::SimplifyOptions::None,
+        None,
+    );
+    out.chunks_exact(3)
+        .map(|t| [t[0], t[1], t[2]])
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+        .collect()
+}
+
+/// Per fine vertex, its coarse vertex (`index`, `u32::MAX` where
+/// dropped), or the closest point of the coarse faces around the kept
+/// vertex nearest to it along the fine edges (a breadth-first search from
+/// every kept vertex at once: it never leaves the vertex's piece, nor
+/// jumps to a part that merely lies close, such as a touching leg).
+fn way_back(
+    positions: &[[f64; 3]],
+    faces: &[[u32; 3]],
+    index: &[u32],
+    coarse_positions: &[[f64; 3]],
+    coarse_faces: &[[u32; 3]],
+    tree: &Bvh,
+) -> Vec<Back> {
+    let n = positions.len();
+    let (start, next) = incidence(
+        n,
+        faces.iter().flat_map(|t| {
+            [
+                (t[0], t[1]),
+                (t[1], t[2]),
+                (t[2], t[0]),
+                (t[1], t[0]),
+                (t[2], t[1]),
+                (t[0], t[2]),
+            ]
+        }),
+    );
+    let cf = coarse_faces.iter().enumerate();
+    let (ring_start, ring) = incidence(
+        coarse_positions.len(),
+        cf.flat_map(|(f, t)| t.map(|c| (c, f as u32))),
+    );
+    let mut near = index.to_vec();
+    let mut queue: Vec<u32> = (0..n as u32)
+        .filter(|&v| index[v as usize] != u32::MAX)
+        .collect();
+    let mut head = 0;
+    while head < queue.len() {
+        let v = queue[head] as usize;
+        head += 1;
+        for &u in &next[start[v]..start[v + 1]] {
+            if near[u as usize] == u32::MAX {
+                near[u as usize] = near[v];
+                queue.push(u);
+            }
+        }
+    }
+    (0..n)
+        .map(|v| {
+            if index[v] != u32::MAX {
+                return Back::Vertex(index[v]);
+            }
+            let x = positions[v];
+            let k = near[v] as usize;
+            let ring_of = |c: usize| &ring[ring_start[c]..ring_start[c + 1]];
+            let at = |f: u32| {
+                let t = coarse_faces[f as usize].map(|c| coarse_positions[c as usize]);
+                let (y, bary) = vec3::closest_on_triangle(x, t[0], t[1], t[2]);
+                (vec3::dist(x, y), f, bary)
+            };
+            let mut best = (k < coarse_positions.len())
+                .then(|| ring_of(k))
+                .into_iter()
+                .flatten()
+                .map(|&f| at(f))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            // While the closest point is on the face's border, a face
+            // around its corners may be closer: walk there.
+            for _ in 0..WALK {
+                let Some((d, f, bary)) = best else { break };
+                if bary.iter().all(|&b| b > 0.0) {
+                    break;
+                }
+                let around = coarse_faces[f as usize]
+                    .iter()
+                    .flat_map(|&c| ring_of(c as usize))
+                    .map(|&g| at(g))
+                    .min_by(|a, b| a.0.total_cmp(&b.0));
+                match around {
+                    Some(b) if b.0 < d => best = Some(b),
+                    _ => break,
+                }
+            }
+            match best {
+                Some((_, f, bary)) => Back::Face(f, bary),
+                // Not reached (every piece keeps vertices with faces): the
+                // closest coarse face.
+                None => tree
+                    .closest(x)
+                    .map_or(Back::Vertex(0), |c| Back::Face(c.face, c.bary)),
+            }
+        })
+        .collect()
+}
+
+/// Compressed lists from `(key, value)` pairs over keys `0..n`: the values
+/// of key `k` are `values[start[k]..start[k + 1]]`, in pair order.
+fn incidence(n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<usize>, Vec<u32>) {
+    let mut start = vec![0usize; n + 1];
+    for (k, _) in pairs.clone() {
+        start[k as usize + 1] += 1;
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut values = vec![0u32; start[n]];
+    for (k, v) in pairs {
+        values[fill[k as usize]] = v;
+        fill[k as usize] += 1;
+    }
+    (start, values)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::skeleton::JointId;
+
+    /// A closed icosphere of `sub` subdivisions.
+    fn sphere(sub: u32, r: f64, centre: [f64; 3]) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let m = crate::shapes::icosphere(r, sub);
+        let p = m
+            .positions()
+            .iter()
+            .map(|q| [q[0] + centre[0], q[1] + centre[1], q[2] + centre[2]])
+            .collect();
+        (p, m.faces().to_vec())
+    }
+
+    fn two_spheres() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let (mut p, mut f) = sphere(5, 1.0, [0.0; 3]);
+        let (q, g) = sphere(4, 0.3, [1.35, 0.0, 0.0]);
+        let o = p.len() as u32;
+        p.extend(q);
+        f.extend(g.iter().map(|t| t.map(|v| v + o)));
+        (p, f)
+    }
+
+    #[test]
+    fn small_meshes_keep_the_fine_path() {
+        let (p, f) = sphere(3, 1.0, [0.0; 3]);
+        let opts = CoarseOptions {
+            above: p.len(),
+            ..CoarseOptions::default()
+        };
+        assert!(coarsen(&p, &f, &opts).is_none());
+        let never = CoarseOptions {
+            above: 0,
+            ..CoarseOptions::default()
+        };
+        assert!(coarsen(&p, &f, &never).is_none());
+    }
+
+    #[test]
+    fn the_coarse_mesh_is_a_smaller_subset_close_to_the_fine_one() {
+        let (p, f) = sphere(5, 1.0, [0.0; 3]);
+        let opts = CoarseOptions {
+            above: 100,
+            vertices: 500,
+            error: 0.01,
+        };
+        let c = coarsen(&p, &f, &opts).expect("coarsened");
+        assert!(c.positions.len() < p.len() / 4, "{}", c.positions.len());
+        assert!(c.positions.len() > 100, "{}", c.positions.len());
+        for q in &c.positions {
+            assert!(p.contains(q));
+        }
+        // Every fine vertex is near the coarse surface (the error bound, 1 %
+        // of the extent 2, with some slack for the closest-point blend).
+        for (v, x) in p.iter().enumerate() {
+            let y = match c.back[v] {
+                Back::Vertex(i) => c.positions[i as usize],
+                Back::Face(face, b) => {
+                    let t = c.faces[face as usize].map(|i| c.positions[i as usize]);
+                    std::array::from_fn(|k| (0..3).map(|m| b[m] * t[m][k]).sum())
+                }
+            };
+            assert!(crate::mesh::vec3::dist(*x, y) < 0.05, "vertex {v}");
+        }
+    }
+
+    #[test]
+    fn weights_never_cross_pieces() {
+        // A big sphere heated by joint 0, a small one beside it by joint 1:
+        // every fine vertex keeps only its own piece's joint.
+        let (p, f) = two_spheres();
+        let big = sphere(5, 1.0, [0.0; 3]).0.len();
+        let opts = CoarseOptions {
+            above: 100,
+            vertices: 300,
+            error: 0.05,
+        };
+        let c = coarsen(&p, &f, &opts).expect("coarsened");
+        let rows: Rows = c
+            .positions
+            .iter()
+            .map(|q| {
+                let j = if crate::mesh::vec3::dist(*q, [1.35, 0.0, 0.0]) < 0.31 {
+                    1
+                } else {
+                    0
+                };
+                vec![(JointId(j), 1.0)]
+            })
+            .collect();
+        for v in 0..p.len() {
+            let r = c.row(v, &rows);
+            let want = JointId(u32::from(v >= big));
+            assert_eq!(r.len(), 1, "vertex {v}: {r:?}");
+            assert_eq!(r[0].0, want, "vertex {v}");
+            assert!((r[0].1 - 1.0).abs() < 1e-9, "vertex {v}: {r:?}");
+        }
+    }
+
+    #[test]
+    fn a_blend_of_rows_is_barycentric() {
+        // Linear weights on the coarse vertices come back linear at the
+        // fine ones (up to the distance to the coarse surface).
+        let (p, f) = sphere(5, 1.0, [0.0; 3]);
+        let opts = CoarseOptions {
+            above: 100,
+            vertices: 800,
+            error: 0.01,
+        };
+        let c = coarsen(&p, &f, &opts).expect("coarsened");
+        let w = |q: [f64; 3]| 0.5 + 0.4 * q[2];
+        let rows: Rows = c
+            .positions
+            .iter()
+            .map(|&q| vec![(JointId(0), w(q)), (JointId(1), 1.0 - w(q))])
+            .collect();
+        for (v, x) in p.iter().enumerate() {
+            let r = c.row(v, &rows);
+            assert_eq!(r.len(), 2);
+            assert!((r[0].1 + r[1].1 - 1.0).abs() < 1e-9);
+            assert!((r[0].1 - w(*x)).abs() < 0.02, "vertex {v}: {r:?}");
+        }
+    }
+}

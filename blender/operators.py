@@ -42,7 +42,8 @@ _SUBDIVIDE = [
     ("auto", "Auto", "Extra joints along long limbs"),
 ]
 _WEIGHTS = [
-    ("heat", "Heat", "Heat diffusion from the bones (smooth)"),
+    ("bone-heat", "Bone heat", "Bone heat on the rig's own skeleton, as Skin to armature computes it"),
+    ("heat", "Heat", "Heat diffusion from the bones, seeded by the sweep (smooth)"),
     ("blend", "Blend", "Distance-based blend between neighbouring bones"),
     ("rigid", "Rigid", "Each vertex to one bone"),
 ]
@@ -188,7 +189,7 @@ class REEBRIG_OT_rig_selected(_Runner, bpy.types.Operator):
     alpha: _fraction("Alpha", 0.05, "Remove branches lighter than this fraction of the field's range")
     beta: _fraction("Beta", 0.01, "Merge saddles closer than this fraction of the field's range (twin legs)")
     subdivide: EnumProperty(options=_SKIP, name="Subdivision", items=_SUBDIVIDE, default="none")
-    weights: EnumProperty(options=_SKIP, name="Weights", items=_WEIGHTS, default="heat")
+    weights: EnumProperty(options=_SKIP, name="Weights", items=_WEIGHTS, default="bone-heat")
     use_cursor_head: BoolProperty(
         options=_SKIP,
         name="3D Cursor as Head",

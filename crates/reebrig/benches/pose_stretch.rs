@@ -111,20 +111,23 @@ fn main() {
         }
     }
     println!(
-        "| mesh | joints | bends | rigid max | rigid mean | blend max | blend mean | heat max | heat mean |"
+        "| mesh | joints | bends | rigid max | rigid mean | blend max | blend mean | heat max | heat mean | bone-heat max | bone-heat mean |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, raw) in &inputs {
         match (
             measure(raw, WeightMethod::Rigid),
             measure(raw, WeightMethod::Blend),
             measure(raw, WeightMethod::Heat),
+            measure(raw, WeightMethod::BoneHeat),
         ) {
-            (Ok((n, r)), Ok((_, b)), Ok((_, h))) => println!(
-                "| {name} | {n} | {} | {:.3} | {:.4} | {:.3} | {:.4} | {:.3} | {:.4} |",
-                r.bends, r.max, r.mean, b.max, b.mean, h.max, h.mean
+            (Ok((n, r)), Ok((_, b)), Ok((_, h)), Ok((_, bh))) => println!(
+                "| {name} | {n} | {} | {:.3} | {:.4} | {:.3} | {:.4} | {:.3} | {:.4} | {:.3} | {:.4} |",
+                r.bends, r.max, r.mean, b.max, b.mean, h.max, h.mean, bh.max, bh.mean
             ),
-            (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => println!("| {name} | error: {e} |"),
+            (Err(e), _, _, _) | (_, Err(e), _, _) | (_, _, Err(e), _) | (_, _, _, Err(e)) => {
+                println!("| {name} | error: {e} |")
+            }
         }
     }
 }

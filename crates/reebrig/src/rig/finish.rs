@@ -10,6 +10,7 @@ use crate::embed::Embedded;
 use crate::io::rignet::SkeletonRig;
 use crate::mesh::RawMesh;
 use crate::morphology::{HeadChoice, HeadReport, Morphology, Templated};
+use crate::proxy::Pieces;
 use crate::reeb::Place;
 use crate::skeleton::{JointId, Skeleton};
 use crate::skin::bind::{SkinOptions, bind};
@@ -79,7 +80,10 @@ pub(crate) fn skin_stage(
         return Ok((w, None));
     }
     match bone_heat_stage(raw, &embedded.skeleton) {
-        Ok(w) => Ok((w, None)),
+        Ok(mut w) => {
+            hold_rig_pieces(raw, base, &mut w, opts.pieces, &embedded.skeleton);
+            Ok((w, None))
+        }
         Err(e) => {
             let heat = RigOptions {
                 weights: WeightMethod::Heat,
@@ -108,6 +112,57 @@ fn bone_heat_stage(raw: &RawMesh, sk: &Skeleton) -> Result<Vec<Vec<(JointId, f64
         .into_iter()
         .map(|row| row.into_iter().map(|(j, w)| (JointId(j), w)).collect())
         .collect())
+}
+
+/// The rig's own separate pieces ([`Base::pieces`], the proxy path) move
+/// rigidly as on the other paths: with [`Pieces::Attach`] every vertex of
+/// a piece takes the mean of its bone-heat rows (the 4 largest,
+/// renormalized), with [`Pieces::Ignore`] the root.
+fn hold_rig_pieces(
+    raw: &RawMesh,
+    base: &Base,
+    weights: &mut [Vec<(JointId, f64)>],
+    policy: Pieces,
+    sk: &Skeleton,
+) {
+    let comp = base.conditioned.mesh.component_ids();
+    let piece_of = |r: usize| {
+        let n = base.raw_map[r];
+        (n != u32::MAX)
+            .then(|| comp[n as usize] as usize)
+            .filter(|&c| base.pieces.get(c).copied().unwrap_or(false))
+    };
+    let root = sk
+        .joints()
+        .iter()
+        .position(|j| j.parent.is_none())
+        .map_or(JointId(0), |j| JointId(j as u32));
+    let mut sums: Vec<Vec<(JointId, f64)>> = vec![Vec::new(); base.pieces.len()];
+    for r in 0..raw.positions.len() {
+        if let Some(c) = piece_of(r) {
+            for &(j, w) in &weights[r] {
+                match sums[c].iter_mut().find(|e| e.0 == j) {
+                    Some(e) => e.1 += w,
+                    None => sums[c].push((j, w)),
+                }
+            }
+        }
+    }
+    for s in &mut sums {
+        s.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        s.truncate(4);
+        let total: f64 = s.iter().map(|e| e.1).sum();
+        s.iter_mut().for_each(|e| e.1 /= total);
+        s.sort_by_key(|e| e.0);
+    }
+    for (r, w) in weights.iter_mut().enumerate() {
+        if let Some(c) = piece_of(r) {
+            *w = match policy {
+                Pieces::Ignore => vec![(root, 1.0)],
+                _ => sums[c].clone(),
+            };
+        }
+    }
 }
 
 /// The sweep's weights, heat-diffused for [`WeightMethod::Heat`] (see

@@ -297,10 +297,15 @@ pub fn bind(
     let diagonal = vec3::dist(used.0, used.1);
     check_extent(used, rig, diagonal)?;
     let (sk, rig_of) = parent_first(rig);
-    let (domain, mut report) = build_domain(&raw, opts);
+    let bones = bones(&sk, opts.tip_weights, opts.branch_bones);
+    let shortest = bones
+        .iter()
+        .map(|b| vec3::dist(b.a, b.b))
+        .filter(|&l| l > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let (domain, mut report) = build_domain(&raw, opts, shortest);
     let (dp, df, tree) = domain.surface();
     check_inside(&sk, tree, diagonal, &mut report)?;
-    let bones = bones(&sk, opts.tip_weights, opts.branch_bones);
     let (domain_weights, heat) = match opts.method {
         BindMethod::Heat => bone_heat(dp, df, tree, &bones, diagonal, &opts.heat)?,
         BindMethod::Nearest => nearest_bones(dp, df, tree, &bones),
@@ -326,7 +331,12 @@ pub fn bind(
             .map(|&i| c.row(i as usize, &domain_weights))
             .collect(),
     };
-    report.rigid_pieces = hold_pieces(&raw, &mut rows, diagonal * opts.piece_fraction);
+    let of = match &domain {
+        Domain::Proxy(_) => None,
+        Domain::Welded(w) => Some(&w.of[..]),
+        Domain::Coarse(_, of) => Some(&of[..]),
+    };
+    report.rigid_pieces = hold_pieces(&raw, of, &mut rows, diagonal * opts.piece_fraction);
     let k = opts.max_influences.max(1);
     let weights = rows
         .into_iter()
@@ -522,8 +532,9 @@ fn weld(raw: &RawMesh) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<u32>) {
 }
 
 /// The domain and the start of the report: the proxy when asked and it has
-/// a volume, else the welded soup, simplified when large.
-fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
+/// a volume, else the welded soup, simplified when large (`shortest`: the
+/// shortest bone, see [`coarsen`]).
+fn build_domain(raw: &RawMesh, opts: &SkinOptions, shortest: f64) -> (Domain, BindReport) {
     if opts.domain == BindDomain::Proxy {
         let po = ProxyOptions {
             resolution: opts.resolution,
@@ -541,7 +552,7 @@ fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
         }
     }
     let (positions, faces, of) = weld(raw);
-    if let Some(c) = coarsen(&positions, &faces, &opts.coarse) {
+    if let Some(c) = coarsen(&positions, &faces, &opts.coarse, shortest) {
         let report = BindReport {
             domain: "coarse",
             domain_vertices: c.positions.len(),
@@ -688,9 +699,15 @@ fn branch_ends(
 /// Holds every small separate piece of the soup (vertices welded at equal
 /// positions, glued by faces; box diagonal below `size`, not the largest
 /// piece) on one joint: the largest summed weight over its vertices.
-/// Returns the number of pieces held.
-fn hold_pieces(raw: &RawMesh, rows: &mut [Vec<(JointId, f64)>], size: f64) -> usize {
-    let comp = soup_pieces(raw);
+/// `of`: the weld map, when there is one. Returns the number of pieces
+/// held.
+fn hold_pieces(
+    raw: &RawMesh,
+    of: Option<&[u32]>,
+    rows: &mut [Vec<(JointId, f64)>],
+    size: f64,
+) -> usize {
+    let comp = soup_pieces(raw, of);
     let nc = comp.iter().map(|&c| c as usize + 1).max().unwrap_or(0);
     let mut lo = vec![[f64::INFINITY; 3]; nc];
     let mut hi = vec![[f64::NEG_INFINITY; 3]; nc];
@@ -735,16 +752,28 @@ fn hold_pieces(raw: &RawMesh, rows: &mut [Vec<(JointId, f64)>], size: f64) -> us
     main.iter().filter(|m| m.is_some()).count()
 }
 
-/// The piece of every vertex as read: vertices at equal positions are one,
-/// faces glue their corners (numbered in order of first vertex).
-fn soup_pieces(raw: &RawMesh) -> Vec<u32> {
+/// The piece of every vertex as read: vertices at equal positions are one
+/// (those of the weld map `of` when given: [`weld`]'s), faces glue their
+/// corners (numbered in order of first vertex).
+fn soup_pieces(raw: &RawMesh, of: Option<&[u32]>) -> Vec<u32> {
     let n = raw.positions.len();
     let mut uf = crate::union_find::UnionFind::new(n);
-    let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
-    for (v, p) in raw.positions.iter().enumerate() {
-        let key = p.map(|c| (c + 0.0).to_bits());
-        let r = *first.entry(key).or_insert(v as u32);
-        uf.union(r, v as u32);
+    if let Some(of) = of {
+        let mut first = vec![u32::MAX; n];
+        for (v, &w) in of.iter().enumerate() {
+            if first[w as usize] == u32::MAX {
+                first[w as usize] = v as u32;
+            } else {
+                uf.union(first[w as usize], v as u32);
+            }
+        }
+    } else {
+        let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
+        for (v, p) in raw.positions.iter().enumerate() {
+            let key = p.map(|c| (c + 0.0).to_bits());
+            let r = *first.entry(key).or_insert(v as u32);
+            uf.union(r, v as u32);
+        }
     }
     super::bone_heat::glued_pieces(uf, &raw.faces)
 }

@@ -42,8 +42,9 @@ pub struct CoarseOptions {
     /// Vertices aimed at on the coarse mesh. Default: 6000.
     pub vertices: usize,
     /// Largest deviation of the coarse surface from the fine one,
-    /// relative to the mesh's extent (the simplifier stops there even above
-    /// [`CoarseOptions::vertices`]). Default: 0.01.
+    /// relative to the mesh's longest side (the simplifier stops there even
+    /// above [`CoarseOptions::vertices`]); [`coarsen`] lowers it to a
+    /// quarter of the shortest bone. Default: 0.01.
     pub error: f64,
 }
 
@@ -59,6 +60,16 @@ impl Default for CoarseOptions {
 
 /// A piece left with fewer coarse triangles than this keeps its own.
 pub(crate) const MIN_PIECE_TRIANGLES: usize = 4;
+
+/// The deviation of the coarse surface stays below this share of the
+/// shortest bone.
+const SHORTEST_BONE_SHARE: f64 = 0.25;
+
+/// Coarse edges are at most about this many times the shortest bone (a
+/// bone inside one coarse triangle would be heated from the wrong places:
+/// on the TOSCA dog the rig's 0.3-unit foot under 1.8-unit coarse edges
+/// moved weights onto another leg).
+const BONE_EDGES: f64 = 2.0;
 
 /// Steps of the walk towards the closest coarse face.
 const WALK: usize = 8;
@@ -115,17 +126,46 @@ impl Coarse {
 
 /// The coarse domain of the welded mesh `positions` / `faces` (see the
 /// module doc), `None` when it has at most `opts.above` vertices or when
-/// simplifying would not remove at least a fifth of them.
+/// simplifying would not remove at least a fifth of them. The surface
+/// deviates by at most `opts.error` of the longest side and a quarter of
+/// `shortest` (the shortest bone), and the coarse edges are kept within
+/// [`BONE_EDGES`] times `shortest` (more vertices than asked when needed;
+/// the fine path when that is most of them).
 pub(crate) fn coarsen(
     positions: &[[f64; 3]],
     faces: &[[u32; 3]],
     opts: &CoarseOptions,
+    shortest: f64,
 ) -> Option<Coarse> {
     let n = positions.len();
     if opts.above == 0 || n <= opts.above || faces.is_empty() {
         return None;
     }
-    let simplified = simplify(positions, faces, opts);
+    let side = crate::mesh::bounding_box(positions).map_or(0.0, |(lo, hi)| {
+        (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max)
+    });
+    let relative = if opts.error.is_finite() {
+        opts.error.max(0.0)
+    } else {
+        0.0
+    };
+    let error = (relative * side).min(SHORTEST_BONE_SHARE * shortest);
+    // Vertices for equilateral triangles of side BONE_EDGES * shortest
+    // (2 A / (sqrt 3 h^2)), if more than asked.
+    let area: f64 = faces
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| positions[v as usize]);
+            0.5 * vec3::norm(vec3::cross(vec3::sub(b, a), vec3::sub(c, a)))
+        })
+        .sum();
+    let h = BONE_EDGES * shortest;
+    let needed = 2.0 * area / (3f64.sqrt() * h * h);
+    if needed >= WORTH * n as f64 {
+        return None;
+    }
+    let vertices = opts.vertices.max(needed.ceil() as usize);
+    let simplified = simplify(positions, faces, vertices, error);
     let piece = glued_pieces(UnionFind::new(n), faces);
     let np = piece.iter().map(|&p| p as usize + 1).max().unwrap_or(0);
     let mut count = vec![0usize; np];
@@ -175,23 +215,24 @@ pub(crate) fn coarsen(
     })
 }
 
-/// The simplifier's faces (fine vertex indices), aiming at
-/// `opts.vertices` vertices (twice as many triangles) within `opts.error`.
-fn simplify(positions: &[[f64; 3]], faces: &[[u32; 3]], opts: &CoarseOptions) -> Vec<[u32; 3]> {
+/// The simplifier's faces (fine vertex indices), aiming at `vertices`
+/// vertices (twice as many triangles) within the deviation `error`
+/// (absolute).
+fn simplify(
+    positions: &[[f64; 3]],
+    faces: &[[u32; 3]],
+    vertices: usize,
+    error: f64,
+) -> Vec<[u32; 3]> {
     let p32: Vec<[f32; 3]> = positions.iter().map(|p| p.map(|c| c as f32)).collect();
     let indices: Vec<u32> = faces.iter().flatten().copied().collect();
-    let target = (6 * opts.vertices).min(indices.len());
-    let error = if opts.error.is_finite() {
-        opts.error.max(0.0)
-    } else {
-        0.0
-    };
+    let target = (6 * vertices).min(indices.len());
     let out = meshopt::simplify_decoder(
         &indices,
         &p32,
         target,
-        error as f32,
-        meshopt::SimplifyOptions::None,
+        error.max(0.0) as f32,
+        meshopt::SimplifyOptions::ErrorAbsolute,
         None,
     );
     out.chunks_exact(3)
@@ -273,9 +314,12 @@ fn way_back(
                 if bary.iter().all(|&b| b > 0.0) {
                     break;
                 }
+                // The faces around the corners of the border point.
                 let around = coarse_faces[f as usize]
                     .iter()
-                    .flat_map(|&c| ring_of(c as usize))
+                    .zip(bary)
+                    .filter(|e| e.1 > 0.0)
+                    .flat_map(|(&c, _)| ring_of(c as usize))
                     .map(|&g| at(g))
                     .min_by(|a, b| a.0.total_cmp(&b.0));
                 match around {
@@ -346,12 +390,12 @@ mod tests {
             above: p.len(),
             ..CoarseOptions::default()
         };
-        assert!(coarsen(&p, &f, &opts).is_none());
+        assert!(coarsen(&p, &f, &opts, f64::INFINITY).is_none());
         let never = CoarseOptions {
             above: 0,
             ..CoarseOptions::default()
         };
-        assert!(coarsen(&p, &f, &never).is_none());
+        assert!(coarsen(&p, &f, &never, f64::INFINITY).is_none());
     }
 
     #[test]
@@ -362,7 +406,7 @@ mod tests {
             vertices: 500,
             error: 0.01,
         };
-        let c = coarsen(&p, &f, &opts).expect("coarsened");
+        let c = coarsen(&p, &f, &opts, f64::INFINITY).expect("coarsened");
         assert!(c.positions.len() < p.len() / 4, "{}", c.positions.len());
         assert!(c.positions.len() > 100, "{}", c.positions.len());
         for q in &c.positions {
@@ -393,7 +437,7 @@ mod tests {
             vertices: 300,
             error: 0.05,
         };
-        let c = coarsen(&p, &f, &opts).expect("coarsened");
+        let c = coarsen(&p, &f, &opts, f64::INFINITY).expect("coarsened");
         let rows: Rows = c
             .positions
             .iter()
@@ -425,7 +469,7 @@ mod tests {
             vertices: 800,
             error: 0.01,
         };
-        let c = coarsen(&p, &f, &opts).expect("coarsened");
+        let c = coarsen(&p, &f, &opts, f64::INFINITY).expect("coarsened");
         let w = |q: [f64; 3]| 0.5 + 0.4 * q[2];
         let rows: Rows = c
             .positions

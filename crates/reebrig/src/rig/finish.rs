@@ -17,6 +17,9 @@ use crate::skin::bind::{SkinOptions, bind};
 use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
 
+/// One weight list per vertex.
+type Sparse = Vec<Vec<(JointId, f64)>>;
+
 /// The morphology stage from a known head: the class, the template, and
 /// the template's own joints (a clavicle, a knee, the pelvis) pulled
 /// inside the mesh as read by the embedding's rule, before the rebind
@@ -74,108 +77,23 @@ pub(crate) fn skin_stage(
     templated: Option<&Templated>,
     embedded: &Embedded,
     opts: &RigOptions,
-) -> Result<(Vec<Vec<(JointId, f64)>>, Option<String>), RigError> {
-    if opts.weights != WeightMethod::BoneHeat {
-        let w = sweep_stage(raw, base, front, shape, templated, embedded, opts)?;
-        return Ok((w, None));
-    }
-    match bone_heat_stage(raw, &embedded.skeleton) {
-        Ok(mut w) => {
-            hold_rig_pieces(raw, base, &mut w, opts.pieces, &embedded.skeleton);
-            Ok((w, None))
-        }
-        Err(e) => {
-            let heat = RigOptions {
-                weights: WeightMethod::Heat,
-                ..opts.clone()
-            };
-            let w = sweep_stage(raw, base, front, shape, templated, embedded, &heat)?;
-            Ok((
-                w,
-                Some(format!(
+) -> Result<(Sparse, Option<String>), RigError> {
+    let mut method = opts.weights;
+    let mut warning = None;
+    if method == WeightMethod::BoneHeat {
+        match bone_heat_stage(raw, &embedded.skeleton) {
+            Ok(mut w) => {
+                hold_rig_pieces(base, &mut w, opts.pieces, &embedded.skeleton);
+                return Ok((w, None));
+            }
+            Err(e) => {
+                method = WeightMethod::Heat;
+                warning = Some(format!(
                     "bone heat failed ({e}): heat seeded by the sweep used instead"
-                )),
-            ))
-        }
-    }
-}
-
-/// [`bind`] with its defaults for the skeleton `sk` on the mesh as read:
-/// rows in `sk`'s joints.
-fn bone_heat_stage(raw: &RawMesh, sk: &Skeleton) -> Result<Vec<Vec<(JointId, f64)>>, String> {
-    let rig = SkeletonRig::from_skeleton(sk, None).map_err(|e| e.to_string())?;
-    let bound = bind(&raw.positions, &raw.faces, &rig, &SkinOptions::default())
-        .map_err(|e| e.to_string())?;
-    // The rig lists the skeleton's joints in its order: rig index = joint id.
-    Ok(bound
-        .weights
-        .into_iter()
-        .map(|row| row.into_iter().map(|(j, w)| (JointId(j), w)).collect())
-        .collect())
-}
-
-/// The rig's own separate pieces ([`Base::pieces`], the proxy path) move
-/// rigidly as on the other paths: with [`Pieces::Attach`] every vertex of
-/// a piece takes the mean of its bone-heat rows (the 4 largest,
-/// renormalized), with [`Pieces::Ignore`] the root.
-fn hold_rig_pieces(
-    raw: &RawMesh,
-    base: &Base,
-    weights: &mut [Vec<(JointId, f64)>],
-    policy: Pieces,
-    sk: &Skeleton,
-) {
-    let comp = base.conditioned.mesh.component_ids();
-    let piece_of = |r: usize| {
-        let n = base.raw_map[r];
-        (n != u32::MAX)
-            .then(|| comp[n as usize] as usize)
-            .filter(|&c| base.pieces.get(c).copied().unwrap_or(false))
-    };
-    let root = sk
-        .joints()
-        .iter()
-        .position(|j| j.parent.is_none())
-        .map_or(JointId(0), |j| JointId(j as u32));
-    let mut sums: Vec<Vec<(JointId, f64)>> = vec![Vec::new(); base.pieces.len()];
-    for r in 0..raw.positions.len() {
-        if let Some(c) = piece_of(r) {
-            for &(j, w) in &weights[r] {
-                match sums[c].iter_mut().find(|e| e.0 == j) {
-                    Some(e) => e.1 += w,
-                    None => sums[c].push((j, w)),
-                }
+                ));
             }
         }
     }
-    for s in &mut sums {
-        s.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        s.truncate(4);
-        let total: f64 = s.iter().map(|e| e.1).sum();
-        s.iter_mut().for_each(|e| e.1 /= total);
-        s.sort_by_key(|e| e.0);
-    }
-    for (r, w) in weights.iter_mut().enumerate() {
-        if let Some(c) = piece_of(r) {
-            *w = match policy {
-                Pieces::Ignore => vec![(root, 1.0)],
-                _ => sums[c].clone(),
-            };
-        }
-    }
-}
-
-/// The sweep's weights, heat-diffused for [`WeightMethod::Heat`] (see
-/// [`skin_stage`]).
-fn sweep_stage(
-    raw: &RawMesh,
-    base: &Base,
-    front: &Front,
-    shape: &Shape,
-    templated: Option<&Templated>,
-    embedded: &Embedded,
-    opts: &RigOptions,
-) -> Result<Vec<Vec<(JointId, f64)>>, RigError> {
     let mesh = base.mesh();
     let located: Vec<Located> = front
         .graph
@@ -187,7 +105,7 @@ fn sweep_stage(
         })
         .collect();
     let sweep_opts = SweepSkinOptions {
-        smooth: opts.weights == WeightMethod::Blend,
+        smooth: method == WeightMethod::Blend,
         ..opts.skin.clone()
     };
     let mut weights = sweep_weights(
@@ -214,7 +132,7 @@ fn sweep_stage(
             *w = vec![(sk.nearest_joint(mesh.positions()[v]), 1.0)];
         }
     }
-    if opts.weights == WeightMethod::Heat {
+    if method == WeightMethod::Heat {
         let seed: Vec<JointId> = weights
             .iter()
             .map(|w| {
@@ -227,5 +145,72 @@ fn sweep_stage(
         weights = heat_weights(mesh, sk, &seed, &HeatWeightOptions::default())
             .map_err(|e| RigError::Skin(e.to_string()))?;
     }
-    Ok(weights_as_read(raw, base, &weights, opts.pieces, sk))
+    Ok((
+        weights_as_read(raw, base, &weights, opts.pieces, sk),
+        warning,
+    ))
+}
+
+/// [`bind`] with its defaults for the skeleton `sk` on the mesh as read:
+/// rows in `sk`'s joints.
+fn bone_heat_stage(raw: &RawMesh, sk: &Skeleton) -> Result<Sparse, String> {
+    let rig = SkeletonRig::from_skeleton(sk, None).map_err(|e| e.to_string())?;
+    let bound = bind(&raw.positions, &raw.faces, &rig, &SkinOptions::default())
+        .map_err(|e| e.to_string())?;
+    // The rig lists the skeleton's joints in its order: rig index = joint id.
+    Ok(bound
+        .weights
+        .into_iter()
+        .map(|row| row.into_iter().map(|(j, w)| (JointId(j), w)).collect())
+        .collect())
+}
+
+/// The rig's own separate pieces ([`Base::pieces`], the proxy path) move
+/// rigidly as on the other paths: with [`Pieces::Attach`] every vertex of
+/// a piece takes the mean of its bone-heat rows (the 4 largest,
+/// renormalized), with [`Pieces::Ignore`] the root.
+fn hold_rig_pieces(
+    base: &Base,
+    weights: &mut [Vec<(JointId, f64)>],
+    policy: Pieces,
+    sk: &Skeleton,
+) {
+    let comp = base.conditioned.mesh.component_ids();
+    let piece_of = |r: usize| {
+        let n = base.raw_map[r];
+        (n != u32::MAX)
+            .then(|| comp[n as usize] as usize)
+            .filter(|&c| base.pieces.get(c).copied().unwrap_or(false))
+    };
+    let root = sk
+        .joints()
+        .iter()
+        .position(|j| j.parent.is_none())
+        .map_or(JointId(0), |j| JointId(j as u32));
+    let mut sums: Vec<Vec<(JointId, f64)>> = vec![Vec::new(); base.pieces.len()];
+    for (r, row) in weights.iter().enumerate() {
+        if let Some(c) = piece_of(r) {
+            for &(j, w) in row {
+                match sums[c].iter_mut().find(|e| e.0 == j) {
+                    Some(e) => e.1 += w,
+                    None => sums[c].push((j, w)),
+                }
+            }
+        }
+    }
+    for s in &mut sums {
+        s.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        s.truncate(4);
+        let total: f64 = s.iter().map(|e| e.1).sum();
+        s.iter_mut().for_each(|e| e.1 /= total);
+        s.sort_by_key(|e| e.0);
+    }
+    for (r, w) in weights.iter_mut().enumerate() {
+        if let Some(c) = piece_of(r) {
+            *w = match policy {
+                Pieces::Ignore => vec![(root, 1.0)],
+                _ => sums[c].clone(),
+            };
+        }
+    }
 }

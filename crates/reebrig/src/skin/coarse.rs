@@ -13,8 +13,8 @@
 //! **Why.** The heat solve (the factorization, the blocked solve of
 //! #bones right-hand sides), the visibility rays and the tree all grow at
 //! least linearly with the vertices, while the weights are smooth on the
-//! scale of a bone: on the 42k-vertex elephant the whole `reebrig skin`
-//! went from about 0.5 s of CPU to about 0.15 s (see `benches/skin.rs`).
+//! scale of a bone: on a 42k-vertex mesh the whole `reebrig skin` takes
+//! about 0.2 s of CPU instead of 0.4 s (see `benches/skin.rs`).
 //! Meshes up to [`CoarseOptions::above`] welded vertices (most game
 //! characters) keep the exact full-resolution path.
 //!
@@ -27,6 +27,7 @@
 //! faces are numbered in input order.
 
 use super::bone_heat::{Rows, glued_pieces};
+use crate::mesh::adjacency::Csr;
 use crate::mesh::vec3;
 use crate::skeleton::JointId;
 use crate::spatial::Bvh;
@@ -66,9 +67,9 @@ pub(crate) const MIN_PIECE_TRIANGLES: usize = 4;
 const SHORTEST_BONE_SHARE: f64 = 0.25;
 
 /// Coarse edges are at most about this many times the shortest bone (a
-/// bone inside one coarse triangle would be heated from the wrong places:
-/// on the TOSCA dog the rig's 0.3-unit foot under 1.8-unit coarse edges
-/// moved weights onto another leg).
+/// bone inside one coarse triangle is heated from the wrong places: a
+/// rig's foot bone a seventh of the coarse edge put weights on another
+/// leg).
 const BONE_EDGES: f64 = 2.0;
 
 /// Steps of the walk towards the closest coarse face.
@@ -255,21 +256,15 @@ fn way_back(
     tree: &Bvh,
 ) -> Vec<Back> {
     let n = positions.len();
-    let (start, next) = incidence(
+    // Each face's sides both ways (an edge of two faces twice: harmless).
+    let next = Csr::by_key(
         n,
-        faces.iter().flat_map(|t| {
-            [
-                (t[0], t[1]),
-                (t[1], t[2]),
-                (t[2], t[0]),
-                (t[1], t[0]),
-                (t[2], t[1]),
-                (t[0], t[2]),
-            ]
-        }),
+        faces
+            .iter()
+            .flat_map(|t| (0..6).map(move |k| (t[k % 3], t[(k + 1 + k / 3) % 3]))),
     );
     let cf = coarse_faces.iter().enumerate();
-    let (ring_start, ring) = incidence(
+    let ring = Csr::by_key(
         coarse_positions.len(),
         cf.flat_map(|(f, t)| t.map(|c| (c, f as u32))),
     );
@@ -281,7 +276,7 @@ fn way_back(
     while head < queue.len() {
         let v = queue[head] as usize;
         head += 1;
-        for &u in &next[start[v]..start[v + 1]] {
+        for &u in next.bucket(v) {
             if near[u as usize] == u32::MAX {
                 near[u as usize] = near[v];
                 queue.push(u);
@@ -295,7 +290,7 @@ fn way_back(
             }
             let x = positions[v];
             let k = near[v] as usize;
-            let ring_of = |c: usize| &ring[ring_start[c]..ring_start[c + 1]];
+            let ring_of = |c: usize| ring.bucket(c);
             let at = |f: u32| {
                 let t = coarse_faces[f as usize].map(|c| coarse_positions[c as usize]);
                 let (y, bary) = vec3::closest_on_triangle(x, t[0], t[1], t[2]);
@@ -339,25 +334,6 @@ fn way_back(
         .collect()
 }
 
-/// Compressed lists from `(key, value)` pairs over keys `0..n`: the values
-/// of key `k` are `values[start[k]..start[k + 1]]`, in pair order.
-fn incidence(n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<usize>, Vec<u32>) {
-    let mut start = vec![0usize; n + 1];
-    for (k, _) in pairs.clone() {
-        start[k as usize + 1] += 1;
-    }
-    for k in 0..n {
-        start[k + 1] += start[k];
-    }
-    let mut fill = start.clone();
-    let mut values = vec![0u32; start[n]];
-    for (k, v) in pairs {
-        values[fill[k as usize]] = v;
-        fill[k as usize] += 1;
-    }
-    (start, values)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -398,15 +374,21 @@ mod tests {
         assert!(coarsen(&p, &f, &never, f64::INFINITY).is_none());
     }
 
-    #[test]
-    fn the_coarse_mesh_is_a_smaller_subset_close_to_the_fine_one() {
+    /// The 10242-vertex sphere and its coarse mesh of about `vertices`.
+    fn coarse_sphere(vertices: usize) -> (Vec<[f64; 3]>, Coarse) {
         let (p, f) = sphere(5, 1.0, [0.0; 3]);
         let opts = CoarseOptions {
             above: 100,
-            vertices: 500,
+            vertices,
             error: 0.01,
         };
         let c = coarsen(&p, &f, &opts, f64::INFINITY).expect("coarsened");
+        (p, c)
+    }
+
+    #[test]
+    fn the_coarse_mesh_is_a_smaller_subset_close_to_the_fine_one() {
+        let (p, c) = coarse_sphere(500);
         assert!(c.positions.len() < p.len() / 4, "{}", c.positions.len());
         assert!(c.positions.len() > 100, "{}", c.positions.len());
         for q in &c.positions {
@@ -463,13 +445,7 @@ mod tests {
     fn a_blend_of_rows_is_barycentric() {
         // Linear weights on the coarse vertices come back linear at the
         // fine ones (up to the distance to the coarse surface).
-        let (p, f) = sphere(5, 1.0, [0.0; 3]);
-        let opts = CoarseOptions {
-            above: 100,
-            vertices: 800,
-            error: 0.01,
-        };
-        let c = coarsen(&p, &f, &opts, f64::INFINITY).expect("coarsened");
+        let (p, c) = coarse_sphere(800);
         let w = |q: [f64; 3]| 0.5 + 0.4 * q[2];
         let rows: Rows = c
             .positions

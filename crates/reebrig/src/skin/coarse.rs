@@ -459,4 +459,51 @@ mod tests {
             assert!((r[0].1 - w(*x)).abs() < 0.02, "vertex {v}: {r:?}");
         }
     }
+
+    #[test]
+    fn bind_on_the_coarse_domain_stays_close_to_the_full_one() {
+        use crate::io::rignet::SkeletonRig;
+        use crate::skin::bind::{SkinOptions, bind};
+        let m = crate::shapes::open_cylinder(0.2, 1.2, 32, 96);
+        let rig = SkeletonRig::try_new(
+            vec!["hip".into(), "knee".into(), "foot".into()],
+            vec![[0.0, 0.0, 0.05], [0.0, 0.0, 0.6], [0.0, 0.0, 1.15]],
+            vec![None, Some(0), Some(1)],
+            None,
+        )
+        .unwrap();
+        let full = SkinOptions {
+            coarse: CoarseOptions {
+                above: 0,
+                ..CoarseOptions::default()
+            },
+            ..SkinOptions::default()
+        };
+        let coarse = SkinOptions {
+            coarse: CoarseOptions {
+                above: 100,
+                vertices: 300,
+                error: 0.01,
+            },
+            ..SkinOptions::default()
+        };
+        let (p, f) = (m.positions(), m.faces());
+        let a = bind(p, f, &rig, &full).unwrap();
+        let b = bind(p, f, &rig, &coarse).unwrap();
+        assert_eq!(a.report.domain, "welded");
+        assert_eq!(b.report.domain, "coarse");
+        assert!(b.report.domain_vertices < p.len() / 4);
+        let mut l1 = 0.0;
+        for (x, y) in a.weights.iter().zip(&b.weights) {
+            assert!(!y.is_empty());
+            assert!((y.iter().map(|e| e.1).sum::<f64>() - 1.0).abs() < 1e-9);
+            let w = |r: &[(u32, f64)], j: u32| r.iter().find(|e| e.0 == j).map_or(0.0, |e| e.1);
+            l1 += (0..3).map(|j| (w(x, j) - w(y, j)).abs()).sum::<f64>();
+        }
+        // Ten times fewer vertices: about 0.1 (the 42k elephant with seven
+        // times fewer measures 0.06); a transfer from the wrong places
+        // would be several times that.
+        let mean = l1 / p.len() as f64;
+        assert!(mean < 0.15, "mean L1 {mean}");
+    }
 }

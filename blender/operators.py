@@ -42,7 +42,7 @@ _SUBDIVIDE = [
     ("auto", "Auto", "Extra joints along long limbs"),
 ]
 _WEIGHTS = [
-    ("bone-heat", "Bone heat", "Bone heat on the rig's own skeleton, as Skin to armature computes it"),
+    ("bone-heat", "Bone heat", "Bone heat on the rig's own skeleton (as Skin to Active Armature)"),
     ("heat", "Heat", "Heat diffusion from the bones, seeded by the sweep (smooth)"),
     ("blend", "Blend", "Distance-based blend between neighbouring bones"),
     ("rigid", "Rigid", "Each vertex to one bone"),

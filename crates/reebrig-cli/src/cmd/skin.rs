@@ -15,7 +15,8 @@
 
 use crate::{Ctx, Failure};
 use reebrig::export::{ExportOptions, Rig as ExportRig, glb, json};
-use reebrig::io::rignet::{SkeletonRig, read_skeleton, write_rig_text};
+use reebrig::io::read_skeleton_without_weights;
+use reebrig::io::rignet::{SkeletonRig, write_rig_text};
 use reebrig::skin::bind::{
     BindDomain, BindError, BindMethod, BranchBones, SkinOptions, bind, export_skin, fit_units,
 };
@@ -75,6 +76,17 @@ pub struct Args {
     /// inside the mesh (outputs use the scaled skeleton).
     #[arg(long)]
     pub fit: bool,
+    /// Welded meshes with more vertices than this are simplified for the
+    /// heat solve, the weights blended back to every vertex (0: never).
+    #[arg(long, default_value_t = SkinOptions::default().coarse.above)]
+    pub coarse_above: usize,
+    /// Vertices aimed at on the simplified mesh.
+    #[arg(long, default_value_t = SkinOptions::default().coarse.vertices as u32,
+          value_parser = clap::value_parser!(u32).range(100..))]
+    pub coarse_vertices: u32,
+    /// Largest deviation of the simplified mesh, over the mesh's extent.
+    #[arg(long, default_value_t = SkinOptions::default().coarse.error)]
+    pub coarse_error: f64,
 }
 
 /// `--weights`.
@@ -134,15 +146,18 @@ fn options(args: &Args) -> SkinOptions {
             c: args.heat_c,
             threshold: args.heat_threshold,
         },
+        coarse: reebrig::skin::coarse::CoarseOptions {
+            above: args.coarse_above,
+            vertices: args.coarse_vertices as usize,
+            error: args.coarse_error,
+        },
     }
 }
 
 /// Runs `reebrig skin`.
 pub fn run(args: Args, ctx: &Ctx) -> Result<(), Failure> {
     let raw = reebrig::io::read_mesh(&args.mesh).map_err(Failure::input)?;
-    let mut rig = read_skeleton(&args.skeleton, None)
-        .map_err(Failure::input)?
-        .without_weights();
+    let mut rig = read_skeleton_without_weights(&args.skeleton).map_err(Failure::input)?;
     let over = || format!("{} over {}", args.skeleton.display(), args.mesh.display());
     if args.fit {
         let Some((factor, scaled)) = fit_units(&rig, &raw.positions, &raw.faces) else {

@@ -19,7 +19,8 @@
 //!    soup every corner is its own vertex and heat cannot cross edges); or
 //!    the watertight proxy of the asset as a whole ([`BindDomain::Proxy`],
 //!    [`SkinOptions::resolution`] cells along the longest side, weights
-//!    transferred back by closest point);
+//!    transferred back by closest point); a large welded mesh is
+//!    simplified first ([`SkinOptions::coarse`], [`super::coarse`]);
 //! 2. bones: by default a joint is a bone head, as in Blender and glTF: it
 //!    owns the segments from it to its children, and a tip with no child
 //!    (such as `*_end`) owns nothing; [`SkinOptions::tip_weights`] gives
@@ -35,8 +36,9 @@
 //! 4. heat: `(K + M H) w_b = M H p_b` for every bone at once, one
 //!    factorization and one blocked solve; weights thresholded per bone
 //!    and summed per joint;
-//! 5. back to the vertices as read (their welded vertex, or the closest
-//!    proxy point); a separate small piece of the soup (eyes, teeth, a
+//! 5. back to the vertices as read (their welded vertex, through the
+//!    coarse mesh's blend when it was simplified, or the closest proxy
+//!    point); a separate small piece of the soup (eyes, teeth, a
 //!    buckle; bounding-box diagonal below [`SkinOptions::piece_fraction`]
 //!    of the mesh's) follows one joint, the one with the largest weight
 //!    summed over the piece;
@@ -80,6 +82,7 @@
 //! | `piece_fraction` | loose parts bend with two bones | parts that should bend are held rigid |
 
 use super::bone_heat::{bone_heat, nearest_bones};
+use super::coarse::{Coarse, CoarseOptions, coarsen};
 use super::heat::{HeatError, HeatWeightOptions};
 use crate::io::rignet::{SkeletonRig, WeightRow};
 use crate::mesh::{ConditionError, RawMesh, bounding_box, check_input, vec3};
@@ -127,7 +130,8 @@ pub enum BindDomain {
     /// [`BindDomain::Welded`] when it has no volume: a flat sheet).
     Proxy,
     /// The soup with vertices at equal positions welded, at full
-    /// resolution.
+    /// resolution up to [`CoarseOptions::above`] welded vertices, simplified
+    /// above.
     Welded,
 }
 
@@ -158,6 +162,10 @@ pub struct SkinOptions {
     /// artist characters with one bone per child, L1 0.370 against 0.404
     /// for c 2, 0.391 for c 0.5, 0.381 for threshold 0.1).
     pub heat: HeatWeightOptions,
+    /// When the welded domain is simplified, and how much. Default:
+    /// [`CoarseOptions::default`] (above 20000 welded vertices, to about
+    /// 6000).
+    pub coarse: CoarseOptions,
 }
 
 impl Default for SkinOptions {
@@ -174,6 +182,7 @@ impl Default for SkinOptions {
                 threshold: 0.05,
                 ..HeatWeightOptions::default()
             },
+            coarse: CoarseOptions::default(),
         }
     }
 }
@@ -243,7 +252,8 @@ pub enum BindError {
 /// What [`bind`] computed besides the weights.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct BindReport {
-    /// The domain used: `proxy` or `welded`.
+    /// The domain used: `proxy`, `welded` or `coarse` (the welded mesh
+    /// simplified).
     pub domain: &'static str,
     /// Its vertices.
     pub domain_vertices: usize,
@@ -312,7 +322,14 @@ pub fn bind(
     let diagonal = vec3::dist(used.0, used.1);
     check_extent(used, rig, diagonal)?;
     let (sk, rig_of) = parent_first(rig);
-    let (domain, mut report) = build_domain(&raw, opts);
+    // The shortest bone between joints, which a coarse domain must resolve
+    // (the caps come later: they need the domain).
+    let shortest = bones(&sk, opts.tip_weights, opts.branch_bones, &[], &[])
+        .iter()
+        .map(|b| vec3::dist(b.a, b.b))
+        .filter(|&l| l > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let (domain, mut report) = build_domain(&raw, opts, shortest);
     let (dp, df, tree) = domain.surface();
     let near = check_inside(&sk, tree, diagonal, &mut report)?;
     let bones = bones(&sk, opts.tip_weights, opts.branch_bones, dp, &near);
@@ -336,8 +353,17 @@ pub fn bind(
                 .map(|&i| domain_weights[i as usize].clone())
                 .collect()
         }
+        Domain::Coarse(c, of) => of
+            .par_iter()
+            .map(|&i| c.row(i as usize, &domain_weights))
+            .collect(),
     };
-    report.rigid_pieces = hold_pieces(&raw, &mut rows, diagonal * opts.piece_fraction);
+    let of = match &domain {
+        Domain::Proxy(_) => None,
+        Domain::Welded(w) => Some(&w.of[..]),
+        Domain::Coarse(_, of) => Some(&of[..]),
+    };
+    report.rigid_pieces = hold_pieces(&raw, of, &mut rows, diagonal * opts.piece_fraction);
     let k = opts.max_influences.max(1);
     let weights = rows
         .into_iter()
@@ -477,6 +503,9 @@ enum Domain {
     Proxy(Box<Proxy>),
     /// The soup with vertices at equal positions welded.
     Welded(Welded),
+    /// The welded soup simplified, and per vertex as read its welded
+    /// vertex.
+    Coarse(Box<Coarse>, Vec<u32>),
 }
 
 /// A soup welded exactly: vertices at equal positions are one.
@@ -495,6 +524,7 @@ impl Domain {
         match self {
             Domain::Proxy(p) => (p.mesh.positions(), p.mesh.faces(), &p.tree),
             Domain::Welded(w) => (&w.positions, &w.faces, &w.tree),
+            Domain::Coarse(c, _) => (&c.positions, &c.faces, &c.tree),
         }
     }
 }
@@ -502,8 +532,9 @@ impl Domain {
 /// The exact weld of a soup (what Blender's Merge by Distance does at
 /// distance 0): vertices at bit-equal positions (`-0 = 0`) become one,
 /// numbered in order of first appearance; faces left with two equal
-/// corners are dropped.
-fn weld(raw: &RawMesh) -> Welded {
+/// corners are dropped. Positions, faces, per vertex as read its welded
+/// vertex.
+fn weld(raw: &RawMesh) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<u32>) {
     let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
     let mut positions = Vec::new();
     let of: Vec<u32> = raw
@@ -524,18 +555,13 @@ fn weld(raw: &RawMesh) -> Welded {
         .map(|t| t.map(|i| of[i as usize]))
         .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
         .collect();
-    let tree = Bvh::new(&positions, &faces);
-    Welded {
-        positions,
-        faces,
-        tree,
-        of,
-    }
+    (positions, faces, of)
 }
 
 /// The domain and the start of the report: the proxy when asked and it has
-/// a volume, else the welded soup.
-fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
+/// a volume, else the welded soup, simplified when large (`shortest`: the
+/// shortest bone, see [`coarsen`]).
+fn build_domain(raw: &RawMesh, opts: &SkinOptions, shortest: f64) -> (Domain, BindReport) {
     if opts.domain == BindDomain::Proxy {
         let po = ProxyOptions {
             resolution: opts.resolution,
@@ -552,11 +578,26 @@ fn build_domain(raw: &RawMesh, opts: &SkinOptions) -> (Domain, BindReport) {
             return (Domain::Proxy(Box::new(p)), report);
         }
     }
-    let w = weld(raw);
+    let (positions, faces, of) = weld(raw);
+    if let Some(c) = coarsen(&positions, &faces, &opts.coarse, shortest) {
+        let report = BindReport {
+            domain: "coarse",
+            domain_vertices: c.positions.len(),
+            ..BindReport::default()
+        };
+        return (Domain::Coarse(Box::new(c), of), report);
+    }
+    let tree = Bvh::new(&positions, &faces);
     let report = BindReport {
         domain: "welded",
-        domain_vertices: w.positions.len(),
+        domain_vertices: positions.len(),
         ..BindReport::default()
+    };
+    let w = Welded {
+        positions,
+        faces,
+        tree,
+        of,
     };
     (Domain::Welded(w), report)
 }
@@ -609,9 +650,15 @@ fn check_inside(
 /// Holds every small separate piece of the soup (vertices welded at equal
 /// positions, glued by faces; box diagonal below `size`, not the largest
 /// piece) on one joint: the largest summed weight over its vertices.
-/// Returns the number of pieces held.
-fn hold_pieces(raw: &RawMesh, rows: &mut [Vec<(JointId, f64)>], size: f64) -> usize {
-    let comp = soup_pieces(raw);
+/// `of`: the weld map, when there is one. Returns the number of pieces
+/// held.
+fn hold_pieces(
+    raw: &RawMesh,
+    of: Option<&[u32]>,
+    rows: &mut [Vec<(JointId, f64)>],
+    size: f64,
+) -> usize {
+    let comp = soup_pieces(raw, of);
     let nc = comp.iter().map(|&c| c as usize + 1).max().unwrap_or(0);
     let mut lo = vec![[f64::INFINITY; 3]; nc];
     let mut hi = vec![[f64::NEG_INFINITY; 3]; nc];
@@ -656,16 +703,28 @@ fn hold_pieces(raw: &RawMesh, rows: &mut [Vec<(JointId, f64)>], size: f64) -> us
     main.iter().filter(|m| m.is_some()).count()
 }
 
-/// The piece of every vertex as read: vertices at equal positions are one,
-/// faces glue their corners (numbered in order of first vertex).
-fn soup_pieces(raw: &RawMesh) -> Vec<u32> {
+/// The piece of every vertex as read: vertices at equal positions are one
+/// (those of the weld map `of` when given: [`weld`]'s), faces glue their
+/// corners (numbered in order of first vertex).
+fn soup_pieces(raw: &RawMesh, of: Option<&[u32]>) -> Vec<u32> {
     let n = raw.positions.len();
     let mut uf = crate::union_find::UnionFind::new(n);
-    let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
-    for (v, p) in raw.positions.iter().enumerate() {
-        let key = p.map(|c| (c + 0.0).to_bits());
-        let r = *first.entry(key).or_insert(v as u32);
-        uf.union(r, v as u32);
+    if let Some(of) = of {
+        let mut first = vec![u32::MAX; n];
+        for (v, &w) in of.iter().enumerate() {
+            if first[w as usize] == u32::MAX {
+                first[w as usize] = v as u32;
+            } else {
+                uf.union(first[w as usize], v as u32);
+            }
+        }
+    } else {
+        let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
+        for (v, p) in raw.positions.iter().enumerate() {
+            let key = p.map(|c| (c + 0.0).to_bits());
+            let r = *first.entry(key).or_insert(v as u32);
+            uf.union(r, v as u32);
+        }
     }
     super::bone_heat::glued_pieces(uf, &raw.faces)
 }

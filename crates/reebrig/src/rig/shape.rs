@@ -44,6 +44,16 @@ fn node_position(base: &Base, front: &Front, n: usize) -> [f64; 3] {
     base.mesh().position(front.graph.nodes[n].vertex)
 }
 
+/// The Reeb graph node of the front's source (the first node otherwise).
+fn source_node(front: &Front) -> usize {
+    front
+        .graph
+        .nodes
+        .iter()
+        .position(|n| n.vertex == front.source)
+        .unwrap_or(0)
+}
+
 /// Runs simplify and embed on one front.
 ///
 /// # Errors
@@ -56,12 +66,7 @@ pub(crate) fn build_shape(
 ) -> Result<Shape, RigError> {
     let mut timer = Timer::new();
     progress(Stage::Simplify);
-    let source_node = front
-        .graph
-        .nodes
-        .iter()
-        .position(|n| n.vertex == front.source)
-        .unwrap_or(0);
+    let source_node = source_node(front);
     let simplified = simplify_stage(base.mesh(), front, source_node, opts);
     timer.lap(Stage::Simplify);
 
@@ -105,12 +110,7 @@ pub(crate) fn embed_again(
     opts: &RigOptions,
 ) -> Result<(Embedded, f64), RigError> {
     let t = std::time::Instant::now();
-    let source_node = front
-        .graph
-        .nodes
-        .iter()
-        .position(|n| n.vertex == front.source)
-        .unwrap_or(0);
+    let source_node = source_node(front);
     let (embedded, _) = embed_stage(base, front, &shape.simplified, source_node, shape.com, opts)?;
     Ok((embedded, t.elapsed().as_secs_f64()))
 }

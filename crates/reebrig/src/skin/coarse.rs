@@ -1,5 +1,5 @@
 //! A coarse domain for the bone heat of large meshes, and the way back:
-//! [`coarsen`].
+//! `coarsen`.
 //!
 //! **What.** The welded mesh simplified by quadric edge collapses
 //! (meshoptimizer's simplifier, through the `meshopt` crate) to about
@@ -20,7 +20,7 @@
 //!
 //! **Pieces.** A collapse never joins two connected pieces, but it may
 //! remove a small one entirely: a piece left with fewer than
-//! [`MIN_PIECE_TRIANGLES`] coarse triangles keeps all its own triangles.
+//! `MIN_PIECE_TRIANGLES` coarse triangles keeps all its own triangles.
 //! A vertex in no triangle stays a coarse vertex.
 //!
 //! **Determinism.** The simplifier is deterministic; pieces, vertices and
@@ -33,7 +33,7 @@ use crate::skeleton::JointId;
 use crate::spatial::Bvh;
 use crate::union_find::UnionFind;
 
-/// When and how much [`coarsen`] simplifies.
+/// When and how much `coarsen` simplifies.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CoarseOptions {
     /// Welded meshes with more vertices than this are coarsened (0:
@@ -44,7 +44,7 @@ pub struct CoarseOptions {
     pub vertices: usize,
     /// Largest deviation of the coarse surface from the fine one,
     /// relative to the mesh's longest side (the simplifier stops there even
-    /// above [`CoarseOptions::vertices`]); [`coarsen`] lowers it to a
+    /// above [`CoarseOptions::vertices`]); `coarsen` lowers it to a
     /// quarter of the shortest bone. Default: 0.01.
     pub error: f64,
 }

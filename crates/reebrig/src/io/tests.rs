@@ -368,6 +368,38 @@ fn detection_prefers_content_over_extension() {
 
 // ---------- writers ----------
 
+/// A named pipe (as `/dev/null` or `/dev/stdout`, not a regular file) is
+/// written in place and stays a pipe: a rename over it would replace it
+/// with a regular file (as root, `-o /dev/null` replaced the device).
+#[cfg(unix)]
+#[test]
+fn atomic_write_into_a_pipe_keeps_the_pipe() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = TempDir::new("aw-fifo");
+    let p = dir.0.join("pipe");
+    let made = std::process::Command::new("mkfifo").arg(&p).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("no mkfifo here: skipped");
+        return;
+    }
+    let reader = {
+        let p = p.clone();
+        std::thread::spawn(move || std::fs::read(&p).unwrap())
+    };
+    atomic_write(&p, |w| {
+        use std::io::Write;
+        w.write_all(b"through the pipe")
+    })
+    .unwrap();
+    assert!(std::fs::metadata(&p).unwrap().file_type().is_fifo());
+    assert_eq!(reader.join().unwrap(), b"through the pipe");
+    assert_eq!(
+        std::fs::read_dir(&dir.0).unwrap().count(),
+        1,
+        "no temporary file"
+    );
+}
+
 #[test]
 fn atomic_write_leaves_nothing_on_error() {
     let dir = TempDir::new("aw");

@@ -37,6 +37,9 @@ pub enum WriteError {
 /// Writes a file atomically: `fill` writes into a buffered temporary file
 /// in the same directory, which is then renamed to `path`. When `fill` or
 /// any step fails the temporary file is removed and `path` is untouched.
+/// A `path` that exists and is neither a regular file nor a directory (a
+/// device such as `/dev/null` or `/dev/stdout`, a named pipe) is written in
+/// place: renaming over it would replace the device itself.
 ///
 /// ```
 /// use std::io::Write;
@@ -58,6 +61,14 @@ where
         path: path.to_path_buf(),
         source,
     };
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(err)?;
+        let mut w = BufWriter::with_capacity(1 << 16, file);
+        return fill(&mut w).and_then(|()| w.flush()).map_err(err);
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),

@@ -65,6 +65,18 @@ struct Slim {
     children: [u32; 2],
 }
 
+/// What the winding query reads of every node it visits (a compact copy
+/// of [`Node`]'s centre, radius and links: the moments are read only for
+/// the nodes taken as far, not for every node tested).
+#[derive(Clone, Copy, Debug)]
+struct Ball {
+    centre: [f64; 3],
+    radius: f64,
+    start: u32,
+    count: u32,
+    children: [u32; 2],
+}
+
 /// Most entries on the closest-point query's stack: the median split
 /// halves the triangles at every level, so a tree over fewer than 2^32
 /// triangles is at most 32 levels deep and the stack holds at most one
@@ -77,6 +89,8 @@ pub(crate) struct Bvh {
     nodes: Vec<Node>,
     /// The nodes' boxes and links, in the same order.
     slim: Vec<Slim>,
+    /// The nodes' balls and links, in the same order.
+    balls: Vec<Ball>,
     /// Each triangle's box (tree order): `[lo, hi]`.
     tri_box: Vec<[[f64; 3]; 2]>,
     /// The largest absolute coordinate of any corner (the scale of the
@@ -115,10 +129,15 @@ impl Bvh {
             .iter()
             .map(|t| scale(add(add(t[0], t[1]), t[2]), 1.0 / 3.0))
             .collect();
+        let info: Vec<TriInfo> = tris_in
+            .iter()
+            .zip(&centroids)
+            .map(|(t, &centroid)| TriInfo::new(t, centroid))
+            .collect();
         let mut order: Vec<u32> = (0..faces.len() as u32).collect();
-        let mut nodes = Vec::new();
+        let mut nodes = Vec::with_capacity(2 * faces.len().div_ceil(LEAF_SIZE));
         if !faces.is_empty() {
-            build(&mut nodes, &mut order, 0, &centroids, &tris_in);
+            build(&mut nodes, &mut order, 0, &centroids, &tris_in, &info);
         }
         let tris: Vec<[[f64; 3]; 3]> = order.iter().map(|&f| tris_in[f as usize]).collect();
         let tri_box: Vec<[[f64; 3]; 2]> = tris
@@ -143,9 +162,20 @@ impl Bvh {
                 children: n.children,
             })
             .collect();
+        let balls = nodes
+            .iter()
+            .map(|n| Ball {
+                centre: n.centre,
+                radius: n.radius,
+                start: n.start,
+                count: n.count,
+                children: n.children,
+            })
+            .collect();
         Bvh {
             nodes,
             slim,
+            balls,
             tri_box,
             scale,
             tris,
@@ -167,12 +197,17 @@ impl Bvh {
         }
         let mut total = 0.0;
         let beta2 = beta * beta;
-        let mut stack = vec![0u32];
-        while let Some(n) = stack.pop() {
-            let node = &self.nodes[n as usize];
-            let d = sub(node.centre, q);
+        // At most one entry per level plus one (see STACK).
+        let mut stack = [0u32; STACK];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let n = stack[top];
+            let ball = &self.balls[n as usize];
+            let d = sub(ball.centre, q);
             let l2 = dot(d, d);
-            if l2 > beta2 * node.radius * node.radius {
+            if l2 > beta2 * ball.radius * ball.radius {
+                let node = &self.nodes[n as usize];
                 // Taylor expansion of grad G about the centre: the dipole
                 // term, then the first and second moments against the
                 // Hessian and the third derivatives (d = c - q).
@@ -194,14 +229,15 @@ impl Bvh {
                 // -6 S_jjk d_k - 3 d_i S_ijj + 15 S(d, d, d)
                 let third = -dot(node.contracted, d) * inv5 + 15.0 * sddd * inv7;
                 total += dot(node.normal, d) * inv3 + second + 0.5 * third;
-            } else if node.count > 0 {
-                let s = node.start as usize;
-                for t in &self.tris[s..s + node.count as usize] {
+            } else if ball.count > 0 {
+                let s = ball.start as usize;
+                for t in &self.tris[s..s + ball.count as usize] {
                     total += solid_angle(t, q);
                 }
             } else {
-                stack.push(node.children[1]);
-                stack.push(node.children[0]);
+                stack[top] = ball.children[1];
+                stack[top + 1] = ball.children[0];
+                top += 2;
             }
         }
         total / (4.0 * std::f64::consts::PI)
@@ -459,8 +495,9 @@ fn build(
     offset: usize,
     centroids: &[[f64; 3]],
     tris: &[[[f64; 3]; 3]],
+    info: &[TriInfo],
 ) -> u32 {
-    let x = extent(order, centroids, tris);
+    let x = extent(order, info);
     let centre = x.centre;
     let leaf = order.len() <= LEAF_SIZE;
     // Leaves sum their triangles; an inner node shifts its children's
@@ -471,12 +508,16 @@ fn build(
     } else {
         ([[0.0; 3]; 3], [[[0.0; 3]; 3]; 3])
     };
-    let mut radius: f64 = 0.0;
+    // The largest corner distance: sqrt is monotone (and correctly
+    // rounded), so the root of the largest square is the largest root.
+    let mut radius2: f64 = 0.0;
     for &f in order.iter() {
         for p in &tris[f as usize] {
-            radius = radius.max(norm(sub(*p, centre)));
+            let v = sub(*p, centre);
+            radius2 = radius2.max(dot(v, v));
         }
     }
+    let radius = radius2.sqrt();
     let id = nodes.len() as u32;
     let mut node = Node {
         lo: x.lo,
@@ -499,8 +540,8 @@ fn build(
     }
     let mid = split_at_median(order, centroids, sub(x.chi, x.clo));
     let (left, right) = order.split_at_mut(mid);
-    let l = build(nodes, left, offset, centroids, tris);
-    let r = build(nodes, right, offset + mid, centroids, tris);
+    let l = build(nodes, left, offset, centroids, tris, info);
+    let r = build(nodes, right, offset + mid, centroids, tris, info);
     let moments = shifted_child_moments(nodes, [l, r], centre);
     let node = &mut nodes[id as usize];
     node.count = 0;
@@ -509,8 +550,33 @@ fn build(
     id
 }
 
+/// What [`extent`] reads of one triangle, computed once per triangle
+/// rather than once per tree level.
+struct TriInfo {
+    lo: [f64; 3],
+    hi: [f64; 3],
+    centroid: [f64; 3],
+    /// The area vector `(b - a) x (c - a) / 2`.
+    normal: [f64; 3],
+    /// Its length.
+    area: f64,
+}
+
+impl TriInfo {
+    fn new(t: &[[f64; 3]; 3], centroid: [f64; 3]) -> TriInfo {
+        let normal = scale(cross(sub(t[1], t[0]), sub(t[2], t[0])), 0.5);
+        TriInfo {
+            lo: std::array::from_fn(|k| t[0][k].min(t[1][k]).min(t[2][k])),
+            hi: std::array::from_fn(|k| t[0][k].max(t[1][k]).max(t[2][k])),
+            centroid,
+            normal,
+            area: norm(normal),
+        }
+    }
+}
+
 /// The [`Extent`] of the triangles `order`.
-fn extent(order: &[u32], centroids: &[[f64; 3]], tris: &[[[f64; 3]; 3]]) -> Extent {
+fn extent(order: &[u32], info: &[TriInfo]) -> Extent {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     let mut clo = [f64::INFINITY; 3];
@@ -519,23 +585,17 @@ fn extent(order: &[u32], centroids: &[[f64; 3]], tris: &[[[f64; 3]; 3]]) -> Exte
     let mut weighted = [0.0; 3];
     let mut area = 0.0;
     for &f in order.iter() {
-        let t = &tris[f as usize];
-        for p in t {
-            for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        let c = centroids[f as usize];
+        let t = &info[f as usize];
+        let c = t.centroid;
         for k in 0..3 {
+            lo[k] = lo[k].min(t.lo[k]);
+            hi[k] = hi[k].max(t.hi[k]);
             clo[k] = clo[k].min(c[k]);
             chi[k] = chi[k].max(c[k]);
         }
-        let n = scale(cross(sub(t[1], t[0]), sub(t[2], t[0])), 0.5);
-        let a = norm(n);
-        normal = add(normal, n);
-        weighted = add(weighted, scale(c, a));
-        area += a;
+        normal = add(normal, t.normal);
+        weighted = add(weighted, scale(c, t.area));
+        area += t.area;
     }
     let centre = if area > 0.0 {
         scale(weighted, 1.0 / area)

@@ -9,9 +9,10 @@
 use super::{RigError, RigOptions, Stage, Timer};
 use crate::mesh::{Conditioned, ManifoldMesh, RawMesh, condition, vec3};
 use crate::proxy::{PathKind, Pieces, Proxy, ProxyPolicy, RigPath, build_proxy_with, choose_path};
+use crate::skin::bind::MeshCache;
 use crate::spatial::Bvh;
 use std::collections::HashMap;
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 /// The source-independent results of one rig: the condition and proxy
 /// stages.
@@ -34,6 +35,9 @@ pub(crate) struct Base {
     soup_tree: Option<Bvh>,
     /// The tree of the conditioned mesh (direct path), built on first use.
     own_tree: OnceLock<Bvh>,
+    /// What the bone-heat skin computes from the mesh as read alone (the
+    /// weld, the coarse domain), kept across skeletons and runs.
+    pub skin_cache: Mutex<MeshCache>,
     /// The warnings of these stages, first in every pass's list.
     pub warnings: Vec<String>,
     /// Seconds of the condition and proxy stages.
@@ -107,6 +111,7 @@ pub(crate) fn build_base(
         proxy: None,
         soup_tree: None,
         own_tree: OnceLock::new(),
+        skin_cache: Mutex::default(),
         warnings: Vec::new(),
         timings: Vec::new(),
     };

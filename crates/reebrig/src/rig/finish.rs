@@ -13,7 +13,8 @@ use crate::morphology::{HeadChoice, HeadReport, Morphology, Templated};
 use crate::proxy::Pieces;
 use crate::reeb::Place;
 use crate::skeleton::{JointId, Skeleton};
-use crate::skin::bind::{SkinOptions, bind};
+use crate::skin::bind::{MeshCache, SkinOptions, bind_cached};
+use std::sync::Mutex;
 use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
 
@@ -81,7 +82,7 @@ pub(crate) fn skin_stage(
     let mut method = opts.weights;
     let mut warning = None;
     if method == WeightMethod::BoneHeat {
-        match bone_heat_stage(raw, &embedded.skeleton) {
+        match bone_heat_stage(raw, &embedded.skeleton, &base.skin_cache) {
             Ok(mut w) => {
                 hold_rig_pieces(base, &mut w, opts.pieces, &embedded.skeleton);
                 return Ok((w, None));
@@ -151,11 +152,22 @@ pub(crate) fn skin_stage(
     ))
 }
 
-/// [`bind`] with its defaults for the skeleton `sk` on the mesh as read:
-/// rows in `sk`'s joints.
-fn bone_heat_stage(raw: &RawMesh, sk: &Skeleton) -> Result<Sparse, String> {
+/// [`bind`] with its defaults for the skeleton `sk` on the mesh as read,
+/// what depends on the mesh alone kept in `cache`: rows in `sk`'s joints.
+fn bone_heat_stage(
+    raw: &RawMesh,
+    sk: &Skeleton,
+    cache: &Mutex<MeshCache>,
+) -> Result<Sparse, String> {
     let rig = SkeletonRig::from_skeleton(sk, None).map_err(|e| e.to_string())?;
-    let bound = bind(&raw.positions, &raw.faces, &rig, &SkinOptions::default())
+    // A poisoned cache (a panic in an earlier bind) starts afresh.
+    let mut cache = cache.lock().unwrap_or_else(|e| {
+        let mut g = e.into_inner();
+        *g = MeshCache::default();
+        g
+    });
+    let opts = SkinOptions::default();
+    let bound = bind_cached(&raw.positions, &raw.faces, &rig, &opts, &mut cache)
         .map_err(|e| e.to_string())?;
     // The rig lists the skeleton's joints in its order: rig index = joint id.
     Ok(bound

@@ -400,28 +400,33 @@ impl<'a> Rigger<'a> {
             &opts,
         )?;
         self.computed[Stage::Embed as usize] += 1;
-        let mut look = Look {
-            kind: finished.look.kind,
-            front: finished.look.front.clone(),
-            shape: Shape {
-                embedded,
-                ..finished.look.shape.clone()
-            },
-            head: finished.look.head.clone(),
-            warnings: finished.look.warnings.clone(),
-            timings: finished.look.timings.clone(),
-            head_seconds: finished.look.head_seconds,
-            start: finished.look.start,
-        };
-        match look.timings.iter_mut().find(|t| t.0 == Stage::Embed) {
-            Some(t) => t.1 += seconds,
-            None => look.timings.push((Stage::Embed, seconds)),
+        // The pass's own look with the new skeleton swapped in, and what
+        // puts it back when the pass as it was is kept.
+        let Finished {
+            mut look,
+            morphology,
+            templated,
+            seconds: pass_seconds,
+        } = finished;
+        let old = std::mem::replace(&mut look.shape.embedded, embedded);
+        let (warnings, timings) = (look.warnings.len(), look.timings.clone());
+        // Every shape times its embedding (`build_shape`).
+        if let Some(t) = look.timings.iter_mut().find(|t| t.0 == Stage::Embed) {
+            t.1 += seconds;
         }
         let again = self.finish(look)?;
-        Ok(if again.morphology.class == finished.morphology.class {
-            again
-        } else {
-            finished
+        if again.morphology.class == morphology.class {
+            return Ok(again);
+        }
+        let mut look = again.look;
+        look.shape.embedded = old;
+        look.warnings.truncate(warnings);
+        look.timings = timings;
+        Ok(Finished {
+            look,
+            morphology,
+            templated,
+            seconds: pass_seconds,
         })
     }
 

@@ -82,7 +82,7 @@
 //! | `piece_fraction` | loose parts bend with two bones | parts that should bend are held rigid |
 
 use super::bone_heat::{bone_heat, nearest_bones};
-use super::coarse::{Coarse, CoarseOptions, coarsen};
+use super::coarse::{Coarse, CoarseOptions, coarse_target, coarsen_to};
 use super::heat::{HeatError, HeatWeightOptions};
 use crate::io::rignet::{SkeletonRig, WeightRow};
 use crate::mesh::{ConditionError, RawMesh, bounding_box, check_input, vec3};
@@ -91,6 +91,7 @@ use crate::skeleton::{Joint, JointId, Skeleton};
 use crate::spatial::Bvh;
 use bones::bones;
 use rayon::prelude::*;
+use std::sync::{Arc, OnceLock};
 
 /// How the weights are computed on the domain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -310,6 +311,22 @@ pub fn bind(
     rig: &SkeletonRig,
     opts: &SkinOptions,
 ) -> Result<Bound, BindError> {
+    bind_cached(positions, faces, rig, opts, &mut MeshCache::default())
+}
+
+/// [`bind`], with what depends on the mesh alone taken from `cache` when
+/// it holds it (and kept there): `cache` must have seen no other mesh.
+/// The weights are those of [`bind`].
+///
+/// # Errors
+/// As [`bind`].
+pub(crate) fn bind_cached(
+    positions: &[[f64; 3]],
+    faces: &[[u32; 3]],
+    rig: &SkeletonRig,
+    opts: &SkinOptions,
+    cache: &mut MeshCache,
+) -> Result<Bound, BindError> {
     let raw = RawMesh {
         positions: positions.to_vec(),
         faces: faces.to_vec(),
@@ -329,7 +346,7 @@ pub fn bind(
         .map(|b| vec3::dist(b.a, b.b))
         .filter(|&l| l > 0.0)
         .fold(f64::INFINITY, f64::min);
-    let (domain, mut report) = build_domain(&raw, opts, shortest);
+    let (domain, mut report) = build_domain(&raw, opts, shortest, cache);
     let (dp, df, tree) = domain.surface();
     let near = check_inside(&sk, tree, diagonal, &mut report)?;
     let bones = bones(&sk, opts.tip_weights, opts.branch_bones, dp, &near);
@@ -348,22 +365,24 @@ pub fn bind(
                 |hint, &x| weights_near(p, &domain_weights, x, hint),
             )
             .collect(),
-        Domain::Welded(w) => {
+        Domain::Welded(w, _) => {
             w.of.iter()
                 .map(|&i| domain_weights[i as usize].clone())
                 .collect()
         }
-        Domain::Coarse(c, of) => of
+        Domain::Coarse(c, w) => w
+            .of
             .par_iter()
             .map(|&i| c.row(i as usize, &domain_weights))
             .collect(),
     };
-    let of = match &domain {
-        Domain::Proxy(_) => None,
-        Domain::Welded(w) => Some(&w.of[..]),
-        Domain::Coarse(_, of) => Some(&of[..]),
+    let pieces = match &domain {
+        Domain::Proxy(_) => &soup_pieces(&raw, None),
+        Domain::Welded(w, _) | Domain::Coarse(_, w) => w
+            .pieces
+            .get_or_init(|| soup_pieces(&raw, Some(&w.of))),
     };
-    report.rigid_pieces = hold_pieces(&raw, of, &mut rows, diagonal * opts.piece_fraction);
+    report.rigid_pieces = hold_pieces(&raw, pieces, &mut rows, diagonal * opts.piece_fraction);
     let k = opts.max_influences.max(1);
     let weights = rows
         .into_iter()
@@ -501,11 +520,11 @@ pub fn export_skin(
 enum Domain {
     /// The watertight proxy (weights transferred by closest point).
     Proxy(Box<Proxy>),
-    /// The soup with vertices at equal positions welded.
-    Welded(Welded),
-    /// The welded soup simplified, and per vertex as read its welded
-    /// vertex.
-    Coarse(Box<Coarse>, Vec<u32>),
+    /// The soup with vertices at equal positions welded, and its tree.
+    Welded(Arc<Welded>, Arc<Bvh>),
+    /// The welded soup simplified, and the weld (per vertex as read its
+    /// welded vertex).
+    Coarse(Arc<Coarse>, Arc<Welded>),
 }
 
 /// A soup welded exactly: vertices at equal positions are one.
@@ -513,9 +532,10 @@ struct Welded {
     positions: Vec<[f64; 3]>,
     /// Faces with three distinct welded corners.
     faces: Vec<[u32; 3]>,
-    tree: Bvh,
     /// Per vertex as read, its welded vertex.
     of: Vec<u32>,
+    /// Per vertex as read, its piece ([`soup_pieces`]), on first use.
+    pieces: OnceLock<Vec<u32>>,
 }
 
 impl Domain {
@@ -523,9 +543,32 @@ impl Domain {
     fn surface(&self) -> (&[[f64; 3]], &[[u32; 3]], &Bvh) {
         match self {
             Domain::Proxy(p) => (p.mesh.positions(), p.mesh.faces(), &p.tree),
-            Domain::Welded(w) => (&w.positions, &w.faces, &w.tree),
+            Domain::Welded(w, tree) => (&w.positions, &w.faces, tree),
             Domain::Coarse(c, _) => (&c.positions, &c.faces, &c.tree),
         }
+    }
+}
+
+/// What [`bind`] computes from the mesh alone on the welded domain: the
+/// weld, its pieces, the full-resolution tree and the coarse domains by
+/// target. The rigger keeps one per mesh, so that a new skeleton on the
+/// same mesh (a slider moved in the studio) does not weld and simplify
+/// again.
+#[derive(Default)]
+pub(crate) struct MeshCache {
+    welded: Option<Arc<Welded>>,
+    tree: Option<Arc<Bvh>>,
+    /// Per coarse target, the coarse domain (`None`: not worth it).
+    coarse: Vec<((usize, u64), Option<Arc<Coarse>>)>,
+}
+
+impl std::fmt::Debug for MeshCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MeshCache")
+            .field("welded", &self.welded.as_ref().map(|w| w.positions.len()))
+            .field("tree", &self.tree.is_some())
+            .field("coarse", &self.coarse.len())
+            .finish()
     }
 }
 
@@ -561,7 +604,12 @@ fn weld(raw: &RawMesh) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<u32>) {
 /// The domain and the start of the report: the proxy when asked and it has
 /// a volume, else the welded soup, simplified when large (`shortest`: the
 /// shortest bone, see [`coarsen`]).
-fn build_domain(raw: &RawMesh, opts: &SkinOptions, shortest: f64) -> (Domain, BindReport) {
+fn build_domain(
+    raw: &RawMesh,
+    opts: &SkinOptions,
+    shortest: f64,
+    cache: &mut MeshCache,
+) -> (Domain, BindReport) {
     if opts.domain == BindDomain::Proxy {
         let po = ProxyOptions {
             resolution: opts.resolution,
@@ -578,28 +626,43 @@ fn build_domain(raw: &RawMesh, opts: &SkinOptions, shortest: f64) -> (Domain, Bi
             return (Domain::Proxy(Box::new(p)), report);
         }
     }
-    let (positions, faces, of) = weld(raw);
-    if let Some(c) = coarsen(&positions, &faces, &opts.coarse, shortest) {
+    let w = Arc::clone(cache.welded.get_or_insert_with(|| {
+        let (positions, faces, of) = weld(raw);
+        Arc::new(Welded {
+            positions,
+            faces,
+            of,
+            pieces: OnceLock::new(),
+        })
+    }));
+    let coarse = coarse_target(&w.positions, &w.faces, &opts.coarse, shortest).and_then(|t| {
+        let key = (t.0, t.1.to_bits());
+        if let Some((_, c)) = cache.coarse.iter().find(|(k, _)| *k == key) {
+            return c.clone();
+        }
+        let c = coarsen_to(&w.positions, &w.faces, t).map(Arc::new);
+        cache.coarse.push((key, c.clone()));
+        c
+    });
+    if let Some(c) = coarse {
         let report = BindReport {
             domain: "coarse",
             domain_vertices: c.positions.len(),
             ..BindReport::default()
         };
-        return (Domain::Coarse(Box::new(c), of), report);
+        return (Domain::Coarse(c, w), report);
     }
-    let tree = Bvh::new(&positions, &faces);
+    let tree = Arc::clone(
+        cache
+            .tree
+            .get_or_insert_with(|| Arc::new(Bvh::new(&w.positions, &w.faces))),
+    );
     let report = BindReport {
         domain: "welded",
-        domain_vertices: positions.len(),
+        domain_vertices: w.positions.len(),
         ..BindReport::default()
     };
-    let w = Welded {
-        positions,
-        faces,
-        tree,
-        of,
-    };
-    (Domain::Welded(w), report)
+    (Domain::Welded(w, tree), report)
 }
 
 /// Counts the joints inside the surface (winding above 1/2) into the
@@ -650,15 +713,14 @@ fn check_inside(
 /// Holds every small separate piece of the soup (vertices welded at equal
 /// positions, glued by faces; box diagonal below `size`, not the largest
 /// piece) on one joint: the largest summed weight over its vertices.
-/// `of`: the weld map, when there is one. Returns the number of pieces
-/// held.
+/// `comp`: the piece of every vertex as read ([`soup_pieces`]). Returns
+/// the number of pieces held.
 fn hold_pieces(
     raw: &RawMesh,
-    of: Option<&[u32]>,
+    comp: &[u32],
     rows: &mut [Vec<(JointId, f64)>],
     size: f64,
 ) -> usize {
-    let comp = soup_pieces(raw, of);
     let nc = comp.iter().map(|&c| c as usize + 1).max().unwrap_or(0);
     let mut lo = vec![[f64::INFINITY; 3]; nc];
     let mut hi = vec![[f64::NEG_INFINITY; 3]; nc];

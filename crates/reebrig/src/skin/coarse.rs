@@ -131,13 +131,27 @@ impl Coarse {
 /// deviates by at most `opts.error` of the longest side and a quarter of
 /// `shortest` (the shortest bone), and the coarse edges are kept within
 /// [`BONE_EDGES`] times `shortest` (more vertices than asked when needed;
-/// the fine path when that is most of them).
+/// the fine path when that is most of them). [`coarse_target`] then
+/// [`coarsen_to`] (what `bind` calls, keeping the domain by target).
+#[cfg(test)]
 pub(crate) fn coarsen(
     positions: &[[f64; 3]],
     faces: &[[u32; 3]],
     opts: &CoarseOptions,
     shortest: f64,
 ) -> Option<Coarse> {
+    let target = coarse_target(positions, faces, opts, shortest)?;
+    coarsen_to(positions, faces, target)
+}
+
+/// What [`coarsen`] aims at: `(vertices, deviation)`, `None` for the fine
+/// path. Two skeletons with the same target get the same coarse domain.
+pub(crate) fn coarse_target(
+    positions: &[[f64; 3]],
+    faces: &[[u32; 3]],
+    opts: &CoarseOptions,
+    shortest: f64,
+) -> Option<(usize, f64)> {
     let n = positions.len();
     if opts.above == 0 || n <= opts.above || faces.is_empty() {
         return None;
@@ -150,7 +164,7 @@ pub(crate) fn coarsen(
     } else {
         0.0
     };
-    let error = (relative * side).min(SHORTEST_BONE_SHARE * shortest);
+    let error = down_to_step((relative * side).min(SHORTEST_BONE_SHARE * shortest));
     // Vertices for equilateral triangles of side BONE_EDGES * shortest
     // (2 A / (sqrt 3 h^2)), if more than asked.
     let area: f64 = faces
@@ -165,7 +179,45 @@ pub(crate) fn coarsen(
     if needed >= WORTH * n as f64 {
         return None;
     }
-    let vertices = opts.vertices.max(needed.ceil() as usize);
+    Some((opts.vertices.max(up_to_step(needed).ceil() as usize), error))
+}
+
+/// Steps per octave of the coarse targets: the deviation and the
+/// vertices asked of the simplifier are rounded to these steps (the
+/// deviation down, the vertices up: the bounds still hold), so that two
+/// skeletons of nearly the same shortest bone (a slider moved in the
+/// studio) ask for the same coarse domain and the rigger's [`super::bind::MeshCache`]
+/// keeps it.
+const STEPS_PER_OCTAVE: f64 = 4.0;
+
+/// The largest step `2^(k / STEPS_PER_OCTAVE)` at most `x` (`x` itself
+/// when not positive and finite).
+fn down_to_step(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_finite()) {
+        return x;
+    }
+    let k = (x.log2() * STEPS_PER_OCTAVE).floor();
+    (k / STEPS_PER_OCTAVE).exp2().min(x)
+}
+
+/// The smallest step `2^(k / STEPS_PER_OCTAVE)` at least `x` (`x` itself
+/// when not positive and finite).
+fn up_to_step(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_finite()) {
+        return x;
+    }
+    let k = (x.log2() * STEPS_PER_OCTAVE).ceil();
+    (k / STEPS_PER_OCTAVE).exp2().max(x)
+}
+
+/// The coarse domain at a [`coarse_target`], `None` when simplifying
+/// leaves most of the vertices.
+pub(crate) fn coarsen_to(
+    positions: &[[f64; 3]],
+    faces: &[[u32; 3]],
+    (vertices, error): (usize, f64),
+) -> Option<Coarse> {
+    let n = positions.len();
     let simplified = simplify(positions, faces, vertices, error);
     let piece = glued_pieces(UnionFind::new(n), faces);
     let np = piece.iter().map(|&p| p as usize + 1).max().unwrap_or(0);

@@ -4,7 +4,10 @@
 //! michael and the 42k-vertex elephant.
 //!
 //! - `nice cargo bench -p reebrig --features bench --bench rig`: criterion on the whole job (load to
-//!   GLB bytes) for the ~50k-vertex quadruped and michael.
+//!   GLB bytes) for the ~50k-vertex quadruped, michael and the elephant, and
+//!   on a slider move of the studio (group `slider`: [`Rigger::run_from`]
+//!   from simplification, the threshold moved back and forth, on a kept
+//!   rigger) for michael and the elephant.
 //! - `REEBRIG_BENCH_ONESHOT=1 nice cargo bench -p reebrig --features bench --bench rig`: every mesh,
 //!   the median of five runs of every stage (read, the first pass when
 //!   the morphology reran the pipeline with the head as source, the
@@ -17,7 +20,7 @@
 
 use criterion::{Criterion, criterion_group};
 use reebrig::io::{PlyEncoding, read_mesh_bytes, write_ply_to};
-use reebrig::rig::{RigOptions, rig};
+use reebrig::rig::{RigOptions, Rigger, Stage, rig};
 use reebrig::shapes::{CreatureParams, quadruped};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -149,13 +152,36 @@ fn inputs(oneshot: bool) -> Vec<Input> {
         &[230]
     };
     let mut v: Vec<Input> = sizes.iter().map(|&r| quadruped_ply(r)).collect();
-    let files: &[&str] = if oneshot {
-        &["tosca_michael0.off", "sumner_elephant_cragl.obj"]
-    } else {
-        &["tosca_michael0.off"]
-    };
-    v.extend(files.iter().filter_map(|f| shared(f)));
+    v.extend(SHARED.iter().filter_map(|f| shared(f)));
     v
+}
+
+/// The shared meshes of the goals: 52k vertices through the proxy, 42k
+/// direct.
+const SHARED: [&str; 2] = ["tosca_michael0.off", "sumner_elephant_cragl.obj"];
+
+/// A slider move on a kept rigger: simplification again with the
+/// threshold `beta`, and the stages after it.
+fn slider(c: &mut Criterion) {
+    let mut g = c.benchmark_group("slider");
+    g.sample_size(10);
+    for input in SHARED.iter().filter_map(|f| shared(f)) {
+        let raw = read_mesh_bytes(&input.bytes, &input.path, None).expect("readable");
+        let opts = RigOptions::default();
+        let mut rigger = Rigger::new(&raw, &opts, &mut |_| {}).expect("rigged");
+        rigger.run(&mut |_| {}).expect("rigged");
+        let beta = opts.simplify.beta;
+        let mut moved = opts.clone();
+        let mut step = 0u32;
+        g.bench_function(format!("simplify beta {}", input.name), |b| {
+            b.iter(|| {
+                step += 1;
+                moved.simplify.beta = beta * if step % 2 == 0 { 1.0 } else { 1.25 };
+                black_box(rigger.run_from(Stage::Simplify, &moved, &mut |_| {}))
+            })
+        });
+    }
+    g.finish();
 }
 
 fn bench(c: &mut Criterion) {
@@ -170,7 +196,7 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, slider);
 
 fn main() {
     if std::env::var_os("REEBRIG_BENCH_ONESHOT").is_some() {

@@ -562,6 +562,14 @@ pub(crate) struct MeshCache {
     coarse: Vec<((usize, u64), Option<Arc<Coarse>>)>,
 }
 
+impl MeshCache {
+    /// How many coarse domains it holds (one per target met).
+    #[cfg(test)]
+    pub(crate) fn coarse_domains(&self) -> usize {
+        self.coarse.len()
+    }
+}
+
 impl std::fmt::Debug for MeshCache {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("MeshCache")

@@ -558,4 +558,64 @@ mod tests {
         let mean = l1 / p.len() as f64;
         assert!(mean < 0.15, "mean L1 {mean}");
     }
+
+    #[test]
+    fn targets_round_to_steps_that_keep_the_bounds() {
+        let step = 2f64.powf(1.0 / STEPS_PER_OCTAVE);
+        let mut x = 1e-3;
+        while x < 1e4 {
+            let (d, u) = (down_to_step(x), up_to_step(x));
+            assert!(d <= x && d * step * (1.0 + 1e-12) > x, "down {x} -> {d}");
+            assert!(u >= x && u < x * step * (1.0 + 1e-12), "up {x} -> {u}");
+            x *= 1.013;
+        }
+        // A skeleton whose shortest bone barely changed asks the same.
+        let same = (0..1000)
+            .filter(|&i| {
+                let x = 0.01 * 1.003f64.powi(i);
+                down_to_step(x) == down_to_step(x * 1.001) && up_to_step(x) == up_to_step(x * 1.001)
+            })
+            .count();
+        assert!(same > 980, "{same}");
+        for v in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+            assert!(down_to_step(v) == v || v.is_nan() && down_to_step(v).is_nan());
+            assert!(up_to_step(v) == v || v.is_nan() && up_to_step(v).is_nan());
+        }
+    }
+
+    #[test]
+    fn a_kept_coarse_domain_gives_the_weights_of_a_fresh_one() {
+        use crate::io::rignet::SkeletonRig;
+        use crate::skin::bind::{MeshCache, SkinOptions, bind, bind_cached};
+        let m = crate::shapes::open_cylinder(0.2, 1.2, 32, 96);
+        let rig = |knee: f64| {
+            SkeletonRig::try_new(
+                vec!["hip".into(), "knee".into(), "foot".into()],
+                vec![[0.0, 0.0, 0.05], [0.0, 0.0, knee], [0.0, 0.0, 1.15]],
+                vec![None, Some(0), Some(1)],
+                None,
+            )
+            .unwrap()
+        };
+        let opts = SkinOptions {
+            coarse: CoarseOptions {
+                above: 100,
+                vertices: 300,
+                error: 0.01,
+            },
+            ..SkinOptions::default()
+        };
+        let (p, f) = (m.positions(), m.faces());
+        let mut cache = MeshCache::default();
+        // The knee moved: the same shortest bone (the hip's, then the
+        // foot's), and one of a different length.
+        for knee in [0.6, 0.6, 0.62, 0.9, 0.6] {
+            let kept = bind_cached(p, f, &rig(knee), &opts, &mut cache).unwrap();
+            let fresh = bind(p, f, &rig(knee), &opts).unwrap();
+            assert_eq!(kept, fresh, "knee at {knee}");
+            assert_eq!(kept.report.domain, "coarse");
+        }
+        // Five skeletons, at most three lengths of the shortest bone.
+        assert!((1..=3).contains(&cache.coarse_domains()));
+    }
 }

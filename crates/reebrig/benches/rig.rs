@@ -176,7 +176,7 @@ fn slider(c: &mut Criterion) {
         g.bench_function(format!("simplify beta {}", input.name), |b| {
             b.iter(|| {
                 step += 1;
-                moved.simplify.beta = beta * if step % 2 == 0 { 1.0 } else { 1.25 };
+                moved.simplify.beta = beta * if step.is_multiple_of(2) { 1.0 } else { 1.25 };
                 black_box(rigger.run_from(Stage::Simplify, &moved, &mut |_| {}))
             })
         });

@@ -14,9 +14,9 @@ use crate::proxy::Pieces;
 use crate::reeb::Place;
 use crate::skeleton::{JointId, Skeleton};
 use crate::skin::bind::{MeshCache, SkinOptions, bind_cached};
-use std::sync::Mutex;
 use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
+use std::sync::Mutex;
 
 /// One weight list per vertex.
 type Sparse = Vec<Vec<(JointId, f64)>>;

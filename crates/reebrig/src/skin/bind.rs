@@ -370,17 +370,17 @@ pub(crate) fn bind_cached(
                 .map(|&i| domain_weights[i as usize].clone())
                 .collect()
         }
-        Domain::Coarse(c, w) => w
-            .of
-            .par_iter()
-            .map(|&i| c.row(i as usize, &domain_weights))
-            .collect(),
+        Domain::Coarse(c, w) => {
+            w.of.par_iter()
+                .map(|&i| c.row(i as usize, &domain_weights))
+                .collect()
+        }
     };
     let pieces = match &domain {
         Domain::Proxy(_) => &soup_pieces(&raw, None),
-        Domain::Welded(w, _) | Domain::Coarse(_, w) => w
-            .pieces
-            .get_or_init(|| soup_pieces(&raw, Some(&w.of))),
+        Domain::Welded(w, _) | Domain::Coarse(_, w) => {
+            w.pieces.get_or_init(|| soup_pieces(&raw, Some(&w.of)))
+        }
     };
     report.rigid_pieces = hold_pieces(&raw, pieces, &mut rows, diagonal * opts.piece_fraction);
     let k = opts.max_influences.max(1);
@@ -549,6 +549,10 @@ impl Domain {
     }
 }
 
+/// A coarse target ([`coarse_target`]) as a key: vertices and the bits of
+/// the deviation.
+type TargetKey = (usize, u64);
+
 /// What [`bind`] computes from the mesh alone on the welded domain: the
 /// weld, its pieces, the full-resolution tree and the coarse domains by
 /// target. The rigger keeps one per mesh, so that a new skeleton on the
@@ -559,7 +563,7 @@ pub(crate) struct MeshCache {
     welded: Option<Arc<Welded>>,
     tree: Option<Arc<Bvh>>,
     /// Per coarse target, the coarse domain (`None`: not worth it).
-    coarse: Vec<((usize, u64), Option<Arc<Coarse>>)>,
+    coarse: Vec<(TargetKey, Option<Arc<Coarse>>)>,
 }
 
 impl MeshCache {
@@ -723,12 +727,7 @@ fn check_inside(
 /// piece) on one joint: the largest summed weight over its vertices.
 /// `comp`: the piece of every vertex as read ([`soup_pieces`]). Returns
 /// the number of pieces held.
-fn hold_pieces(
-    raw: &RawMesh,
-    comp: &[u32],
-    rows: &mut [Vec<(JointId, f64)>],
-    size: f64,
-) -> usize {
+fn hold_pieces(raw: &RawMesh, comp: &[u32], rows: &mut [Vec<(JointId, f64)>], size: f64) -> usize {
     let nc = comp.iter().map(|&c| c as usize + 1).max().unwrap_or(0);
     let mut lo = vec![[f64::INFINITY; 3]; nc];
     let mut hi = vec![[f64::NEG_INFINITY; 3]; nc];

@@ -512,6 +512,18 @@ mod tests {
         }
     }
 
+    /// Bind's options with the coarse domain above 100 vertices, to 300.
+    fn coarse_300() -> crate::skin::bind::SkinOptions {
+        crate::skin::bind::SkinOptions {
+            coarse: CoarseOptions {
+                above: 100,
+                vertices: 300,
+                error: 0.01,
+            },
+            ..Default::default()
+        }
+    }
+
     #[test]
     fn bind_on_the_coarse_domain_stays_close_to_the_full_one() {
         use crate::io::rignet::SkeletonRig;
@@ -531,14 +543,7 @@ mod tests {
             },
             ..SkinOptions::default()
         };
-        let coarse = SkinOptions {
-            coarse: CoarseOptions {
-                above: 100,
-                vertices: 300,
-                error: 0.01,
-            },
-            ..SkinOptions::default()
-        };
+        let coarse = coarse_300();
         let (p, f) = (m.positions(), m.faces());
         let a = bind(p, f, &rig, &full).unwrap();
         let b = bind(p, f, &rig, &coarse).unwrap();
@@ -586,7 +591,7 @@ mod tests {
     #[test]
     fn a_kept_coarse_domain_gives_the_weights_of_a_fresh_one() {
         use crate::io::rignet::SkeletonRig;
-        use crate::skin::bind::{MeshCache, SkinOptions, bind, bind_cached};
+        use crate::skin::bind::{MeshCache, bind, bind_cached};
         let m = crate::shapes::open_cylinder(0.2, 1.2, 32, 96);
         let rig = |knee: f64| {
             SkeletonRig::try_new(
@@ -597,14 +602,7 @@ mod tests {
             )
             .unwrap()
         };
-        let opts = SkinOptions {
-            coarse: CoarseOptions {
-                above: 100,
-                vertices: 300,
-                error: 0.01,
-            },
-            ..SkinOptions::default()
-        };
+        let opts = coarse_300();
         let (p, f) = (m.positions(), m.faces());
         let mut cache = MeshCache::default();
         // The knee moved: the same shortest bone (the hip's, then the

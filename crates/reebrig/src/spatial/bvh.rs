@@ -152,26 +152,27 @@ impl Bvh {
             .iter()
             .flat_map(|b| b.iter().flatten())
             .fold(0.0f64, |m, &c| m.max(c.abs()));
-        let slim = nodes
+        let (slim, balls) = nodes
             .iter()
-            .map(|n| Slim {
-                lo: n.lo,
-                hi: n.hi,
-                start: n.start,
-                count: n.count,
-                children: n.children,
+            .map(|n| {
+                let (start, count, children) = (n.start, n.count, n.children);
+                let slim = Slim {
+                    lo: n.lo,
+                    hi: n.hi,
+                    start,
+                    count,
+                    children,
+                };
+                let ball = Ball {
+                    centre: n.centre,
+                    radius: n.radius,
+                    start,
+                    count,
+                    children,
+                };
+                (slim, ball)
             })
-            .collect();
-        let balls = nodes
-            .iter()
-            .map(|n| Ball {
-                centre: n.centre,
-                radius: n.radius,
-                start: n.start,
-                count: n.count,
-                children: n.children,
-            })
-            .collect();
+            .unzip();
         Bvh {
             nodes,
             slim,

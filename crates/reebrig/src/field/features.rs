@@ -136,9 +136,25 @@ impl FeatureSet {
         mesh: &ManifoldMesh,
         values: BoundaryValues,
     ) -> Result<Vec<(VertexId, f64)>, FieldError> {
-        let d = match values {
-            BoundaryValues::Distance => Some(EdgeGraph::new(mesh).dijkstra(&self.sources)?),
+        let graph = match values {
+            BoundaryValues::Distance => Some(EdgeGraph::new(mesh)),
             BoundaryValues::Ones => None,
+        };
+        self.constraints_on(mesh, graph.as_ref(), values)
+    }
+
+    /// [`FeatureSet::constraints`] with the edge graph of `mesh` already
+    /// built (read only for [`BoundaryValues::Distance`]; `None` builds it).
+    pub(crate) fn constraints_on(
+        &self,
+        mesh: &ManifoldMesh,
+        graph: Option<&EdgeGraph>,
+        values: BoundaryValues,
+    ) -> Result<Vec<(VertexId, f64)>, FieldError> {
+        let d = match (values, graph) {
+            (BoundaryValues::Distance, Some(g)) => Some(g.dijkstra(&self.sources)?),
+            (BoundaryValues::Distance, None) => Some(EdgeGraph::new(mesh).dijkstra(&self.sources)?),
+            (BoundaryValues::Ones, _) => None,
         };
         let mut out: Vec<(VertexId, f64)> = self.sources.iter().map(|s| (*s, 0.0)).collect();
         for (k, t) in self.tips.iter().enumerate() {
@@ -311,11 +327,21 @@ pub fn auto_features(
     source: Option<VertexId>,
     opts: &FeatureOptions,
 ) -> Result<FeatureSet, FieldError> {
+    auto_features_on(mesh, &EdgeGraph::new(mesh), source, opts)
+}
+
+/// [`auto_features`] with the edge graph of `mesh` already built (the
+/// rig keeps it across its passes).
+pub(crate) fn auto_features_on(
+    mesh: &ManifoldMesh,
+    graph: &EdgeGraph,
+    source: Option<VertexId>,
+    opts: &FeatureOptions,
+) -> Result<FeatureSet, FieldError> {
     let n = mesh.num_vertices();
     if let Some(s) = source {
         check_vertex(0, s, n)?;
     }
-    let graph = EdgeGraph::new(mesh);
     let r = opts.cluster_radius.max(0.0) * mesh.diagonal();
     let p = opts.min_persistence.max(0.0) * mesh.diagonal();
     let mut sources = Vec::new();
@@ -324,17 +350,17 @@ pub fn auto_features(
         let user = source.filter(|s| mesh.component_of(*s) == c);
         let (s, mut t) = match opts.method {
             FeatureMethod::LocalMaxima => {
-                let s = user.unwrap_or_else(|| default_source_of(mesh, &graph, vs));
+                let s = user.unwrap_or_else(|| default_source_of(mesh, graph, vs));
                 let d = graph.dijkstra(&[s])?;
-                (s, tips_of(&graph, &d, vs, r, p))
+                (s, tips_of(graph, &d, vs, r, p))
             }
             FeatureMethod::Diameter => {
-                let a = default_source_of(mesh, &graph, vs);
+                let a = default_source_of(mesh, graph, vs);
                 let da = graph.dijkstra(&[a])?;
                 let b = farthest(&da, vs);
                 let db = graph.dijkstra(&[VertexId(b)])?;
-                let ta = tips_of(&graph, &da, vs, r, p);
-                let tb = tips_of(&graph, &db, vs, r, p);
+                let ta = tips_of(graph, &da, vs, r, p);
+                let tb = tips_of(graph, &db, vs, r, p);
                 let mut near_b = vec![false; n];
                 for &m in &tb {
                     graph.within(m, r, |w, _| {

@@ -7,6 +7,7 @@
 //! built from.
 
 use super::{RigError, RigOptions, Stage, Timer};
+use crate::field::distance::EdgeGraph;
 use crate::mesh::{Conditioned, ManifoldMesh, RawMesh, condition, vec3};
 use crate::proxy::{PathKind, Pieces, Proxy, ProxyPolicy, RigPath, build_proxy_with, choose_path};
 use crate::skin::bind::MeshCache;
@@ -35,6 +36,12 @@ pub(crate) struct Base {
     soup_tree: Option<Bvh>,
     /// The tree of the conditioned mesh (direct path), built on first use.
     own_tree: OnceLock<Bvh>,
+    /// The edge graph of [`Base::mesh`], built on first use (every pass's
+    /// features and boundary values read it).
+    graph: OnceLock<EdgeGraph>,
+    /// The edge graph of the conditioned mesh on the proxy path, built on
+    /// first use.
+    conditioned_graph: OnceLock<EdgeGraph>,
     /// What the bone-heat skin computes from the mesh as read alone (the
     /// weld, the coarse domain), kept across skeletons and runs.
     pub skin_cache: Mutex<MeshCache>,
@@ -63,6 +70,22 @@ impl Base {
                 let m = &self.conditioned.mesh;
                 Bvh::new(m.positions(), m.faces())
             }),
+        }
+    }
+
+    /// The edge graph of [`Base::mesh`].
+    pub fn graph(&self) -> &EdgeGraph {
+        self.graph.get_or_init(|| EdgeGraph::new(self.mesh()))
+    }
+
+    /// The edge graph of the conditioned mesh (on the direct path, that of
+    /// [`Base::mesh`]).
+    pub fn conditioned_graph(&self) -> &EdgeGraph {
+        match &self.proxy {
+            None => self.graph(),
+            Some(_) => self
+                .conditioned_graph
+                .get_or_init(|| EdgeGraph::new(&self.conditioned.mesh)),
         }
     }
 
@@ -111,6 +134,8 @@ pub(crate) fn build_base(
         proxy: None,
         soup_tree: None,
         own_tree: OnceLock::new(),
+        graph: OnceLock::new(),
+        conditioned_graph: OnceLock::new(),
         skin_cache: Mutex::default(),
         warnings: Vec::new(),
         timings: Vec::new(),

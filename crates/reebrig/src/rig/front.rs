@@ -11,7 +11,9 @@ use super::base::Base;
 use super::tips::TIP_REACH_CELLS;
 use super::{Features, RigError, RigOptions, Source, Stage, Timer};
 use crate::field::ScalarField;
-use crate::field::features::{FeatureSet, auto_features, snap_points, user_features};
+use crate::field::features::{
+    BoundaryValues, FeatureSet, auto_features_on, snap_points, user_features,
+};
 use crate::field::harmonic::HarmonicSolver;
 use crate::field::laplacian::Laplacian;
 use crate::mesh::{RawMesh, VertexId, vec3};
@@ -153,7 +155,7 @@ fn features_stage(
         Features::Auto if base.proxy.is_some() && !base.large => {
             proxy_auto_features(base, opts, source, user_source, &mut tip_origin)?
         }
-        Features::Auto => auto_features(mesh, user_source, &opts.feature_options)?,
+        Features::Auto => auto_features_on(mesh, base.graph(), user_source, &opts.feature_options)?,
         Features::Vertices(list) => {
             let vs = list
                 .iter()
@@ -215,7 +217,12 @@ fn proxy_auto_features(
             .map(|&n| VertexId(n)),
         Source::Point(p) => Some(snap_points(cm, &[*p], 1.0)?[0]),
     };
-    let fs = auto_features(cm, cm_source, &opts.feature_options)?;
+    let fs = auto_features_on(
+        cm,
+        base.conditioned_graph(),
+        cm_source,
+        &opts.feature_options,
+    )?;
     let comp = cm.component_ids();
     let largest = largest_component(cm);
     let points: Vec<[f64; 3]> = fs
@@ -262,7 +269,9 @@ fn field_stage(
     solvers: &mut Solvers,
 ) -> Result<ScalarField, RigError> {
     let mesh = base.mesh();
-    let constraints = features.constraints(mesh, opts.boundary_values)?;
+    let distance = opts.boundary_values == BoundaryValues::Distance;
+    let graph = distance.then(|| base.graph());
+    let constraints = features.constraints_on(mesh, graph, opts.boundary_values)?;
     let mut key: Vec<u32> = constraints.iter().map(|c| c.0.0).collect();
     key.sort_unstable();
     let found = solvers.factored.iter().find(|(k, _)| *k == key);

@@ -251,12 +251,20 @@ pub fn framed_head(input: &MorphologyInput<'_>, skip: &[usize]) -> Option<(usize
             .then(a.node.cmp(&b.node))
     });
     let first = c.first()?;
-    let confidence = match c.get(1) {
-        None => 0.5,
-        Some(second) if first.thickness > 0.0 => 1.0 - second.thickness / first.thickness,
-        Some(_) => 0.0,
-    };
-    Some((first.node, input.position(first.node), confidence))
+    Some((first.node, input.position(first.node), confidence(&c)))
+}
+
+/// How sure the thickest of `sorted` (thickest first) is the head:
+/// `1 - second / first` of the two thickest (0: no idea); 0.5 when there
+/// is only one, so nothing was compared (tosca's dog's walk from its tail
+/// stops at the chest); 0 when the thickest has no thickness.
+fn confidence(sorted: &[HeadCandidate]) -> f64 {
+    match sorted {
+        [] => 0.0,
+        [_] => 0.5,
+        [first, second, ..] if first.thickness > 0.0 => 1.0 - second.thickness / first.thickness,
+        _ => 0.0,
+    }
 }
 
 /// Tip `n` as a candidate head: the mean contour length at 25, 50 and 75 %
@@ -350,21 +358,12 @@ fn head_from(input: &MorphologyInput<'_>, opts: &MorphologyOptions, framed: bool
             .then((b.node == source).cmp(&(a.node == source)))
             .then(a.node.cmp(&b.node))
     });
-    let confidence = match candidates.get(1) {
-        // Nothing was compared: the walk's other end is a saddle (tosca's
-        // dog's walk from its tail stops at the chest).
-        None => 0.5,
-        Some(second) if candidates[0].thickness > 0.0 => {
-            1.0 - second.thickness / candidates[0].thickness
-        }
-        Some(_) => 0.0,
-    };
     let node = candidates[0].node;
     HeadReport {
         node,
         position: input.position(node),
         how: "auto",
-        confidence,
+        confidence: confidence(&candidates),
         candidates,
         mirror_pairs,
     }
@@ -398,6 +397,20 @@ pub fn unpaired_tip(tips: &[[f64; 3]], centre: [f64; 3], skip: Option<usize>) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn confidence_compares_the_two_thickest() {
+        let c = |thickness: f64| HeadCandidate {
+            node: 0,
+            thickness,
+            branch: 1.0,
+        };
+        assert_eq!(confidence(&[]), 0.0);
+        assert_eq!(confidence(&[c(2.0)]), 0.5);
+        assert!((confidence(&[c(4.0), c(1.0), c(0.5)]) - 0.75).abs() < 1e-12);
+        assert_eq!(confidence(&[c(3.0), c(3.0)]), 0.0);
+        assert_eq!(confidence(&[c(0.0), c(0.0)]), 0.0);
+    }
 
     #[test]
     fn unpaired_tip_skips_the_source_and_finds_the_odd_one() {

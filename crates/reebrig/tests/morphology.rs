@@ -807,6 +807,54 @@ fn the_up_axis_is_found_whichever_way_the_character_stands() {
     }
 }
 
+/// The class follows from the shape, not from the way it lies: the
+/// procedural biped (legs long, the case a quadruped's triangles may
+/// mislead), quadruped and hand, stood +Z up and lying on their side, get
+/// the class they get +Y up, and the biped and quadruped theirs.
+#[test]
+fn the_class_is_the_same_standing_or_lying_down() {
+    type Turn = fn([f64; 3]) -> [f64; 3];
+    let turns: [Turn; 3] = [
+        |[x, y, z]| [x, -z, y],
+        |[x, y, z]| [-y, x, z],
+        |[x, y, z]| [z, x, y],
+    ];
+    let long = CreatureParams {
+        resolution: 48,
+        limb_length: 1.5,
+        ..CreatureParams::default()
+    };
+    let short = CreatureParams {
+        resolution: 48,
+        ..CreatureParams::default()
+    };
+    let cases = [
+        (biped(&long), Some(Class::Biped)),
+        (quadruped(&short), Some(Class::Quadruped)),
+        (reebrig::shapes::hand(&short), None),
+    ];
+    for (c, want) in cases {
+        let opts = RigOptions {
+            features: tips(&c),
+            ..RigOptions::default()
+        };
+        let base = rig_creature(&c, &opts).morphology.class;
+        if let Some(w) = want {
+            assert_eq!(base, w);
+        }
+        for turn in turns {
+            let positions: Vec<[f64; 3]> = c.mesh.positions().iter().map(|&p| turn(p)).collect();
+            let r = rig_mesh(&positions, c.mesh.faces(), &opts);
+            assert_eq!(
+                r.morphology.class,
+                base,
+                "turned: {:?}",
+                turn([0.0, 1.0, 0.0])
+            );
+        }
+    }
+}
+
 /// The default `Subdivide::Untemplated`: a skeleton no template applies to
 /// (the procedural octopus; the biped with `--template none`) is the one
 /// `Subdivide::Auto` gives, a templated one (the biped) the one without

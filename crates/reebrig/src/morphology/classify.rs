@@ -117,9 +117,10 @@ mod tests {
         let mut banana = f(0.91, 1.4, 2);
         (banana.dot_p, banana.dot_a) = (0.61, 0.99);
         assert_eq!(class(&banana), Class::Biped);
-        // Short legs down the spine are no biped's either.
+        // Legs too short to stand on: the triangles decide (a frame whose
+        // spine runs from a foot).
         banana.legs_length = 0.2;
-        assert_eq!(class(&banana), Class::Other);
+        assert_eq!(class(&banana), Class::Quadruped);
         // A leaping quadruped: legs back and arms forward along the spine.
         let mut leap = f(0.97, 0.97, 2);
         (leap.dot_p, leap.dot_a, leap.arms_along) = (0.91, 0.7, -0.9);

@@ -4,8 +4,7 @@
 //! With `dos = (B - E)/|B - E|` and the unit normals N_P of B P1 P2 and N_A
 //! of E A1 A2: both `|N . dos|` above [`MorphologyOptions::threshold`] is a
 //! quadruped (when the legs are at least 0.1 of `|B - E|` long: not an
-//! octopus's bumps, and the character is not [`standing`] along its
-//! spine), both below a biped; anything else (or no B and E)
+//! octopus's bumps), both below a biped; anything else (or no B and E)
 //! "other". Beyond the seed, a biped's legs must also run down the spine
 //! ([`upright`]: a hand's do not), and those legs with exactly two mirror
 //! classes make a biped even when the shoulder triangle is along the spine
@@ -29,20 +28,6 @@ fn upright(f: &Frame) -> bool {
     f.legs_along >= 0.8 && f.legs_length >= 0.5
 }
 
-/// Whether a frame whose limb triangles both lie across the spine is no
-/// quadruped after all but a character standing along its spine: its legs
-/// are [`upright`] (long, running down the spine) while its arms do not
-/// reach towards the head (a mean direction above -0.5 along `dos`:
-/// stretched out sideways, hanging, or stubby). A quadruped's legs hang
-/// across its spine, except in a leap, which stretches the front legs
-/// forward and the hind legs back, both along the spine
-/// (magicarticulate_dog: legs 0.97 along it, arms towards the head); a
-/// banana with splayed stubby legs and its arms out has a pelvis triangle
-/// 0.61 along the spine, legs 0.91 along it.
-fn standing(f: &Frame) -> bool {
-    upright(f) && f.arms_along > -0.5
-}
-
 /// The class and the two dot products (pelvis, shoulders), the axis walked
 /// from `head` (a simplified node).
 pub fn classify(
@@ -59,7 +44,7 @@ pub fn classify(
 /// The class of a frame (see [`classify`]).
 fn classify_frame(f: &Frame, opts: &MorphologyOptions) -> Class {
     let t = opts.threshold;
-    if f.dot_p > t && f.dot_a > t && f.legs_length >= 0.1 && !standing(f) {
+    if f.dot_p > t && f.dot_a > t && f.legs_length >= 0.1 {
         Class::Quadruped
     } else if upright(f) && ((f.dot_p < t && f.dot_a < t) || f.pairs == 2) {
         Class::Biped
@@ -86,7 +71,6 @@ mod tests {
             dot_a: 0.97,
             legs_along,
             legs_length,
-            arms_along: 0.0,
             pairs,
             axis_arcs: Vec::new(),
         };
@@ -112,18 +96,5 @@ mod tests {
         assert_eq!(class(&quad), Class::Quadruped);
         quad.legs_length = 0.01;
         assert_eq!(class(&quad), Class::Other);
-        // Both triangles across the spine but long legs running down it:
-        // a biped (a banana with splayed stubby legs), not a quadruped.
-        let mut banana = f(0.91, 1.4, 2);
-        (banana.dot_p, banana.dot_a) = (0.61, 0.99);
-        assert_eq!(class(&banana), Class::Biped);
-        // Legs too short to stand on: the triangles decide (a frame whose
-        // spine runs from a foot).
-        banana.legs_length = 0.2;
-        assert_eq!(class(&banana), Class::Quadruped);
-        // A leaping quadruped: legs back and arms forward along the spine.
-        let mut leap = f(0.97, 0.97, 2);
-        (leap.dot_p, leap.dot_a, leap.arms_along) = (0.91, 0.7, -0.9);
-        assert_eq!(class(&leap), Class::Quadruped);
     }
 }

@@ -38,8 +38,6 @@ pub(super) struct Frame {
     pub(super) legs_along: f64,
     /// The legs' mean length over `|B - E|`.
     pub(super) legs_length: f64,
-    /// The arms' mean direction (root to far end) dotted with `dos`.
-    pub(super) arms_along: f64,
     /// Mirror classes found by the walk (2 when the pairs were found by
     /// geometry, [`super::pairs`]).
     pub(super) pairs: usize,
@@ -235,7 +233,6 @@ pub(super) fn frame(input: &MorphologyInput<'_>, head: usize) -> Option<Frame> {
     let (legs_along, legs_length) = legs_cue(input, nb, p, at(b), at(ej));
     let dot_p = vec3::dot(normal(b, p[0].0, p[1].0), dos).abs();
     let dot_a = vec3::dot(normal(ej, a[0].0, a[1].0), dos).abs();
-    let (arms_along, _) = legs_cue(input, ne, a, at(b), at(ej));
     Some(Frame {
         b,
         e: ej,
@@ -248,15 +245,13 @@ pub(super) fn frame(input: &MorphologyInput<'_>, head: usize) -> Option<Frame> {
         dot_a,
         legs_along,
         legs_length,
-        arms_along,
         pairs,
         axis_arcs,
     })
 }
 
 /// The legs' cue for bipeds: their mean direction (root to far end) along
-/// the spine `unit(pb - pe)`, and their mean length over the spine's
-/// (the same of the arms, with E's node and limb roots).
+/// the spine `unit(pb - pe)`, and their mean length over the spine's.
 fn legs_cue(
     input: &MorphologyInput<'_>,
     nb: usize,

@@ -377,11 +377,14 @@ impl<'a> Rigger<'a> {
         })
     }
 
-    /// With [`Subdivide::Untemplated`], the pass kept embedded again with
-    /// [`Subdivide::Auto`] on its simplified graph when no template applies
-    /// to it (its morphology run again on the new skeleton; the head, a
-    /// node of that graph, is kept). The pass as it was when its class changes with the
-    /// new joints: the class is read on the skeleton without them.
+    /// With [`Subdivide::Untemplated`], the pass kept shaped again when no
+    /// template applies to it ([`embed_again`]): simplified without the
+    /// bumps on the body, embedded with [`Subdivide::Auto`], its
+    /// morphology run again on the new skeleton (the head kept, as the
+    /// node of the new graph holding it). The class is read on the skeleton
+    /// as it was: when it changes without the bumps, the pass is embedded
+    /// again with its bumps; when it changes with the new joints too, the
+    /// pass stays as it was.
     fn untemplated(
         &mut self,
         finished: Finished,
@@ -392,37 +395,39 @@ impl<'a> Rigger<'a> {
         }
         let mut opts = self.opts.clone();
         opts.embed.subdivide = Subdivide::Auto;
-        progress(Stage::Embed);
-        let (embedded, seconds) = embed_again(
-            &self.base,
-            &finished.look.front,
-            &finished.look.shape,
-            &opts,
-        )?;
-        self.computed[Stage::Embed as usize] += 1;
-        let mut look = Look {
-            kind: finished.look.kind,
-            front: finished.look.front.clone(),
-            shape: Shape {
-                embedded,
-                ..finished.look.shape.clone()
-            },
-            head: finished.look.head.clone(),
-            warnings: finished.look.warnings.clone(),
-            timings: finished.look.timings.clone(),
-            head_seconds: finished.look.head_seconds,
-            start: finished.look.start,
-        };
-        match look.timings.iter_mut().find(|t| t.0 == Stage::Embed) {
-            Some(t) => t.1 += seconds,
-            None => look.timings.push((Stage::Embed, seconds)),
+        for bumps in [true, false] {
+            progress(Stage::Embed);
+            let (shape, seconds) = embed_again(&self.base, &finished.look.front, &opts, bumps)?;
+            self.computed[Stage::Simplify as usize] += 1;
+            self.computed[Stage::Embed as usize] += 1;
+            let old = &finished.look.shape.simplified;
+            let member = old.nodes[finished.look.head.node].members[0];
+            let Some(node) = shape.simplified.node_of[member] else {
+                continue;
+            };
+            let mut look = Look {
+                kind: finished.look.kind,
+                front: finished.look.front.clone(),
+                shape,
+                head: HeadReport {
+                    node,
+                    ..finished.look.head.clone()
+                },
+                warnings: finished.look.warnings.clone(),
+                timings: finished.look.timings.clone(),
+                head_seconds: finished.look.head_seconds,
+                start: finished.look.start,
+            };
+            match look.timings.iter_mut().find(|t| t.0 == Stage::Embed) {
+                Some(t) => t.1 += seconds,
+                None => look.timings.push((Stage::Embed, seconds)),
+            }
+            let again = self.finish(look)?;
+            if again.morphology.class == finished.morphology.class {
+                return Ok(again);
+            }
         }
-        let again = self.finish(look)?;
-        Ok(if again.morphology.class == finished.morphology.class {
-            again
-        } else {
-            finished
-        })
+        Ok(finished)
     }
 
     /// A whole pass (up to its morphology) with `head` of `parent` as source.

@@ -64,10 +64,22 @@ pub(crate) fn build_shape(
     opts: &RigOptions,
     progress: &mut dyn FnMut(Stage),
 ) -> Result<Shape, RigError> {
+    shape_with(base, front, opts, false, progress)
+}
+
+/// [`build_shape`], the bumps on the body taken away too when `bumps`
+/// ([`prune`]).
+fn shape_with(
+    base: &Base,
+    front: &Front,
+    opts: &RigOptions,
+    bumps: bool,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<Shape, RigError> {
     let mut timer = Timer::new();
     progress(Stage::Simplify);
     let source_node = source_node(front);
-    let simplified = simplify_stage(base.mesh(), front, source_node, opts);
+    let simplified = simplify_stage(base.mesh(), front, source_node, opts, bumps);
     timer.lap(Stage::Simplify);
 
     progress(Stage::Embed);
@@ -96,23 +108,23 @@ pub(crate) fn build_shape(
     })
 }
 
-/// `shape`'s skeleton embedded again with `opts` on its simplified graph
-/// (kept as it is): the rig's second embedding of a skeleton no template
-/// applies to ([`crate::embed::Subdivide::Untemplated`]). Returns the
-/// embedded skeleton and the embedding's seconds.
+/// The rig's second shape of a pass no template applies to
+/// ([`crate::embed::Subdivide::Untemplated`]): simplified again without the
+/// bumps on the body (teeth, spikes, plates: with no template to fold
+/// them, every one would stay a branch; see [`prune`]) when `bumps`, and
+/// embedded with `opts`. Returns the shape and the seconds of both stages.
 ///
 /// # Errors
 /// [`RigError::Embed`].
 pub(crate) fn embed_again(
     base: &Base,
     front: &Front,
-    shape: &Shape,
     opts: &RigOptions,
-) -> Result<(Embedded, f64), RigError> {
+    bumps: bool,
+) -> Result<(Shape, f64), RigError> {
     let t = std::time::Instant::now();
-    let source_node = source_node(front);
-    let (embedded, _) = embed_stage(base, front, &shape.simplified, source_node, shape.com, opts)?;
-    Ok((embedded, t.elapsed().as_secs_f64()))
+    let shape = shape_with(base, front, opts, bumps, &mut |_| {})?;
+    Ok((shape, t.elapsed().as_secs_f64()))
 }
 
 /// The simplify stage. Automatic alpha with a harmonic field keeps the
@@ -127,6 +139,7 @@ fn simplify_stage(
     front: &Front,
     source_node: usize,
     opts: &RigOptions,
+    bumps: bool,
 ) -> Simplified {
     let graph = &front.graph;
     let mut sopts = opts.simplify.clone();
@@ -147,8 +160,14 @@ fn simplify_stage(
         if !auto {
             break;
         }
-        let drop =
-            prune::accessory_tips(mesh, front, &simplified, source_node, opts.accessory_length);
+        let drop = prune::accessory_tips(
+            mesh,
+            front,
+            &simplified,
+            source_node,
+            opts.accessory_length,
+            bumps,
+        );
         if drop.is_empty() {
             break;
         }

@@ -78,6 +78,7 @@
 
 mod base;
 mod finish;
+mod fold;
 mod front;
 mod head;
 pub mod named;

@@ -15,6 +15,7 @@
 
 use super::base::{Base, build_base};
 use super::finish::{morphology_stage, skin_stage};
+use super::fold::fold_fans;
 use super::front::{Front, Solvers, build_front};
 use super::head::{GUESSED_HEAD, PassKind, Rerun, alternative_head, decide, source_at};
 use super::shape::{Shape, build_shape, embed_again, with_morphology_input};
@@ -271,7 +272,12 @@ impl<'a> Rigger<'a> {
             }
             Rerun::Keep | Rerun::Drop => (self.finish(first)?, 0.0),
         };
-        let finished = self.untemplated(finished, progress)?;
+        let mut finished = self.untemplated(finished, progress)?;
+        if finished.templated.is_none()
+            && let Some(e) = fold_fans(&finished.look.shape.embedded)
+        {
+            finished.look.shape.embedded = e;
+        }
         self.skin(finished, start, wasted, first_timings, progress)
     }
 
@@ -377,27 +383,48 @@ impl<'a> Rigger<'a> {
         })
     }
 
-    /// With [`Subdivide::Untemplated`], the pass kept shaped again when no
-    /// template applies to it ([`embed_again`]): simplified without the
-    /// bumps on the body, embedded with [`Subdivide::Auto`], its
-    /// morphology run again on the new skeleton (the head kept, as the
-    /// node of the new graph holding it). The class is read on the skeleton
-    /// as it was: when it changes without the bumps, the pass is embedded
-    /// again with its bumps; when it changes with the new joints too, the
-    /// pass stays as it was.
+    /// The pass kept shaped again without the bumps on the body
+    /// ([`embed_again`]: teeth, spikes, plates, which would each stay a
+    /// branch or an extra of the template), and, with
+    /// [`Subdivide::Untemplated`] when no template applies to it, embedded
+    /// with [`Subdivide::Auto`]; its morphology is run again on the new
+    /// skeleton (the head kept, as the node of the new graph holding it).
+    /// The class is read on the skeleton as it was: when it changes without
+    /// the bumps (or a template comes or goes), the pass keeps its bumps
+    /// (an untemplated one is still embedded again); when it changes
+    /// with the new joints too, the pass stays as it was.
     fn untemplated(
         &mut self,
         finished: Finished,
         progress: &mut dyn FnMut(Stage),
     ) -> Result<Finished, RigError> {
-        if self.opts.embed.subdivide != Subdivide::Untemplated || finished.templated.is_some() {
-            return Ok(finished);
-        }
+        let templated = finished.templated.is_some();
         let mut opts = self.opts.clone();
-        opts.embed.subdivide = Subdivide::Auto;
-        for bumps in [true, false] {
+        // (without the bumps, only if that takes a branch away) per try.
+        let tries: &[(bool, bool)] =
+            if !templated && self.opts.embed.subdivide == Subdivide::Untemplated {
+                opts.embed.subdivide = Subdivide::Auto;
+                &[(true, false), (false, false)]
+            } else if templated {
+                // A template folds its extras itself; without the bumps,
+                // the quadrupeds lose their ears.
+                &[]
+            } else {
+                &[(true, true)]
+            };
+        for &(bumps, only_fewer) in tries {
             progress(Stage::Embed);
-            let (shape, seconds) = embed_again(&self.base, &finished.look.front, &opts, bumps)?;
+            let Some((shape, seconds)) = embed_again(
+                &self.base,
+                &finished.look.front,
+                &finished.look.shape.simplified,
+                &opts,
+                bumps,
+                only_fewer,
+            )?
+            else {
+                break;
+            };
             self.computed[Stage::Simplify as usize] += 1;
             self.computed[Stage::Embed as usize] += 1;
             let old = &finished.look.shape.simplified;
@@ -423,7 +450,9 @@ impl<'a> Rigger<'a> {
                 None => look.timings.push((Stage::Embed, seconds)),
             }
             let again = self.finish(look)?;
-            if again.morphology.class == finished.morphology.class {
+            if again.morphology.class == finished.morphology.class
+                && again.templated.is_some() == templated
+            {
                 return Ok(again);
             }
         }

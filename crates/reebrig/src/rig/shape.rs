@@ -64,25 +64,23 @@ pub(crate) fn build_shape(
     opts: &RigOptions,
     progress: &mut dyn FnMut(Stage),
 ) -> Result<Shape, RigError> {
-    shape_with(base, front, opts, false, progress)
+    let mut timer = Timer::new();
+    progress(Stage::Simplify);
+    let simplified = simplify_stage(base.mesh(), front, source_node(front), opts, false);
+    timer.lap(Stage::Simplify);
+    progress(Stage::Embed);
+    shape_from(base, front, opts, simplified, timer)
 }
 
-/// [`build_shape`], the bumps on the body taken away too when `bumps`
-/// ([`prune`]).
-fn shape_with(
+/// The embed stage on `simplified`, and the shape of the pass.
+fn shape_from(
     base: &Base,
     front: &Front,
     opts: &RigOptions,
-    bumps: bool,
-    progress: &mut dyn FnMut(Stage),
+    simplified: Simplified,
+    mut timer: Timer,
 ) -> Result<Shape, RigError> {
-    let mut timer = Timer::new();
-    progress(Stage::Simplify);
     let source_node = source_node(front);
-    let simplified = simplify_stage(base.mesh(), front, source_node, opts, bumps);
-    timer.lap(Stage::Simplify);
-
-    progress(Stage::Embed);
     let com = center_of_mass(base.mesh(), front.main_component);
     let (embedded, warnings) = embed_stage(base, front, &simplified, source_node, com, opts)?;
     let source_simple = simplified.node_of[source_node].unwrap_or(0);
@@ -108,23 +106,31 @@ fn shape_with(
     })
 }
 
-/// The rig's second shape of a pass no template applies to
-/// ([`crate::embed::Subdivide::Untemplated`]): simplified again without the
-/// bumps on the body (teeth, spikes, plates: with no template to fold
-/// them, every one would stay a branch; see [`prune`]) when `bumps`, and
-/// embedded with `opts`. Returns the shape and the seconds of both stages.
+/// The rig's second shape of a pass whose morphology is known: simplified
+/// again without the bumps on the body when `bumps` (teeth, spikes,
+/// plates: each would stay a branch, or an extra of a template; see
+/// [`prune`]), and embedded with `opts` (which may subdivide where the
+/// first shape did not). `None` when `only_fewer` and that took no branch
+/// away from `old` (the shape would be the same). Returns the shape and the
+/// seconds of both stages.
 ///
 /// # Errors
 /// [`RigError::Embed`].
 pub(crate) fn embed_again(
     base: &Base,
     front: &Front,
+    old: &Simplified,
     opts: &RigOptions,
     bumps: bool,
-) -> Result<(Shape, f64), RigError> {
+    only_fewer: bool,
+) -> Result<Option<(Shape, f64)>, RigError> {
     let t = std::time::Instant::now();
-    let shape = shape_with(base, front, opts, bumps, &mut |_| {})?;
-    Ok((shape, t.elapsed().as_secs_f64()))
+    let simplified = simplify_stage(base.mesh(), front, source_node(front), opts, bumps);
+    if only_fewer && simplified.arcs.len() >= old.arcs.len() {
+        return Ok(None);
+    }
+    let shape = shape_from(base, front, opts, simplified, Timer::new())?;
+    Ok(Some((shape, t.elapsed().as_secs_f64())))
 }
 
 /// The simplify stage. Automatic alpha with a harmonic field keeps the

@@ -13,6 +13,8 @@
 //! [`MIN_SHORT`] of its branches are that short: a radial body whose limbs
 //! are alike (a spider's eight legs, an octopus's arms) keeps them all, and
 //! so does a hand with one short thumb beside four fingers and a wrist.
+//! A branch whose mirror twin is among the longest stays with it: a fold
+//! never leaves a limb on one side only.
 
 use crate::embed::Embedded;
 use crate::mesh::vec3;
@@ -59,10 +61,16 @@ pub(crate) fn fold_fans(embedded: &Embedded) -> Option<Embedded> {
         let mut by_length = children[x].clone();
         by_length.sort_by(|&a, &b| branch(b).total_cmp(&branch(a)).then(a.cmp(&b)));
         let longest = branch(by_length[0]);
+        // A branch whose mirror twin stays, stays (a bat keeps both feet).
+        let kept_twin = |c: usize| {
+            joints[c]
+                .twin
+                .is_some_and(|t| by_length[..MAX_CHILDREN].contains(&t.idx()))
+        };
         let short: Vec<usize> = by_length[MAX_CHILDREN..]
             .iter()
             .copied()
-            .filter(|&c| branch(c) < SHORT_SHARE * longest)
+            .filter(|&c| branch(c) < SHORT_SHARE * longest && !kept_twin(c))
             .collect();
         let all_short = by_length
             .iter()
@@ -110,7 +118,7 @@ pub(crate) fn fold_fans(embedded: &Embedded) -> Option<Embedded> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::embed::Symmetry;
+    use crate::embed::symmetry::Symmetry;
     use crate::skeleton::Joint;
 
     /// A root at the origin with one straight arm per length, each arm of
@@ -174,5 +182,23 @@ mod tests {
         assert!(fold_fans(&star(&[1.0, 0.1, 0.1, 0.1, 0.1])).is_none());
         // A short branch among the five longest stays.
         assert_eq!(tips_left(&[1.0, 0.9, 0.2, 0.2, 0.2, 0.1, 0.1]).len(), 5);
+        // A short branch whose twin is among the five longest stays.
+        let mut e = star(&[1.0, 0.9, 0.8, 0.7, 0.2, 0.15, 0.1]);
+        let mut joints = e.skeleton.joints().to_vec();
+        // mid_4 (joint 9) and mid_5 (joint 11) are twins.
+        joints[9].twin = Some(JointId(11));
+        joints[11].twin = Some(JointId(9));
+        e.skeleton = Skeleton::new(joints).unwrap();
+        let f = fold_fans(&e).unwrap();
+        let names: Vec<&str> = f
+            .skeleton
+            .joints()
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect();
+        assert!(
+            names.contains(&"tip_5") && !names.contains(&"tip_6"),
+            "{names:?}"
+        );
     }
 }

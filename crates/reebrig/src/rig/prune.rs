@@ -17,14 +17,17 @@
 //!   inside from 88.9 to 87.3 % (the thin bat, snake and spider lose real
 //!   tips), 0.003 to 88.1 % for nearly the same joint counts);
 //! - a bump (only where no template applies, see
-//!   [`super::shape::embed_again`]): a tip branch shorter than [`BODY_SHARE`] of the radius of the
-//!   body where it joins (the largest contour next to its junction on the
-//!   junction's other arcs): teeth in a mouth, spikes and plates on a back,
-//!   rivets and buckles, whatever the size of the whole asset; a limb is
-//!   longer than the body is thick where it hangs (a pig's legs are 0.56-0.95
-//!   of the trunk's radius, fingers two to three times the palm's, the
-//!   spider's palps 1.2 times its cephalothorax'), so a quarter spares every
-//!   one of them;
+//!   [`super::shape::embed_again`]): a tip branch shorter than
+//!   [`BODY_SHARE`] of the radius of the body where it joins (the largest
+//!   contour next to its junction on the junction's other arcs) and thinner
+//!   than [`THIN_SHARE`] of it: teeth in a mouth, spikes on a back, rivets
+//!   and buckles, whatever the size of the whole asset. A limb is longer:
+//!   on the 41 artist-rigged characters a pig's legs are 0.56-0.95 of the
+//!   trunk's radius there, fingers two to three times the palm's, the
+//!   spider's palps 1.2 times its cephalothorax', while the teeth and rivets
+//!   are 0.02-0.09 long and 0.01-0.15 thick; a stubby leg is thick (without
+//!   the thickness test the cow of the shared meshes, alec_spot, lost its
+//!   short legs);
 //! - fan: at one junction, beyond the [`MAX_TIPS`] longest tip branches,
 //!   those shorter than [`FAN_SHARE`] of the longest there and than
 //!   [`FAN_LIMIT`] of the diagonal, when at least [`MIN_FAN_SHORT`] tips
@@ -55,6 +58,10 @@ const BRANCH_LEVELS: [f64; 6] = [0.02, 0.2, 0.4, 0.6, 0.8, 0.98];
 /// A tip branch shorter than this fraction of the body's radius at its
 /// junction is a bump on the body, not a limb (see the module doc).
 const BODY_SHARE: f64 = 0.25;
+
+/// A bump is thin too: its mean section radius is below this fraction of
+/// the body's radius at its junction (a stubby leg is not).
+const THIN_SHARE: f64 = 0.3;
 
 /// Where the body's section next to a junction is taken on each of its
 /// other arcs, as the fraction of the arc's span from the junction.
@@ -114,8 +121,12 @@ pub(crate) fn accessory_tips(
         let Some(length) = branch_length(mesh, front, s, ai, tip_node) else {
             continue;
         };
-        if bumps && length < BODY_SHARE * body_radius(mesh, front, s, junction, ai) {
-            bump_tips.push(tip_node);
+        if bumps {
+            let body = body_radius(mesh, front, s, junction, ai);
+            let thin = branch_radius(mesh, front, s, ai).is_some_and(|r| r < THIN_SHARE * body);
+            if length < BODY_SHARE * body && thin {
+                bump_tips.push(tip_node);
+            }
         }
         branches.push((tip_node, junction, length));
     }
@@ -156,6 +167,17 @@ pub(crate) fn accessory_tips(
         }
     }
     drop
+}
+
+/// The mean contour radius of tip branch `ai` at its inner
+/// [`BRANCH_LEVELS`]. `None` when a contour is missing.
+fn branch_radius(mesh: &ManifoldMesh, front: &Front, s: &Simplified, ai: usize) -> Option<f64> {
+    let inner = &BRANCH_LEVELS[1..BRANCH_LEVELS.len() - 1];
+    let mut r = 0.0;
+    for &t in inner {
+        r += chain_contour(mesh, &front.field, &front.graph, &s.arcs[ai].chain, t)?.1;
+    }
+    Some(r / inner.len() as f64)
 }
 
 /// The radius of the body next to `junction`: the largest contour radius

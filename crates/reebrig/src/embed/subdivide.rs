@@ -316,6 +316,10 @@ mod tests {
         };
         let f = auto_fractions(l(0.0), l(1.0), &l, None, 0.0);
         assert_eq!(f, vec![0.5]);
+        // The same bend on a piece too short for a bone each side of it
+        // (both halves are 1 long) gets none; a floor below that keeps it.
+        assert!(auto_fractions(l(0.0), l(1.0), &l, None, 1.01).is_empty());
+        assert_eq!(auto_fractions(l(0.0), l(1.0), &l, None, 0.99), vec![0.5]);
         // A straight limb gets no joint.
         let straight = |t: f64| [t, 0.0, 0.0];
         assert!(auto_fractions([0.0; 3], [1.0, 0.0, 0.0], &straight, None, 0.0).is_empty());

@@ -25,7 +25,7 @@
 //!   on the 41 artist-rigged characters a pig's legs are 0.56-0.95 of the
 //!   trunk's radius there, fingers two to three times the palm's, the
 //!   spider's palps 1.2 times its cephalothorax', while the teeth and rivets
-//!   are 0.02-0.09 long and 0.01-0.15 thick; a stubby leg is thick (without
+//!   are 0.02-0.25 long and 0.01-0.19 thick; a stubby leg is thick (without
 //!   the thickness test the cow of the shared meshes, alec_spot, lost its
 //!   short legs);
 //! - fan: at one junction, beyond the [`MAX_TIPS`] longest tip branches,
@@ -61,7 +61,7 @@ const BODY_SHARE: f64 = 0.25;
 
 /// A bump is thin too: its mean section radius is below this fraction of
 /// the body's radius at its junction (a stubby leg is not).
-const THIN_SHARE: f64 = 0.3;
+const THIN_SHARE: f64 = 0.2;
 
 /// Where the body's section next to a junction is taken on each of its
 /// other arcs, as the fraction of the arc's span from the junction.

@@ -21,13 +21,13 @@
 //!   [`BODY_SHARE`] of the radius of the body where it joins (the largest
 //!   contour next to its junction on the junction's other arcs) and thinner
 //!   than [`THIN_SHARE`] of it: teeth in a mouth, spikes on a back, rivets
-//!   and buckles, whatever the size of the whole asset. A limb is longer:
-//!   on the 41 artist-rigged characters a pig's legs are 0.56-0.95 of the
-//!   trunk's radius there, fingers two to three times the palm's, the
-//!   spider's palps 1.2 times its cephalothorax', while the teeth and rivets
-//!   are 0.02-0.25 long and 0.01-0.19 thick; a stubby leg is thick (without
-//!   the thickness test the cow of the shared meshes, alec_spot, lost its
-//!   short legs);
+//!   and buckles, whatever the size of the whole asset. A limb is longer
+//!   or thicker: on the 41 artist-rigged characters a pig's legs are
+//!   0.56-0.95 of the trunk's radius there, fingers two to three times the
+//!   palm's, the spider's palps 1.2 times its cephalothorax', while the
+//!   teeth and rivets are 0.02-0.25 long and 0.01-0.19 thick. (The stubby
+//!   legs and horns of the chubby cow of the shared meshes, alec_spot, still
+//!   measure as bumps: it is rigged as a line);
 //! - fan: at one junction, beyond the [`MAX_TIPS`] longest tip branches,
 //!   those shorter than [`FAN_SHARE`] of the longest there and than
 //!   [`FAN_LIMIT`] of the diagonal, when at least [`MIN_FAN_SHORT`] tips
@@ -60,7 +60,7 @@ const BRANCH_LEVELS: [f64; 6] = [0.02, 0.2, 0.4, 0.6, 0.8, 0.98];
 const BODY_SHARE: f64 = 0.25;
 
 /// A bump is thin too: its mean section radius is below this fraction of
-/// the body's radius at its junction (a stubby leg is not).
+/// the body's radius at its junction (a thick stub, a snout, is not).
 const THIN_SHARE: f64 = 0.2;
 
 /// Where the body's section next to a junction is taken on each of its

@@ -32,30 +32,12 @@ pub(super) fn fractions(
         .map(|&k| (1..=k).map(|i| i as f64 / (k + 1) as f64).collect())
         .collect();
     if opts.subdivide == Subdivide::Auto {
-        let min_bone = MIN_BONE_SHARE * span(layout);
         for (arc, f) in fractions.iter_mut().enumerate() {
-            *f = arc_auto_fractions(ctx, layout, arc, inside, min_bone);
+            *f = arc_auto_fractions(ctx, layout, arc, inside);
         }
         share_between_twins(ctx, symmetry, &mut fractions);
     }
     fractions
-}
-
-/// The diagonal of the bounding box of the living joints of `layout`.
-fn span(layout: &Layout) -> f64 {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for j in layout.joints.iter().filter(|j| j.alive) {
-        for k in 0..3 {
-            lo[k] = lo[k].min(j.pos[k]);
-            hi[k] = hi[k].max(j.pos[k]);
-        }
-    }
-    if lo[0] <= hi[0] {
-        vec3::dist(lo, hi)
-    } else {
-        0.0
-    }
 }
 
 /// The number of extra joints per simplified arc, equal on twin arcs.
@@ -114,7 +96,6 @@ fn arc_auto_fractions(
     layout: &Layout,
     arc: usize,
     inside: Option<&dyn Fn([f64; 3]) -> bool>,
-    min_bone: f64,
 ) -> Vec<f64> {
     let joints = &layout.joints;
     let ends = |side: usize| {
@@ -128,7 +109,7 @@ fn arc_auto_fractions(
     let (p0, p1) = (ends(0), ends(1));
     let [l0, l1] = layout.end_level[arc];
     let point = |t: f64| ctx.at(arc, l0 + (l1 - l0) * t, vec3::lerp(p0, p1, t));
-    auto_fractions(p0, p1, &point, inside, min_bone)
+    auto_fractions(p0, p1, &point, inside)
 }
 
 /// Twin arcs: the richer chain of fractions for both (mirror images bend
@@ -211,14 +192,6 @@ const BEND_SAMPLES: usize = 16;
 /// No bend joint closer than this fraction of the arc to another joint (no
 /// tiny bones where the centroids wander near a tip).
 const MIN_SPACING: f64 = 0.125;
-/// [`Subdivide::Auto`] makes no bone shorter than this fraction of the
-/// skeleton's span (the diagonal of its joints' bounding box): a joint
-/// closer than that to the next one follows a wandering centroid on a
-/// small piece (a tooth, a rivet, a short stub), not a bend an animator
-/// would pose. The artists' bones on the untemplated characters of the
-/// artist-rigged set (spider legs, a snake's coils, fins) are 0.05 of the
-/// span and longer.
-const MIN_BONE_SHARE: f64 = 0.03;
 /// A bend gets a joint when the centroid curve strays from the chord by
 /// more than this fraction of the chord's length (about 20 degrees).
 const BEND_TOLERANCE: f64 = 0.1;
@@ -231,20 +204,13 @@ const BEND_TOLERANCE: f64 = 0.1;
 /// and both halves are treated the same way. Then, with an inside test,
 /// each bone whose quarter points are not all inside is halved, three
 /// rounds at most. With an inside test, a new joint must itself be inside
-/// (a centroid of a strongly curved contour is not). No bend joint is
-/// closer than `min_bone` to either end of the bone it splits (the halving
-/// for the inside test has no such floor: a bone outside is worse than a
-/// short one).
+/// (a centroid of a strongly curved contour is not).
 fn auto_fractions(
     p0: [f64; 3],
     p1: [f64; 3],
     point: &dyn Fn(f64) -> [f64; 3],
     inside: Option<&dyn Fn([f64; 3]) -> bool>,
-    min_bone: f64,
 ) -> Vec<f64> {
-    let long_enough = |q: [f64; 3], pa: [f64; 3], pb: [f64; 3]| {
-        vec3::dist(q, pa) >= min_bone && vec3::dist(q, pb) >= min_bone
-    };
     let samples: Vec<(f64, [f64; 3])> = (1..BEND_SAMPLES)
         .map(|i| {
             let t = i as f64 / BEND_SAMPLES as f64;
@@ -263,7 +229,6 @@ fn auto_fractions(
         if let Some((t, q, d)) = far
             && d > BEND_TOLERANCE * chord
             && d > 0.0
-            && long_enough(q, pa, pb)
             && inside.is_none_or(|f| f(q))
         {
             keep.push((t, q));
@@ -314,24 +279,20 @@ mod tests {
                 [2.0 * t - 1.0, 1.0, 0.0]
             }
         };
-        let f = auto_fractions(l(0.0), l(1.0), &l, None, 0.0);
+        let f = auto_fractions(l(0.0), l(1.0), &l, None);
         assert_eq!(f, vec![0.5]);
-        // The same bend on a piece too short for a bone each side of it
-        // (both halves are 1 long) gets none; a floor below that keeps it.
-        assert!(auto_fractions(l(0.0), l(1.0), &l, None, 1.01).is_empty());
-        assert_eq!(auto_fractions(l(0.0), l(1.0), &l, None, 0.99), vec![0.5]);
         // A straight limb gets no joint.
         let straight = |t: f64| [t, 0.0, 0.0];
-        assert!(auto_fractions([0.0; 3], [1.0, 0.0, 0.0], &straight, None, 0.0).is_empty());
+        assert!(auto_fractions([0.0; 3], [1.0, 0.0, 0.0], &straight, None).is_empty());
         // A bend whose centroid is outside is not a joint.
         let outside = |p: [f64; 3]| p[1] < 0.9;
-        let f = auto_fractions(l(0.0), l(1.0), &l, Some(&outside), 0.0);
+        let f = auto_fractions(l(0.0), l(1.0), &l, Some(&outside));
         assert!(f.iter().all(|&t| outside(l(t))), "{f:?}");
         // An arched limb (a bulge of 0.25 over a chord of 1) gets a joint
         // near its top, and every joint is inside the band 0 <= y < 0.3.
         let arch = |t: f64| [t, 0.25 * (std::f64::consts::PI * t).sin(), 0.0];
         let band = |p: [f64; 3]| p[1] > -0.01 && p[1] < 0.3;
-        let f = auto_fractions(arch(0.0), arch(1.0), &arch, Some(&band), 0.0);
+        let f = auto_fractions(arch(0.0), arch(1.0), &arch, Some(&band));
         assert!(!f.is_empty());
         for t in f {
             assert!(band(arch(t)));

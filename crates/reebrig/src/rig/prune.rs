@@ -16,18 +16,6 @@
 //!   cost a tip of tosca_horse0 and its head; 0.005 takes the bones
 //!   inside from 88.9 to 87.3 % (the thin bat, snake and spider lose real
 //!   tips), 0.003 to 88.1 % for nearly the same joint counts);
-//! - a bump (only where no template applies, see
-//!   [`super::shape::embed_again`]): a tip branch shorter than
-//!   [`BODY_SHARE`] of the radius of the body where it joins (the largest
-//!   contour next to its junction on the junction's other arcs) and thinner
-//!   than [`THIN_SHARE`] of it: teeth in a mouth, spikes on a back, rivets
-//!   and buckles, whatever the size of the whole asset. A limb is longer
-//!   or thicker: on the 41 artist-rigged characters a pig's legs are
-//!   0.56-0.95 of the trunk's radius there, fingers two to three times the
-//!   palm's, the spider's palps 1.2 times its cephalothorax', while the
-//!   teeth and rivets are 0.02-0.25 long and 0.01-0.19 thick. (The stubby
-//!   legs and horns of the chubby cow of the shared meshes, alec_spot, still
-//!   measure as bumps: it is rigged as a line);
 //! - fan: at one junction, beyond the [`MAX_TIPS`] longest tip branches,
 //!   those shorter than [`FAN_SHARE`] of the longest there and than
 //!   [`FAN_LIMIT`] of the diagonal, when at least [`MIN_FAN_SHORT`] tips
@@ -55,18 +43,6 @@ pub(crate) const MAX_ROUNDS: usize = 4;
 /// curve is sampled, from the junction to the tip.
 const BRANCH_LEVELS: [f64; 6] = [0.02, 0.2, 0.4, 0.6, 0.8, 0.98];
 
-/// A tip branch shorter than this fraction of the body's radius at its
-/// junction is a bump on the body, not a limb (see the module doc).
-const BODY_SHARE: f64 = 0.25;
-
-/// A bump is thin too: its mean section radius is below this fraction of
-/// the body's radius at its junction (a thick stub, a snout, is not).
-const THIN_SHARE: f64 = 0.2;
-
-/// Where the body's section next to a junction is taken on each of its
-/// other arcs, as the fraction of the arc's span from the junction.
-const BODY_LEVEL: f64 = 0.1;
-
 /// Tip branches kept at one junction at most, unless as long as the main
 /// ones: a joint with more than five children is a fan (a hand has five).
 const MAX_TIPS: usize = 5;
@@ -88,24 +64,21 @@ const FAN_LIMIT: f64 = 0.05;
 
 /// The original graph nodes (Reeb graph node ids) of the tips of `s` whose
 /// branch is an accessory (see the module doc): shorter than `ratio` of the
-/// mesh's diagonal, a bump on the body when `bumps`, or crowding a fan; the
-/// branch holding the source's node `source` (a Reeb graph id) is never one.
+/// mesh's diagonal, or crowding a fan; the branch holding the source's
+/// node `source` (a Reeb graph id) is never one.
 pub(crate) fn accessory_tips(
     mesh: &ManifoldMesh,
     front: &Front,
     s: &Simplified,
     source: usize,
     ratio: f64,
-    bumps: bool,
 ) -> Vec<usize> {
     if ratio <= 0.0 {
         return Vec::new();
     }
     let degrees = s.degrees();
-    // (tip's Reeb node, junction, branch length) of every tip branch, and
-    // whether it is a bump on the body.
+    // (tip's Reeb node, junction, branch length) of every tip branch.
     let mut branches: Vec<(usize, usize, f64)> = Vec::new();
-    let mut bump_tips: Vec<usize> = Vec::new();
     for (ai, a) in s.arcs.iter().enumerate() {
         let (tip, junction) = if degrees[a.to] == 1 && degrees[a.from] >= 3 {
             (a.to, a.from)
@@ -121,13 +94,6 @@ pub(crate) fn accessory_tips(
         let Some(length) = branch_length(mesh, front, s, ai, tip_node) else {
             continue;
         };
-        if bumps {
-            let body = body_radius(mesh, front, s, junction, ai);
-            let thin = branch_radius(mesh, front, s, ai).is_some_and(|r| r < THIN_SHARE * body);
-            if length < BODY_SHARE * body && thin {
-                bump_tips.push(tip_node);
-            }
-        }
         branches.push((tip_node, junction, length));
     }
     // Longest first (ties by node id: deterministic).
@@ -159,53 +125,13 @@ pub(crate) fn accessory_tips(
         // The end of a limb (one other arc: the limb itself, as toes at a
         // foot) keeps its longest tip, or the whole limb would go.
         let limb_end = degrees[junction] - tips_at[&junction] <= 1 && *count == 0;
-        let bump = bump_tips.contains(&tip);
-        if i > 0 && !limb_end && (length < limit || bump || fan) {
+        if i > 0 && !limb_end && (length < limit || fan) {
             drop.push(tip);
         } else {
             *count += 1;
         }
     }
     drop
-}
-
-/// The mean contour radius of tip branch `ai` at its inner
-/// [`BRANCH_LEVELS`]. `None` when a contour is missing.
-fn branch_radius(mesh: &ManifoldMesh, front: &Front, s: &Simplified, ai: usize) -> Option<f64> {
-    let inner = &BRANCH_LEVELS[1..BRANCH_LEVELS.len() - 1];
-    let mut r = 0.0;
-    for &t in inner {
-        r += chain_contour(mesh, &front.field, &front.graph, &s.arcs[ai].chain, t)?.1;
-    }
-    Some(r / inner.len() as f64)
-}
-
-/// The radius of the body next to `junction`: the largest contour radius
-/// at [`BODY_LEVEL`] of the way along each of its arcs other than `skip`
-/// (0 when none is found).
-fn body_radius(
-    mesh: &ManifoldMesh,
-    front: &Front,
-    s: &Simplified,
-    junction: usize,
-    skip: usize,
-) -> f64 {
-    let mut best: f64 = 0.0;
-    for (ai, a) in s.arcs.iter().enumerate() {
-        if ai == skip || (a.from != junction && a.to != junction) {
-            continue;
-        }
-        // Chains run from the lower end to the upper one.
-        let t = if a.to == junction {
-            1.0 - BODY_LEVEL
-        } else {
-            BODY_LEVEL
-        };
-        if let Some((_, r)) = chain_contour(mesh, &front.field, &front.graph, &a.chain, t) {
-            best = best.max(r);
-        }
-    }
-    best
 }
 
 /// The length of tip branch `ai`: its centroid curve from the junction

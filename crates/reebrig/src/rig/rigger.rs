@@ -383,80 +383,52 @@ impl<'a> Rigger<'a> {
         })
     }
 
-    /// The pass kept shaped again without the bumps on the body
-    /// ([`embed_again`]: teeth, spikes, plates, which would each stay a
-    /// branch or an extra of the template), and, with
-    /// [`Subdivide::Untemplated`] when no template applies to it, embedded
-    /// with [`Subdivide::Auto`]; its morphology is run again on the new
-    /// skeleton (the head kept, as the node of the new graph holding it).
-    /// The class is read on the skeleton as it was: when it changes without
-    /// the bumps (or a template comes or goes), the pass keeps its bumps
-    /// (an untemplated one is still embedded again); when it changes
-    /// with the new joints too, the pass stays as it was.
+    /// With [`Subdivide::Untemplated`], the pass kept embedded again with
+    /// [`Subdivide::Auto`] on its simplified graph when no template applies
+    /// to it (its morphology run again on the new skeleton; the head, a
+    /// node of that graph, is kept). The pass as it was when its class changes with the
+    /// new joints: the class is read on the skeleton without them.
     fn untemplated(
         &mut self,
         finished: Finished,
         progress: &mut dyn FnMut(Stage),
     ) -> Result<Finished, RigError> {
-        let templated = finished.templated.is_some();
-        let mut opts = self.opts.clone();
-        // (without the bumps, only if that takes a branch away) per try.
-        let tries: &[(bool, bool)] =
-            if !templated && self.opts.embed.subdivide == Subdivide::Untemplated {
-                opts.embed.subdivide = Subdivide::Auto;
-                &[(true, false), (false, false)]
-            } else if templated {
-                // A template folds its extras itself; without the bumps,
-                // the quadrupeds lose their ears.
-                &[]
-            } else {
-                &[(true, true)]
-            };
-        for &(bumps, only_fewer) in tries {
-            progress(Stage::Embed);
-            let Some((shape, seconds)) = embed_again(
-                &self.base,
-                &finished.look.front,
-                &finished.look.shape.simplified,
-                &opts,
-                bumps,
-                only_fewer,
-            )?
-            else {
-                break;
-            };
-            self.computed[Stage::Simplify as usize] += 1;
-            self.computed[Stage::Embed as usize] += 1;
-            let old = &finished.look.shape.simplified;
-            let member = old.nodes[finished.look.head.node].members[0];
-            let Some(node) = shape.simplified.node_of[member] else {
-                continue;
-            };
-            let mut look = Look {
-                kind: finished.look.kind,
-                front: finished.look.front.clone(),
-                shape,
-                head: HeadReport {
-                    node,
-                    ..finished.look.head.clone()
-                },
-                warnings: finished.look.warnings.clone(),
-                timings: finished.look.timings.clone(),
-                head_seconds: finished.look.head_seconds,
-                start: finished.look.start,
-            };
-            match look.timings.iter_mut().find(|t| t.0 == Stage::Embed) {
-                Some(t) => t.1 += seconds,
-                None => look.timings.push((Stage::Embed, seconds)),
-            }
-            let again = self.finish(look)?;
-            if again.morphology.class == finished.morphology.class
-                && again.templated.is_some() == templated
-            {
-                return Ok(again);
-            }
+        if self.opts.embed.subdivide != Subdivide::Untemplated || finished.templated.is_some() {
+            return Ok(finished);
         }
-        Ok(finished)
+        let mut opts = self.opts.clone();
+        opts.embed.subdivide = Subdivide::Auto;
+        progress(Stage::Embed);
+        let (embedded, seconds) = embed_again(
+            &self.base,
+            &finished.look.front,
+            &finished.look.shape,
+            &opts,
+        )?;
+        self.computed[Stage::Embed as usize] += 1;
+        let mut look = Look {
+            kind: finished.look.kind,
+            front: finished.look.front.clone(),
+            shape: Shape {
+                embedded,
+                ..finished.look.shape.clone()
+            },
+            head: finished.look.head.clone(),
+            warnings: finished.look.warnings.clone(),
+            timings: finished.look.timings.clone(),
+            head_seconds: finished.look.head_seconds,
+            start: finished.look.start,
+        };
+        match look.timings.iter_mut().find(|t| t.0 == Stage::Embed) {
+            Some(t) => t.1 += seconds,
+            None => look.timings.push((Stage::Embed, seconds)),
+        }
+        let again = self.finish(look)?;
+        Ok(if again.morphology.class == finished.morphology.class {
+            again
+        } else {
+            finished
+        })
     }
 
     /// A whole pass (up to its morphology) with `head` of `parent` as source.

@@ -66,21 +66,11 @@ pub(crate) fn build_shape(
 ) -> Result<Shape, RigError> {
     let mut timer = Timer::new();
     progress(Stage::Simplify);
-    let simplified = simplify_stage(base.mesh(), front, source_node(front), opts, false);
-    timer.lap(Stage::Simplify);
-    progress(Stage::Embed);
-    shape_from(base, front, opts, simplified, timer)
-}
-
-/// The embed stage on `simplified`, and the shape of the pass.
-fn shape_from(
-    base: &Base,
-    front: &Front,
-    opts: &RigOptions,
-    simplified: Simplified,
-    mut timer: Timer,
-) -> Result<Shape, RigError> {
     let source_node = source_node(front);
+    let simplified = simplify_stage(base.mesh(), front, source_node, opts);
+    timer.lap(Stage::Simplify);
+
+    progress(Stage::Embed);
     let com = center_of_mass(base.mesh(), front.main_component);
     let (embedded, warnings) = embed_stage(base, front, &simplified, source_node, com, opts)?;
     let source_simple = simplified.node_of[source_node].unwrap_or(0);
@@ -106,31 +96,23 @@ fn shape_from(
     })
 }
 
-/// The rig's second shape of a pass whose morphology is known: simplified
-/// again without the bumps on the body when `bumps` (teeth, spikes,
-/// plates: each would stay a branch, or an extra of a template; see
-/// [`prune`]), and embedded with `opts` (which may subdivide where the
-/// first shape did not). `None` when `only_fewer` and that took no branch
-/// away from `old` (the shape would be the same). Returns the shape and the
-/// seconds of both stages.
+/// `shape`'s skeleton embedded again with `opts` on its simplified graph
+/// (kept as it is): the rig's second embedding of a skeleton no template
+/// applies to ([`crate::embed::Subdivide::Untemplated`]). Returns the
+/// embedded skeleton and the embedding's seconds.
 ///
 /// # Errors
 /// [`RigError::Embed`].
 pub(crate) fn embed_again(
     base: &Base,
     front: &Front,
-    old: &Simplified,
+    shape: &Shape,
     opts: &RigOptions,
-    bumps: bool,
-    only_fewer: bool,
-) -> Result<Option<(Shape, f64)>, RigError> {
+) -> Result<(Embedded, f64), RigError> {
     let t = std::time::Instant::now();
-    let simplified = simplify_stage(base.mesh(), front, source_node(front), opts, bumps);
-    if only_fewer && simplified.arcs.len() >= old.arcs.len() {
-        return Ok(None);
-    }
-    let shape = shape_from(base, front, opts, simplified, Timer::new())?;
-    Ok(Some((shape, t.elapsed().as_secs_f64())))
+    let source_node = source_node(front);
+    let (embedded, _) = embed_stage(base, front, &shape.simplified, source_node, shape.com, opts)?;
+    Ok((embedded, t.elapsed().as_secs_f64()))
 }
 
 /// The simplify stage. Automatic alpha with a harmonic field keeps the
@@ -145,7 +127,6 @@ fn simplify_stage(
     front: &Front,
     source_node: usize,
     opts: &RigOptions,
-    bumps: bool,
 ) -> Simplified {
     let graph = &front.graph;
     let mut sopts = opts.simplify.clone();
@@ -166,14 +147,8 @@ fn simplify_stage(
         if !auto {
             break;
         }
-        let drop = prune::accessory_tips(
-            mesh,
-            front,
-            &simplified,
-            source_node,
-            opts.accessory_length,
-            bumps,
-        );
+        let drop =
+            prune::accessory_tips(mesh, front, &simplified, source_node, opts.accessory_length);
         if drop.is_empty() {
             break;
         }

@@ -15,6 +15,7 @@
 
 use super::base::{Base, build_base};
 use super::finish::{morphology_stage, skin_stage};
+use super::fold::fold_fans;
 use super::front::{Front, Solvers, build_front};
 use super::head::{GUESSED_HEAD, PassKind, Rerun, alternative_head, decide, source_at};
 use super::shape::{Shape, build_shape, embed_again, with_morphology_input};
@@ -271,7 +272,12 @@ impl<'a> Rigger<'a> {
             }
             Rerun::Keep | Rerun::Drop => (self.finish(first)?, 0.0),
         };
-        let finished = self.untemplated(finished, progress)?;
+        let mut finished = self.untemplated(finished, progress)?;
+        if finished.templated.is_none()
+            && let Some(e) = fold_fans(&finished.look.shape.embedded)
+        {
+            finished.look.shape.embedded = e;
+        }
         self.skin(finished, start, wasted, first_timings, progress)
     }
 

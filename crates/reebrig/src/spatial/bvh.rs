@@ -140,13 +140,9 @@ impl Bvh {
             build(&mut nodes, &mut order, 0, &centroids, &tris_in, &info);
         }
         let tris: Vec<[[f64; 3]; 3]> = order.iter().map(|&f| tris_in[f as usize]).collect();
-        let tri_box: Vec<[[f64; 3]; 2]> = tris
+        let tri_box: Vec<[[f64; 3]; 2]> = order
             .iter()
-            .map(|t| {
-                let lo = std::array::from_fn(|k| t[0][k].min(t[1][k]).min(t[2][k]));
-                let hi = std::array::from_fn(|k| t[0][k].max(t[1][k]).max(t[2][k]));
-                [lo, hi]
-            })
+            .map(|&f| [info[f as usize].lo, info[f as usize].hi])
             .collect();
         let scale = tri_box
             .iter()

@@ -136,11 +136,7 @@ impl FeatureSet {
         mesh: &ManifoldMesh,
         values: BoundaryValues,
     ) -> Result<Vec<(VertexId, f64)>, FieldError> {
-        let graph = match values {
-            BoundaryValues::Distance => Some(EdgeGraph::new(mesh)),
-            BoundaryValues::Ones => None,
-        };
-        self.constraints_on(mesh, graph.as_ref(), values)
+        self.constraints_on(mesh, None, values)
     }
 
     /// [`FeatureSet::constraints`] with the edge graph of `mesh` already

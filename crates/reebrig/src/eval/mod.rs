@@ -114,13 +114,6 @@ pub enum EvalError {
     },
 }
 
-/// The longest side of the bounding box of points.
-fn longest_side(points: &[[f64; 3]]) -> f64 {
-    crate::mesh::bounding_box(points).map_or(0.0, |(lo, hi)| {
-        (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max)
-    })
-}
-
 /// Compares PRED with REF (see the module doc for the measures). `mesh`,
 /// the mesh as read, gives the normalising length and `bones_inside`.
 ///
@@ -132,8 +125,11 @@ pub fn evaluate(
     mesh: Option<&RawMesh>,
 ) -> Result<RigMetrics, EvalError> {
     let (what, length) = match mesh {
-        Some(m) => ("mesh", longest_side(&m.positions)),
-        None => ("reference joints", longest_side(reference.positions())),
+        Some(m) => ("mesh", crate::mesh::longest_side(&m.positions)),
+        None => (
+            "reference joints",
+            crate::mesh::longest_side(reference.positions()),
+        ),
     };
     if !(length.is_finite() && length > 0.0) {
         return Err(EvalError::NoLength { what, length });

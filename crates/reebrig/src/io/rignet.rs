@@ -793,10 +793,7 @@ fn sparse_row(joints: &[u32], weights: &[f64]) -> WeightRow {
         if w <= 0.0 {
             continue;
         }
-        match row.iter_mut().find(|e| e.0 == j) {
-            Some(e) => e.1 += w,
-            None => row.push((j, w)),
-        }
+        crate::skin::add_weight(&mut row, j, w);
     }
     row.sort_by_key(|e| e.0);
     row

@@ -120,6 +120,13 @@ pub fn bounding_box(points: &[[f64; 3]]) -> Option<([f64; 3], [f64; 3])> {
     Some((lo, hi))
 }
 
+/// The longest side of the bounding box of points (0 when empty).
+pub(crate) fn longest_side(points: &[[f64; 3]]) -> f64 {
+    bounding_box(points).map_or(0.0, |(lo, hi)| {
+        (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max)
+    })
+}
+
 /// Small vector helpers on `[f64; 3]`, shared by the stages.
 pub mod vec3 {
     /// a - b

@@ -4,7 +4,7 @@
 use super::base::Base;
 use super::front::Front;
 use super::shape::{Shape, with_morphology_input};
-use super::transfer::weights_as_read;
+use super::transfer::{Sparse, root_joint, weights_as_read};
 use super::{RigError, RigOptions, WeightMethod};
 use crate::embed::Embedded;
 use crate::io::rignet::SkeletonRig;
@@ -13,13 +13,11 @@ use crate::morphology::{HeadChoice, HeadReport, Morphology, Templated};
 use crate::proxy::Pieces;
 use crate::reeb::Place;
 use crate::skeleton::{JointId, Skeleton};
+use crate::skin::add_weight;
 use crate::skin::bind::{MeshCache, SkinOptions, bind_cached};
 use crate::skin::heat::{HeatWeightOptions, heat_weights};
 use crate::skin::sweep::{Located, SweepSkinInput, SweepSkinOptions, sweep_weights};
 use std::sync::Mutex;
-
-/// One weight list per vertex.
-type Sparse = Vec<Vec<(JointId, f64)>>;
 
 /// The morphology stage from a known head: the class, the template, and
 /// the template's own joints (a clavicle, a knee, the pelvis) pulled
@@ -194,19 +192,12 @@ fn hold_rig_pieces(
             .then(|| comp[n as usize] as usize)
             .filter(|&c| base.pieces.get(c).copied().unwrap_or(false))
     };
-    let root = sk
-        .joints()
-        .iter()
-        .position(|j| j.parent.is_none())
-        .map_or(JointId(0), |j| JointId(j as u32));
+    let root = root_joint(sk);
     let mut sums: Vec<Vec<(JointId, f64)>> = vec![Vec::new(); base.pieces.len()];
     for (r, row) in weights.iter().enumerate() {
         if let Some(c) = piece_of(r) {
             for &(j, w) in row {
-                match sums[c].iter_mut().find(|e| e.0 == j) {
-                    Some(e) => e.1 += w,
-                    None => sums[c].push((j, w)),
-                }
+                add_weight(&mut sums[c], j, w);
             }
         }
     }

@@ -15,7 +15,16 @@ use crate::proxy::{Pieces, Proxy, weights_at, weights_near};
 use crate::skeleton::{JointId, Skeleton};
 
 /// Sparse weights, one list per vertex.
-type Sparse = Vec<Vec<(JointId, f64)>>;
+pub(crate) type Sparse = Vec<Vec<(JointId, f64)>>;
+
+/// The skeleton's root (joint 0 if it had none), which the pieces follow
+/// under [`Pieces::Ignore`].
+pub(crate) fn root_joint(sk: &Skeleton) -> JointId {
+    sk.joints()
+        .iter()
+        .position(|j| j.parent.is_none())
+        .map_or(JointId(0), |j| JointId(j as u32))
+}
 
 /// The weights of every vertex of `raw` from `weights` (one list per vertex
 /// of [`Base::mesh`]).
@@ -86,12 +95,7 @@ fn piece_weights(
 ) -> Vec<Option<Vec<(JointId, f64)>>> {
     let (cm, pieces) = (&base.conditioned.mesh, &base.pieces);
     let comp = cm.component_ids();
-    let root = sk
-        .joints()
-        .iter()
-        .position(|j| j.parent.is_none())
-        .map(|j| JointId(j as u32))
-        .unwrap_or(JointId(0));
+    let root = root_joint(sk);
     let mut sum = vec![[0.0; 3]; pieces.len()];
     let mut count = vec![0.0; pieces.len()];
     for (v, p) in cm.positions().iter().enumerate() {

@@ -377,9 +377,9 @@ pub(crate) fn bind_cached(
         }
     };
     let pieces = match &domain {
-        Domain::Proxy(_) => &soup_pieces(&raw, None),
+        Domain::Proxy(_) => &soup_pieces(&raw, &weld_vertices(&raw).1),
         Domain::Welded(w, _) | Domain::Coarse(_, w) => {
-            w.pieces.get_or_init(|| soup_pieces(&raw, Some(&w.of)))
+            w.pieces.get_or_init(|| soup_pieces(&raw, &w.of))
         }
     };
     report.rigid_pieces = hold_pieces(&raw, pieces, &mut rows, diagonal * opts.piece_fraction);
@@ -590,6 +590,19 @@ impl std::fmt::Debug for MeshCache {
 /// corners are dropped. Positions, faces, per vertex as read its welded
 /// vertex.
 fn weld(raw: &RawMesh) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<u32>) {
+    let (positions, of) = weld_vertices(raw);
+    let faces: Vec<[u32; 3]> = raw
+        .faces
+        .iter()
+        .map(|t| t.map(|i| of[i as usize]))
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+        .collect();
+    (positions, faces, of)
+}
+
+/// The vertices of [`weld`]: the distinct positions in order of first
+/// appearance, and per vertex as read its welded vertex.
+fn weld_vertices(raw: &RawMesh) -> (Vec<[f64; 3]>, Vec<u32>) {
     let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
     let mut positions = Vec::new();
     let of: Vec<u32> = raw
@@ -604,13 +617,7 @@ fn weld(raw: &RawMesh) -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<u32>) {
                 })
         })
         .collect();
-    let faces: Vec<[u32; 3]> = raw
-        .faces
-        .iter()
-        .map(|t| t.map(|i| of[i as usize]))
-        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
-        .collect();
-    (positions, faces, of)
+    (positions, of)
 }
 
 /// The domain and the start of the report: the proxy when asked and it has
@@ -748,11 +755,7 @@ fn hold_pieces(raw: &RawMesh, comp: &[u32], rows: &mut [Vec<(JointId, f64)>], si
     for (v, &c) in comp.iter().enumerate() {
         if small[c as usize] {
             for &(j, w) in &rows[v] {
-                let t = &mut totals[c as usize];
-                match t.iter_mut().find(|e| e.0 == j) {
-                    Some(e) => e.1 += w,
-                    None => t.push((j, w)),
-                }
+                super::add_weight(&mut totals[c as usize], j, w);
             }
         }
     }
@@ -772,27 +775,18 @@ fn hold_pieces(raw: &RawMesh, comp: &[u32], rows: &mut [Vec<(JointId, f64)>], si
     main.iter().filter(|m| m.is_some()).count()
 }
 
-/// The piece of every vertex as read: vertices at equal positions are one
-/// (those of the weld map `of` when given: [`weld`]'s), faces glue their
-/// corners (numbered in order of first vertex).
-fn soup_pieces(raw: &RawMesh, of: Option<&[u32]>) -> Vec<u32> {
+/// The piece of every vertex as read: the vertices of one welded vertex
+/// (`of`, [`weld`]'s map) are one, faces glue their corners (numbered in
+/// order of first vertex).
+fn soup_pieces(raw: &RawMesh, of: &[u32]) -> Vec<u32> {
     let n = raw.positions.len();
     let mut uf = crate::union_find::UnionFind::new(n);
-    if let Some(of) = of {
-        let mut first = vec![u32::MAX; n];
-        for (v, &w) in of.iter().enumerate() {
-            if first[w as usize] == u32::MAX {
-                first[w as usize] = v as u32;
-            } else {
-                uf.union(first[w as usize], v as u32);
-            }
-        }
-    } else {
-        let mut first: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
-        for (v, p) in raw.positions.iter().enumerate() {
-            let key = p.map(|c| (c + 0.0).to_bits());
-            let r = *first.entry(key).or_insert(v as u32);
-            uf.union(r, v as u32);
+    let mut first = vec![u32::MAX; n];
+    for (v, &w) in of.iter().enumerate() {
+        if first[w as usize] == u32::MAX {
+            first[w as usize] = v as u32;
+        } else {
+            uf.union(first[w as usize], v as u32);
         }
     }
     super::bone_heat::glued_pieces(uf, &raw.faces)

@@ -206,16 +206,10 @@ fn vertex_row(
     x: impl Fn(usize) -> f64,
 ) -> (Vec<(JointId, f64)>, bool) {
     let mut row: Vec<(JointId, f64)> = Vec::new();
-    let add =
-        |row: &mut Vec<(JointId, f64)>, j: JointId, w: f64| match row.iter_mut().find(|e| e.0 == j)
-        {
-            Some(e) => e.1 += w,
-            None => row.push((j, w)),
-        };
     for (s, bone) in bones.iter().enumerate() {
         let w = limit_weight(x(s), threshold);
         if w > 0.0 {
-            add(&mut row, bone.joint, w);
+            super::add_weight(&mut row, bone.joint, w);
         }
     }
     let empty = row.is_empty();
@@ -223,7 +217,7 @@ fn vertex_row(
         for (s, bone) in bones.iter().enumerate() {
             let w = x(s);
             if w > 0.0 && w.is_finite() {
-                add(&mut row, bone.joint, w);
+                super::add_weight(&mut row, bone.joint, w);
             }
         }
     }

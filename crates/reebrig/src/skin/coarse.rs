@@ -110,11 +110,7 @@ impl Coarse {
                 let mut out: Vec<(JointId, f64)> = Vec::new();
                 for (k, &c) in self.faces[f as usize].iter().enumerate() {
                     for &(j, w) in &rows[c as usize] {
-                        let add = w * bary[k];
-                        match out.iter_mut().find(|e| e.0 == j) {
-                            Some(e) => e.1 += add,
-                            None => out.push((j, add)),
-                        }
+                        super::add_weight(&mut out, j, w * bary[k]);
                     }
                 }
                 out.retain(|e| e.1 > 0.0);
@@ -156,9 +152,7 @@ pub(crate) fn coarse_target(
     if opts.above == 0 || n <= opts.above || faces.is_empty() {
         return None;
     }
-    let side = crate::mesh::bounding_box(positions).map_or(0.0, |(lo, hi)| {
-        (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max)
-    });
+    let side = crate::mesh::longest_side(positions);
     let relative = if opts.error.is_finite() {
         opts.error.max(0.0)
     } else {

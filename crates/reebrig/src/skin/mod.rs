@@ -194,10 +194,7 @@ impl SkinWeights {
                     });
                 }
                 if w > 0.0 {
-                    match row.iter_mut().find(|(k, _)| *k == j.0) {
-                        Some(e) => e.1 += w,
-                        None => row.push((j.0, w)),
-                    }
+                    add_weight(&mut row, j.0, w);
                 }
             }
             if row.is_empty() {
@@ -361,6 +358,15 @@ pub fn nearest_bone_weights(positions: &[[f64; 3]], skeleton: &Skeleton) -> Skin
 }
 
 pub use crate::mesh::vec3::point_segment_distance;
+
+/// Adds `w` to joint `j`'s entry of a sparse weight row (a new entry when
+/// the row has none for `j`).
+pub(crate) fn add_weight<J: PartialEq>(row: &mut Vec<(J, f64)>, j: J, w: f64) {
+    match row.iter_mut().find(|e| e.0 == j) {
+        Some(e) => e.1 += w,
+        None => row.push((j, w)),
+    }
+}
 
 #[cfg(test)]
 mod tests {

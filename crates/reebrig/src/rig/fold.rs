@@ -87,19 +87,37 @@ pub(crate) fn fold_fans(embedded: &Embedded) -> Option<Embedded> {
             }
         }
     }
+    without(embedded, &gone)
+}
+
+/// `embedded` without the joints `gone` says, each joint kept hanging from
+/// its nearest kept ancestor (the root is never gone); `None` when nothing
+/// goes.
+pub(super) fn without(embedded: &Embedded, gone: &[bool]) -> Option<Embedded> {
     if !gone.contains(&true) {
         return None;
     }
+    let joints = embedded.skeleton.joints();
+    let n = joints.len();
     let mut new_id = vec![None; n];
     let kept: Vec<usize> = (0..n).filter(|&i| !gone[i]).collect();
     for (k, &i) in kept.iter().enumerate() {
         new_id[i] = Some(JointId(k as u32));
     }
+    let kept_ancestor = |mut p: Option<JointId>| {
+        while let Some(q) = p {
+            if let Some(id) = new_id[q.idx()] {
+                return Some(id);
+            }
+            p = joints[q.idx()].parent;
+        }
+        None
+    };
     let folded: Vec<_> = kept
         .iter()
         .map(|&i| {
             let mut j = joints[i].clone();
-            j.parent = j.parent.and_then(|p| new_id[p.idx()]);
+            j.parent = kept_ancestor(j.parent);
             j.twin = j.twin.and_then(|t| new_id[t.idx()]);
             j
         })

@@ -86,6 +86,7 @@ mod prune;
 mod report;
 mod rigger;
 mod shape;
+mod stubs;
 mod tips;
 mod transfer;
 

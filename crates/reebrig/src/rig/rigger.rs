@@ -19,6 +19,7 @@ use super::fold::fold_fans;
 use super::front::{Front, Solvers, build_front};
 use super::head::{GUESSED_HEAD, PassKind, Rerun, alternative_head, decide, source_at};
 use super::shape::{Shape, build_shape, embed_again, with_morphology_input};
+use super::stubs::drop_stubs;
 use super::{Rig, RigError, RigOptions, Source, Stage};
 use crate::embed::{Embedded, Subdivide};
 use crate::mesh::RawMesh;
@@ -277,6 +278,12 @@ impl<'a> Rigger<'a> {
             && let Some(e) = fold_fans(&finished.look.shape.embedded)
         {
             finished.look.shape.embedded = e;
+        }
+        if finished.templated.is_none() {
+            let inside = |p: [f64; 3]| self.base.inside(p);
+            if let Some(e) = drop_stubs(&finished.look.shape.embedded, &inside) {
+                finished.look.shape.embedded = e;
+            }
         }
         self.skin(finished, start, wasted, first_timings, progress)
     }

@@ -37,12 +37,7 @@ const MIN_SHORT: usize = 2;
 pub(crate) fn fold_fans(embedded: &Embedded) -> Option<Embedded> {
     let joints = embedded.skeleton.joints();
     let n = joints.len();
-    let mut children = vec![Vec::new(); n];
-    for (i, j) in joints.iter().enumerate() {
-        if let Some(p) = j.parent {
-            children[p.idx()].push(i);
-        }
-    }
+    let children = children_of(joints);
     let dist = |a: usize, b: usize| vec3::dist(joints[a].position, joints[b].position);
     // Parents come before their children: backwards is bottom-up.
     let mut reach = vec![0.0f64; n];
@@ -90,6 +85,17 @@ pub(crate) fn fold_fans(embedded: &Embedded) -> Option<Embedded> {
     without(embedded, &gone)
 }
 
+/// Each joint's children, by index, in joint order.
+pub(super) fn children_of(joints: &[crate::skeleton::Joint]) -> Vec<Vec<usize>> {
+    let mut children = vec![Vec::new(); joints.len()];
+    for (i, j) in joints.iter().enumerate() {
+        if let Some(p) = j.parent {
+            children[p.idx()].push(i);
+        }
+    }
+    children
+}
+
 /// `embedded` without the joints `gone` says, each joint kept hanging from
 /// its nearest kept ancestor (the root is never gone); `None` when nothing
 /// goes.
@@ -133,10 +139,23 @@ pub(super) fn without(embedded: &Embedded, gone: &[bool]) -> Option<Embedded> {
     })
 }
 
+/// An embedding of `joints` alone (no graph behind it), for tests.
+#[cfg(test)]
+pub(super) fn embedded_of(joints: Vec<crate::skeleton::Joint>) -> Embedded {
+    let n = joints.len();
+    Embedded {
+        skeleton: Skeleton::new(joints).unwrap(),
+        symmetry: crate::embed::symmetry::Symmetry::default(),
+        joint_node: vec![None; n],
+        joint_arc: vec![None; n],
+        dropped_joints: 0,
+        pulled_inside: 0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::embed::symmetry::Symmetry;
     use crate::skeleton::Joint;
 
     /// A root at the origin with one straight arm per length, each arm of
@@ -158,15 +177,7 @@ mod tests {
                 Some(JointId(mid as u32)),
             ));
         }
-        let n = joints.len();
-        Embedded {
-            skeleton: Skeleton::new(joints).unwrap(),
-            symmetry: Symmetry::default(),
-            joint_node: vec![None; n],
-            joint_arc: vec![None; n],
-            dropped_joints: 0,
-            pulled_inside: 0,
-        }
+        embedded_of(joints)
     }
 
     /// The tips left after the fold.

@@ -11,7 +11,7 @@
 //! root first, each against the bones left by the ones before. Twins go
 //! together or stay together; forks, tips and the root always stay.
 
-use super::fold::without;
+use super::fold::{children_of, without};
 use crate::embed::Embedded;
 use crate::mesh::vec3;
 
@@ -31,12 +31,7 @@ pub(crate) fn drop_stubs(
 ) -> Option<Embedded> {
     let joints = embedded.skeleton.joints();
     let n = joints.len();
-    let mut children = vec![Vec::new(); n];
-    for (i, j) in joints.iter().enumerate() {
-        if let Some(p) = j.parent {
-            children[p.idx()].push(i);
-        }
-    }
+    let children = children_of(joints);
     let pos = |i: usize| joints[i].position;
     let mut gone = vec![false; n];
     // The kept joint each joint hangs from (parents come first).
@@ -72,20 +67,8 @@ pub(crate) fn drop_stubs(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::embed::symmetry::Symmetry;
-    use crate::skeleton::{Joint, JointId, Skeleton};
-
-    fn embedded(joints: Vec<Joint>) -> Embedded {
-        let n = joints.len();
-        Embedded {
-            skeleton: Skeleton::new(joints).unwrap(),
-            symmetry: Symmetry::default(),
-            joint_node: vec![None; n],
-            joint_arc: vec![None; n],
-            dropped_joints: 0,
-            pulled_inside: 0,
-        }
-    }
+    use crate::rig::fold::embedded_of as embedded;
+    use crate::skeleton::{Joint, JointId};
 
     /// A chain of joints from the origin through `points`, each the child
     /// of the one before.

@@ -227,6 +227,19 @@ impl HarmonicSolver {
         })
     }
 
+    /// The free vertices in increasing id (position = free index).
+    pub(super) fn free(&self) -> &[u32] {
+        &self.free
+    }
+
+    /// Solves `L_FF X = B` in place (`b`: #free by `k`, column-major);
+    /// nothing to do when every vertex is constrained.
+    pub(super) fn solve_free(&self, b: &mut [f64], k: usize) {
+        if let Some(f) = &self.factor {
+            f.solve_in_place(b, k);
+        }
+    }
+
     /// The constrained vertices, in the order values are given.
     pub fn constrained(&self) -> &[VertexId] {
         &self.constrained

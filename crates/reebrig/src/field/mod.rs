@@ -11,6 +11,7 @@ pub mod distance;
 pub mod features;
 pub mod harmonic;
 pub mod laplacian;
+pub(crate) mod update;
 
 use crate::mesh::VertexId;
 

@@ -15,8 +15,9 @@ use crate::field::features::{
     BoundaryValues, FeatureSet, auto_features_on, snap_points, user_features,
 };
 use crate::field::harmonic::HarmonicSolver;
-use crate::field::laplacian::Laplacian;
-use crate::mesh::{RawMesh, VertexId, vec3};
+use crate::field::laplacian::{Laplacian, LaplacianKind};
+use crate::field::update::{MAX_CHANGES, UpdatedSolver};
+use crate::mesh::{ManifoldMesh, RawMesh, VertexId, vec3};
 use crate::reeb::{ReebGraph, reeb_graph};
 use crate::simplify::Graph;
 use std::collections::HashMap;
@@ -44,17 +45,65 @@ pub(crate) struct Front {
     pub timings: Vec<(Stage, f64)>,
 }
 
-/// Factored field problems, one per sorted set of constrained vertices.
+/// Factored field problems, one per sorted set of constrained vertices,
+/// and the problems solved through one of them ([`UpdatedSolver`]: a set
+/// that differs from a factored one in a few vertices, as the rerun from
+/// the head does).
 #[derive(Debug, Default)]
 pub(crate) struct Solvers {
     factored: Vec<(Vec<u32>, Arc<HarmonicSolver>)>,
+    updated: Vec<(Vec<u32>, Arc<UpdatedSolver>)>,
+    /// The Laplacian they were built from, with its kind.
+    laplacian: Option<(LaplacianKind, Arc<Laplacian>)>,
 }
 
 impl Solvers {
     /// Forgets every factored problem (the mesh or the Laplacian changed).
     pub fn clear(&mut self) {
         self.factored.clear();
+        self.updated.clear();
+        self.laplacian = None;
     }
+
+    /// The Laplacian of `kind` on `mesh`, built on first use.
+    fn laplacian(&mut self, mesh: &ManifoldMesh, kind: LaplacianKind) -> Arc<Laplacian> {
+        match &self.laplacian {
+            Some((k, l)) if *k == kind => Arc::clone(l),
+            _ => {
+                let l = Arc::new(Laplacian::new(mesh, kind));
+                self.laplacian = Some((kind, Arc::clone(&l)));
+                l
+            }
+        }
+    }
+
+    /// A factored problem whose constrained set differs from `key` (sorted)
+    /// in at most [`MAX_CHANGES`] vertices: the closest one.
+    fn nearest(&self, key: &[u32]) -> Option<&Arc<HarmonicSolver>> {
+        self.factored
+            .iter()
+            .map(|(k, s)| (sorted_difference(k, key), s))
+            .filter(|(d, _)| *d <= MAX_CHANGES)
+            .min_by_key(|(d, _)| *d)
+            .map(|(_, s)| s)
+    }
+}
+
+/// The size of the symmetric difference of two sorted lists.
+fn sorted_difference(a: &[u32], b: &[u32]) -> usize {
+    let (mut i, mut j, mut common) = (0, 0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => {
+                common += 1;
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    a.len() + b.len() - 2 * common
 }
 
 /// Runs features, field and Reeb graph from `source`, factoring the field
@@ -274,11 +323,40 @@ fn field_stage(
     let constraints = features.constraints_on(mesh, graph, opts.boundary_values)?;
     let mut key: Vec<u32> = constraints.iter().map(|c| c.0.0).collect();
     key.sort_unstable();
+    let value_of: HashMap<VertexId, f64> = constraints.iter().copied().collect();
+    let values_for =
+        |order: &[VertexId]| -> Vec<f64> { order.iter().map(|v| value_of[v]).collect() };
+    let kind = opts.harmonic.laplacian;
+    if !solvers.factored.iter().any(|(k, _)| *k == key) {
+        // A set close to a factored one: solved through its factor, unless
+        // the update fails (singular small system, residual above rounding).
+        let found = solvers.updated.iter().find(|(k, _)| *k == key);
+        let updated = match (found, solvers.nearest(&key).cloned()) {
+            (Some((_, u)), _) => Some(Arc::clone(u)),
+            (None, Some(near)) => {
+                let l = solvers.laplacian(mesh, kind);
+                let vs: Vec<VertexId> = constraints.iter().map(|c| c.0).collect();
+                UpdatedSolver::new(&near, mesh, &l, &vs)?.map(|u| {
+                    let u = Arc::new(u);
+                    solvers.updated.push((key.clone(), Arc::clone(&u)));
+                    u
+                })
+            }
+            (None, None) => None,
+        };
+        if let Some(u) = updated {
+            let l = solvers.laplacian(mesh, kind);
+            if let Ok(f) = u.solve(mesh, &l, &values_for(u.constrained())) {
+                return Ok(f);
+            }
+            solvers.updated.retain(|(k, _)| *k != key);
+        }
+    }
     let found = solvers.factored.iter().find(|(k, _)| *k == key);
     let solver = match found {
         Some((_, s)) => Arc::clone(s),
         None => {
-            let l = Laplacian::new(mesh, opts.harmonic.laplacian);
+            let l = solvers.laplacian(mesh, kind);
             let vs: Vec<VertexId> = constraints.iter().map(|c| c.0).collect();
             let s = Arc::new(HarmonicSolver::new(mesh, &l, &vs)?);
             solvers.factored.push((key, Arc::clone(&s)));
@@ -287,7 +365,5 @@ fn field_stage(
     };
     // Values in the solver's order (a reused one may list the vertices in
     // another order; the solution does not depend on it).
-    let value_of: HashMap<VertexId, f64> = constraints.iter().copied().collect();
-    let values: Vec<f64> = solver.constrained().iter().map(|v| value_of[v]).collect();
-    Ok(solver.solve(&values)?)
+    Ok(solver.solve(&values_for(solver.constrained()))?)
 }

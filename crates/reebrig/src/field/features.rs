@@ -152,6 +152,17 @@ impl FeatureSet {
             (BoundaryValues::Distance, None) => Some(EdgeGraph::new(mesh).dijkstra(&self.sources)?),
             (BoundaryValues::Ones, _) => None,
         };
+        self.constraints_from(mesh, d.as_deref())
+    }
+
+    /// The constraints with the geodesic distances from the sources given
+    /// (`None`: [`BoundaryValues::Ones`]), as
+    /// [`auto_features_with_distance`] returns them.
+    pub(crate) fn constraints_from(
+        &self,
+        mesh: &ManifoldMesh,
+        d: Option<&[f64]>,
+    ) -> Result<Vec<(VertexId, f64)>, FieldError> {
         let mut out: Vec<(VertexId, f64)> = self.sources.iter().map(|s| (*s, 0.0)).collect();
         for (k, t) in self.tips.iter().enumerate() {
             check_vertex(self.sources.len() + k, *t, mesh.num_vertices())?;
@@ -334,6 +345,19 @@ pub(crate) fn auto_features_on(
     source: Option<VertexId>,
     opts: &FeatureOptions,
 ) -> Result<FeatureSet, FieldError> {
+    Ok(auto_features_with_distance(mesh, graph, source, opts)?.0)
+}
+
+/// [`auto_features_on`] and, on a mesh of one component searched by
+/// [`FeatureMethod::LocalMaxima`], the geodesic distances from its source
+/// that the search computed (those [`FeatureSet::constraints`] reads for
+/// [`BoundaryValues::Distance`]: not computed twice).
+pub(crate) fn auto_features_with_distance(
+    mesh: &ManifoldMesh,
+    graph: &EdgeGraph,
+    source: Option<VertexId>,
+    opts: &FeatureOptions,
+) -> Result<(FeatureSet, Option<Vec<f64>>), FieldError> {
     let n = mesh.num_vertices();
     if let Some(s) = source {
         check_vertex(0, s, n)?;
@@ -342,13 +366,19 @@ pub(crate) fn auto_features_on(
     let p = opts.min_persistence.max(0.0) * mesh.diagonal();
     let mut sources = Vec::new();
     let mut tips = Vec::new();
-    for (c, vs) in component_vertices(mesh).iter().enumerate() {
+    let components = component_vertices(mesh);
+    let mut kept = None;
+    for (c, vs) in components.iter().enumerate() {
         let user = source.filter(|s| mesh.component_of(*s) == c);
         let (s, mut t) = match opts.method {
             FeatureMethod::LocalMaxima => {
                 let s = user.unwrap_or_else(|| default_source_of(mesh, graph, vs));
                 let d = graph.dijkstra(&[s])?;
-                (s, tips_of(graph, &d, vs, r, p))
+                let t = tips_of(graph, &d, vs, r, p);
+                if components.len() == 1 {
+                    kept = Some(d);
+                }
+                (s, t)
             }
             FeatureMethod::Diameter => {
                 let a = default_source_of(mesh, graph, vs);
@@ -377,7 +407,7 @@ pub(crate) fn auto_features_on(
     }
     tips.sort_unstable();
     tips.dedup();
-    Ok(FeatureSet { sources, tips })
+    Ok((FeatureSet { sources, tips }, kept))
 }
 
 /// Feature points given as vertex ids. The source of each component is
@@ -486,6 +516,39 @@ mod tests {
     use crate::field::harmonic::{HarmonicOptions, harmonic_field};
     use crate::field::testutil::{SPIKES, spiky, transform};
     use crate::shapes::icosphere;
+
+    /// The distances the search returns give the constraints of a fresh
+    /// Dijkstra, bit for bit; two components: none returned.
+    #[test]
+    fn kept_distances_give_the_same_constraints() {
+        let m = spiky(3);
+        let g = EdgeGraph::new(&m);
+        for source in [None, Some(VertexId(17))] {
+            let opts = FeatureOptions::default();
+            let (f, d) = auto_features_with_distance(&m, &g, source, &opts).unwrap();
+            let fresh = f.constraints(&m, BoundaryValues::Distance).unwrap();
+            let kept = f
+                .constraints_from(&m, Some(&d.expect("one component")))
+                .unwrap();
+            assert_eq!(fresh, kept);
+            assert_eq!(f, auto_features_on(&m, &g, source, &opts).unwrap());
+        }
+        let mut p = icosphere(1.0, 2).positions().to_vec();
+        let mut t = icosphere(1.0, 2).faces().to_vec();
+        let k = p.len() as u32;
+        p.extend(
+            icosphere(1.0, 2)
+                .positions()
+                .iter()
+                .map(|q| vec3::add(*q, [5.0, 0.0, 0.0])),
+        );
+        t.extend(icosphere(1.0, 2).faces().iter().map(|f| f.map(|i| i + k)));
+        let two = ManifoldMesh::new(p, t).unwrap();
+        let g2 = EdgeGraph::new(&two);
+        let (_, d) =
+            auto_features_with_distance(&two, &g2, None, &FeatureOptions::default()).unwrap();
+        assert!(d.is_none());
+    }
 
     /// Index of the spike whose direction is nearest to `p`'s.
     fn spike_of(p: [f64; 3]) -> Option<usize> {

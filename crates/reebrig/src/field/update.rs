@@ -362,13 +362,15 @@ mod tests {
         for kind in [LaplacianKind::ClampedCotan, LaplacianKind::Cotan] {
             let mesh = crate::shapes::icosphere(1.0, 3);
             let l = Laplacian::new(&mesh, kind);
+            // A neighbour of `v` that none of the lists below uses.
+            let used = [0u32, 7, 11, 12, 40, 90, 200, 333, 500, 600];
             let nb = |v: u32| -> u32 {
-                let e = mesh
-                    .edges()
+                mesh.edges()
                     .iter()
-                    .find(|e| e[0] == v || e[1] == v)
-                    .unwrap();
-                if e[0] == v { e[1] } else { e[0] }
+                    .filter(|e| e[0] == v || e[1] == v)
+                    .map(|e| if e[0] == v { e[1] } else { e[0] })
+                    .find(|w| !used.contains(w))
+                    .unwrap()
             };
             let c1: Vec<(VertexId, f64)> = [0u32, 7, 40, 90, 200, 333, nb(90)]
                 .iter()

@@ -12,7 +12,8 @@ use super::tips::TIP_REACH_CELLS;
 use super::{Features, RigError, RigOptions, Source, Stage, Timer};
 use crate::field::ScalarField;
 use crate::field::features::{
-    BoundaryValues, FeatureSet, auto_features_on, snap_points, user_features,
+    BoundaryValues, FeatureSet, auto_features_on, auto_features_with_distance, snap_points,
+    user_features,
 };
 use crate::field::harmonic::HarmonicSolver;
 use crate::field::laplacian::{Laplacian, LaplacianKind};
@@ -126,6 +127,7 @@ pub(crate) fn build_front(
         features,
         tip_origin,
         user_source,
+        distance,
     } = features_stage(raw, base, opts, source)?;
     let mesh = base.mesh();
     // The main component: the user's source's, else the largest.
@@ -142,7 +144,7 @@ pub(crate) fn build_front(
     timer.lap(Stage::Features);
 
     progress(Stage::Field);
-    let field = field_stage(base, opts, &features, solvers)?;
+    let field = field_stage(base, opts, &features, distance.as_deref(), solvers)?;
     timer.lap(Stage::Field);
 
     progress(Stage::Reeb);
@@ -184,6 +186,9 @@ struct Found {
     tip_origin: HashMap<VertexId, [f64; 3]>,
     /// The user's source snapped to [`Base::mesh`].
     user_source: Option<VertexId>,
+    /// The geodesic distances from the source when the search computed
+    /// them ([`auto_features_with_distance`]).
+    distance: Option<Vec<f64>>,
 }
 
 /// The features stage.
@@ -200,11 +205,21 @@ fn features_stage(
         Source::Point(p) => Some(snap_points(mesh, &[*p], opts.snap_tolerance)?[0]),
     };
     let mut tip_origin = HashMap::new();
+    let mut distance = None;
     let features = match &opts.features {
         Features::Auto if base.proxy.is_some() && !base.large => {
             proxy_auto_features(base, opts, source, user_source, &mut tip_origin)?
         }
-        Features::Auto => auto_features_on(mesh, base.graph(), user_source, &opts.feature_options)?,
+        Features::Auto => {
+            let (f, d) = auto_features_with_distance(
+                mesh,
+                base.graph(),
+                user_source,
+                &opts.feature_options,
+            )?;
+            distance = d;
+            f
+        }
         Features::Vertices(list) => {
             let vs = list
                 .iter()
@@ -221,6 +236,7 @@ fn features_stage(
         features,
         tip_origin,
         user_source,
+        distance,
     })
 }
 
@@ -315,12 +331,17 @@ fn field_stage(
     base: &Base,
     opts: &RigOptions,
     features: &FeatureSet,
+    distance: Option<&[f64]>,
     solvers: &mut Solvers,
 ) -> Result<ScalarField, RigError> {
     let mesh = base.mesh();
-    let distance = opts.boundary_values == BoundaryValues::Distance;
-    let graph = distance.then(|| base.graph());
-    let constraints = features.constraints_on(mesh, graph, opts.boundary_values)?;
+    let constraints = match (opts.boundary_values, distance) {
+        (BoundaryValues::Distance, Some(d)) => features.constraints_from(mesh, Some(d))?,
+        (BoundaryValues::Distance, None) => {
+            features.constraints_on(mesh, Some(base.graph()), opts.boundary_values)?
+        }
+        (BoundaryValues::Ones, _) => features.constraints_from(mesh, None)?,
+    };
     let mut key: Vec<u32> = constraints.iter().map(|c| c.0.0).collect();
     key.sort_unstable();
     let value_of: HashMap<VertexId, f64> = constraints.iter().copied().collect();

@@ -7,7 +7,10 @@
 //!   GLB bytes) for the ~50k-vertex quadruped, michael and the elephant, and
 //!   on a slider move of the studio (group `slider`: [`Rigger::run_from`]
 //!   from simplification, the threshold moved back and forth, on a kept
-//!   rigger) for michael and the elephant.
+//!   rigger) for michael and the elephant; group `scaling`: the whole job
+//!   from about 10k to about 1M vertices (quadrupeds, the elephant
+//!   subdivided), throughput in vertices per second (`-- scaling` after
+//!   `--bench rig` runs it alone).
 //! - `REEBRIG_BENCH_ONESHOT=1 nice cargo bench -p reebrig --features bench --bench rig`: every mesh,
 //!   the median of five runs of every stage (read, the first pass when
 //!   the morphology reran the pipeline with the head as source, the
@@ -18,10 +21,10 @@
 //! Run with `RAYON_NUM_THREADS=1` for the one-core figures (the winding
 //! numbers of the inside test are the only parallel part).
 
-use criterion::{Criterion, criterion_group};
+use criterion::{Criterion, Throughput, criterion_group};
 use reebrig::io::{PlyEncoding, read_mesh_bytes, write_ply_to};
 use reebrig::rig::{RigOptions, Rigger, Stage, rig};
-use reebrig::shapes::{CreatureParams, quadruped};
+use reebrig::shapes::{CreatureParams, quadruped, subdivide};
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -184,6 +187,51 @@ fn slider(c: &mut Criterion) {
     g.finish();
 }
 
+/// The elephant midpoint-subdivided `times` times (42k, 169k, 677k
+/// vertices: the same shape, so the same skeleton), as PLY bytes.
+fn elephant_subdivided(times: u32) -> Option<Input> {
+    let e = shared("sumner_elephant_cragl.obj")?;
+    let raw = read_mesh_bytes(&e.bytes, &e.path, None).expect("readable");
+    let (mut positions, mut faces) = (raw.positions, raw.faces);
+    for _ in 0..times {
+        faces = subdivide(&mut positions, &faces);
+    }
+    let mut bytes = Vec::new();
+    write_ply_to(
+        &mut bytes,
+        &positions,
+        &faces,
+        None,
+        None,
+        PlyEncoding::BinaryLittleEndian,
+    )
+    .expect("writing to memory");
+    Some(Input {
+        name: format!("elephant x{} ({} v)", 4u32.pow(times), positions.len()),
+        path: PathBuf::from("elephant.ply"),
+        bytes,
+    })
+}
+
+/// Time per vertex of the whole job from about 10k to about 1M vertices:
+/// procedural quadrupeds (10k, 54k, 250k) and the elephant subdivided
+/// (42k, 169k, 677k); criterion's throughput is vertices per second.
+fn scaling(c: &mut Criterion) {
+    let opts = RigOptions::default();
+    let mut v: Vec<Input> = [100, 230, 500].iter().map(|&r| quadruped_ply(r)).collect();
+    v.extend((0..3).filter_map(elephant_subdivided));
+    let mut g = c.benchmark_group("scaling");
+    g.sample_size(10);
+    for input in v {
+        let raw = read_mesh_bytes(&input.bytes, &input.path, None).expect("readable");
+        g.throughput(Throughput::Elements(raw.positions.len() as u64));
+        g.bench_function(format!("load to glb {}", input.name), |b| {
+            b.iter(|| job(black_box(&input), &opts))
+        });
+    }
+    g.finish();
+}
+
 fn bench(c: &mut Criterion) {
     let opts = RigOptions::default();
     for input in inputs(false) {
@@ -196,7 +244,7 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench, slider);
+criterion_group!(benches, bench, slider, scaling);
 
 fn main() {
     if std::env::var_os("REEBRIG_BENCH_ONESHOT").is_some() {

@@ -277,7 +277,8 @@ fn lu_factor(mut a: Vec<f64>, m: usize) -> Option<(Vec<f64>, Vec<usize>)> {
     let mut perm: Vec<usize> = (0..m).collect();
     for k in 0..m {
         let p = (k..m).max_by(|&i, &j| a[i * m + k].abs().total_cmp(&a[j * m + k].abs()))?;
-        if !(a[p * m + k].abs() > 1e-14 * big) {
+        let pivot = a[p * m + k].abs();
+        if pivot.is_nan() || pivot <= 1e-14 * big {
             return None;
         }
         if p != k {

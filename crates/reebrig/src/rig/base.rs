@@ -11,7 +11,7 @@ use crate::field::distance::EdgeGraph;
 use crate::mesh::{Conditioned, ManifoldMesh, RawMesh, condition, vec3};
 use crate::proxy::{PathKind, Pieces, Proxy, ProxyPolicy, RigPath, build_proxy_with, choose_path};
 use crate::skin::bind::MeshCache;
-use crate::spatial::Bvh;
+use crate::spatial::{Bvh, CrossingGrid};
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
 
@@ -36,6 +36,9 @@ pub(crate) struct Base {
     soup_tree: Option<Bvh>,
     /// The tree of the conditioned mesh (direct path), built on first use.
     own_tree: OnceLock<Bvh>,
+    /// On the direct path with a closed conditioned mesh, its crossing
+    /// grid (the inside test), built on first use.
+    own_grid: OnceLock<Option<CrossingGrid>>,
     /// The edge graph of [`Base::mesh`], built on first use (every pass's
     /// features and boundary values read it).
     graph: OnceLock<EdgeGraph>,
@@ -95,8 +98,22 @@ impl Base {
         (self.conditioned, self.path, self.proxy)
     }
 
-    /// Whether a point is inside the mesh as read.
+    /// Whether a point is inside the mesh as read: winding number above
+    /// 1/2. On the direct path with a closed conditioned mesh the winding
+    /// number is an integer, counted exactly by ray crossings (a grid built
+    /// in one pass, where the fast winding number's tree cost more than
+    /// the few hundred queries); else the fast winding number.
     pub fn inside(&self, p: [f64; 3]) -> bool {
+        if self.soup_tree.is_none() {
+            let grid = self.own_grid.get_or_init(|| {
+                let m = &self.conditioned.mesh;
+                m.is_closed()
+                    .then(|| CrossingGrid::new(m.positions(), m.faces()))
+            });
+            if let Some(g) = grid {
+                return g.winding(p) > 0;
+            }
+        }
         self.tree().winding(p, 2.0) > 0.5
     }
 }
@@ -134,6 +151,7 @@ pub(crate) fn build_base(
         proxy: None,
         soup_tree: None,
         own_tree: OnceLock::new(),
+        own_grid: OnceLock::new(),
         graph: OnceLock::new(),
         conditioned_graph: OnceLock::new(),
         skin_cache: Mutex::default(),

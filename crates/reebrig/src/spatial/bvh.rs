@@ -758,7 +758,7 @@ fn solid_angle(t: &[[f64; 3]; 3], q: [f64; 3]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::mesh::winding_number;
     use crate::shapes::{icosphere, sphere_with_holes, torus};

@@ -7,7 +7,10 @@
 //! |---|---|
 //! | `Bvh` | a bounding-volume hierarchy over a soup's triangles: fast generalized winding number, closest point, box overlap |
 //! | `triangle_meets_box` | the exact triangle / axis-aligned box overlap test |
+//! | `CrossingGrid` | the winding number of a closed surface by signed ray crossings (one grid cell per query) |
 
 mod bvh;
+mod crossings;
 
 pub(crate) use bvh::{Bvh, triangle_meets_box};
+pub(crate) use crossings::CrossingGrid;

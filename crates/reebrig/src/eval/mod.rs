@@ -154,4 +154,4 @@ pub fn evaluate(
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

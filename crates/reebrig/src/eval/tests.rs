@@ -21,7 +21,7 @@ fn bone(a: [f64; 3], b: [f64; 3]) -> SkeletonRig {
 }
 
 /// The unit cube [0, 1]^3, outward oriented; corner `x + 2y + 4z`.
-fn cube() -> RawMesh {
+pub(crate) fn cube() -> RawMesh {
     let positions = (0..8)
         .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
         .collect();

@@ -228,23 +228,8 @@ mod tests {
     /// vertices, edges and diagonals (every tie of the side test).
     #[test]
     fn ties_on_edges_and_vertices_count_once() {
-        let pos: Vec<[f64; 3]> = (0..8)
-            .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
-            .collect();
-        let faces: Vec<[u32; 3]> = vec![
-            [0, 2, 3],
-            [0, 3, 1],
-            [4, 5, 7],
-            [4, 7, 6],
-            [0, 1, 5],
-            [0, 5, 4],
-            [2, 6, 7],
-            [2, 7, 3],
-            [0, 4, 6],
-            [0, 6, 2],
-            [1, 3, 7],
-            [1, 7, 5],
-        ];
+        let cube = crate::eval::tests::cube();
+        let (pos, faces) = (cube.positions, cube.faces);
         let g = CrossingGrid::new(&pos, &faces);
         let mut sign = 0;
         for y in [0.0, 0.25, 0.5, 1.0] {

@@ -11,10 +11,10 @@ import json
 import sys
 
 # Means over the characters (fractions of the longest side, as eval writes).
-# Measured with the defaults: 32 of 41, 0.0389, 0.928, 7, 0 (the issue's
+# Measured with the defaults: 33 of 41, 0.0387, 0.928, 7, 0 (the issue's
 # targets: 39, 0.030, 0.95, 0, 0).
 FLOORS = {
-    "class_right_min": 32,      # characters whose class matches MANIFEST.tsv
+    "class_right_min": 33,      # characters whose class matches MANIFEST.tsv
     "cd_j2b_max": 0.0400,       # mean CD-J2B
     "bones_inside_min": 0.92,   # mean fraction of bone points inside
     "joints_off_2x_max": 7,     # characters with a joint count not within half..double

@@ -155,15 +155,50 @@ fn limb_pairs(input: &MorphologyInput<'_>, sym: &Symmetry, nodes: &[usize]) -> V
     with_pair
 }
 
+/// Where the walk found fewer than two pairs, its rotational classes are
+/// a face's or a helmet's details, not an octopus's arms (any two of which
+/// would pair by geometry), when the limbs paired by geometry are this many
+/// times longer than the longest class's shortest arm (mech_george from its
+/// head: a class of five, 0.11 long, under arms 4 times that).
+const ORNAMENTS: f64 = 4.0;
+
+/// The longest of the rotational classes' shortest arms (from the class's
+/// node to the far end of the arm's arc); `None` without a class.
+fn turned_size(input: &MorphologyInput<'_>, sym: &Symmetry) -> Option<f64> {
+    sym.rotational
+        .iter()
+        .map(|c| {
+            c.arcs
+                .iter()
+                .map(|&k| limb_len(input, c.node, k))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .reduce(f64::max)
+}
+
+/// The size of the frame [`legs_and_arms`] picks in `with_pair`: the
+/// shorter limb of its shorter pair. `None` with fewer than two pairs.
+fn frame_size(input: &MorphologyInput<'_>, with_pair: &[PairAt]) -> Option<f64> {
+    let (i, j) = legs_and_arms(input, with_pair)?;
+    Some(pair_size(input, &with_pair[i]).min(pair_size(input, &with_pair[j])))
+}
+
+/// The shorter of a pair's two limbs.
+fn pair_size(input: &MorphologyInput<'_>, x: &PairAt) -> f64 {
+    limb_len(input, x.0, x.1[0]).min(limb_len(input, x.0, x.1[1]))
+}
+
+/// A limb's length: from `node` to the far end of its arc `arc`.
+fn limb_len(input: &MorphologyInput<'_>, node: usize, arc: usize) -> f64 {
+    let m = limb_far(input, node, arc);
+    vec3::dist(input.position(node), input.position(m))
+}
+
 /// The indices in `with_pair` of E and B: the two pairs of longest limbs
 /// (the shorter of each pair, from the node to the far end of the limb's
 /// arc), E the nearer the head. `None` with fewer than two pairs.
 fn legs_and_arms(input: &MorphologyInput<'_>, with_pair: &[PairAt]) -> Option<(usize, usize)> {
-    let far_len = |n: usize, k: usize| {
-        let m = limb_far(input, n, k);
-        vec3::dist(input.position(n), input.position(m))
-    };
-    let size = |x: &PairAt| far_len(x.0, x.1[0]).min(far_len(x.0, x.1[1]));
+    let size = |x: &PairAt| pair_size(input, x);
     let mut by_size: Vec<usize> = (0..with_pair.len()).collect();
     by_size.sort_by(|&x, &y| {
         size(&with_pair[y])
@@ -204,8 +239,14 @@ pub(super) fn frame(input: &MorphologyInput<'_>, head: usize) -> Option<Frame> {
     let (mut nodes, mut axis_arcs) = axis_from_head(input, sym, head);
     let mut with_pair = limb_pairs(input, sym, &nodes);
     let mut pairs = sym.mirror.len();
-    if with_pair.len() < 2 && sym.rotational.is_empty() {
-        (nodes, axis_arcs, with_pair) = super::pairs::pairs_by_geometry(input, head)?;
+    if with_pair.len() < 2 {
+        let g = super::pairs::pairs_by_geometry(input, head)?;
+        if turned_size(input, sym)
+            .is_some_and(|t| !frame_size(input, &g.2).is_some_and(|s| s > ORNAMENTS * t))
+        {
+            return None;
+        }
+        (nodes, axis_arcs, with_pair) = g;
         pairs = 2;
     }
     let (i_e, i_b) = legs_and_arms(input, &with_pair)?;

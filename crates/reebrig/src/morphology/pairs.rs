@@ -15,15 +15,20 @@
 //!   from that node; two subtrees of one node pair when their reaches
 //!   agree within [`REACH_TOLERANCE`] and their far leaves lie at the same
 //!   distance from the head within [`HEAD_TOLERANCE`] (mirror images of
-//!   each other across a plane through the head);
+//!   each other across a plane through the head); or, whatever their
+//!   reaches, when those distances agree within [`TWIN_TOLERANCE`] (the
+//!   node is a saddle off the plane of symmetry, so its reaches to two
+//!   mirror hands differ: mech_george's 4.06 and 2.20, 3.17 and 3.17 from
+//!   the head);
 //! - the frame is the two nodes, one below the other from the head, whose
 //!   pairs reach farthest (the shorter pair's reach is maximised): the
 //!   shoulders nearer the head, the pelvis further; the axis runs from the
 //!   head through both and on into the longest other subtree of the
 //!   pelvis (a tail).
 //!
-//! A shape with rotational symmetry (an octopus's arms) is not read here:
-//! any two of its arms would pair.
+//! A shape with rotational symmetry (an octopus's arms) is read here only
+//! when the limbs that pair are far longer than its rotational classes
+//! ([`super::frame`]): any two of an octopus's arms would pair.
 
 use super::MorphologyInput;
 use crate::mesh::vec3;
@@ -35,6 +40,11 @@ const REACH_TOLERANCE: f64 = 0.25;
 /// Two subtrees pair when their far leaves' distances from the head
 /// differ by at most this fraction of the longer.
 const HEAD_TOLERANCE: f64 = 0.2;
+
+/// Two subtrees pair whatever their reaches when their far leaves'
+/// distances from the head differ by at most this fraction of the longer
+/// (at 0.05 a stegosaurus's back plates and female_dress's skirt pair).
+const TWIN_TOLERANCE: f64 = 0.02;
 
 /// An axis node with a pair of limbs (their first arcs) and no odd arc,
 /// as [`super::frame`] reads them.
@@ -171,11 +181,10 @@ fn best_pair(tree: &Tree, at: &[[f64; 3]], head: usize, n: usize) -> Option<(f64
                 vec3::dist(at[head], at[y.far]),
             );
             let score = x.reach.min(y.reach);
-            if score > 0.0
-                && alike(x.reach, y.reach, REACH_TOLERANCE)
-                && alike(hx, hy, HEAD_TOLERANCE)
-                && best.is_none_or(|b| score > b.0)
-            {
+            let mirrored = (alike(x.reach, y.reach, REACH_TOLERANCE)
+                && alike(hx, hy, HEAD_TOLERANCE))
+                || alike(hx, hy, TWIN_TOLERANCE);
+            if score > 0.0 && mirrored && best.is_none_or(|b| score > b.0) {
                 best = Some((score, [*x, *y]));
             }
         }

@@ -176,6 +176,17 @@ fn turned_size(input: &MorphologyInput<'_>, sym: &Symmetry) -> Option<f64> {
         .reduce(f64::max)
 }
 
+/// Whether a frame paired by geometry of size `paired` ([`frame_size`])
+/// may stand where the walk's rotational classes have arms of
+/// `turned` ([`turned_size`]): always without a class, else only when it
+/// is more than [`ORNAMENTS`] times longer.
+fn limbs_beyond_turns(paired: Option<f64>, turned: Option<f64>) -> bool {
+    match turned {
+        None => true,
+        Some(t) => paired.is_some_and(|s| s > ORNAMENTS * t),
+    }
+}
+
 /// The size of the frame [`legs_and_arms`] picks in `with_pair`: the
 /// shorter limb of its shorter pair. `None` with fewer than two pairs.
 fn frame_size(input: &MorphologyInput<'_>, with_pair: &[PairAt]) -> Option<f64> {
@@ -241,9 +252,7 @@ pub(super) fn frame(input: &MorphologyInput<'_>, head: usize) -> Option<Frame> {
     let mut pairs = sym.mirror.len();
     if with_pair.len() < 2 {
         let g = super::pairs::pairs_by_geometry(input, head)?;
-        if turned_size(input, sym)
-            .is_some_and(|t| !frame_size(input, &g.2).is_some_and(|s| s > ORNAMENTS * t))
-        {
+        if !limbs_beyond_turns(frame_size(input, &g.2), turned_size(input, sym)) {
             return None;
         }
         (nodes, axis_arcs, with_pair) = g;
@@ -315,4 +324,23 @@ fn legs_cue(
         0.0
     };
     (legs_along, legs_length)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_face_s_turns_give_way_to_limbs_four_times_longer() {
+        // No rotational class: the pairs by geometry stand.
+        assert!(limbs_beyond_turns(Some(0.1), None));
+        assert!(limbs_beyond_turns(None, None));
+        // An octopus: its arms pair by geometry as long as its classes.
+        assert!(!limbs_beyond_turns(Some(1.0), Some(1.0)));
+        assert!(!limbs_beyond_turns(Some(3.9), Some(1.0)));
+        assert!(!limbs_beyond_turns(None, Some(0.1)));
+        // A helmet's details under arms and legs (mech_george: 0.11 under
+        // limbs about 4x longer).
+        assert!(limbs_beyond_turns(Some(4.1), Some(1.0)));
+    }
 }

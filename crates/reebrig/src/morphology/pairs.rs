@@ -242,3 +242,33 @@ pub(super) fn pairs_by_geometry(
         |n: usize, l: [Branch; 2]| (n, [l[0].arc.min(l[1].arc), l[0].arc.max(l[1].arc)], None);
     Some((nodes, arcs, vec![pair(ne, le), pair(nb, lb)]))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Head 0 above a saddle 1 off the plane x = 0, with two leaves 2 and
+    /// 3 hanging from it at `left` and `right`.
+    fn saddle_with(left: [f64; 3], right: [f64; 3]) -> (Tree, Vec<[f64; 3]>) {
+        let tree = Tree {
+            parent: vec![None, Some((0, 0)), Some((1, 1)), Some((1, 2))],
+            children: vec![vec![(1, 0)], vec![(2, 1), (3, 2)], Vec::new(), Vec::new()],
+        };
+        (tree, vec![[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], left, right])
+    }
+
+    #[test]
+    fn mirror_leaves_pair_from_a_saddle_off_the_plane() {
+        // Mirror hands across x = 0 (the head's plane): from the saddle at
+        // x = 1 their reaches are 4 and 2 (the reach test fails), from the
+        // head both are sqrt(10).
+        let (tree, at) = saddle_with([-3.0, 0.0, 0.0], [3.0, 0.0, 0.0]);
+        let (score, pair) = best_pair(&tree, &at, 0, 1).expect("the hands pair");
+        assert!((score - 2.0).abs() < 1e-12, "{score}");
+        assert_eq!([pair[0].far, pair[1].far], [2, 3]);
+        // One leaf moved so that its distance from the head is 10 % longer:
+        // no mirror image, and the reaches differ.
+        let (tree, at) = saddle_with([-3.0, 0.0, 0.0], [3.3, 0.0, 1.0]);
+        assert!(best_pair(&tree, &at, 0, 1).is_none());
+    }
+}

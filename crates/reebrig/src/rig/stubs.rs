@@ -31,6 +31,34 @@ pub(crate) fn drop_stubs(
 ) -> Option<Embedded> {
     let joints = embedded.skeleton.joints();
     let n = joints.len();
+    // A limb never keeps a joint its mirror twin lost, nor the other way:
+    // a link whose twin stays is kept, and the sweep runs again with it
+    // kept, so that every straight bone tested is one the skeleton ends
+    // with. Each round keeps at least one more link, so the rounds end.
+    let mut kept = vec![false; n];
+    loop {
+        let gone = sweep(embedded, &kept, inside);
+        let mut again = false;
+        for i in 0..n {
+            if let Some(t) = joints[i].twin
+                && gone[i] != gone[t.idx()]
+            {
+                kept[i] = true;
+                kept[t.idx()] = true;
+                again = true;
+            }
+        }
+        if !again {
+            return without(embedded, &gone);
+        }
+    }
+}
+
+/// The links that go, root first, each tested against the bones the ones
+/// before it left; the links `kept` always stay.
+fn sweep(embedded: &Embedded, kept: &[bool], inside: &dyn Fn([f64; 3]) -> bool) -> Vec<bool> {
+    let joints = embedded.skeleton.joints();
+    let n = joints.len();
     let children = children_of(joints);
     let pos = |i: usize| joints[i].position;
     let mut gone = vec![false; n];
@@ -42,7 +70,7 @@ pub(crate) fn drop_stubs(
         };
         let p = if gone[p] { up[p] } else { Some(p) };
         up[i] = p;
-        let (Some(p), [c]) = (p, children[i].as_slice()) else {
+        let (Some(p), [c], false) = (p, children[i].as_slice(), kept[i]) else {
             continue;
         };
         let (a, b) = (pos(p), pos(*c));
@@ -52,16 +80,7 @@ pub(crate) fn drop_stubs(
             gone[i] = true;
         }
     }
-    // A limb never keeps a joint its mirror twin lost, nor the other way.
-    for i in 0..n {
-        if let Some(t) = joints[i].twin
-            && gone[i] != gone[t.idx()]
-        {
-            gone[i] = false;
-            gone[t.idx()] = false;
-        }
-    }
-    without(embedded, &gone)
+    gone
 }
 
 #[cfg(test)]
@@ -125,5 +144,30 @@ mod tests {
         joints[3].twin = None;
         let s = drop_stubs(&embedded(joints), &all).unwrap();
         assert_eq!(names(&s), ["root", "l_tip", "r_mid", "r_tip"]);
+    }
+
+    #[test]
+    fn a_link_kept_for_its_twin_is_the_parent_later_links_are_tested_against() {
+        // The left arm's first link is a stub (0.015 off the root, off the
+        // x axis), its twin on the right is not: it stays for its twin.
+        // Its child l2 is a stub too; its straight bone from the root would
+        // be inside (on the x axis), but from l1, where it hangs once l1
+        // stays, it leaves the mesh: l2 stays.
+        let mut joints = vec![Joint::new("root", [0.0; 3], None)];
+        joints.push(Joint::new("l1", [0.0, 0.015, 0.0], Some(JointId(0))));
+        joints.push(Joint::new("l2", [0.12, 0.0, 0.0], Some(JointId(1))));
+        joints.push(Joint::new("l3", [1.0, 0.0, 0.0], Some(JointId(2))));
+        joints.push(Joint::new("r1", [-0.5, 0.0, 0.0], Some(JointId(0))));
+        joints.push(Joint::new("r2", [-1.0, 0.0, 0.0], Some(JointId(4))));
+        joints[1].twin = Some(JointId(4));
+        joints[4].twin = Some(JointId(1));
+        let on_axis = |p: [f64; 3]| p[1].abs() < 1e-9;
+        assert!(drop_stubs(&embedded(joints.clone()), &on_axis).is_none());
+        // Without the twins, l1 and l2 both go (their bones from the root
+        // are on the axis).
+        joints[1].twin = None;
+        joints[4].twin = None;
+        let s = drop_stubs(&embedded(joints), &on_axis).unwrap();
+        assert_eq!(names(&s), ["root", "l3", "r1", "r2"]);
     }
 }

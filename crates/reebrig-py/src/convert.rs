@@ -189,14 +189,16 @@ impl SkeletonArg {
             .into_iter()
             .map(|r| [r[0], r[1], r[2]])
             .collect();
-        let mut par = Vec::with_capacity(parents.len());
+        let n = parents.len();
+        let mut par = Vec::with_capacity(n);
         for (j, &p) in parents.iter().enumerate() {
             par.push(match p {
                 -1 => None,
-                p if p >= 0 && p <= u32::MAX as i64 => Some(p as u32),
+                p if p >= 0 && (p as u64) < n as u64 => Some(p as u32),
                 p => {
                     return Err(bad_input(format!(
-                        "{what}: joint {j} has parent {p}; use a joint index, or -1 at the root"
+                        "{what}: joint {j} has parent {p}, not one of the {n} joints; use a joint index (0 to {}), or -1 at the root",
+                        n.saturating_sub(1)
                     )));
                 }
             });

@@ -266,8 +266,9 @@ def test_eval_of_a_moved_skeleton_measures_the_move(rigged, mesh):
     # other rig is at most that far.
     assert 0 < m["cd_j2j"] <= 0.01 + 1e-12
     assert m["skin_precision"] is None
+    # A parent index beyond the joints is named as such.
     with pytest.raises(reebrig.ReebrigError, match="parent"):
-        reebrig.eval((pos, [5] * len(pos), rigged.joint_names), rigged)
+        reebrig.eval((pos, [len(pos)] * len(pos), rigged.joint_names), rigged)
 
 
 STAGES = ["condition", "proxy", "features", "field", "reeb", "simplify", "embed", "morphology", "skin"]

@@ -125,24 +125,35 @@ mod tests {
         assert_eq!(names(&drop_stubs(&near, &all).unwrap()), ["root", "j1"]);
     }
 
+    /// Joints from `(name, position, parent)`, the root first, with the
+    /// joints of `twins` mirror twins of each other.
+    fn tree(spec: &[(&str, [f64; 3], Option<u32>)], twins: Option<(usize, usize)>) -> Embedded {
+        let mut joints: Vec<Joint> = spec
+            .iter()
+            .map(|&(name, p, parent)| Joint::new(name, p, parent.map(JointId)))
+            .collect();
+        if let Some((a, b)) = twins {
+            joints[a].twin = Some(JointId(b as u32));
+            joints[b].twin = Some(JointId(a as u32));
+        }
+        embedded(joints)
+    }
+
     #[test]
     fn twins_lose_their_stubs_together() {
         // Two arms from the root, mirror twins: the left one with a stub
         // at its tip, the right one even: both keep their links.
-        let mut joints = vec![Joint::new("root", [0.0; 3], None)];
-        joints.push(Joint::new("l_mid", [0.9, 0.0, 0.0], Some(JointId(0))));
-        joints.push(Joint::new("l_tip", [0.95, 0.0, 0.0], Some(JointId(1))));
-        joints.push(Joint::new("r_mid", [-0.5, 0.0, 0.0], Some(JointId(0))));
-        joints.push(Joint::new("r_tip", [-1.0, 0.0, 0.0], Some(JointId(3))));
-        joints[1].twin = Some(JointId(3));
-        joints[3].twin = Some(JointId(1));
-        let e = embedded(joints.clone());
+        let arms = [
+            ("root", [0.0; 3], None),
+            ("l_mid", [0.9, 0.0, 0.0], Some(0)),
+            ("l_tip", [0.95, 0.0, 0.0], Some(1)),
+            ("r_mid", [-0.5, 0.0, 0.0], Some(0)),
+            ("r_tip", [-1.0, 0.0, 0.0], Some(3)),
+        ];
         let all = |_: [f64; 3]| true;
-        assert!(drop_stubs(&e, &all).is_none());
+        assert!(drop_stubs(&tree(&arms, Some((1, 3))), &all).is_none());
         // Without the twins, the left stub goes.
-        joints[1].twin = None;
-        joints[3].twin = None;
-        let s = drop_stubs(&embedded(joints), &all).unwrap();
+        let s = drop_stubs(&tree(&arms, None), &all).unwrap();
         assert_eq!(names(&s), ["root", "l_tip", "r_mid", "r_tip"]);
     }
 
@@ -153,21 +164,19 @@ mod tests {
         // Its child l2 is a stub too; its straight bone from the root would
         // be inside (on the x axis), but from l1, where it hangs once l1
         // stays, it leaves the mesh: l2 stays.
-        let mut joints = vec![Joint::new("root", [0.0; 3], None)];
-        joints.push(Joint::new("l1", [0.0, 0.015, 0.0], Some(JointId(0))));
-        joints.push(Joint::new("l2", [0.12, 0.0, 0.0], Some(JointId(1))));
-        joints.push(Joint::new("l3", [1.0, 0.0, 0.0], Some(JointId(2))));
-        joints.push(Joint::new("r1", [-0.5, 0.0, 0.0], Some(JointId(0))));
-        joints.push(Joint::new("r2", [-1.0, 0.0, 0.0], Some(JointId(4))));
-        joints[1].twin = Some(JointId(4));
-        joints[4].twin = Some(JointId(1));
+        let arms = [
+            ("root", [0.0; 3], None),
+            ("l1", [0.0, 0.015, 0.0], Some(0)),
+            ("l2", [0.12, 0.0, 0.0], Some(1)),
+            ("l3", [1.0, 0.0, 0.0], Some(2)),
+            ("r1", [-0.5, 0.0, 0.0], Some(0)),
+            ("r2", [-1.0, 0.0, 0.0], Some(4)),
+        ];
         let on_axis = |p: [f64; 3]| p[1].abs() < 1e-9;
-        assert!(drop_stubs(&embedded(joints.clone()), &on_axis).is_none());
+        assert!(drop_stubs(&tree(&arms, Some((1, 4))), &on_axis).is_none());
         // Without the twins, l1 and l2 both go (their bones from the root
         // are on the axis).
-        joints[1].twin = None;
-        joints[4].twin = None;
-        let s = drop_stubs(&embedded(joints), &on_axis).unwrap();
+        let s = drop_stubs(&tree(&arms, None), &on_axis).unwrap();
         assert_eq!(names(&s), ["root", "l3", "r1", "r2"]);
     }
 }
